@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.20)
+project(msp VERSION 0.1.0 DESCRIPTION "Manifold splines on computed atlases" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MSP_TOP_LEVEL ON)
+else()
+  set(MSP_TOP_LEVEL OFF)
+endif()
+option(MSP_BUILD_TESTS "Build the GoogleTest suite" ${MSP_TOP_LEVEL})
+option(MSP_BUILD_BENCH "Build the benchmarks under bench/" ${MSP_TOP_LEVEL})
+option(MSP_STRICT_WARNINGS "Treat warnings as errors" OFF)
+option(MSP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings and sanitizers apply to msp's own targets only (msp_options).
+add_library(msp_options INTERFACE)
+target_compile_options(msp_options INTERFACE -Wall -Wextra)
+if(MSP_STRICT_WARNINGS)
+  target_compile_options(msp_options INTERFACE -Werror)
+endif()
+if(MSP_SANITIZE)
+  target_compile_options(msp_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=undefined)
+  target_link_options(msp_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- dependencies (all from Debian packages; see ../shared/docs/toolchain.md for the traps) ----
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)              # no version file shipped: no version argument
+find_package(OpenSubdiv 3.5 REQUIRED)        # cmake/FindOpenSubdiv.cmake (Debian's config is broken)
+find_package(TinyGLTF REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
+find_package(CLI11 2.1 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+include(GNUInstallDirs)
+add_subdirectory(io)
+add_subdirectory(atlas)
+add_subdirectory(spline)
+add_subdirectory(apps)
+
+if(MSP_BUILD_TESTS)
+  find_package(GTest 1.10 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MSP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and export: find_package(msp) in other projects ----
+install(TARGETS msp_io msp_atlas msp_spline EXPORT mspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY io atlas spline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/msp FILES_MATCHING PATTERN "*.h")
+install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+install(EXPORT mspTargets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/mspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mspConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)

@@ -1,0 +1,18 @@
+#pragma once
+//! Subcommand registration: each subcommand file adds itself to the CLI11 app and returns a
+//! runner that produces the process exit code.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace msp::cli {
+
+//! A registered subcommand: its CLI11 node and the function that runs it once parsed.
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command add_inspect_command(CLI::App& app);
+
+}  // namespace msp::cli

@@ -1,0 +1,110 @@
+// msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [-o OUT]] [--quiet]
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "io/atomic_file.h"
+#include "io/inspect_report.h"
+#include "io/progress.h"
+#include "io/read_mesh.h"
+#include "io/repair.h"
+#include "io/topology.h"
+#include "io/validate.h"
+#include "io/write_mesh.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace msp::cli {
+
+namespace {
+
+struct InspectOptions {
+  std::string mesh;
+  std::string json;
+  std::string output;
+  bool repair = false;
+  double weld_tolerance = 0.0;
+  bool quiet = false;
+};
+
+void print_summary(const InspectInput& in, const Topology& t) {
+  std::printf("%s (%s%s): %zu vertices, %zu edges, %zu faces\n", in.path.c_str(), in.format.c_str(),
+              in.binary ? ", binary" : "", t.stored_vertices, t.edges, t.faces);
+  std::printf("  %zu component%s, %zu boundary loop%s, Euler characteristic %ld, genus %s, %s, %s\n",
+              t.components.size(), t.components.size() == 1 ? "" : "s", t.boundary_loops.size(),
+              t.boundary_loops.size() == 1 ? "" : "s", t.euler_characteristic,
+              t.genus ? std::to_string(*t.genus).c_str() : "n/a", t.orientable ? "orientable" : "NOT orientable",
+              t.manifold ? "manifold" : "NOT manifold");
+  const std::size_t shown = 10;
+  for (std::size_t c = 0; c < t.components.size() && c < shown; ++c) {
+    const ComponentTopology& k = t.components[c];
+    std::printf("  component %zu: %zu vertices, %zu faces, %zu boundary loops, chi %ld, genus %s\n", c, k.vertices,
+                k.faces, k.boundary_loops, k.euler_characteristic, k.genus ? std::to_string(*k.genus).c_str() : "n/a");
+  }
+  for (std::size_t b = 0; b < t.boundary_loops.size() && b < shown; ++b)
+    std::printf("  boundary loop %zu: %zu vertices, length %.6g\n", b, t.boundary_loops[b].vertices.size(),
+                t.boundary_loops[b].length);
+  if (t.boundary_loops.size() > shown) std::printf("  ... (%zu boundary loops in all)\n", t.boundary_loops.size());
+}
+
+int run_inspect(const InspectOptions& o) {
+  Progress progress = Progress::for_stderr(o.quiet);
+  MeshFile file = read_mesh(o.mesh, {&progress});
+  InspectInput input{o.mesh, to_string(file.format), file.binary, file.file_faces, file.polygons_triangulated, nullptr};
+
+  std::unique_ptr<RepairResult> repaired;
+  const TriangleMesh* mesh = &file.mesh;
+  if (o.repair) {
+    RepairOptions ro;
+    ro.weld_tolerance = o.weld_tolerance;
+    repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, ro));
+    mesh = &repaired->mesh;
+    input.repair = repaired.get();
+  }
+  const Topology topology = compute_topology(*mesh);
+  const ValidationReport validation = validate_mesh(*mesh, topology);
+
+  print_summary(input, topology);
+  if (repaired)
+    std::printf("  repairs: %zu vertices welded, %zu collapsed faces removed, %zu isolated vertices removed, %zu faces flipped\n",
+                repaired->welded_vertices, repaired->collapsed_faces_removed, repaired->removed_isolated_vertices,
+                repaired->flipped_faces);
+  const auto messages = validation.messages(o.mesh, repaired ? std::vector<int>{} : file.source_face);
+  if (messages.empty()) std::printf("  defects: none\n");
+  for (const std::string& m : messages) std::cerr << m << "\n";
+  if (!validation.has_errors() && validation.has_repairable() && !o.repair)
+    std::cerr << o.mesh << ": run with --repair to fix the repairable defects\n";
+
+  if (!o.json.empty()) write_file_atomically(o.json, inspect_report_json(input, topology, validation).dump(2) + "\n");
+  if (!o.output.empty()) {
+    if (validation.has_errors()) {
+      std::cerr << "msp inspect: error: " << o.output << " not written: the mesh still has defects no repair can fix\n";
+      return exit_code::invalid_mesh;
+    }
+    write_mesh(*mesh, o.output);
+  }
+  return validation.clean() ? exit_code::success : exit_code::invalid_mesh;
+}
+
+}  // namespace
+
+Command add_inspect_command(CLI::App& app) {
+  auto o = std::make_shared<InspectOptions>();
+  CLI::App* sub = app.add_subcommand("inspect", "Read a mesh, validate it and report its topology");
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  auto* repair = sub->add_flag("--repair", o->repair,
+                               "Weld duplicate vertices, remove isolated vertices, orient faces consistently");
+  sub->add_option("--weld-tolerance", o->weld_tolerance,
+                  "With --repair: weld vertices closer than this distance (model units; default 0 = exact duplicates)")
+      ->needs(repair)
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")->needs(repair);
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->footer(
+      "Exit status: 0 clean mesh; 3 file unreadable (missing, empty, truncated, garbage, bad indices); 4 the mesh has\n"
+      "defects (the report is still written: it is what inspect is for); 2 bad command line.");
+  return {sub, [o] { return run_inspect(*o); }};
+}
+
+}  // namespace msp::cli

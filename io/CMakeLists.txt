@@ -1,0 +1,20 @@
+# msp::io — the only place that knows OpenMesh, tinygltf, OpenCASCADE and JSON: readers,
+# validation and repair, topology, writers, reports, progress, atomic file writes.
+add_library(msp_io
+  atomic_file.cpp
+  edge_table.cpp
+  inspect_report.cpp
+  progress.cpp
+  read_mesh.cpp
+  repair.cpp
+  topology.cpp
+  triangle_mesh.cpp
+  validate.cpp
+  write_mesh.cpp)
+add_library(msp::io ALIAS msp_io)
+set_target_properties(msp_io PROPERTIES EXPORT_NAME io)
+target_include_directories(msp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/msp>)
+target_link_libraries(msp_io
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF $<BUILD_INTERFACE:msp_options>)

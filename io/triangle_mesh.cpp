@@ -1,0 +1,20 @@
+#include "io/triangle_mesh.h"
+
+#include <limits>
+
+namespace msp {
+
+double bounding_box_diagonal(const TriangleMesh& mesh) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  bool any = false;
+  for (const Vec3& p : mesh.points) {
+    if (!p.allFinite()) continue;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    any = true;
+  }
+  return any ? (hi - lo).norm() : 0.0;
+}
+
+}  // namespace msp
