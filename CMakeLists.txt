@@ -22,6 +22,10 @@ option(MSP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 # Warnings and sanitizers apply to msp's own targets only (msp_options).
 add_library(msp_options INTERFACE)
 target_compile_options(msp_options INTERFACE -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105651).
+  target_compile_options(msp_options INTERFACE -Wno-restrict)
+endif()
 if(MSP_STRICT_WARNINGS)
   target_compile_options(msp_options INTERFACE -Werror)
 endif()
@@ -52,7 +56,7 @@ if(MSP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(MSP_BUILD_BENCH)
+if(MSP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 

@@ -3,6 +3,7 @@
 add_library(msp_io
   atomic_file.cpp
   edge_table.cpp
+  file_precheck.cpp
   inspect_report.cpp
   progress.cpp
   read_mesh.cpp

@@ -1,6 +1,7 @@
 #include "io/read_mesh.h"
 
 #include "io/errors.h"
+#include "io/file_precheck.h"
 #include "io/progress.h"
 
 // OpenMesh: MeshIO.hh must come first (it registers the readers).
@@ -34,6 +35,11 @@ namespace om = OpenMesh;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw IOError(path + ": " + what); }
 
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
 //! Collects what OpenMesh's readers find, exactly as stored: no welding, no face refused.
 class SoupImporter final : public om::IO::BaseImporter {
  public:
@@ -49,6 +55,10 @@ class SoupImporter final : public om::IO::BaseImporter {
     return om::VertexHandle(static_cast<int>(points.size() - 1));
   }
   om::VertexHandle add_vertex() override { return add_vertex(om::Vec3d(0, 0, 0)); }
+  void set_point(om::VertexHandle vh, const om::Vec3f& p) override {  // ASCII PLY: add_vertex(), then set_point
+    if (vh.idx() >= 0 && static_cast<std::size_t>(vh.idx()) < points.size())
+      points[static_cast<std::size_t>(vh.idx())] = Vec3(p[0], p[1], p[2]);
+  }
   om::FaceHandle add_face(const VHandles& indices) override {
     for (const auto& vh : indices) face_vertices.push_back(vh.idx());
     face_start.push_back(face_vertices.size());
@@ -68,7 +78,6 @@ class SoupImporter final : public om::IO::BaseImporter {
   void add_face_texcoords(om::FaceHandle, om::VertexHandle, const std::vector<om::Vec2f>&) override {}
   void add_face_texcoords(om::FaceHandle, om::VertexHandle, const std::vector<om::Vec3f>&) override {}
   void set_face_texindex(om::FaceHandle, int) override {}
-  void set_point(om::VertexHandle, const om::Vec3f&) override {}
   void set_halfedge(om::VertexHandle, om::HalfedgeHandle) override {}
   void set_normal(om::VertexHandle, const om::Vec3f&) override {}
   void set_normal(om::VertexHandle, const om::Vec3d&) override {}
@@ -99,176 +108,6 @@ class SoupImporter final : public om::IO::BaseImporter {
   void set_status(om::FaceHandle, const om::Attributes::StatusInfo&) override {}
   void add_texture_information(int, std::string) override {}
 };
-
-//! Element counts a file's header promises, checked before OpenMesh sees the file so that a
-//! corrupt header can neither exhaust memory (OpenMesh reserves what the header says) nor
-//! pass for a complete file.
-struct HeaderCounts {
-  bool known = false;
-  std::uint64_t vertices = 0;
-  std::uint64_t faces = 0;
-  bool binary = false;
-};
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string read_prefix(const std::string& path, std::size_t n) {
-  std::ifstream in(path, std::ios::binary);
-  std::string buf(n, '\0');
-  in.read(buf.data(), static_cast<std::streamsize>(n));
-  buf.resize(static_cast<std::size_t>(in.gcount()));
-  return buf;
-}
-
-// A count is plausible when the smallest possible encoding of that many elements fits in the
-// file; `min_bytes` is that smallest encoding per element.
-void check_plausible(const std::string& path, const char* what, std::uint64_t count, std::uint64_t min_bytes,
-                     std::uint64_t available) {
-  if (min_bytes > 0 && count > available / min_bytes)
-    fail(path, "truncated or corrupt header: it declares " + std::to_string(count) + " " + what + ", which need at least " +
-                   std::to_string(count) + " x " + std::to_string(min_bytes) + " bytes, but the file has only " +
-                   std::to_string(available) + " bytes after the header");
-}
-
-HeaderCounts sniff_off(const std::string& path, std::uint64_t size) {
-  const std::string head = read_prefix(path, 4096);
-  std::istringstream in(head);
-  std::string tok;
-  auto next = [&]() -> bool {
-    while (in >> tok) {
-      if (tok[0] == '#') {
-        std::string rest;
-        std::getline(in, rest);
-        continue;
-      }
-      return true;
-    }
-    return false;
-  };
-  HeaderCounts h;
-  if (!next() || tok.size() < 3 || tok.compare(tok.size() - 3, 3, "OFF") != 0)
-    fail(path, "not an OFF file (the first word is not OFF, COFF, NOFF, STOFF or 4OFF)");
-  const auto header_pos = in.tellg();
-  if (next() && tok == "BINARY") {
-    h.binary = true;
-  } else {
-    in.clear();
-    in.seekg(header_pos);
-  }
-  long long nv = -1, nf = -1, ne = -1;
-  if (h.binary) return h;  // binary counts are binary integers; OpenMesh checks them, we check after reading
-  if (!(in >> nv >> nf >> ne) || nv < 0 || nf < 0)
-    fail(path, "malformed OFF header: expected three non-negative counts (vertices faces edges)");
-  const std::uint64_t after = in.tellg() < 0 ? 0 : size - static_cast<std::uint64_t>(in.tellg());
-  // Smallest ASCII vertex "0 0 0\n" is 6 bytes, smallest face "3 0 1 2\n" 8 bytes.
-  check_plausible(path, "vertices", static_cast<std::uint64_t>(nv), 6, after + 1);
-  check_plausible(path, "faces", static_cast<std::uint64_t>(nf), 8, after + 1);
-  h.known = true;
-  h.vertices = static_cast<std::uint64_t>(nv);
-  h.faces = static_cast<std::uint64_t>(nf);
-  return h;
-}
-
-std::uint64_t ply_type_size(const std::string& t) {
-  static const std::map<std::string, std::uint64_t> sizes{
-      {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
-      {"int16", 2},  {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
-  const auto it = sizes.find(t);
-  return it == sizes.end() ? 0 : it->second;
-}
-
-HeaderCounts sniff_ply(const std::string& path, std::uint64_t size) {
-  const std::string head = read_prefix(path, 1 << 16);
-  const auto end = head.find("end_header");
-  if (head.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (it does not start with 'ply')");
-  if (end == std::string::npos) fail(path, "truncated PLY header: no 'end_header' line");
-  std::istringstream in(head.substr(0, end));
-  std::string line;
-  HeaderCounts h;
-  struct Element {
-    std::string name;
-    std::uint64_t count = 0;
-    std::uint64_t min_bytes = 0;
-  };
-  std::vector<Element> elements;
-  bool ascii = true;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "format") {
-      std::string f;
-      ls >> f;
-      ascii = f == "ascii";
-      h.binary = !ascii;
-    } else if (key == "element") {
-      Element e;
-      long long n = -1;
-      ls >> e.name >> n;
-      if (n < 0) fail(path, "malformed PLY header line '" + line + "'");
-      e.count = static_cast<std::uint64_t>(n);
-      elements.push_back(e);
-    } else if (key == "property" && !elements.empty()) {
-      std::string type;
-      ls >> type;
-      std::uint64_t bytes = 2;  // ASCII: a digit and a separator
-      if (!ascii) {
-        if (type == "list") {
-          std::string count_type;
-          ls >> count_type;
-          type = count_type;
-        }
-        bytes = ply_type_size(type);
-        if (bytes == 0) fail(path, "PLY header: unknown property type '" + type + "'");
-      }
-      elements.back().min_bytes += bytes;
-    }
-  }
-  std::uint64_t after = size - std::min<std::uint64_t>(size, end + 10);
-  for (const Element& e : elements) {
-    check_plausible(path, (e.name + " elements").c_str(), e.count, std::max<std::uint64_t>(e.min_bytes, 1), after + 1);
-    const std::uint64_t used = e.count * std::max<std::uint64_t>(e.min_bytes, 1);
-    after -= std::min(after, used);
-    if (e.name == "vertex") h.vertices = e.count;
-    if (e.name == "face") h.faces = e.count;
-  }
-  h.known = true;
-  return h;
-}
-
-HeaderCounts sniff_stl(const std::string& path, std::uint64_t size) {
-  const std::string head = read_prefix(path, 84);
-  HeaderCounts h;
-  std::uint32_t n = 0;
-  if (head.size() >= 84) std::memcpy(&n, head.data() + 80, 4);
-  const bool binary_size_matches = head.size() >= 84 && 84 + 50 * static_cast<std::uint64_t>(n) == size;
-  std::size_t first = head.find_first_not_of(" \t\r\n");
-  const bool says_solid = first != std::string::npos && lower(head.substr(first, 5)) == "solid";
-  if (binary_size_matches) {
-    h.binary = true;
-    h.known = true;
-    h.faces = n;
-    return h;
-  }
-  if (says_solid) {
-    const std::uint64_t tail_len = std::min<std::uint64_t>(size, 4096);
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(static_cast<std::streamoff>(size - tail_len));
-    std::string tail(tail_len, '\0');
-    in.read(tail.data(), static_cast<std::streamsize>(tail_len));
-    if (lower(tail).find("endsolid") == std::string::npos)
-      fail(path, "truncated ASCII STL: no 'endsolid' at the end of the file");
-    return h;
-  }
-  if (head.size() < 84) fail(path, "not an STL file: too short for a binary STL and not starting with 'solid'");
-  fail(path, "truncated or corrupt binary STL: the header declares " + std::to_string(n) + " triangles (" +
-                 std::to_string(84 + 50 * static_cast<std::uint64_t>(n)) + " bytes) but the file has " +
-                 std::to_string(size) + " bytes");
-}
 
 //! Exact-coordinate welding of STL corners (STL stores every triangle with its own corners).
 void weld_stl_corners(SoupImporter& soup) {
@@ -310,15 +149,16 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
   }
   if (size == 0) fail(path, "the file is empty");
 
-  HeaderCounts header;
-  if (file.format == MeshFormat::off) header = sniff_off(path, size);
-  if (file.format == MeshFormat::ply) header = sniff_ply(path, size);
-  if (file.format == MeshFormat::stl) header = sniff_stl(path, size);
-  file.binary = header.binary;
+  detail::FileExpectations expect;
+  if (file.format == MeshFormat::obj) expect = detail::precheck_obj(path);
+  if (file.format == MeshFormat::off) expect = detail::precheck_off(path, size);
+  if (file.format == MeshFormat::ply) expect = detail::precheck_ply(path, size);
+  if (file.format == MeshFormat::stl) expect = detail::precheck_stl(path, size);
+  file.binary = expect.binary;
 
   SoupImporter soup;
   soup.progress = options.progress;
-  if (options.progress) options.progress->start("reading " + fs::path(path).filename().string(), header.faces);
+  if (options.progress) options.progress->start("reading " + fs::path(path).filename().string(), expect.faces.value_or(0));
 
   // OpenMesh reports problems on its log streams; collect them for our message instead.
   std::ostringstream om_log;
@@ -339,16 +179,18 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
   if (!ok) {
     std::string why = om_log.str();
     if (!why.empty()) why = " (" + why.substr(0, why.find('\n')) + ")";
+    if (file.binary) why += " (truncated or corrupt binary data?)";
     fail(path, std::string("cannot parse the file as ") + to_string(file.format) + why);
   }
 
   const std::size_t n_faces = soup.face_start.size() - 1;
-  if (header.known && header.vertices > 0 && soup.points.size() < header.vertices)
-    fail(path, "truncated: the header declares " + std::to_string(header.vertices) + " vertices but only " +
-                   std::to_string(soup.points.size()) + " could be read");
-  if (header.known && header.faces > 0 && n_faces < header.faces)
-    fail(path, "truncated: the header declares " + std::to_string(header.faces) + " faces but only " +
-                   std::to_string(n_faces) + " could be read");
+  const char* declared = file.format == MeshFormat::obj ? "has" : "declares";
+  if (expect.vertices && soup.points.size() != *expect.vertices && file.format != MeshFormat::stl)
+    fail(path, std::string("truncated or malformed: the file ") + declared + " " + std::to_string(*expect.vertices) +
+                   " vertices but " + std::to_string(soup.points.size()) + " could be read");
+  if (expect.faces && n_faces != *expect.faces)
+    fail(path, std::string("truncated or malformed: the file ") + declared + " " + std::to_string(*expect.faces) +
+                   " faces but " + std::to_string(n_faces) + " could be read");
   if (n_faces == 0) fail(path, "contains no faces (an empty mesh, a point cloud, or not a mesh file)");
 
   for (std::size_t f = 0; f < n_faces; ++f) {

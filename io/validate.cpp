@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 namespace msp {
@@ -92,7 +93,9 @@ std::vector<std::string> ValidationReport::messages(const std::string& path, con
   std::vector<std::string> lines;
   auto say = [&](const DefectSample& s, const char* what, const char* kind, const char* severity) {
     if (s.empty()) return;
-    lines.push_back(path + ": " + severity + ": " + std::to_string(s.count) + " " + what + " (" + kind + "s " +
+    static const std::map<std::string, std::string> plural{
+        {"vertex", "vertices"}, {"face", "faces"}, {"edge", "edges"}, {"component", "components"}};
+    lines.push_back(path + ": " + severity + ": " + std::to_string(s.count) + " " + what + " (" + plural.at(kind) + " " +
                     join_examples(s, kind, source_face) + ")");
   };
   say(non_finite_vertices, "vertices with NaN or infinite coordinates", "vertex", "error");

@@ -1,0 +1,122 @@
+// The msp binary as users and scripts see it: exit codes, messages, the JSON contract, and
+// no partial output on failure.
+#include "tests/test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace msp {
+namespace {
+
+using test::run_msp;
+
+nlohmann::json load(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::size_t files_in(const std::filesystem::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(InspectCommand, HelpAndVersion) {
+  EXPECT_EQ(run_msp("--help").exit_code, 0);
+  EXPECT_EQ(run_msp("inspect --help").exit_code, 0);
+  const auto v = run_msp("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("msp 0."), std::string::npos) << v.output;
+  EXPECT_EQ(run_msp("").exit_code, 2) << "a subcommand is required";
+  EXPECT_EQ(run_msp("inspect").exit_code, 2);
+  EXPECT_EQ(run_msp("frobnicate x").exit_code, 2);
+}
+
+TEST(InspectCommand, JsonReportHasTheContractKeys) {
+  test::ScratchDir dir;
+  const auto r = run_msp("inspect '" + test::data_path("eight.hole.off") + "' --json '" + (dir / "r.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = load(dir / "r.json");
+  EXPECT_EQ(j["vertices"], 765);
+  EXPECT_EQ(j["faces"], 1530);
+  EXPECT_EQ(j["edges"], 765 + 1530 + 3);  // chi = V - E + F = -3
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["boundary_loops"], 1);
+  EXPECT_EQ(j["euler_characteristic"], -3);
+  EXPECT_EQ(j["genus"], 2);
+  EXPECT_EQ(j["orientable"], true);
+  EXPECT_EQ(j["manifold"], true);
+  ASSERT_EQ(j["component_list"].size(), 1u);
+  for (const char* k : {"vertices", "faces", "boundary_loops", "euler_characteristic", "genus"})
+    EXPECT_TRUE(j["component_list"][0].contains(k)) << k;
+  for (const char* k : {"degenerate_faces", "duplicate_vertices", "non_manifold_edges", "non_manifold_vertices",
+                        "isolated_vertices"})
+    EXPECT_EQ(j["defects"][k], 0) << k;
+  EXPECT_EQ(j["boundary_loop_list"][0]["vertices"], 6) << "one vertex and its 6 faces were removed";
+  EXPECT_NE(r.output.find("genus 2"), std::string::npos) << r.output;
+}
+
+TEST(InspectCommand, MissingAndBrokenFilesExitThreeWithoutOutput) {
+  test::ScratchDir dir;
+  auto r = run_msp("inspect '" + (dir / "none.obj").string() + "' --json '" + (dir / "r.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find("none.obj: no such file"), std::string::npos) << r.output;
+  test::write_text(dir / "cut.off", "OFF\n100 50 0\n0 0 0\n");
+  r = run_msp("inspect '" + (dir / "cut.off").string() + "' --json '" + (dir / "r.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+  EXPECT_EQ(files_in(dir.path()), 1u) << "no report, no temporary file";
+}
+
+TEST(InspectCommand, DefectiveMeshIsReportedAndExitsFour) {
+  test::ScratchDir dir;
+  // Three faces on one edge.
+  test::write_text(dir / "book.obj", "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  const auto r = run_msp("inspect '" + (dir / "book.obj").string() + "' --json '" + (dir / "r.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.output.find("book.obj: error: 1 non-manifold edges"), std::string::npos) << r.output;
+  const auto j = load(dir / "r.json");
+  EXPECT_EQ(j["manifold"], false);
+  EXPECT_EQ(j["defects"]["non_manifold_edges"], 1);
+  EXPECT_TRUE(j["genus"].is_null());
+  // Nothing unrepairable is ever written as a mesh.
+  const auto w = run_msp("inspect '" + (dir / "book.obj").string() + "' --repair -o '" + (dir / "out.obj").string() + "'");
+  EXPECT_EQ(w.exit_code, 4);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
+}
+
+TEST(InspectCommand, RepairFixesAndWritesTheMesh) {
+  test::ScratchDir dir;
+  TriangleMesh m = test::make_torus(10, 6);
+  std::swap(m.triangles[3][1], m.triangles[3][2]);
+  m.points.emplace_back(5, 5, 5);
+  test::write_obj(m, dir / "t.obj");
+  auto r = run_msp("inspect '" + (dir / "t.obj").string() + "'");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.output.find("--repair"), std::string::npos) << r.output;
+  r = run_msp("inspect '" + (dir / "t.obj").string() + "' --repair -o '" + (dir / "fixed.off").string() + "' --json '" +
+              (dir / "r.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = load(dir / "r.json");
+  EXPECT_EQ(j["repairs"]["flipped_faces"], 1);
+  EXPECT_EQ(j["repairs"]["removed_isolated_vertices"], 1);
+  EXPECT_EQ(j["vertices"], 60);
+  r = run_msp("inspect '" + (dir / "fixed.off").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << "the written mesh is clean: " << r.output;
+}
+
+TEST(InspectCommand, UnwritableReportIsAFileError) {
+  const auto r = run_msp("inspect '" + test::data_path("eight.off") + "' --json /nonexistent-dir/r.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find("/nonexistent-dir/r.json"), std::string::npos) << r.output;
+}
+
+TEST(InspectCommand, WeldToleranceNeedsRepair) {
+  EXPECT_EQ(run_msp("inspect '" + test::data_path("eight.off") + "' --weld-tolerance 0.1").exit_code, 2);
+  EXPECT_EQ(run_msp("inspect '" + test::data_path("eight.off") + "' --repair --weld-tolerance -1").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace msp
