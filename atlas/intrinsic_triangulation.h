@@ -8,9 +8,11 @@
 //!   λ_e = λ⁰_e + u_i + u_j,  ℓ_e = ℓ⁰_e exp((u_i + u_j)/2)
 //! (Luo 2004; Springborn, Schröder, Pinkall 2008, Eq. (2)). Ptolemy flips update λ⁰ so that this
 //! relation keeps holding on the flipped triangulation (Gillespie, Springborn, Crane 2021, §2.4).
+#include "atlas/tolerances.h"
 #include "io/triangle_mesh.h"
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace msp {
@@ -108,8 +110,8 @@ class IntrinsicTriangulation {
   //! boundary. Gillespie, Springborn, Crane 2021, §2.5 (and Bobenko-Springborn 2007, Eq. (5)).
   double delaunay_margin(int e) const;
   //! Delaunay up to tol: delaunay_margin(e) ≥ −tol.
-  bool is_delaunay(int e, double tol = 1e-12) const { return delaunay_margin(e) >= -tol; }
-  bool is_delaunay_triangulation(double tol = 1e-12) const;
+  bool is_delaunay(int e, double tol = tolerance::delaunay_flip) const { return delaunay_margin(e) >= -tol; }
+  bool is_delaunay_triangulation(double tol = tolerance::delaunay_flip) const;
   //! Flip interior edge e (the diamond ijk | jil becomes lki | klj). Returns false (and changes
   //! nothing) for a boundary edge, an edge with the same face on both sides, or, for
   //! FlipKind::euclidean, a diamond that is not strictly convex.
@@ -118,7 +120,7 @@ class IntrinsicTriangulation {
   //! candidate edges, each flip pushing its diamond's four sides. Ptolemy flips terminate
   //! (GSC 2021, §2.5); a cap of 100·n_edges + 1000 flips guards against a bug.
   //! \throw SolverError if the cap is reached.
-  FlipToDelaunayStats flip_to_delaunay(FlipKind kind, double tol = 1e-12);
+  FlipToDelaunayStats flip_to_delaunay(FlipKind kind, double tol = tolerance::delaunay_flip);
 
   //! Checks every connectivity invariant (twins, next cycles of length 3, face/edge/vertex
   //! back-pointers); returns an empty string if they hold, else a description. For tests.

@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 namespace msp {
 
@@ -160,26 +159,34 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
   soup.progress = options.progress;
   if (options.progress) options.progress->start("reading " + fs::path(path).filename().string(), expect.faces.value_or(0));
 
-  // OpenMesh reports problems on its log streams; collect them for our message instead.
-  std::ostringstream om_log;
-  omerr().connect(om_log);
-  omerr().disable();
-  omlog().disable();
-  omout().disable();
+  // OpenMesh writes its complaints to its global log streams; msp reports its own errors,
+  // so they are muted during the read and restored afterwards.
+  struct MuteOpenMeshLog {
+    bool err = omerr().is_enabled(), log = omlog().is_enabled(), out = omout().is_enabled();
+    MuteOpenMeshLog() {
+      omerr().disable();
+      omlog().disable();
+      omout().disable();
+    }
+    ~MuteOpenMeshLog() {
+      if (err) omerr().enable();
+      if (log) omlog().enable();
+      if (out) omout().enable();
+    }
+  };
   om::IO::Options om_options;
   bool ok = false;
-  try {
-    ok = om::IO::IOManager().read(path, soup, om_options);
-  } catch (const std::exception& e) {
-    omerr().disconnect(om_log);
-    fail(path, std::string("the ") + to_string(file.format) + " reader failed: " + e.what());
+  {
+    MuteOpenMeshLog mute;
+    try {
+      ok = om::IO::IOManager().read(path, soup, om_options);
+    } catch (const std::exception& e) {
+      fail(path, std::string("the ") + to_string(file.format) + " reader failed: " + e.what());
+    }
   }
-  omerr().disconnect(om_log);
   if (options.progress) options.progress->finish();
   if (!ok) {
-    std::string why = om_log.str();
-    if (!why.empty()) why = " (" + why.substr(0, why.find('\n')) + ")";
-    if (file.binary) why += " (truncated or corrupt binary data?)";
+    std::string why = file.binary ? " (truncated or corrupt binary data?)" : "";
     fail(path, std::string("cannot parse the file as ") + to_string(file.format) + why);
   }
 

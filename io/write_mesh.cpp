@@ -22,12 +22,16 @@ void write_mesh(const TriangleMesh& mesh, const std::string& path) {
   std::vector<OMesh::VertexHandle> vh;
   vh.reserve(mesh.n_vertices());
   for (const Vec3& p : mesh.points) vh.push_back(om.add_vertex(OMesh::Point(p.x(), p.y(), p.z())));
-  omerr().disable();
+  const bool log_was_enabled = omerr().is_enabled();
+  omerr().disable();  // OpenMesh's complaint about a refused face: msp throws its own error
   for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
     const Triangle& t = mesh.triangles[f];
-    if (!om.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])], vh[static_cast<std::size_t>(t[2])]).is_valid())
+    if (!om.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])], vh[static_cast<std::size_t>(t[2])]).is_valid()) {
+      if (log_was_enabled) omerr().enable();
       throw InvalidInput(path + ": cannot write face " + std::to_string(f) + ": it makes the mesh non-manifold");
+    }
   }
+  if (log_was_enabled) omerr().enable();
   AtomicFile out(path);
   OpenMesh::IO::Options opts;
   if (!OpenMesh::IO::write_mesh(om, out.temp_path().string(), opts, 17))

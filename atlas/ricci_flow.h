@@ -1,0 +1,81 @@
+#pragma once
+//! Discrete Euclidean Ricci flow by vertex scaling (discrete Yamabe flow): find conformal
+//! factors u with ℓ_ij = ℓ⁰_ij e^{(u_i+u_j)/2} such that the curvature K_i equals a prescribed
+//! K̄_i at every vertex (Luo 2004; Springborn, Schröder, Pinkall 2008). With intrinsic Delaunay
+//! flips (Ptolemy) the problem is solvable for every Gauss–Bonnet-admissible target
+//! (Gillespie, Springborn, Crane 2021) and the metric lives on the final, flipped triangulation.
+#include "atlas/intrinsic_triangulation.h"
+#include "io/progress.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace msp {
+
+enum class RicciFlowMethod {
+  newton,    //!< Newton's method on the convex energy with backtracking (the default)
+  gradient,  //!< the papers' gradient flow u ← u − ε (K − K̄), with the same step safeguards
+};
+
+struct RicciFlowOptions {
+  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance (radians)
+  int max_iterations = 200;       //!< Newton or gradient iterations
+  RicciFlowMethod method = RicciFlowMethod::newton;
+  double gradient_step = 0.1;     //!< ε of the gradient flow (dimensionless; ≤ 1/λ_max(L) is stable)
+  bool use_delaunay_flips = true; //!< keep the triangulation intrinsic Delaunay by Ptolemy flips
+  int max_line_search_steps = 60; //!< halvings of the step before giving up
+  double armijo = 1e-4;           //!< sufficient-decrease constant c in E(u+td) ≤ E(u) + c t ∇E·d
+  int gauge_vertex = -1;          //!< vertex whose u stays fixed (kernel of the Hessian); −1: vertex 0
+  std::vector<double> initial_u;  //!< starting conformal factors; empty means 0
+  Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
+  //! True if every field is usable; otherwise false and *why (if given) says which is not.
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+enum class RicciFlowStop {
+  converged,             //!< max |K − K̄| < tolerance
+  max_iterations,        //!< iteration budget spent
+  line_search_failed,    //!< no step of length ≥ 2^-max_line_search_steps decreased the energy
+  invalid_triangles,     //!< (flips disabled) the start metric violates a triangle inequality
+};
+
+struct RicciFlowTimings {  //!< seconds, wall clock
+  double setup = 0, delaunay = 0, evaluate = 0, assemble = 0, analyse = 0, factorize = 0, solve = 0, total = 0;
+};
+
+struct RicciFlowResult {
+  bool converged = false;
+  RicciFlowStop stop = RicciFlowStop::max_iterations;
+  std::string message;                 //!< why it stopped, in words
+  int iterations = 0;
+  std::vector<double> error_history;   //!< max |K − K̄|: [0] at the start, [k] after iteration k
+  double max_curvature_error = 0;      //!< of the returned metric
+  double gauss_bonnet_residual = 0;    //!< Σ K̄ − 2πχ as given
+  std::vector<double> u;               //!< final conformal factor per vertex
+  //! Final triangulation: connectivity after flips, base metric λ⁰ (Ptolemy-updated) and u.
+  IntrinsicTriangulation triangulation;
+  std::vector<double> edge_lengths;    //!< final ℓ per edge of `triangulation`
+  std::size_t n_flips = 0;             //!< Ptolemy flips, all line-search trials included
+  int n_analyses = 0;                  //!< symbolic factorisations (one per connectivity change)
+  int n_factorizations = 0;            //!< numeric factorisations
+  int n_step_halvings = 0;             //!< line-search rejections, summed
+  int n_solver_fallbacks = 0;          //!< Newton systems CHOLMOD failed on (steepest descent used)
+  RicciFlowTimings timings;
+  std::string brief_report() const;    //!< one line: stop reason, iterations, error, flips, time
+};
+
+//! Solve for the flat cone metric with curvatures K̄ (per vertex; boundary vertices take the
+//! prescribed geodesic curvature, i.e. a fixed boundary). The input triangulation's current
+//! metric (λ⁰ + u) is the base metric; the input's own u is absorbed.
+//! \pre tri is connected.
+//! \throw InvalidInput if options are invalid, the target has the wrong size or is not finite,
+//!        or |Σ K̄ − 2πχ| > 1e-9 (the message gives the residual).
+//! Never reports converged unless the returned metric meets the tolerance; all returned values
+//! are finite.
+RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& tri, const std::vector<double>& target_curvature,
+                                    const RicciFlowOptions& options = {});
+
+std::string to_string(RicciFlowStop stop);
+
+}  // namespace msp
