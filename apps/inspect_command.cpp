@@ -57,12 +57,16 @@ int run_inspect(const InspectOptions& o) {
   if (o.repair) {
     RepairOptions ro;
     ro.weld_tolerance = o.weld_tolerance;
+    progress.start("repair");
     repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, ro));
+    progress.finish();
     mesh = &repaired->mesh;
     input.repair = repaired.get();
   }
+  progress.start("topology and validation");
   const Topology topology = compute_topology(*mesh);
   const ValidationReport validation = validate_mesh(*mesh, topology);
+  progress.finish();
 
   print_summary(input, topology);
   if (repaired)

@@ -148,6 +148,7 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
   }
   if (size == 0) fail(path, "the file is empty");
 
+  if (options.progress) options.progress->start("checking " + fs::path(path).filename().string());
   detail::FileExpectations expect;
   if (file.format == MeshFormat::obj) expect = detail::precheck_obj(path);
   if (file.format == MeshFormat::off) expect = detail::precheck_off(path, size);
