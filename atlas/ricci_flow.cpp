@@ -21,48 +21,50 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double max_abs(const std::vector<double>& g) {
-  double m = 0.0;
-  for (double x : g) {
-    if (!std::isfinite(x)) return std::numeric_limits<double>::infinity();
-    m = std::max(m, std::abs(x));
-  }
-  return m;
-}
-
 // The Newton system: the cotan Laplacian with the gauge vertex's row and column replaced by
 // the identity (so u_gauge stays fixed), lower triangle, compressed column storage. The
 // pattern is built once per connectivity; fill() only rewrites values (no allocation).
 class CotanSystem {
  public:
+  // Pattern = the edges of tri (loops and edges at the gauge vertex left out). After flips the
+  // old analysis is kept if every edge still has an entry (covers()). Adding the diamond
+  // diagonals to the pattern (so that most flips stay inside it) was measured: it tripled the
+  // numeric factorisation time on a 100k-face mesh, so it is not done.
   void build_pattern(const IntrinsicTriangulation& tri, int gauge) {
     const int nv = tri.n_vertices();
+    gauge_ = gauge;
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(nv + tri.n_edges());
     for (int v = 0; v < nv; ++v) trip.emplace_back(v, v, 1.0);
+    auto add = [&](int i, int j) {
+      if (i != j && i != gauge && j != gauge) trip.emplace_back(std::max(i, j), std::min(i, j), 1.0);
+    };
     for (int e = 0; e < tri.n_edges(); ++e) {
       const int h = tri.edge_halfedge(e);
-      const int i = tri.tail(h), j = tri.head(h);
-      if (i == j || i == gauge || j == gauge) continue;
-      trip.emplace_back(std::max(i, j), std::min(i, j), 1.0);
+      add(tri.tail(h), tri.head(h));
     }
     A_.resize(nv, nv);
     A_.setFromTriplets(trip.begin(), trip.end());
     A_.makeCompressed();
-    auto slot = [&](int row, int col) {
-      const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[col];
-      const int* end = A_.innerIndexPtr() + A_.outerIndexPtr()[col + 1];
-      return static_cast<int>(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
-    };
     diag_slot_.resize(nv);
     for (int v = 0; v < nv; ++v) diag_slot_[v] = slot(v, v);
+    covers(tri);
+  }
+
+  // Maps every edge of tri to its entry; false if some edge is not in the analysed pattern.
+  bool covers(const IntrinsicTriangulation& tri) {
     edge_slot_.resize(tri.n_edges());
     for (int e = 0; e < tri.n_edges(); ++e) {
       const int h = tri.edge_halfedge(e);
       const int i = tri.tail(h), j = tri.head(h);
-      edge_slot_[e] = (i == j || i == gauge || j == gauge) ? -1 : slot(std::max(i, j), std::min(i, j));
+      if (i == j || i == gauge_ || j == gauge_) {
+        edge_slot_[e] = -1;
+        continue;
+      }
+      edge_slot_[e] = slot(std::max(i, j), std::min(i, j));
+      if (edge_slot_[e] < 0) return false;
     }
-    gauge_ = gauge;
+    return true;
   }
 
   // Hessian of SSP 2008 Eq. (10): w_ij = ½ (cot α + cot β) per edge, L_ii = Σ w_ij.
@@ -84,6 +86,14 @@ class CotanSystem {
   const Eigen::SparseMatrix<double>& matrix() const { return A_; }
 
  private:
+  int slot(int row, int col) const {
+    const int* inner = A_.innerIndexPtr();
+    const int* begin = inner + A_.outerIndexPtr()[col];
+    const int* end = inner + A_.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(begin, end, row);
+    return (it != end && *it == row) ? static_cast<int>(it - inner) : -1;
+  }
+
   Eigen::SparseMatrix<double> A_;
   std::vector<int> edge_slot_, diag_slot_;
   int gauge_ = 0;
@@ -138,7 +148,7 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
   if (!opt.initial_u.empty() && static_cast<int>(opt.initial_u.size()) != nv) {
     throw InvalidInput("initial_u has " + std::to_string(opt.initial_u.size()) + " values for " + std::to_string(nv) + " vertices");
   }
-  const std::vector<double> theta = target_angle_sums(input, target_curvature);
+  const std::vector<double> theta_given = target_angle_sums(input, target_curvature);
   double sum = 0.0;
   for (double k : target_curvature) sum += k;
   R.gauss_bonnet_residual = sum - 2.0 * std::numbers::pi * input.euler_characteristic();
@@ -151,6 +161,19 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
     throw InvalidInput(s.str());
   }
   const int gauge = opt.gauge_vertex >= 0 ? opt.gauge_vertex : 0;
+  // The admitted residual (≤ 1e-9) is spread evenly: K̄'_i = K̄_i − δ/n, so that Σ K̄' = 2πχ
+  // and the target is attainable; errors are measured against the caller's K̄ (g_i − δ/n).
+  const double shift = R.gauss_bonnet_residual / nv;
+  std::vector<double> theta = theta_given;
+  for (double& x : theta) x += shift;
+  auto error_of = [&](const std::vector<double>& g) {
+    double m = 0.0;
+    for (double x : g) {
+      if (!std::isfinite(x)) return std::numeric_limits<double>::infinity();
+      m = std::max(m, std::abs(x - shift));
+    }
+    return m;
+  };
 
   IntrinsicTriangulation tri = input;
   tri.absorb_conformal_factors();
@@ -176,7 +199,7 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
 
   flip();
   VertexScalingEvaluation ev = evaluate(grad, cot);
-  double err = max_abs(grad);
+  double err = error_of(grad);
   R.error_history.push_back(err);
   if (!opt.use_delaunay_flips && ev.n_degenerate_faces > 0) {
     R.stop = RicciFlowStop::invalid_triangles;
@@ -201,16 +224,22 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
     bool newton = opt.method == RicciFlowMethod::newton;
     if (newton) {
       auto t = Clock::now();
-      if (!analysed || R.n_flips != pattern_flips) system.build_pattern(tri, gauge);
+      bool analyse = !analysed;
+      if (!analysed) {
+        system.build_pattern(tri, gauge);
+      } else if (R.n_flips != pattern_flips && !system.covers(tri)) {
+        system.build_pattern(tri, gauge);
+        analyse = true;
+      }
+      pattern_flips = R.n_flips;
       system.fill(tri, cot);
       R.timings.assemble += seconds_since(t);
-      if (!analysed || R.n_flips != pattern_flips) {
+      if (analyse) {
         t = Clock::now();
         solver.analyzePattern(system.matrix());
         R.timings.analyse += seconds_since(t);
         ++R.n_analyses;
         analysed = true;
-        pattern_flips = R.n_flips;
       }
       t = Clock::now();
       solver.factorize(system.matrix());
@@ -251,7 +280,7 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
       tri.set_conformal_factors(u_trial);
       flip();
       ev_trial = evaluate(grad_trial, cot_trial);
-      err_trial = max_abs(grad_trial);
+      err_trial = error_of(grad_trial);
       const double de = ev_trial.energy - ev.energy;
       const bool finite = std::isfinite(ev_trial.energy) && std::isfinite(err_trial);
       const bool valid = opt.use_delaunay_flips || ev_trial.n_degenerate_faces == 0;
@@ -268,7 +297,7 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
       tri.set_conformal_factors(u);
       flip();
       ev = evaluate(grad, cot);
-      err = max_abs(grad);
+      err = error_of(grad);
       R.stop = RicciFlowStop::line_search_failed;
       R.message = "no step decreased the energy after " + std::to_string(opt.max_line_search_steps) + " halvings";
       break;

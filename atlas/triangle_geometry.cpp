@@ -37,9 +37,13 @@ TriangleAngles triangle_angles(double lambda0, double lambda1, double lambda2) {
   const int idx[3] = {ix, iy, iz};
   for (int q = 0; q < 3; ++q) {
     const int k = idx[q];
-    t.angle[k] = 2.0 * std::atan2(num[q], den[q]);
+    if (q > 0) t.angle[k] = 2.0 * std::atan2(num[q], den[q]);
     t.cot[k] = (den[q] - num[q]) * (den[q] + num[q]) / (2.0 * num[q] * den[q]);
   }
+  // The largest angle as π minus the others: the three then sum to π up to one rounding, so
+  // Gauss-Bonnet holds for the computed angles without a bias that grows with the face count
+  // (with three atan2 the bias reached 1e-10 on 10⁶ faces and stalled Newton at the gauge vertex).
+  t.angle[ix] = (std::numbers::pi - t.angle[iy]) - t.angle[iz];
   return t;
 }
 

@@ -15,7 +15,7 @@ struct TriangleAngles {
 //! Uses Kahan's ordering of the half-angle formula ("Miscalculating area and angles of a
 //! needle-like triangle", 2014): sides sorted x ≥ y ≥ z and the factors
 //! x+(y+z), z−(x−y), z+(x−y), x+(y−z) = 2s, 2(s−x), 2(s−y), 2(s−z), then
-//! tan(α_x / 2) = sqrt((s−y)(s−z) / (s (s−x))).
+//! tan(α_y / 2) = sqrt((s−x)(s−z) / (s (s−y))) for the two smaller angles, α_x = π − α_y − α_z.
 //! If the triangle inequality fails the angles are (π, 0, 0), π at the longest side: the
 //! continuous extension of Bobenko, Pinkall, Springborn 2015, §4; cotangents are then 0.
 TriangleAngles triangle_angles(double lambda0, double lambda1, double lambda2);
