@@ -8,7 +8,7 @@
 //!   λ_e = λ⁰_e + u_i + u_j,  ℓ_e = ℓ⁰_e exp((u_i + u_j)/2)
 //! (Luo 2004; Springborn, Schröder, Pinkall 2008, Eq. (2)). Ptolemy flips update λ⁰ so that this
 //! relation keeps holding on the flipped triangulation (Gillespie, Springborn, Crane 2021, §2.4).
-#include "atlas/tolerances.h"
+#include "io/tolerances.h"
 #include "io/triangle_mesh.h"
 
 #include <cstddef>

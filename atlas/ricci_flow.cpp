@@ -1,6 +1,6 @@
 #include "atlas/ricci_flow.h"
 
-#include "atlas/tolerances.h"
+#include "io/tolerances.h"
 #include "atlas/vertex_scaling_energy.h"
 #include "io/errors.h"
 
