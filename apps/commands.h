@@ -14,5 +14,6 @@ struct Command {
 };
 
 Command add_inspect_command(CLI::App& app);
+Command add_flow_command(CLI::App& app);
 
 }  // namespace msp::cli

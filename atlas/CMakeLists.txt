@@ -1,11 +1,19 @@
 # msp::atlas — from a metric to an atlas: discrete Ricci flow, cut graph, layout, transition
 # maps, signatures, hyperbolic structure (issues 3-5).
 add_library(msp_atlas
+  boundary_loops.cpp
+  cone_refinement.cpp
+  flat_metric.cpp
+  singular_vertex_selection.cpp
+  target_curvature.cpp
   intrinsic_triangulation.cpp
   lobachevsky.cpp
   ricci_flow.cpp
   triangle_geometry.cpp
-  vertex_scaling_energy.cpp)
+  uniform_flat_metric.cpp
+  vertex_scaling_energy.cpp
+  unified_metric.cpp
+  circle_packing_flow.cpp)
 add_library(msp::atlas ALIAS msp_atlas)
 set_target_properties(msp_atlas PROPERTIES EXPORT_NAME atlas)
 target_link_libraries(msp_atlas PUBLIC msp_io Eigen3::Eigen CHOLMOD::CHOLMOD PRIVATE $<BUILD_INTERFACE:msp_options>)

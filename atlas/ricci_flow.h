@@ -19,17 +19,26 @@ enum class RicciFlowMethod {
 };
 
 struct RicciFlowOptions {
-  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance (radians)
+  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance over the free vertices (radians)
   int max_iterations = 200;       //!< Newton or gradient iterations
   RicciFlowMethod method = RicciFlowMethod::newton;
   double gradient_step = 0.1;     //!< ε of the gradient flow (dimensionless; ≤ 1/λ_max(L) is stable)
   bool use_delaunay_flips = true; //!< keep the triangulation intrinsic Delaunay by Ptolemy flips
   int max_line_search_steps = 60; //!< halvings of the step before giving up
   double armijo = 1e-4;           //!< sufficient-decrease constant c in E(u+td) ≤ E(u) + c t ∇E·d
-  int gauge_vertex = -1;          //!< vertex whose u stays fixed (kernel of the Hessian); −1: vertex 0
+  //! Vertex whose u the Newton step keeps fixed (the Hessian's kernel is the constants) when no
+  //! vertex is fixed; −1: vertex 0. Ignored when fixed_vertices has a 1.
+  int gauge_vertex = -1;
   std::vector<double> initial_u;  //!< starting conformal factors; empty means 0
+  //! Dirichlet vertices, one entry per vertex (empty: none): 1 keeps u_i at its initial value.
+  //! u = 0 on the boundary with K̄ = 0 inside is the natural ("free") boundary: the boundary
+  //! curvature comes out of the solve (Springborn, Schröder, Pinkall 2008, §5). Fixed vertices
+  //! leave the Newton system, their targets are ignored (any value, NaN included) and do not
+  //! count in the stopping test, and Gauss–Bonnet is not checked.
+  std::vector<char> fixed_vertices;
   Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
   //! True if every field is usable; otherwise false and *why (if given) says which is not.
+  //! (Sizes against the mesh are checked by vertex_scaling_flow.)
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -51,13 +60,20 @@ struct RicciFlowResult {
   int iterations = 0;
   std::vector<double> error_history;   //!< max |K − K̄|: [0] at the start, [k] after iteration k
   double max_curvature_error = 0;      //!< of the returned metric
-  double gauss_bonnet_residual = 0;    //!< Σ K̄ − 2πχ as given
+  //! Σ K̄ − 2πχ of the target as given (0 when vertices are fixed: not checked then). The
+  //! admitted residual (≤ tolerance::gauss_bonnet) is removed before solving, see target_curvature.
+  double gauss_bonnet_residual = 0;
+  //! The target that was solved for: without fixed vertices K̄_i − δ/n (δ the residual above,
+  //! so that Σ = 2πχ to rounding and the tolerance is reachable); with fixed vertices the
+  //! caller's K̄, where the entries of fixed vertices are unused. Errors are against this.
+  std::vector<double> target_curvature;
   std::vector<double> u;               //!< final conformal factor per vertex
   //! Final triangulation: connectivity after flips, base metric λ⁰ (Ptolemy-updated) and u.
   IntrinsicTriangulation triangulation;
   std::vector<double> edge_lengths;    //!< final ℓ per edge of `triangulation`
   std::size_t n_flips = 0;             //!< Ptolemy flips, all line-search trials included
   int n_analyses = 0;                  //!< symbolic factorisations (one per connectivity change)
+  int n_orderings = 0;                 //!< of which fill-reducing orderings (AMD and METIS, best kept)
   int n_factorizations = 0;            //!< numeric factorisations
   int n_step_halvings = 0;             //!< line-search rejections, summed
   int n_solver_fallbacks = 0;          //!< Newton systems CHOLMOD failed on (steepest descent used)
@@ -66,15 +82,37 @@ struct RicciFlowResult {
 };
 
 //! Solve for the flat cone metric with curvatures K̄ (per vertex; boundary vertices take the
-//! prescribed geodesic curvature, i.e. a fixed boundary). The input triangulation's current
-//! metric (λ⁰ + u) is the base metric; the input's own u is absorbed.
+//! prescribed geodesic curvature, i.e. a fixed boundary, unless they are in
+//! options.fixed_vertices). The input triangulation's current metric (λ⁰ + u) is the base
+//! metric; the input's own u is absorbed.
+//! Line search: Armijo on the energy, except where the predicted decrease is below the energy's
+//! rounding bound (see accept_line_search_step).
 //! \pre tri is connected.
-//! \throw InvalidInput if options are invalid, the target has the wrong size or is not finite,
-//!        or |Σ K̄ − 2πχ| > 1e-9 (the message gives the residual).
+//! \throw InvalidInput if options are invalid, the target, initial_u or fixed_vertices has the
+//!        wrong size, a free vertex's target is not finite, or (no vertex fixed)
+//!        |Σ K̄ − 2πχ| > tolerance::gauss_bonnet (the message gives the residual).
 //! Never reports converged unless the returned metric meets the tolerance; all returned values
 //! are finite.
 RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& tri, const std::vector<double>& target_curvature,
                                     const RicciFlowOptions& options = {});
+
+//! What the line search knows about one point u (current or trial).
+struct LineSearchPoint {
+  double energy = 0.0;           //!< E(u) as computed
+  double energy_rounding = 0.0;  //!< bound on its rounding error (VertexScalingEvaluation)
+  double gradient_norm = 0.0;    //!< ‖∇E(u)‖₂ over the free vertices
+};
+
+//! The step rule of vertex_scaling_flow, exposed for tests. slope = ∇E·d < 0 at the current
+//! point, step = t. Accepts u + t d if
+//!  - Armijo: E(trial) ≤ E(current) + c t slope, or
+//!  - the predicted decrease t |slope| is at most 4 × (rounding(current) + rounding(trial)), so
+//!    the energies cannot resolve it (on 10⁶ faces near the solution the decrease is ~1e-11 and
+//!    the rounding ~1e-8): then accept iff E did not rise by more than that rounding and the
+//!    gradient norm decreased (Newton's quadratic convergence shows in ‖∇E‖).
+//! Non-finite values are never accepted.
+bool accept_line_search_step(const LineSearchPoint& current, const LineSearchPoint& trial, double step, double slope,
+                             double armijo);
 
 std::string to_string(RicciFlowStop stop);
 

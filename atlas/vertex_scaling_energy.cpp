@@ -5,6 +5,7 @@
 #include "io/errors.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace msp {
@@ -33,7 +34,8 @@ VertexScalingEvaluation evaluate_vertex_scaling(const IntrinsicTriangulation& tr
   const std::vector<double>& u = tri.conformal_factors();
   for (int v = 0; v < nv; ++v) gradient[v] = theta[v];
   if (halfedge_cot) halfedge_cot->resize(tri.n_halfedges());
-  double energy = 0.0, magnitude = 0.0;
+  NeumaierSum energy;
+  double magnitude = 0.0;
   constexpr double half_pi = 0.5 * std::numbers::pi;
   for (int f = 0; f < tri.n_faces(); ++f) {
     const int h[3] = {tri.face_halfedge(f), tri.next(tri.face_halfedge(f)), tri.prev(tri.face_halfedge(f))};
@@ -49,18 +51,20 @@ VertexScalingEvaluation evaluate_vertex_scaling(const IntrinsicTriangulation& tr
     if (with_energy) {
       for (int k = 0; k < 3; ++k) {
         const double term = (a.angle[k] - half_pi) * lam[k] + 2.0 * lobachevsky(a.angle[k]);
-        energy += term;
+        energy.add(term);
         magnitude += std::abs(term) + std::abs(lam[k]);
       }
     }
   }
   if (with_energy) {
     for (int v = 0; v < nv; ++v) {
-      energy += theta[v] * u[v];
+      energy.add(theta[v] * u[v]);
       magnitude += std::abs(theta[v] * u[v]);
     }
-    ev.energy = energy;
-    ev.energy_rounding = 1e-15 * magnitude;
+    // The sum is compensated, so what remains is each term's own rounding: a few ulp of its
+    // size and of λ (through the angles, which sum to π per face to one rounding).
+    ev.energy = energy.value();
+    ev.energy_rounding = 8.0 * std::numeric_limits<double>::epsilon() * magnitude;
   }
   return ev;
 }

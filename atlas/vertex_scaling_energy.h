@@ -16,17 +16,33 @@
 
 #include <Eigen/Sparse>
 
+#include <cmath>
 #include <vector>
 
 namespace msp {
+
+//! Neumaier's compensated summation (improved Kahan-Babuška): the error of the sum is about
+//! 2 eps |Σ x| + O(n eps²) Σ|x| instead of up to n eps Σ|x| for a plain loop, which on 10⁶
+//! regular (hence identically rounded) terms is the difference between 1e-10 and 1e-6 absolute.
+struct NeumaierSum {
+  double sum = 0.0, compensation = 0.0;
+  void add(double x) {
+    const double t = sum + x;
+    compensation += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+    sum = t;
+  }
+  double value() const { return sum + compensation; }
+};
 
 //! Θ_i = 2π − K̄_i at interior vertices, π − K̄_i at boundary vertices.
 //! \throw InvalidInput if the size is wrong or a value is not finite.
 std::vector<double> target_angle_sums(const IntrinsicTriangulation& tri, const std::vector<double>& target_curvature);
 
 struct VertexScalingEvaluation {
-  double energy = 0.0;        //!< E(u); 0 if not requested
-  double energy_rounding = 0.0;  //!< estimate of the rounding error in energy (absolute)
+  double energy = 0.0;           //!< E(u), summed with NeumaierSum; 0 if not requested
+  //! Bound on |computed E − exact E| (absolute): 8 eps Σ(|term| + |λ|) over all terms. On a
+  //! 10⁶-face torus it is ~4e-8, far above a converged Newton step's decrease (~1e-10).
+  double energy_rounding = 0.0;
   int n_degenerate_faces = 0; //!< faces violating the triangle inequality (extension used)
 };
 

@@ -2,9 +2,11 @@
 # validation and repair, topology, writers, reports, progress, atomic file writes.
 add_library(msp_io
   atomic_file.cpp
+  cone_file.cpp
   edge_table.cpp
   file_precheck.cpp
   inspect_report.cpp
+  metric_file.cpp
   progress.cpp
   read_mesh.cpp
   repair.cpp

@@ -90,5 +90,39 @@ TEST(VertexScalingEnergy, ConvexAlongALine) {
   for (double t = -0.2; t <= 0.2; t += 0.05) EXPECT_GE(at(t + 0.01) - 2 * at(t) + at(t - 0.01), -1e-12) << t;
 }
 
+TEST(VertexScalingEnergy, EnergyDifferencesAreAccurateToTheReportedRounding) {
+  // On a regular mesh every face rounds alike, so a plain sum of E's 3F terms drifts by up to
+  // F eps |E|; the line search needs E(u+δ) − E(u) to within the reported energy_rounding.
+  // Against the second-order model g·δ + ½ δᵀHδ (third-order remainder ~1e-17 here).
+  IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 160, 80));
+  const int n = T.n_vertices();
+  const std::vector<double> theta(n, 2 * pi);
+  std::vector<double> g0, g1;
+  T.set_conformal_factors(std::vector<double>(n, 0.0));
+  const VertexScalingEvaluation e0 = evaluate_vertex_scaling(T, theta, true, g0);
+  const Eigen::SparseMatrix<double> H = vertex_scaling_hessian(T);
+  const std::vector<double> d = test::random_vector(n, 1e-6, 21);
+  T.set_conformal_factors(d);
+  const VertexScalingEvaluation e1 = evaluate_vertex_scaling(T, theta, true, g1);
+  Eigen::VectorXd dv(n);
+  for (int i = 0; i < n; ++i) dv[i] = d[i];
+  NeumaierSum model;
+  for (int i = 0; i < n; ++i) model.add(g0[i] * d[i]);
+  model.add(0.5 * dv.dot(H * dv));
+  const double bound = e0.energy_rounding + e1.energy_rounding;
+  std::printf("torus 160x80: E = %.17g, dE = %.6e, model %.6e, |difference| %.2e, reported rounding %.2e\n", e0.energy,
+              e1.energy - e0.energy, model.value(), std::abs(e1.energy - e0.energy - model.value()), bound);
+  EXPECT_LT(std::abs(e1.energy - e0.energy - model.value()), bound);
+  EXPECT_LT(bound, 1e-9 * std::abs(e0.energy));  // and the bound is not vacuous
+}
+
+TEST(VertexScalingEnergy, NeumaierSumIsCompensated) {
+  NeumaierSum s;
+  s.add(1.0);
+  for (int i = 0; i < 1000; ++i) s.add(1e-17);
+  s.add(-1.0);
+  EXPECT_NEAR(s.value(), 1e-14, 1e-26);  // a plain loop gives 0
+}
+
 }  // namespace
 }  // namespace msp

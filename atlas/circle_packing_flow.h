@@ -1,0 +1,101 @@
+#pragma once
+//! Discrete Euclidean Ricci flow on a fixed triangulation for any scheme of the unified metric
+//! (atlas/unified_metric.h): find u with K(u) = K̄, by Newton's method on the convex Ricci energy
+//! E(u) = ∫ Σ (K_i − K̄_i) du_i (Chow, Luo 2003; Zhang et al. 2014) or by the papers' gradient
+//! flow u ← u − ε (K − K̄) (Gu et al., "Manifold splines with a single extraordinary point",
+//! 2008, Eq. (8)).
+//!
+//! No edge flips: the circle-packing schemes are not flip-compatible in general, so the
+//! triangulation stays the input's. What that implies, stated plainly:
+//!  - Thurston (Φ ∈ [0, π/2]): every triangle stays valid for every u and E is convex, but a
+//!    solution exists only if K̄ satisfies Thurston's inequalities for the given Φ (Chow, Luo
+//!    2003, the existence theorem: for every proper vertex subset I, Σ_I K̄ > −Σ_{(e,v)∈Lk(I)} (π − Φ_e) +
+//!    2πχ(F_I)); e.g. a cone of angle Θ at v needs Σ over v's opposite edges of (π − Φ_e) > Θ.
+//!    When it fails, u diverges and the flow reports the error where it stalled.
+//!  - Inversive distance: reproduces the input metric at u0; along the flow a triangle may
+//!    violate the triangle inequality; such steps are rejected (halved), and the flow stops
+//!    with line_search_failed if no step stays valid.
+//!  - Vertex scaling works too but without flips; vertex_scaling_flow (ricci_flow.h) is the
+//!    robust solver for that scheme.
+#include "atlas/unified_metric.h"
+#include "io/progress.h"
+
+#include <string>
+#include <vector>
+
+namespace msp {
+
+enum class CirclePackingMethod {
+  newton,    //!< Newton on E with a gauge-fixed CHOLMOD solve and backtracking (default)
+  gradient,  //!< the papers' explicit gradient flow u ← u − ε (K − K̄), same step safeguards
+};
+
+struct CirclePackingFlowOptions {
+  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance (radians)
+  int max_iterations = 200;       //!< Newton or gradient iterations
+  CirclePackingMethod method = CirclePackingMethod::newton;
+  double gradient_step = 0.1;     //!< ε of the gradient flow (dimensionless)
+  int max_line_search_steps = 60; //!< halvings of the step before giving up
+  double armijo = 1e-4;           //!< c in the sufficient-decrease tests (see circle_packing_flow)
+  int gauge_vertex = -1;          //!< vertex whose u the Newton step keeps fixed; −1: vertex 0
+  std::vector<double> initial_u;  //!< start; empty means the metric's u0
+  Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
+  //! True if every field is usable; otherwise false and *why (if given) says which is not.
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+enum class CirclePackingStop {
+  converged,           //!< max |K − K̄| < tolerance
+  max_iterations,      //!< iteration budget spent
+  line_search_failed,  //!< no step of length ≥ 2^-max_line_search_steps was valid and decreasing
+  invalid_triangles,   //!< the start metric violates a triangle inequality
+  solver_failed,       //!< neither CHOLMOD nor the LU fallback gave a finite Newton direction
+};
+std::string to_string(CirclePackingStop stop);
+
+struct CirclePackingTimings {  //!< seconds, wall clock
+  double setup = 0, evaluate = 0, assemble = 0, analyse = 0, factorize = 0, solve = 0, total = 0;
+};
+
+struct CirclePackingFlowResult {
+  ConformalScheme scheme = ConformalScheme::thurston;
+  bool converged = false;
+  CirclePackingStop stop = CirclePackingStop::max_iterations;
+  std::string message;                //!< why it stopped, in words
+  int iterations = 0;
+  std::vector<double> error_history;  //!< max |K − K̄|: [0] at the start, [k] after iteration k
+  std::vector<double> step_history;   //!< accepted step length t of iteration k (k ≥ 1 at [k−1])
+  double max_curvature_error = 0;     //!< of the returned u
+  double gauss_bonnet_residual = 0;   //!< Σ K̄ − 2πχ as given
+  std::vector<double> u;              //!< final conformal factors (log radii)
+  std::vector<double> edge_lengths;   //!< final l per edge; empty only if the start had l² ≤ 0
+  int n_degenerate_faces = 0;         //!< of the returned metric (0 unless the start was invalid)
+  int n_factorizations = 0;           //!< CHOLMOD numeric factorisations (one symbolic analysis)
+  int n_lu_fallbacks = 0;             //!< Newton systems CHOLMOD rejected as not SPD (SparseLU used)
+  int n_step_halvings = 0;            //!< line-search rejections, summed
+  int n_invalid_trials = 0;           //!< of those, trials with a face violating the triangle inequality
+  CirclePackingTimings timings;
+  std::string brief_report() const;   //!< one line: scheme, stop reason, iterations, error, time
+};
+
+//! Solve K(u) = K̄ for the unified metric on tri's connectivity (tri's lengths are not used:
+//! the metric is `metric` + u). Boundary vertices take the prescribed geodesic curvature.
+//! Newton step: ∂K/∂u d = K̄ − K with u_gauge fixed (the constants are the Jacobian's kernel on
+//! every Euclidean scheme, with or without boundary), CHOLMOD supernodal LLT with one symbolic
+//! analysis (the pattern never changes); where CHOLMOD reports the matrix not positive
+//! definite (possible for inversive distance) Eigen's SparseLU solves the same system and
+//! n_lu_fallbacks counts it. Step control: t = 1, halved while a face violates the triangle
+//! inequality, a value is not finite, or neither of two decrease tests holds:
+//! the energy change estimated by the trapezoid rule, t/2 (g(0) + g(t))·d ≤ c t g(0)·d (exact
+//! for quadratics), or the residual ‖K − K̄‖₂ decreasing by the factor (1 − c t).
+//! The admitted Gauss–Bonnet residual (≤ 1e-9) is spread evenly over K̄ as in
+//! vertex_scaling_flow; errors are measured against the caller's K̄.
+//! \throw InvalidInput if options are invalid, sizes do not match, K̄ is not finite, or
+//!        |Σ K̄ − 2πχ| > 1e-9 (the message gives the residual).
+//! Never reports converged unless the returned u meets the tolerance; returned values are
+//! finite (the last accepted iterate).
+CirclePackingFlowResult circle_packing_flow(const IntrinsicTriangulation& tri, const UnifiedMetric& metric,
+                                            const std::vector<double>& target_curvature,
+                                            const CirclePackingFlowOptions& options = {});
+
+}  // namespace msp

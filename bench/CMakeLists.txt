@@ -1,0 +1,7 @@
+# Benchmarks (not part of ctest): run by hand, print markdown tables.
+# msp_bench_flow: the vertex-scaling Ricci flow per phase against one CHOLMOD factorisation.
+add_executable(msp_bench_flow flow_bench.cpp)
+target_include_directories(msp_bench_flow PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
+target_compile_definitions(msp_bench_flow PRIVATE
+  MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
+target_link_libraries(msp_bench_flow PRIVATE msp_atlas msp_io msp_options)

@@ -1,0 +1,177 @@
+// Flat metrics on real and generated surfaces, checked against mathematics: Gauss-Bonnet,
+// flatness at every non-singular vertex, the cone angle 2π(2g − 1), the annulus modulus
+// e^{-h/r} of a cylinder under the uniform flat metric, equal lengths of straight boundaries.
+#include "atlas/boundary_loops.h"
+#include "atlas/flat_metric.h"
+#include "io/errors.h"
+#include "io/read_mesh.h"
+#include "tests/test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace msp {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+TriangleMesh data_mesh(const std::string& name) { return read_mesh(test::data_path(name)).mesh; }
+
+FlatMetricResult flat(const TriangleMesh& mesh, BoundaryMode mode = BoundaryMode::free) {
+  FlatMetricOptions o;
+  o.boundary = mode;
+  return compute_flat_metric(mesh, o);
+}
+
+void expect_flat_except_cones(const FlatMetricResult& r) {
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LT(r.max_curvature_error, 1e-10);
+  EXPECT_LT(std::abs(r.gauss_bonnet_residual), 1e-9);
+  const std::vector<double> k = r.flow.triangulation.curvatures();
+  for (std::size_t v = 0; v < k.size(); ++v) {
+    const bool held = !r.fixed_vertices.empty() && r.fixed_vertices[v];
+    if (!held) {
+      ASSERT_NEAR(k[v], r.target_curvature[v], 1e-10) << "vertex " << v;
+    }
+  }
+}
+
+TEST(FlatMetric, ToriAreFlatWithoutSingularity) {
+  for (const TriangleMesh& m : {test::make_torus(40, 20), data_mesh("torus.obj"), data_mesh("knot.obj"), data_mesh("kitten.nf20k.off")}) {
+    const FlatMetricResult r = flat(m);
+    EXPECT_TRUE(r.singular_vertices.empty());
+    EXPECT_EQ(r.genus, 1);
+    expect_flat_except_cones(r);
+    for (double k : r.target_curvature) EXPECT_EQ(k, 0.0);
+  }
+}
+
+TEST(FlatMetric, GenusTwoHasOneConeOfAngleSixPi) {
+  for (const char* name : {"eight.off", "skull_low_resolution.obj"}) {
+    SCOPED_TRACE(name);
+    const FlatMetricResult r = flat(data_mesh(name));
+    ASSERT_EQ(r.singular_vertices.size(), 1u);
+    const SingularVertexReport& s = r.singular_vertices[0];
+    EXPECT_GE(s.valence_after, 8) << "valence >= 4g";
+    EXPECT_DOUBLE_EQ(s.target_curvature, -4 * pi);
+    expect_flat_except_cones(r);
+    const double cone_angle = r.flow.triangulation.angle_sums()[static_cast<std::size_t>(s.vertex)];
+    EXPECT_NEAR(cone_angle, 2 * pi * (2 * 2 - 1), 1e-10);
+  }
+}
+
+TEST(FlatMetric, GenusZeroDropsTheStarOfTheSingularVertex) {
+  const TriangleMesh spot = data_mesh("spot.obj");
+  const FlatMetricResult r = flat(spot);
+  ASSERT_EQ(r.singular_vertices.size(), 1u);
+  EXPECT_TRUE(r.singular_vertices[0].star_removed);
+  EXPECT_TRUE(r.connectivity_changed);
+  EXPECT_EQ(r.mesh.n_vertices(), spot.n_vertices() - 1);
+  EXPECT_EQ(r.flow.triangulation.euler_characteristic(), 1);
+  expect_flat_except_cones(r);
+}
+
+TEST(FlatMetric, OpenSurfacesInEveryBoundaryMode) {
+  for (const char* name : {"demosthenes-low-res.obj", "eight.hole.off", "plane_holes.obj"})
+    for (BoundaryMode mode : {BoundaryMode::free, BoundaryMode::fixed, BoundaryMode::circle}) {
+      SCOPED_TRACE(std::string(name) + " " + to_string(mode));
+      const FlatMetricResult r = flat(data_mesh(name), mode);
+      EXPECT_TRUE(r.singular_vertices.empty());
+      expect_flat_except_cones(r);
+    }
+}
+
+//! Relative error of the conformal modulus h/r of a cylinder (n around, m along) computed from
+//! the uniform flat metric: a cylinder of radius r and height h is conformal to the annulus of
+//! radius ratio e^{-h/r}; the polygonal cylinder's circumference is 2 n r sin(π/n).
+double cylinder_modulus_error(int n, int m, CircleSolver solver = CircleSolver::newton) {
+  const double r = 1.0, h = 2.0;
+  FlatMetricOptions o;
+  o.boundary = BoundaryMode::circle;
+  o.circle_solver = solver;
+  const FlatMetricResult res = compute_flat_metric(test::make_cylinder(n, m, r, h), o);
+  expect_flat_except_cones(res);
+  const auto loops = boundary_loops(res.flow.triangulation);
+  EXPECT_EQ(loops.size(), 2u);
+  const double a = loop_length(res.flow.triangulation, loops[0]), b = loop_length(res.flow.triangulation, loops[1]);
+  const double modulus = -std::log(std::min(a, b) / std::max(a, b));
+  const double exact = h / (n * std::sin(pi / n) * r / pi);
+  return modulus / exact - 1;
+}
+
+TEST(FlatMetric, CylinderUniformFlatMetricIsTheAnalyticAnnulus) {
+  // Measured: 4.3e-4 at 5k faces, 1.08e-4 at 20k, 2.7e-5 at 80k (and the same on a staggered,
+  // near-equilateral triangulation): second-order convergence to the analytic modulus.
+  const double coarse = cylinder_modulus_error(100, 25), fine = cylinder_modulus_error(200, 50);
+  std::printf("cylinder modulus relative error: %.3e (5k faces), %.3e (20k faces), ratio %.2f\n", coarse, fine, coarse / fine);
+  EXPECT_LT(std::abs(fine), 1.2e-4) << "0.01% of the modulus at 20k faces";
+  EXPECT_GT(coarse / fine, 3.5) << "error falls as h^2";
+  EXPECT_LT(coarse / fine, 4.5);
+  EXPECT_NEAR(cylinder_modulus_error(100, 25, CircleSolver::fixed_point), coarse, 1e-9)
+      << "the paper's fixed-point iteration reaches the same metric here";
+}
+
+TEST(FlatMetric, StraightBoundariesOfACylinderAreParallelGeodesics) {
+  const FlatMetricResult res = flat(test::make_cylinder(60, 20, 1.0, 1.5), BoundaryMode::straight);
+  expect_flat_except_cones(res);
+  const auto loops = boundary_loops(res.flow.triangulation);
+  ASSERT_EQ(loops.size(), 2u);
+  const double a = loop_length(res.flow.triangulation, loops[0]), b = loop_length(res.flow.triangulation, loops[1]);
+  EXPECT_NEAR(a / b, 1.0, 1e-9) << "both boundaries are closed geodesics of the flat cylinder";
+  EXPECT_THROW(flat(test::make_disk(4, 12), BoundaryMode::straight), InvalidInput) << "a disk has chi = 1";
+}
+
+TEST(FlatMetric, HighGenusSingleConeAndTheDynamicRange) {
+  for (int g = 2; g <= 8; ++g) {
+    SCOPED_TRACE("genus " + std::to_string(g));
+    const FlatMetricResult r = flat(test::make_genus_surface(g));
+    ASSERT_EQ(r.singular_vertices.size(), 1u);
+    expect_flat_except_cones(r);
+    std::printf("genus %d: %zu faces, conformal scale spans %.2f orders of magnitude, %d iterations\n", g,
+                r.mesh.n_faces(), (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.total_iterations);
+  }
+}
+
+TEST(FlatMetric, BadInputIsAClearError) {
+  // Non-manifold: three faces on one edge.
+  TriangleMesh book;
+  book.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0}, {0.5, 0, 1}};
+  book.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  EXPECT_THROW(flat(book), InvalidInput);
+  // A tetrahedron is too coarse for the single-point construction.
+  TriangleMesh tet;
+  tet.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tet.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  try {
+    flat(tet);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
+  }
+  // No cone on a closed genus-2 surface, and cones violating Gauss-Bonnet.
+  FlatMetricOptions none;
+  none.cones = ConeMode::none;
+  EXPECT_THROW(compute_flat_metric(test::make_genus_surface(2), none), InvalidInput);
+  FlatMetricOptions user;
+  user.cones = ConeMode::user;
+  user.user_cones = {{0, -2 * pi}};
+  EXPECT_THROW(compute_flat_metric(test::make_genus_surface(2), user), InvalidInput);
+  FlatMetricOptions forced;
+  forced.singular_vertex = 1 << 20;
+  EXPECT_THROW(compute_flat_metric(test::make_genus_surface(2), forced), InvalidInput);
+}
+
+TEST(FlatMetric, UserConesOnATorus) {
+  // Two cones of curvature ±π/2 on a torus: admissible (angles 3π/2, 5π/2), Gauss-Bonnet 0.
+  FlatMetricOptions o;
+  o.cones = ConeMode::user;
+  o.user_cones = {{3, pi / 2}, {100, -pi / 2}};
+  const FlatMetricResult r = compute_flat_metric(test::make_torus(30, 15), o);
+  expect_flat_except_cones(r);
+  EXPECT_EQ(r.singular_vertices.size(), 2u);
+}
+
+}  // namespace
+}  // namespace msp
