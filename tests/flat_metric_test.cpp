@@ -5,6 +5,7 @@
 #include "atlas/flat_metric.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
+#include "io/repair.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>
@@ -132,6 +133,49 @@ TEST(FlatMetric, HighGenusSingleConeAndTheDynamicRange) {
     std::printf("genus %d: %zu faces, conformal scale spans %.2f orders of magnitude, %d iterations\n", g,
                 r.mesh.n_faces(), (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.total_iterations);
   }
+}
+
+TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
+  // Measured on these plates: genus 12 stalls near 7e-9, genus 16 near 4e-6 (energy rounding
+  // blocks the line search); genus 24 exceeds the flip cap. Whatever happens, the result must
+  // say so: never a "converged" above the tolerance, never a non-finite number.
+  for (int g : {12, 16, 24}) {
+    SCOPED_TRACE("genus " + std::to_string(g));
+    try {
+      const FlatMetricResult r = flat(test::make_genus_surface(g));
+      EXPECT_TRUE(std::isfinite(r.max_curvature_error));
+      EXPECT_EQ(r.converged, r.max_curvature_error < 1e-10);
+      if (!r.converged) {
+        EXPECT_FALSE(r.message.empty());
+      }
+      std::printf("genus %d: converged %d, max error %.2e, %.2f orders of magnitude\n", g, r.converged,
+                  r.max_curvature_error, (r.log_scale_max - r.log_scale_min) / std::log(10.0));
+    } catch (const SolverError& e) {
+      std::printf("genus %d: SolverError: %s\n", g, e.what());
+    }
+  }
+}
+
+TEST(FlatMetric, EverySharedMeshConverges) {
+  // The default flat metric of every mesh of the shared corpus (repaired where the manifest
+  // lists repairable defects); the non-manifold beetle is refused.
+  const auto dir = test::shared_mesh_dir();
+  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".md") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const TriangleMesh mesh = repair_mesh(read_mesh(entry.path().string()).mesh).mesh;
+    if (entry.path().filename() == "beetle.obj") {
+      EXPECT_THROW(flat(mesh), InvalidInput);
+      continue;
+    }
+    const FlatMetricResult r = flat(mesh);
+    expect_flat_except_cones(r);
+    EXPECT_EQ(r.singular_vertices.size(), r.boundary_loops == 0 && r.genus != 1 ? 1u : 0u);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 19);
 }
 
 TEST(FlatMetric, BadInputIsAClearError) {
