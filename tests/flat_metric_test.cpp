@@ -6,6 +6,7 @@
 #include "io/errors.h"
 #include "io/read_mesh.h"
 #include "io/repair.h"
+#include "io/topology.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>
@@ -102,6 +103,32 @@ double cylinder_modulus_error(int n, int m, CircleSolver solver = CircleSolver::
   return modulus / exact - 1;
 }
 
+TEST(FlatMetric, NewtonConvergesQuadratically) {
+  // Once the error is below 0.1, each step squares it (up to a constant), until the rounding
+  // floor (~1e-13) is reached: e_{k+1} <= 10 e_k^2.
+  const std::vector<std::pair<std::string, TriangleMesh>> cases{
+      {"torus.obj", data_mesh("torus.obj")},
+      {"eight.off (genus 2)", data_mesh("eight.off")},
+      {"skull_low_resolution.obj (genus 2)", data_mesh("skull_low_resolution.obj")},
+      {"generated genus 3", test::make_genus_surface(3)},
+      {"demosthenes (disk, free boundary)", data_mesh("demosthenes-low-res.obj")},
+      {"eight.hole.off (genus 2, 1 loop)", data_mesh("eight.hole.off")}};
+  for (const auto& [name, mesh] : cases) {
+    SCOPED_TRACE(name);
+    const FlatMetricResult r = flat(mesh);
+    expect_flat_except_cones(r);
+    const std::vector<double>& e = r.flow.error_history;
+    EXPECT_LE(r.total_iterations, 15);
+    int quadratic_steps = 0;
+    for (std::size_t k = 0; k + 1 < e.size(); ++k)
+      if (e[k] < 1e-1 && e[k + 1] > 1e-13) {
+        EXPECT_LE(e[k + 1], 10 * e[k] * e[k]) << "step " << k;
+        ++quadratic_steps;
+      }
+    EXPECT_GE(quadratic_steps, 1);
+  }
+}
+
 TEST(FlatMetric, CylinderUniformFlatMetricIsTheAnalyticAnnulus) {
   // Measured: 4.3e-4 at 5k faces, 1.08e-4 at 20k, 2.7e-5 at 80k (and the same on a staggered,
   // near-equilateral triangulation): second-order convergence to the analytic modulus.
@@ -172,10 +199,31 @@ TEST(FlatMetric, EverySharedMeshConverges) {
     }
     const FlatMetricResult r = flat(mesh);
     expect_flat_except_cones(r);
-    EXPECT_EQ(r.singular_vertices.size(), r.boundary_loops == 0 && r.genus != 1 ? 1u : 0u);
+    ASSERT_EQ(r.singular_vertices.size(), r.boundary_loops == 0 && r.genus != 1 ? 1u : 0u);
+    if (r.boundary_loops == 0 && r.genus >= 2) {  // the cone angle 2π(2g − 1)
+      const int v = r.singular_vertices[0].vertex;
+      EXPECT_NEAR(r.flow.triangulation.angle_sums()[static_cast<std::size_t>(v)], 2 * pi * (2 * r.genus - 1), 1e-10);
+    }
     ++checked;
   }
   EXPECT_EQ(checked, 19);
+}
+
+TEST(FlatMetric, EverySharedOpenMeshInTheFixedAndCircleModes) {
+  const auto dir = test::shared_mesh_dir();
+  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".md" || entry.path().filename() == "beetle.obj") continue;
+    const TriangleMesh mesh = repair_mesh(read_mesh(entry.path().string()).mesh).mesh;
+    if (compute_topology(mesh).boundary_loops.empty()) continue;
+    for (BoundaryMode mode : {BoundaryMode::fixed, BoundaryMode::circle}) {
+      SCOPED_TRACE(entry.path().filename().string() + " " + to_string(mode));
+      expect_flat_except_cones(flat(mesh, mode));
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6) << "camelhead, demosthenes, stanford-bunny, plane_holes, eight.hole, lionstatue";
 }
 
 TEST(FlatMetric, BadInputIsAClearError) {
