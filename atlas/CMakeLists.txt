@@ -4,6 +4,7 @@ add_library(msp_atlas
   boundary_loops.cpp
   cone_refinement.cpp
   flat_metric.cpp
+  flow_control.cpp
   singular_vertex_selection.cpp
   target_curvature.cpp
   intrinsic_triangulation.cpp

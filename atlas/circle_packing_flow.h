@@ -17,6 +17,7 @@
 //!    with line_search_failed if no step stays valid.
 //!  - Vertex scaling works too but without flips; vertex_scaling_flow (ricci_flow.h) is the
 //!    robust solver for that scheme.
+#include "atlas/flow_control.h"
 #include "atlas/unified_metric.h"
 #include "io/progress.h"
 
@@ -25,24 +26,10 @@
 
 namespace msp {
 
-enum class CirclePackingMethod {
-  newton,    //!< Newton on E with a gauge-fixed CHOLMOD solve and backtracking (default)
-  gradient,  //!< the papers' explicit gradient flow u ← u − ε (K − K̄), same step safeguards
-};
+using CirclePackingMethod = FlowMethod;
 
-struct CirclePackingFlowOptions {
-  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance (radians)
-  int max_iterations = 200;       //!< Newton or gradient iterations
-  CirclePackingMethod method = CirclePackingMethod::newton;
-  double gradient_step = 0.1;     //!< ε of the gradient flow (dimensionless)
-  int max_line_search_steps = 60; //!< halvings of the step before giving up
-  double armijo = 1e-4;           //!< c in the sufficient-decrease tests (see circle_packing_flow)
-  int gauge_vertex = -1;          //!< vertex whose u the Newton step keeps fixed; −1: vertex 0
-  std::vector<double> initial_u;  //!< start; empty means the metric's u0
-  Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
-  //! True if every field is usable; otherwise false and *why (if given) says which is not.
-  bool is_valid(std::string* why = nullptr) const;
-};
+//! The shared controls (atlas/flow_control.h); an empty initial_u means the metric's u0.
+struct CirclePackingFlowOptions : FlowControl {};
 
 enum class CirclePackingStop {
   converged,           //!< max |K − K̄| < tolerance

@@ -65,11 +65,8 @@ RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri,
                                               std::string& stop_reason, std::vector<double>& log_scale) {
   const UnifiedMetric metric = make_unified_metric(tri, scheme);
   CirclePackingFlowOptions o;
-  o.tolerance = flow.tolerance;
-  o.max_iterations = flow.max_iterations;
-  o.method = flow.method == RicciFlowMethod::gradient ? CirclePackingMethod::gradient : CirclePackingMethod::newton;
-  o.gradient_step = flow.gradient_step;
-  o.progress = flow.progress;
+  static_cast<FlowControl&>(o) = flow;
+  o.initial_u.clear();  // start from the scheme's own u0
   const CirclePackingFlowResult cp = circle_packing_flow(tri, metric, target, o);
   RicciFlowResult r;
   r.converged = cp.converged;

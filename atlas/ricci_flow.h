@@ -4,6 +4,7 @@
 //! K̄_i at every vertex (Luo 2004; Springborn, Schröder, Pinkall 2008). With intrinsic Delaunay
 //! flips (Ptolemy) the problem is solvable for every Gauss–Bonnet-admissible target
 //! (Gillespie, Springborn, Crane 2021) and the metric lives on the final, flipped triangulation.
+#include "atlas/flow_control.h"
 #include "atlas/intrinsic_triangulation.h"
 #include "io/progress.h"
 
@@ -13,32 +14,18 @@
 
 namespace msp {
 
-enum class RicciFlowMethod {
-  newton,    //!< Newton's method on the convex energy with backtracking (the default)
-  gradient,  //!< the papers' gradient flow u ← u − ε (K − K̄), with the same step safeguards
-};
+using RicciFlowMethod = FlowMethod;
 
-struct RicciFlowOptions {
-  double tolerance = 1e-10;       //!< stop when max_i |K_i − K̄_i| < tolerance over the free vertices (radians)
-  int max_iterations = 200;       //!< Newton or gradient iterations
-  RicciFlowMethod method = RicciFlowMethod::newton;
-  double gradient_step = 0.1;     //!< ε of the gradient flow (dimensionless; ≤ 1/λ_max(L) is stable)
+//! The shared controls (tolerance over the free vertices, method, line search, gauge — ignored
+//! when fixed_vertices has a 1 —, initial_u: empty means 0, progress) plus vertex scaling's own.
+struct RicciFlowOptions : FlowControl {
   bool use_delaunay_flips = true; //!< keep the triangulation intrinsic Delaunay by Ptolemy flips
-  int max_line_search_steps = 60; //!< halvings of the step before giving up
-  double armijo = 1e-4;           //!< sufficient-decrease constant c in E(u+td) ≤ E(u) + c t ∇E·d
-  //! Vertex whose u the Newton step keeps fixed (the Hessian's kernel is the constants) when no
-  //! vertex is fixed; −1: vertex 0. Ignored when fixed_vertices has a 1.
-  int gauge_vertex = -1;
-  std::vector<double> initial_u;  //!< starting conformal factors; empty means 0
   //! Dirichlet vertices, one entry per vertex (empty: none): 1 keeps u_i at its initial value.
   //! u = 0 on the boundary with K̄ = 0 inside is the natural ("free") boundary: the boundary
   //! curvature comes out of the solve (Springborn, Schröder, Pinkall 2008, §5). Fixed vertices
   //! leave the Newton system, their targets are ignored (any value, NaN included) and do not
   //! count in the stopping test, and Gauss–Bonnet is not checked.
   std::vector<char> fixed_vertices;
-  Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
-  //! True if every field is usable; otherwise false and *why (if given) says which is not.
-  //! (Sizes against the mesh are checked by vertex_scaling_flow.)
   bool is_valid(std::string* why = nullptr) const;
 };
 
