@@ -195,6 +195,7 @@ CirclePackingFlowResult circle_packing_flow(const IntrinsicTriangulation& tri, c
 
   JacobianSystem system;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholmod;
+  cholmod.cholmod().print = 0;  // "not positive definite" is handled (LU fallback), not printed
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   bool analysed = false, lu_analysed = false;
 

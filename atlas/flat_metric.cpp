@@ -58,12 +58,33 @@ double total_area(const IntrinsicTriangulation& tri) {
   return a;
 }
 
+//! Thurston's condition for a single vertex (Chow, Luo 2003, the existence theorem with
+//! I = {v}: K̄_v > −Σ_{(e,v)∈Lk(v)} (π − Φ_e) + 2π χ({v})), i.e. the cone angle must be less than
+//! the sum of (π − Φ_e) over the edges opposite v. Necessary (not sufficient) for the Thurston
+//! flow to have a solution; checked so that a hopeless target is an error, not a stall.
+void check_thurston_vertices(const IntrinsicTriangulation& tri, const UnifiedMetric& metric, const std::vector<double>& target) {
+  constexpr double pi = std::numbers::pi;
+  std::vector<double> capacity(static_cast<std::size_t>(tri.n_vertices()), 0.0);
+  for (int h = 0; h < tri.n_halfedges(); ++h) {  // the corner at tail(prev(h)) is opposite edge(h)
+    const double phi = std::acos(std::clamp(metric.eta[static_cast<std::size_t>(tri.edge(h))], -1.0, 1.0));
+    capacity[static_cast<std::size_t>(tri.tail(tri.prev(h)))] += pi - phi;
+  }
+  for (int v = 0; v < tri.n_vertices(); ++v) {
+    const double angle = (tri.is_boundary_vertex(v) ? pi : 2 * pi) - target[static_cast<std::size_t>(v)];
+    if (angle >= capacity[static_cast<std::size_t>(v)])
+      throw InvalidInput("the thurston scheme cannot reach the target at vertex " + std::to_string(v) + ": its angle " +
+                         std::to_string(angle) + " is not below Σ(π − Φ) = " + std::to_string(capacity[static_cast<std::size_t>(v)]) +
+                         " over its opposite edges (Thurston's condition; use --scheme yamabe)");
+  }
+}
+
 //! Runs the circle-packing flow and reports it in the vertex-scaling result's terms: the final
 //! metric as an (unflipped) intrinsic triangulation with the final lengths.
 RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri, ConformalScheme scheme,
                                               const std::vector<double>& target, const RicciFlowOptions& flow,
                                               std::string& stop_reason, std::vector<double>& log_scale) {
   const UnifiedMetric metric = make_unified_metric(tri, scheme);
+  if (scheme == ConformalScheme::thurston) check_thurston_vertices(tri, metric, target);
   CirclePackingFlowOptions o;
   static_cast<FlowControl&>(o) = flow;
   o.initial_u.clear();  // start from the scheme's own u0
@@ -265,7 +286,8 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
     r.log_scale_offset.resize(r.flow.u.size());
     for (std::size_t v = 0; v < r.flow.u.size(); ++v) r.log_scale_offset[v] = 0.5 * r.flow.u[v];
   }
-  const double c = 0.5 * std::log(total_area(tri) / total_area(r.flow.triangulation));
+  const double area_ratio = total_area(tri) / total_area(r.flow.triangulation);
+  const double c = std::isfinite(area_ratio) && area_ratio > 0 ? 0.5 * std::log(area_ratio) : 0.0;
   const auto [lo, hi] = std::minmax_element(r.log_scale_offset.begin(), r.log_scale_offset.end());
   r.log_scale_min = *lo + c;
   r.log_scale_max = *hi + c;

@@ -81,7 +81,9 @@ SingularVertexChoice choose_singular_vertex(const IntrinsicTriangulation& input,
     }
   Eigen::SparseMatrix<double> A(m, m);
   A.setFromTriplets(t.begin(), t.end());
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol(A);
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol;
+  chol.cholmod().print = 0;  // failure is reported by the exception below
+  chol.compute(A);
   if (chol.info() != Eigen::Success) throw SolverError("singular vertex selection: the cotan Laplacian is not positive definite");
 
   const std::vector<double> k0 = tri.curvatures();

@@ -255,6 +255,27 @@ TEST(FlatMetric, BadInputIsAClearError) {
   EXPECT_THROW(compute_flat_metric(test::make_genus_surface(2), forced), InvalidInput);
 }
 
+TEST(FlatMetric, ThurstonConditionIsCheckedButFlipsReachTheSameCones) {
+  // A cone of angle 7π at a valence-6 vertex of a torus (three cones of curvature 5π/3
+  // balance it): no circle packing on this triangulation reaches it (Σ(π − Φ) ≤ 6π), vertex
+  // scaling with flips does.
+  FlatMetricOptions o;
+  o.cones = ConeMode::user;
+  o.user_cones = {{100, -5 * pi}, {3, 5 * pi / 3}, {200, 5 * pi / 3}, {300, 5 * pi / 3}};
+  const TriangleMesh torus = test::make_torus(30, 15);
+  const FlatMetricResult r = compute_flat_metric(torus, o);
+  expect_flat_except_cones(r);
+  EXPECT_NEAR(r.flow.triangulation.angle_sums()[100], 7 * pi, 1e-10);
+  o.scheme = ConformalScheme::thurston;
+  try {
+    compute_flat_metric(torus, o);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 100"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Thurston's condition"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FlatMetric, UserConesOnATorus) {
   // Two cones of curvature ±π/2 on a torus: admissible (angles 3π/2, 5π/2), Gauss-Bonnet 0.
   FlatMetricOptions o;
