@@ -120,74 +120,57 @@ RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri,
   return r;
 }
 
-}  // namespace
-
-FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetricOptions& options) {
-  const auto t_start = Clock::now();
-  FlatMetricResult r;
-  const Topology topo = compute_topology(input);
-  require_surface(input, topo);
-  r.genus = topo.genus.value_or(0);
-  r.boundary_loops = static_cast<int>(topo.boundary_loops.size());
-  r.euler_characteristic = static_cast<int>(topo.euler_characteristic);
-  r.timings.validate = seconds_since(t_start);
-  const bool closed = r.boundary_loops == 0;
+//! Closed surfaces of genus 0 or >= 2: choose v* (or take the user's), then remove its star
+//! (genus 0) or refine it to valence >= 4g (genus >= 2). Fills r.mesh, r.input_vertex,
+//! r.singular_vertices, r.connectivity_changed and the selection / modification timings.
+void place_singular_vertex(const TriangleMesh& input, const Topology& topo, const FlatMetricOptions& options,
+                         FlatMetricResult& r) {
   constexpr double pi = std::numbers::pi;
-
-  r.mesh = input;
-  r.input_vertex.resize(input.n_vertices());
-  std::iota(r.input_vertex.begin(), r.input_vertex.end(), 0);
-
-  // ---- the singular vertex (closed surfaces other than tori) ----
-  const bool needs_cone = closed && r.euler_characteristic != 0 && options.cones == ConeMode::automatic;
-  if (closed && r.euler_characteristic != 0 && options.cones == ConeMode::none)
-    throw InvalidInput("a closed surface of genus " + std::to_string(r.genus) +
-                       " has no flat metric without cones (Gauss-Bonnet: total curvature 2πχ = " +
-                       std::to_string(2 * pi * r.euler_characteristic) + "); use --cones auto or a cone file");
-  if (options.singular_vertex && !needs_cone)
-    throw InvalidInput("--singular-vertex applies to closed surfaces of genus 0 or >= 2 with automatic cones");
-  if (needs_cone) {
-    const auto t = Clock::now();
-    SingularVertexReport s;
-    if (options.singular_vertex) {
-      s.vertex = *options.singular_vertex;
-      if (s.vertex < 0 || static_cast<std::size_t>(s.vertex) >= input.n_vertices() || topo.vertex_component[static_cast<std::size_t>(s.vertex)] < 0)
-        throw InvalidInput("singular vertex " + std::to_string(s.vertex) + " is not a vertex of the surface (it has " +
-                           std::to_string(input.n_vertices()) + " vertices)");
-    } else {
-      s.vertex = choose_singular_vertex(IntrinsicTriangulation::from_mesh(input), options.singular_vertex_candidates).vertex;
-    }
-    r.timings.select = seconds_since(t);
-    const auto t2 = Clock::now();
-    s.target_curvature = 2 * pi * r.euler_characteristic;
-    s.valence_before = vertex_face_count(input, s.vertex);
-    if (r.euler_characteristic > 0) {  // the sphere: remove the star, flatten the disk
-      StarRemoval removal = remove_vertex_star(input, s.vertex);
-      if (removal.mesh.n_faces() == 0 || removal.mesh.n_vertices() <= static_cast<std::size_t>(s.valence_before))
-        throw InvalidInput("the mesh is too coarse for the single-point construction: removing the star of vertex " +
-                           std::to_string(s.vertex) + " leaves no interior vertex");
-      r.mesh = std::move(removal.mesh);
-      r.input_vertex = std::move(removal.new_to_old);
-      s.star_removed = true;
-      s.valence_after = 0;
-    } else {  // genus >= 2: one cone of angle 2π(2g − 1) needs valence >= 4g
-      StarRefinement refined = refine_vertex_star(input, s.vertex, 4 * r.genus);
-      s.valence_after = refined.valence_after;
-      r.mesh = std::move(refined.mesh);
-      r.input_vertex.resize(r.mesh.n_vertices(), -1);
-    }
-    r.connectivity_changed = r.mesh.n_faces() != input.n_faces() || r.mesh.n_vertices() != input.n_vertices();
-    r.singular_vertices.push_back(s);
-    r.timings.modify = seconds_since(t2);
+  const auto t = Clock::now();
+  SingularVertexReport s;
+  if (options.singular_vertex) {
+    s.vertex = *options.singular_vertex;
+    if (s.vertex < 0 || static_cast<std::size_t>(s.vertex) >= input.n_vertices() || topo.vertex_component[static_cast<std::size_t>(s.vertex)] < 0)
+      throw InvalidInput("singular vertex " + std::to_string(s.vertex) + " is not a vertex of the surface (it has " +
+                         std::to_string(input.n_vertices()) + " vertices)");
+  } else {
+    s.vertex = choose_singular_vertex(IntrinsicTriangulation::from_mesh(input), options.singular_vertex_candidates).vertex;
   }
+  r.timings.select = seconds_since(t);
+  const auto t2 = Clock::now();
+  s.target_curvature = 2 * pi * r.euler_characteristic;
+  s.valence_before = vertex_face_count(input, s.vertex);
+  if (r.euler_characteristic > 0) {  // the sphere: remove the star, flatten the disk
+    StarRemoval removal = remove_vertex_star(input, s.vertex);
+    if (removal.mesh.n_faces() == 0 || removal.mesh.n_vertices() <= static_cast<std::size_t>(s.valence_before))
+      throw InvalidInput("the mesh is too coarse for the single-point construction: removing the star of vertex " +
+                         std::to_string(s.vertex) + " leaves no interior vertex");
+    r.mesh = std::move(removal.mesh);
+    r.input_vertex = std::move(removal.new_to_old);
+    s.star_removed = true;
+    s.valence_after = 0;
+  } else {  // genus >= 2: one cone of angle 2π(2g − 1) needs valence >= 4g
+    StarRefinement refined = refine_vertex_star(input, s.vertex, 4 * r.genus);
+    s.valence_after = refined.valence_after;
+    r.mesh = std::move(refined.mesh);
+    r.input_vertex.resize(r.mesh.n_vertices(), -1);
+  }
+  r.connectivity_changed = r.mesh.n_faces() != input.n_faces() || r.mesh.n_vertices() != input.n_vertices();
+  r.singular_vertices.push_back(s);
+  r.timings.modify = seconds_since(t2);
+}
 
-  // ---- targets ----
-  const auto t_flow = Clock::now();
-  const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(r.mesh);
-  const bool has_boundary = tri.has_boundary();
-  RicciFlowOptions flow_options = options.flow;
+struct Targets {
   std::vector<double> target;
-  std::vector<BoundaryLoopSides> loops;
+  std::vector<int> multiplicities;  //!< circle mode: m_k per boundary loop
+};
+
+//! K̄ for the surface r.mesh (as `tri`): the cones, or zero inside and the boundary mode's
+//! boundary; the free boundary marks the boundary vertices fixed in flow_options instead.
+Targets assign_targets(const IntrinsicTriangulation& tri, const FlatMetricOptions& options, bool needs_cone,
+                       FlatMetricResult& r, RicciFlowOptions& flow_options) {
+  const bool has_boundary = tri.has_boundary();
+  std::vector<double> target;
   std::vector<int> multiplicities;
   if (options.cones == ConeMode::user) {
     target = cone_targets(tri, options.user_cones);
@@ -214,31 +197,24 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
                              std::to_string(tri.euler_characteristic()));
         target.assign(static_cast<std::size_t>(tri.n_vertices()), 0.0);
         break;
-      case BoundaryMode::circle:
-        loops = boundary_loops(tri);
+      case BoundaryMode::circle: {
+        const std::vector<BoundaryLoopSides> loops = boundary_loops(tri);
         multiplicities = default_circle_multiplicities(tri, loops);
         target = circle_boundary_targets(tri, loops, multiplicities);
         break;
+      }
     }
     if (options.boundary != BoundaryMode::free) check_targets(tri, target, std::string(to_string(options.boundary)) + " boundary");
   }
 
-  // ---- the flow (repeated with updated boundary targets in circle mode) ----
-  const bool circle_packing = options.scheme != ConformalScheme::vertex_scaling;
-  if (circle_packing) {
-    if (has_boundary && options.cones != ConeMode::user &&
-        (options.boundary == BoundaryMode::free || options.boundary == BoundaryMode::circle))
-      throw InvalidInput(std::string("the ") + to_string(options.scheme) +
-                         " scheme supports closed surfaces, cone files and --boundary fixed|straight; free and circle "
-                         "boundaries need the yamabe scheme");
-    r.flow = circle_packing_as_flow_result(tri, options.scheme, target, options.flow, r.stop_reason, r.log_scale_offset);
-  } else {
-    r.flow = vertex_scaling_flow(tri, target, flow_options);
-    r.stop_reason = to_string(r.flow.stop);
-  }
-  r.total_iterations = r.flow.iterations;
-  const bool circle = options.boundary == BoundaryMode::circle && has_boundary && options.cones != ConeMode::user;
-  if (circle && options.circle_solver == CircleSolver::fixed_point) {
+  return {std::move(target), std::move(multiplicities)};
+}
+
+//! Circle mode after the first flow: the paper's fixed-point iteration or Newton on the circle
+//! condition (atlas/uniform_flat_metric.h); updates r.flow, the iteration counts and target.
+void solve_circle_boundaries(const IntrinsicTriangulation& tri, const FlatMetricOptions& options, const std::vector<int>& multiplicities,
+                             RicciFlowOptions& flow_options, std::vector<double>& target, FlatMetricResult& r) {
+  if (options.circle_solver == CircleSolver::fixed_point) {
     // The paper's iteration (Jin, Kim, Luo, Gu 2008, §5.1, steps 4-6).
     for (r.circle_iterations = 1; r.flow.converged && r.circle_iterations < options.max_circle_iterations; ++r.circle_iterations) {
       std::vector<double> updated = circle_boundary_targets(r.flow.triangulation, boundary_loops(r.flow.triangulation), multiplicities);
@@ -250,7 +226,7 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
       r.flow = vertex_scaling_flow(tri, target, flow_options);
       r.total_iterations += r.flow.iterations;
     }
-  } else if (circle) {
+  } else {
     // Newton on the circle condition itself, from the first flow's metric.
     UniformFlatMetricOptions uo;
     uo.tolerance = options.flow.tolerance;
@@ -268,16 +244,19 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
     r.flow.edge_lengths = r.flow.triangulation.edge_lengths();
     target = std::move(uniform.target_curvature);
   }
-  r.timings.flow = seconds_since(t_flow);
+}
 
-  // ---- diagnostics of the final metric ----
-  r.target_curvature = target;
-  r.fixed_vertices = flow_options.fixed_vertices;
+//! Curvature error, Gauss–Bonnet residual, area-normalised length scales, converged flag.
+void diagnose(const IntrinsicTriangulation& tri, const FlatMetricOptions& options, bool circle_packing, bool fixed_point_circle,
+              std::vector<double> target, std::vector<char> fixed_vertices, FlatMetricResult& r) {
+  constexpr double pi = std::numbers::pi;
+  r.target_curvature = std::move(target);
+  r.fixed_vertices = std::move(fixed_vertices);
   const std::vector<double> k = r.flow.triangulation.curvatures();
   double sum = 0;
   for (std::size_t v = 0; v < k.size(); ++v) {
     sum += k[v];
-    if (r.fixed_vertices.empty() || !r.fixed_vertices[v]) r.max_curvature_error = std::max(r.max_curvature_error, std::abs(k[v] - target[v]));
+    if (r.fixed_vertices.empty() || !r.fixed_vertices[v]) r.max_curvature_error = std::max(r.max_curvature_error, std::abs(k[v] - r.target_curvature[v]));
   }
   r.gauss_bonnet_residual = sum - 2 * pi * tri.euler_characteristic();
   // ln of the length scale per vertex: u/2 for vertex scaling, ln(γ/γ⁰) for circle packings;
@@ -292,12 +271,66 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
   r.log_scale_min = *lo + c;
   r.log_scale_max = *hi + c;
   r.converged = r.flow.converged && std::isfinite(r.max_curvature_error) && r.max_curvature_error < options.flow.tolerance;
-  if (circle && options.circle_solver == CircleSolver::fixed_point && r.circle_iterations >= options.max_circle_iterations) {
+  if (fixed_point_circle && r.circle_iterations >= options.max_circle_iterations) {
     r.converged = false;
     r.message = "circle boundary targets did not settle in " + std::to_string(options.max_circle_iterations) + " updates";
   } else {
     r.message = r.flow.message;
   }
+}
+
+}  // namespace
+
+FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetricOptions& options) {
+  const auto t_start = Clock::now();
+  FlatMetricResult r;
+  const Topology topo = compute_topology(input);
+  require_surface(input, topo);
+  r.genus = topo.genus.value_or(0);
+  r.boundary_loops = static_cast<int>(topo.boundary_loops.size());
+  r.euler_characteristic = static_cast<int>(topo.euler_characteristic);
+  r.timings.validate = seconds_since(t_start);
+  const bool closed = r.boundary_loops == 0;
+
+  r.mesh = input;
+  r.input_vertex.resize(input.n_vertices());
+  std::iota(r.input_vertex.begin(), r.input_vertex.end(), 0);
+
+  // ---- the singular vertex (closed surfaces other than tori) ----
+  const bool needs_cone = closed && r.euler_characteristic != 0 && options.cones == ConeMode::automatic;
+  if (closed && r.euler_characteristic != 0 && options.cones == ConeMode::none)
+    throw InvalidInput("a closed surface of genus " + std::to_string(r.genus) +
+                       " has no flat metric without cones (Gauss-Bonnet: total curvature 2πχ = " +
+                       std::to_string(2 * std::numbers::pi * r.euler_characteristic) + "); use --cones auto or a cone file");
+  if (options.singular_vertex && !needs_cone)
+    throw InvalidInput("--singular-vertex applies to closed surfaces of genus 0 or >= 2 with automatic cones");
+  if (needs_cone) place_singular_vertex(input, topo, options, r);
+
+  // ---- targets and the flow ----
+  const auto t_flow = Clock::now();
+  const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(r.mesh);
+  const bool has_boundary = tri.has_boundary();
+  RicciFlowOptions flow_options = options.flow;
+  Targets targets = assign_targets(tri, options, needs_cone, r, flow_options);
+  const bool circle_packing = options.scheme != ConformalScheme::vertex_scaling;
+  if (circle_packing) {
+    if (has_boundary && options.cones != ConeMode::user &&
+        (options.boundary == BoundaryMode::free || options.boundary == BoundaryMode::circle))
+      throw InvalidInput(std::string("the ") + to_string(options.scheme) +
+                         " scheme supports closed surfaces, cone files and --boundary fixed|straight; free and circle "
+                         "boundaries need the yamabe scheme");
+    r.flow = circle_packing_as_flow_result(tri, options.scheme, targets.target, options.flow, r.stop_reason, r.log_scale_offset);
+  } else {
+    r.flow = vertex_scaling_flow(tri, targets.target, flow_options);
+    r.stop_reason = to_string(r.flow.stop);
+  }
+  r.total_iterations = r.flow.iterations;
+  const bool circle = options.boundary == BoundaryMode::circle && has_boundary && options.cones != ConeMode::user;
+  if (circle) solve_circle_boundaries(tri, options, targets.multiplicities, flow_options, targets.target, r);
+  r.timings.flow = seconds_since(t_flow);
+
+  diagnose(tri, options, circle_packing, circle && options.circle_solver == CircleSolver::fixed_point, std::move(targets.target),
+           std::move(flow_options.fixed_vertices), r);
   r.timings.total = seconds_since(t_start);
   return r;
 }
