@@ -1,6 +1,8 @@
 # msp::atlas — from a metric to an atlas: discrete Ricci flow, cut graph, layout, transition
 # maps, signatures, hyperbolic structure (issues 3-5).
 add_library(msp_atlas
+  cut_graph.cpp
+  planar_layout.cpp
   boundary_loops.cpp
   cone_refinement.cpp
   flat_metric.cpp

@@ -11,3 +11,5 @@ msp_add_test(singular_vertex_selection_test singular_vertex_selection_test.cpp L
 msp_add_test(flat_metric_test flat_metric_test.cpp LIBS msp_atlas)
 msp_add_test(flow_command_test flow_command_test.cpp)
 add_dependencies(flow_command_test msp)
+msp_add_test(planar_layout_test planar_layout_test.cpp LIBS msp_atlas)
+msp_add_test(cut_graph_test cut_graph_test.cpp LIBS msp_atlas)

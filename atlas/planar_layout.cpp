@@ -1,0 +1,373 @@
+#include "atlas/planar_layout.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <tuple>
+
+#include "io/errors.h"
+#include "io/union_find.h"
+
+namespace msp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string format_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+struct P2 {  // a point in long double: placements are chained, so they are computed one notch wider
+  long double x = 0, y = 0;
+};
+P2 operator+(P2 a, P2 b) { return {a.x + b.x, a.y + b.y}; }
+P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
+P2 operator*(long double s, P2 a) { return {s * a.x, s * a.y}; }
+long double norm(P2 a) { return std::hypot(a.x, a.y); }
+long double cross(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
+long double dot(P2 a, P2 b) { return a.x * b.x + a.y * b.y; }
+
+bool cut(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge, int e) {
+  return is_cut_edge[e] != 0 || tri.is_boundary_edge(e);
+}
+
+//! Third vertex c of the face of h (a = tail h, b = head h, counter-clockwise a, b, c), from the
+//! placed a and b and the corner angles at a and b: the mean of the placement from a (ray at
+//! angle θ_a from a→b, length ℓ_ac) and from b (ray at −θ_b from b→a, length ℓ_bc). Unlike
+//! intersecting two circles this has no square root of a difference, so it stays accurate for
+//! needle-like faces.
+P2 place_third(const IntrinsicTriangulation& tri, int h, P2 a, P2 b) {
+  const long double theta_a = tri.opposite_angle(tri.next(h));
+  const long double theta_b = tri.opposite_angle(tri.prev(h));
+  const long double l_ac = tri.length(tri.edge(tri.prev(h)));
+  const long double l_bc = tri.length(tri.edge(tri.next(h)));
+  const P2 d = b - a;
+  const long double len = norm(d);
+  const P2 u{d.x / len, d.y / len};
+  const P2 from_a = a + l_ac * P2{std::cos(theta_a) * u.x - std::sin(theta_a) * u.y,
+                                  std::sin(theta_a) * u.x + std::cos(theta_a) * u.y};
+  // −u rotated clockwise by θ_b.
+  const P2 from_b = b + l_bc * P2{-std::cos(theta_b) * u.x - std::sin(theta_b) * u.y,
+                                  std::sin(theta_b) * u.x - std::cos(theta_b) * u.y};
+  return 0.5L * (from_a + from_b);
+}
+
+struct Measure {
+  double max_edge_error = 0;
+  int flipped = 0;
+};
+
+Measure measure(const IntrinsicTriangulation& tri, const std::vector<int>& corner_copy, const std::vector<P2>& x) {
+  Measure m;
+  for (int h = 0; h < tri.n_halfedges(); ++h) {
+    const long double l = norm(x[corner_copy[tri.next(h)]] - x[corner_copy[h]]);
+    m.max_edge_error = std::max(m.max_edge_error, static_cast<double>(std::abs(l / tri.length(tri.edge(h)) - 1.0L)));
+  }
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    const P2 a = x[corner_copy[h]], b = x[corner_copy[tri.next(h)]], c = x[corner_copy[tri.prev(h)]];
+    if (!(cross(b - a, c - a) > 0)) ++m.flipped;
+  }
+  return m;
+}
+
+//! 2D as-rigid-as-possible polish (Sorkine & Alexa 2007, Eqs. (3)-(9) in the plane): minimise
+//! Σ_h w_h |x_head(h) − x_tail(h) − R_f(h) ê_h|² over copy positions x and per-face rotations R_f,
+//! ê_h the edge vector of h in its face's own flat triangle, w_h = 1/ℓ_h² (relative residuals).
+//! The copy `pinned` stays fixed (translation gauge). The global step solves for a correction
+//! δ with the residual formed in long double, so the solve's rounding scales with |δ|, not |x|.
+//! \return false if the factorisation failed (x is then unchanged).
+bool polish(const IntrinsicTriangulation& tri, const std::vector<int>& corner_copy, int n_copies, int pinned,
+            int iterations, std::vector<P2>& x, int& done) {
+  const int nh = tri.n_halfedges();
+  std::vector<P2> local(nh);  // ê_h
+  std::vector<long double> w(nh);
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
+    const P2 a{0, 0}, b{tri.length(tri.edge(h0)), 0};
+    const P2 c = place_third(tri, h0, a, b);
+    local[h0] = b - a;
+    local[h1] = c - b;
+    local[h2] = a - c;
+  }
+  for (int h = 0; h < nh; ++h) {
+    const long double l = tri.length(tri.edge(h));
+    w[h] = 1.0L / (l * l);
+  }
+  // Unknown index per copy (−1 for the pinned one).
+  std::vector<int> index(n_copies, -1);
+  int n = 0;
+  for (int c = 0; c < n_copies; ++c)
+    if (c != pinned) index[c] = n++;
+  if (n == 0) return true;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(4 * static_cast<std::size_t>(nh));
+  for (int h = 0; h < nh; ++h) {
+    const int i = index[corner_copy[h]], j = index[corner_copy[tri.next(h)]];
+    if (corner_copy[h] == corner_copy[tri.next(h)]) continue;
+    const double wh = static_cast<double>(w[h]);
+    if (i >= 0) trip.emplace_back(i, i, wh);
+    if (j >= 0) trip.emplace_back(j, j, wh);
+    if (i >= 0 && j >= 0) {
+      trip.emplace_back(std::max(i, j), std::min(i, j), -wh);
+    }
+  }
+  Eigen::SparseMatrix<double> L(n, n);
+  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
+  chol.cholmod().print = 0;
+  chol.compute(L);
+  if (chol.info() != Eigen::Success) return false;
+
+  std::vector<P2> rot(tri.n_faces());  // (cos φ_f, sin φ_f)
+  Eigen::MatrixXd g(n, 2);
+  for (done = 0; done < iterations; ++done) {
+    // Local step: the best rotation of each face onto its current edge vectors.
+    for (int f = 0; f < tri.n_faces(); ++f) {
+      long double sc = 0, ss = 0;
+      int h = tri.face_halfedge(f);
+      for (int k = 0; k < 3; ++k, h = tri.next(h)) {
+        const P2 d = x[corner_copy[tri.next(h)]] - x[corner_copy[h]];
+        sc += w[h] * dot(local[h], d);
+        ss += w[h] * cross(local[h], d);
+      }
+      const long double r = std::hypot(sc, ss);
+      rot[f] = r > 0 ? P2{sc / r, ss / r} : P2{1, 0};
+    }
+    // Global step: L δ = Σ w (R ê − (x_j − x_i)) assembled per endpoint.
+    std::vector<P2> res(n_copies);
+    for (int h = 0; h < nh; ++h) {
+      const int ci = corner_copy[h], cj = corner_copy[tri.next(h)];
+      if (ci == cj) continue;
+      const P2 R = rot[tri.face(h)], e = local[h];
+      const P2 target{R.x * e.x - R.y * e.y, R.y * e.x + R.x * e.y};
+      const P2 r = w[h] * (target - (x[cj] - x[ci]));
+      res[cj] = res[cj] + r;
+      res[ci] = res[ci] - r;
+    }
+    for (int c = 0; c < n_copies; ++c)
+      if (index[c] >= 0) {
+        g(index[c], 0) = static_cast<double>(res[c].x);
+        g(index[c], 1) = static_cast<double>(res[c].y);
+      }
+    const Eigen::MatrixXd delta = chol.solve(g);
+    if (chol.info() != Eigen::Success) return false;
+    for (int c = 0; c < n_copies; ++c)
+      if (index[c] >= 0) x[c] = x[c] + P2{delta(index[c], 0), delta(index[c], 1)};
+  }
+  return true;
+}
+
+}  // namespace
+
+bool PlanarLayoutOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (root_face < -1) return fail("root_face must be -1 or a face index");
+  if (polish_iterations < 0) return fail("polish_iterations must be >= 0");
+  if (!(edge_tolerance >= 0.0) || !std::isfinite(edge_tolerance)) return fail("edge_tolerance must be >= 0 and finite");
+  return true;
+}
+
+PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge,
+                             const PlanarLayoutOptions& options) {
+  const auto t_total = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("layout_cut_disk: invalid options: " + why);
+  if (static_cast<int>(is_cut_edge.size()) != tri.n_edges())
+    throw InvalidInput("layout_cut_disk: is_cut_edge has " + std::to_string(is_cut_edge.size()) +
+                       " entries, the triangulation has " + std::to_string(tri.n_edges()) + " edges");
+  if (tri.n_faces() == 0) throw InvalidInput("layout_cut_disk: the triangulation has no faces");
+  if (options.root_face >= tri.n_faces())
+    throw InvalidInput("layout_cut_disk: root_face " + std::to_string(options.root_face) + " is not a face (" +
+                       std::to_string(tri.n_faces()) + " faces)");
+
+  PlanarLayout R;
+  const int nh = tri.n_halfedges(), nf = tri.n_faces();
+
+  // ---- slice: corners glued across non-cut edges are one vertex copy ----
+  auto t = Clock::now();
+  UnionFind uf(nh);
+  int n_cut_interior = 0, n_boundary = 0, n_glued = 0;
+  for (int e = 0; e < tri.n_edges(); ++e) {
+    const int h = tri.edge_halfedge(e), o = tri.twin(h);
+    if (o < 0) {
+      ++n_boundary;
+    } else if (is_cut_edge[e] != 0) {
+      ++n_cut_interior;
+    } else {
+      ++n_glued;
+      uf.unite(h, tri.next(o));  // tail(h) = head(o)
+      uf.unite(tri.next(h), o);  // head(h) = tail(o)
+    }
+  }
+  R.corner_copy.assign(nh, -1);
+  std::vector<int> root_of(nh, -1);
+  for (int h = 0; h < nh; ++h) {
+    const int r = static_cast<int>(uf.find(h));
+    if (root_of[r] < 0) {
+      root_of[r] = static_cast<int>(R.copy_vertex.size());
+      R.copy_vertex.push_back(tri.tail(h));
+    }
+    R.corner_copy[h] = root_of[r];
+  }
+  const int n_copies = static_cast<int>(R.copy_vertex.size());
+  R.euler_characteristic = n_copies - (n_glued + 2 * n_cut_interior + n_boundary) + nf;
+  R.timings.slice = seconds_since(t);
+
+  // ---- order: the root is the face farthest from the cut (multi-source BFS in the dual) ----
+  t = Clock::now();
+  R.root_face = options.root_face;
+  if (R.root_face < 0) {
+    std::vector<int> dist(nf, -1), queue;
+    queue.reserve(nf);
+    for (int f = 0; f < nf; ++f) {
+      int h = tri.face_halfedge(f);
+      for (int k = 0; k < 3; ++k, h = tri.next(h))
+        if (cut(tri, is_cut_edge, tri.edge(h))) {
+          dist[f] = 0;
+          queue.push_back(f);
+          break;
+        }
+    }
+    if (queue.empty()) {  // nothing is cut (not a disk): any face will do
+      dist[0] = 0;
+      queue.push_back(0);
+    }
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int f = queue[q];
+      int h = tri.face_halfedge(f);
+      for (int k = 0; k < 3; ++k, h = tri.next(h)) {
+        if (cut(tri, is_cut_edge, tri.edge(h))) continue;
+        const int g = tri.face(tri.twin(h));
+        if (dist[g] < 0) {
+          dist[g] = dist[f] + 1;
+          queue.push_back(g);
+        }
+      }
+    }
+    R.root_face = static_cast<int>(std::max_element(dist.begin(), dist.end()) - dist.begin());
+  }
+  R.timings.order = seconds_since(t);
+
+  // ---- glue: Dijkstra front keyed by Σ max(ℓ_ac, ℓ_bc)/ℓ_ab, the lever arm of each placement ----
+  t = Clock::now();
+  std::vector<P2> x(n_copies);
+  std::vector<char> placed_copy(n_copies, 0), placed_face(nf, 0);
+  R.parent_halfedge.assign(nf, -1);
+  R.face_order.reserve(nf);
+  using Item = std::tuple<double, int, int>;  // key, face, entering halfedge (in that face)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> front;
+  long double max_mismatch = 0;
+  auto push_neighbours = [&](int f, double key) {
+    int h = tri.face_halfedge(f);
+    for (int k = 0; k < 3; ++k, h = tri.next(h)) {
+      if (cut(tri, is_cut_edge, tri.edge(h))) continue;
+      const int o = tri.twin(h), g = tri.face(o);
+      if (placed_face[g]) continue;
+      const double l_ab = tri.length(tri.edge(o));
+      const double arm = std::max(tri.length(tri.edge(tri.next(o))), tri.length(tri.edge(tri.prev(o))));
+      front.emplace(key + arm / l_ab, g, o);
+    }
+  };
+  {
+    const int h = tri.face_halfedge(R.root_face);
+    const P2 a{0, 0}, b{tri.length(tri.edge(h)), 0};
+    x[R.corner_copy[h]] = a;
+    x[R.corner_copy[tri.next(h)]] = b;
+    x[R.corner_copy[tri.prev(h)]] = place_third(tri, h, a, b);
+    for (int k = 0, g = h; k < 3; ++k, g = tri.next(g)) placed_copy[R.corner_copy[g]] = 1;
+    placed_face[R.root_face] = 1;
+    R.face_order.push_back(R.root_face);
+    push_neighbours(R.root_face, 0.0);
+  }
+  while (!front.empty()) {
+    const auto [key, f, h] = front.top();
+    front.pop();
+    if (placed_face[f]) continue;
+    // tail(h), head(h) are the copies of the placed neighbour's side of the edge.
+    const int ca = R.corner_copy[h], cb = R.corner_copy[tri.next(h)], cc = R.corner_copy[tri.prev(h)];
+    const P2 c = place_third(tri, h, x[ca], x[cb]);
+    if (placed_copy[cc]) {
+      max_mismatch = std::max(max_mismatch, norm(c - x[cc]));
+    } else {
+      x[cc] = c;
+      placed_copy[cc] = 1;
+    }
+    placed_face[f] = 1;
+    R.parent_halfedge[f] = h;
+    R.face_order.push_back(f);
+    push_neighbours(f, key);
+  }
+  if (static_cast<int>(R.face_order.size()) != nf) {
+    const int missing = static_cast<int>(std::find(placed_face.begin(), placed_face.end(), 0) - placed_face.begin());
+    throw InvalidInput("layout_cut_disk: the cut does not leave one piece: face " + std::to_string(missing) +
+                       " cannot be reached from face " + std::to_string(R.root_face) + " across non-cut edges (" +
+                       std::to_string(R.face_order.size()) + " of " + std::to_string(nf) + " faces reached)");
+  }
+  R.is_disk = R.euler_characteristic == 1;
+  R.timings.glue = seconds_since(t);
+
+  // ---- polish ----
+  t = Clock::now();
+  Measure m = measure(tri, R.corner_copy, x);
+  R.glue_max_relative_edge_error = m.max_edge_error;
+  // With no closure event (the non-cut dual graph is a tree) every face was placed from its own
+  // lengths and the gluing is exact up to rounding: nothing to spread.
+  if (options.polish && options.polish_iterations > 0 && max_mismatch > 0) {
+    std::vector<P2> y = x;
+    R.polish_run = polish(tri, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)],
+                          options.polish_iterations, y, R.polish_iterations);
+    if (R.polish_run) {
+      const Measure mp = measure(tri, R.corner_copy, y);
+      if (mp.flipped <= m.flipped && mp.max_edge_error < m.max_edge_error) {
+        x.swap(y);
+        m = mp;
+        R.polish_accepted = true;
+      }
+    }
+  }
+  R.timings.polish = seconds_since(t);
+
+  // ---- measure and export ----
+  t = Clock::now();
+  R.max_relative_edge_error = m.max_edge_error;
+  R.flipped_triangles = m.flipped;
+  R.copy_uv.resize(n_copies);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int c = 0; c < n_copies; ++c) {
+    R.copy_uv[c] = Eigen::Vector2d(static_cast<double>(x[c].x), static_cast<double>(x[c].y));
+    lo = lo.cwiseMin(R.copy_uv[c]);
+    hi = hi.cwiseMax(R.copy_uv[c]);
+  }
+  R.diameter = (hi - lo).norm();
+  R.max_corner_mismatch = R.diameter > 0 ? static_cast<double>(max_mismatch / R.diameter) : 0.0;
+  R.corner_uv.resize(nh);
+  for (int h = 0; h < nh; ++h) R.corner_uv[h] = R.copy_uv[R.corner_copy[h]];
+  R.ok = R.flipped_triangles == 0 && R.max_relative_edge_error <= options.edge_tolerance;
+  if (!R.ok) {
+    R.message = std::to_string(R.flipped_triangles) + " flipped triangles, max relative edge error " +
+                format_g(R.max_relative_edge_error) + " (tolerance " + format_g(options.edge_tolerance) + ")";
+  }
+  if (!R.is_disk) {
+    R.message += (R.message.empty() ? "" : "; ") +
+                 std::string("the sliced surface is not a disk (Euler characteristic ") +
+                 std::to_string(R.euler_characteristic) + ")";
+  }
+  R.timings.measure = seconds_since(t);
+  R.timings.total = seconds_since(t_total);
+  return R;
+}
+
+}  // namespace msp
