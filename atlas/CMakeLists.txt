@@ -1,6 +1,7 @@
 # msp::atlas — from a metric to an atlas: discrete Ricci flow, cut graph, layout, transition
 # maps, signatures, hyperbolic structure (issues 3-5).
 add_library(msp_atlas
+  deck_transformations.cpp
   cut_graph.cpp
   planar_layout.cpp
   boundary_loops.cpp
