@@ -44,20 +44,6 @@ void require_surface(const TriangleMesh& mesh, const Topology& topo) {
                        " connected components; the flow needs exactly one surface");
 }
 
-double total_area(const IntrinsicTriangulation& tri) {
-  double a = 0;
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    const double x = tri.length(tri.edge(h)), y = tri.length(tri.edge(tri.next(h))), z = tri.length(tri.edge(tri.prev(h)));
-    // Kahan's stable Heron formula, sides sorted a ≥ b ≥ c.
-    double s[3] = {x, y, z};
-    std::sort(s, s + 3, std::greater<>());
-    const double p = (s[0] + (s[1] + s[2])) * (s[2] - (s[0] - s[1])) * (s[2] + (s[0] - s[1])) * (s[0] + (s[1] - s[2]));
-    a += 0.25 * std::sqrt(std::max(0.0, p));
-  }
-  return a;
-}
-
 //! Thurston's condition for a single vertex (Chow, Luo 2003, the existence theorem with
 //! I = {v}: K̄_v > −Σ_{(e,v)∈Lk(v)} (π − Φ_e) + 2π χ({v})), i.e. the cone angle must be less than
 //! the sum of (π − Φ_e) over the edges opposite v. Necessary (not sufficient) for the Thurston
@@ -265,7 +251,7 @@ void diagnose(const IntrinsicTriangulation& tri, const FlatMetricOptions& option
     r.log_scale_offset.resize(r.flow.u.size());
     for (std::size_t v = 0; v < r.flow.u.size(); ++v) r.log_scale_offset[v] = 0.5 * r.flow.u[v];
   }
-  const double area_ratio = total_area(tri) / total_area(r.flow.triangulation);
+  const double area_ratio = tri.total_area() / r.flow.triangulation.total_area();
   const double c = std::isfinite(area_ratio) && area_ratio > 0 ? 0.5 * std::log(area_ratio) : 0.0;
   const auto [lo, hi] = std::minmax_element(r.log_scale_offset.begin(), r.log_scale_offset.end());
   r.log_scale_min = *lo + c;

@@ -222,6 +222,22 @@ int IntrinsicTriangulation::degree(int v) const {
   return static_cast<int>(std::count(tail_.begin(), tail_.end(), v));
 }
 
+double IntrinsicTriangulation::face_area(int f) const {
+  const int h = face_half_[f];
+  double x = length(edge_[h]), y = length(edge_[next_[h]]), z = length(edge_[next_[next_[h]]]);
+  if (x < y) std::swap(x, y);  // sort x >= y >= z
+  if (y < z) std::swap(y, z);
+  if (x < y) std::swap(x, y);
+  const double p = (x + (y + z)) * (z - (x - y)) * (z + (x - y)) * (x + (y - z));
+  return 0.25 * std::sqrt(std::max(0.0, p));
+}
+
+double IntrinsicTriangulation::total_area() const {
+  double area = 0;
+  for (int f = 0; f < n_faces(); ++f) area += face_area(f);
+  return area;
+}
+
 double IntrinsicTriangulation::length(int e) const {
   const int h = edge_half_[e];
   const double s = u_[tail_[h]] + u_[head(h)];

@@ -101,6 +101,11 @@ class IntrinsicTriangulation {
   std::vector<double> angle_sums() const;
   //! K_i = 2π − Σθ (interior), π − Σθ (boundary): discrete Gaussian / geodesic curvature.
   std::vector<double> curvatures() const;
+  //! Area of face f in the current metric (Heron's formula in Kahan's stable form; 0 for a
+  //! face that violates the triangle inequality).
+  double face_area(int f) const;
+  //! Σ face_area: the total area of the current metric.
+  double total_area() const;
   //! Number of faces whose current lengths violate the triangle inequality.
   int n_degenerate_faces() const;
 

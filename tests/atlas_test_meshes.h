@@ -158,20 +158,6 @@ inline IntrinsicTriangulation midpoint_subdivision(const IntrinsicTriangulation&
   return IntrinsicTriangulation::from_gluing(nv + ne, fv, fe, len);
 }
 
-//! Total area of the current metric (Heron in Kahan's stable form).
-inline double total_area(const IntrinsicTriangulation& T) {
-  double area = 0.0;
-  for (int f = 0; f < T.n_faces(); ++f) {
-    const int h = T.face_halfedge(f);
-    double x = T.length(T.edge(h)), y = T.length(T.edge(T.next(h))), z = T.length(T.edge(T.prev(h)));
-    if (x < y) std::swap(x, y);
-    if (y < z) std::swap(y, z);
-    if (x < y) std::swap(x, y);
-    area += 0.25 * std::sqrt((x + (y + z)) * (z - (x - y)) * (z + (x - y)) * (x + (y - z)));
-  }
-  return area;
-}
-
 inline std::vector<double> random_vector(int n, double amplitude, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> d(-amplitude, amplitude);

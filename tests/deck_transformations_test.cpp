@@ -19,16 +19,6 @@
 namespace msp {
 namespace {
 
-double total_area(const IntrinsicTriangulation& tri) {
-  double area = 0;
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    const double a = tri.length(tri.edge(h)), b = tri.length(tri.edge(tri.next(h)));
-    area += 0.5 * a * b * std::sin(tri.opposite_angle(tri.prev(h)));
-  }
-  return area;
-}
-
 std::string word_string(const std::vector<int>& w) {
   std::string s;
   for (int x : w) s += (x > 0 ? "g" : "g^-") + std::to_string(std::abs(x) - 1) + " ";
@@ -83,7 +73,7 @@ TEST(DeckTransformations, FlatTorusTranslationsSpanTheLattice) {
   }
   EXPECT_TRUE(d.all_translations);
   const Eigen::Vector2d a = d.loops[0].translation, b = d.loops[1].translation;
-  const double det = a.x() * b.y() - a.y() * b.x(), area = total_area(tri);
+  const double det = a.x() * b.y() - a.y() * b.x(), area = tri.total_area();
   std::printf("  |det[t1 t2]| %.12f, area %.12f, ratio - 1 = %.3g\n", std::abs(det), area, std::abs(det) / area - 1);
   EXPECT_GT(std::abs(det), 1e-6 * a.norm() * b.norm()) << "translations are linearly independent";
   EXPECT_NEAR(std::abs(det) / area, 1.0, 1e-9);

@@ -13,17 +13,12 @@ namespace {
 
 using test::run_msp;
 
-nlohmann::json load(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 TEST(FlowCommand, GenusTwoReportAndMetricFile) {
   test::ScratchDir dir;
   const auto r = run_msp("flow '" + test::data_path("eight.off") + "' --json '" + (dir / "r.json").string() + "' -o '" +
                          (dir / "m.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = load(dir / "r.json");
+  const auto j = test::load_json(dir / "r.json");
   for (const char* k : {"scheme", "converged", "iterations", "max_curvature_error", "gauss_bonnet_residual",
                         "singular_vertices", "area_distortion", "timings_s"})
     EXPECT_TRUE(j.contains(k)) << k;
@@ -36,7 +31,7 @@ TEST(FlowCommand, GenusTwoReportAndMetricFile) {
   EXPECT_LT(j["area_distortion"]["log_scale_min"].get<double>(), j["area_distortion"]["log_scale_max"].get<double>());
   EXPECT_GT(j["timings_s"]["flow"].get<double>(), 0.0);
 
-  const auto m = load(dir / "m.json");
+  const auto m = test::load_json(dir / "m.json");
   EXPECT_EQ(m["format"], "msp-metric");
   const std::size_t nv = m["vertices"];
   EXPECT_EQ(m["u"].size(), nv);
@@ -70,7 +65,7 @@ TEST(FlowCommand, NotConvergedExitsFiveAndWritesNoMetric) {
   const auto r = run_msp("flow '" + test::data_path("eight.off") + "' --method gradient --max-iterations 3 --json '" +
                          (dir / "r.json").string() + "' -o '" + (dir / "m.json").string() + "'");
   EXPECT_EQ(r.exit_code, 5) << r.output;
-  EXPECT_EQ(load(dir / "r.json")["converged"], false);
+  EXPECT_EQ(test::load_json(dir / "r.json")["converged"], false);
   EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
 }
 

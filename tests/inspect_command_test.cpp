@@ -12,11 +12,6 @@ namespace {
 
 using test::run_msp;
 
-nlohmann::json load(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 std::size_t files_in(const std::filesystem::path& dir) {
   std::size_t n = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
@@ -38,7 +33,7 @@ TEST(InspectCommand, JsonReportHasTheContractKeys) {
   test::ScratchDir dir;
   const auto r = run_msp("inspect '" + test::data_path("eight.hole.off") + "' --json '" + (dir / "r.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = load(dir / "r.json");
+  const auto j = test::load_json(dir / "r.json");
   EXPECT_EQ(j["vertices"], 765);
   EXPECT_EQ(j["faces"], 1530);
   EXPECT_EQ(j["edges"], 765 + 1530 + 3);  // chi = V - E + F = -3
@@ -77,7 +72,7 @@ TEST(InspectCommand, DefectiveMeshIsReportedAndExitsFour) {
   const auto r = run_msp("inspect '" + (dir / "book.obj").string() + "' --json '" + (dir / "r.json").string() + "'");
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.output.find("book.obj: error: 1 non-manifold edges"), std::string::npos) << r.output;
-  const auto j = load(dir / "r.json");
+  const auto j = test::load_json(dir / "r.json");
   EXPECT_EQ(j["manifold"], false);
   EXPECT_EQ(j["defects"]["non_manifold_edges"], 1);
   EXPECT_TRUE(j["genus"].is_null());
@@ -99,7 +94,7 @@ TEST(InspectCommand, RepairFixesAndWritesTheMesh) {
   r = run_msp("inspect '" + (dir / "t.obj").string() + "' --repair -o '" + (dir / "fixed.off").string() + "' --json '" +
               (dir / "r.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = load(dir / "r.json");
+  const auto j = test::load_json(dir / "r.json");
   EXPECT_EQ(j["repairs"]["flipped_faces"], 1);
   EXPECT_EQ(j["repairs"]["removed_isolated_vertices"], 1);
   EXPECT_EQ(j["vertices"], 60);

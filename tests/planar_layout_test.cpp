@@ -107,16 +107,6 @@ std::vector<char> tree_cotree_cut(const IntrinsicTriangulation& tri, int root = 
   return cut;
 }
 
-double total_area(const IntrinsicTriangulation& tri) {
-  double area = 0;
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    const double a = tri.length(tri.edge(h)), b = tri.length(tri.edge(tri.next(h)));
-    area += 0.5 * a * b * std::sin(tri.opposite_angle(tri.prev(h)));
-  }
-  return area;
-}
-
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 //! Corners of one vertex copy hold one position, independently of how corner_copy was built:
@@ -217,7 +207,7 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
     const Eigen::Vector2d k = B.fullPivLu().solve(c);
     integer_residual = std::max(integer_residual, (k - k.array().round().matrix()).cwiseAbs().maxCoeff());
   }
-  const double area = total_area(tri), covolume = std::abs(cross2(a, b));
+  const double area = tri.total_area(), covolume = std::abs(cross2(a, b));
   std::printf("  [%s] lattice |a| %.6f |b| %.6f, integer residual %.3g, covolume / area − 1 = %.3g\n", what, a.norm(),
               b.norm(), integer_residual, covolume / area - 1);
   EXPECT_LT(integer_residual, 1e-9);

@@ -56,7 +56,7 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   EXPECT_LE(r.iterations, 10);
   expect_quadratic(r, 10.0);
   expect_curvatures(r, target, 1e-10);
-  const double area = test::total_area(r.triangulation);
+  const double area = r.triangulation.total_area();
   EXPECT_TRUE(std::isfinite(area) && area > 0) << area;
   EXPECT_TRUE(r.triangulation.is_delaunay_triangulation());
   // The same without flips (the torus stays valid along the Newton path).

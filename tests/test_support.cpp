@@ -230,6 +230,11 @@ CommandResult run_msp(const std::string& args) {
   return r;
 }
 
+nlohmann::json load_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
 std::string data_path(const std::string& name) { return std::string(MSP_DATA_DIR) + "/" + name; }
 std::filesystem::path shared_mesh_dir() { return MSP_SHARED_MESH_DIR; }
 

@@ -4,6 +4,8 @@
 //! against an independent encoder), a scratch directory, and a runner for the msp binary.
 #include "io/triangle_mesh.h"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <string>
 
@@ -46,6 +48,9 @@ struct CommandResult {
 };
 //! Run the msp binary with the given arguments (a shell-quoted string).
 CommandResult run_msp(const std::string& args);
+
+//! Parse a JSON file (a report or metric file written by msp).
+nlohmann::json load_json(const std::filesystem::path& path);
 
 std::string data_path(const std::string& name);         //!< file in data/
 std::filesystem::path shared_mesh_dir();                //!< ../shared/data/meshes (may not exist)
