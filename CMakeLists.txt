@@ -40,6 +40,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)              # no version file shipped: no version argument
 find_package(OpenSubdiv 3.5 REQUIRED)        # cmake/FindOpenSubdiv.cmake (Debian's config is broken)
 find_package(TinyGLTF REQUIRED)
+find_package(Stb REQUIRED)                   # cmake/FindStb.cmake (libstb-dev: PNG encoding)
 find_package(Ceres 2.1 REQUIRED)
 find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
 find_package(CLI11 2.1 REQUIRED)
@@ -53,6 +54,16 @@ add_subdirectory(apps)
 
 if(MSP_BUILD_TESTS)
   find_package(GTest 1.10 REQUIRED)
+  # The Khronos glTF-Validator (npm prefix holding node_modules/gltf-validator), installed by
+  # scripts/install-gltf-validator.sh; the glTF tests fail, not skip, when node or it is missing.
+  if(DEFINED ENV{MSP_NODE_DIR})
+    set(_msp_node_dir "$ENV{MSP_NODE_DIR}")
+  else()
+    set(_msp_node_dir "$ENV{HOME}/.cache/msp-node")
+  endif()
+  set(MSP_GLTF_VALIDATOR_DIR "${_msp_node_dir}" CACHE PATH
+      "npm prefix of the glTF-Validator (scripts/install-gltf-validator.sh prints it)")
+  find_program(MSP_NODE_EXECUTABLE node DOC "Node.js, which runs scripts/validate-gltf.js in the tests")
   enable_testing()
   add_subdirectory(tests)
 endif()
@@ -64,7 +75,7 @@ endif()
 install(TARGETS msp_io msp_atlas msp_spline EXPORT mspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY io atlas spline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/msp FILES_MATCHING PATTERN "*.h")
-install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/FindStb.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 install(EXPORT mspTargets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/mspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake

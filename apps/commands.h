@@ -15,5 +15,7 @@ struct Command {
 
 Command add_inspect_command(CLI::App& app);
 Command add_flow_command(CLI::App& app);
+Command add_signature_command(CLI::App& app);
+Command add_atlas_command(CLI::App& app);
 
 }  // namespace msp::cli

@@ -2,10 +2,10 @@
 //               [--singular-vertex I] [--tol T] [--method newton|gradient] [--json FILE] [-o metric.json]
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
+#include "apps/flow_options.h"
 #include "apps/load_mesh.h"
 #include "atlas/flat_metric.h"
 #include "io/atomic_file.h"
-#include "io/cone_file.h"
 #include "io/errors.h"
 #include "io/metric_file.h"
 #include "io/progress.h"
@@ -24,13 +24,7 @@ namespace {
 
 struct FlowCommandOptions {
   std::string mesh, json, output;
-  std::string scheme = "yamabe";
-  std::string boundary = "free";
-  std::string cones = "auto";
-  int singular_vertex = -1;
-  double tolerance = 1e-10;
-  std::string method = "newton";
-  int max_iterations = 200;
+  FlowCliOptions flow;
   bool repair = false;
   bool quiet = false;
 };
@@ -39,17 +33,17 @@ nlohmann::json report_json(const FlowCommandOptions& o, const FlatMetricResult& 
   const RicciFlowResult& f = r.flow;
   nlohmann::json j;
   j["mesh"] = o.mesh;
-  j["scheme"] = o.scheme;
-  j["method"] = o.method;
-  j["boundary_mode"] = r.boundary_loops > 0 ? o.boundary : "none";
-  j["cones"] = o.cones;
+  j["scheme"] = o.flow.scheme;
+  j["method"] = o.flow.method;
+  j["boundary_mode"] = r.boundary_loops > 0 ? o.flow.boundary : "none";
+  j["cones"] = o.flow.cones;
   j["genus"] = r.genus;
   j["euler_characteristic"] = r.euler_characteristic;
   j["boundary_loops"] = r.boundary_loops;
   j["converged"] = r.converged;
   j["stop_reason"] = r.stop_reason;
   j["message"] = r.message;
-  j["tolerance"] = o.tolerance;
+  j["tolerance"] = o.flow.tolerance;
   j["iterations"] = r.total_iterations;
   j["circle_iterations"] = r.circle_iterations;
   j["max_curvature_error"] = r.max_curvature_error;
@@ -93,7 +87,7 @@ MetricFileContents metric_contents(const FlowCommandOptions& o, const FlatMetric
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   MetricFileContents c;
   c.source = o.mesh;
-  c.scheme = o.scheme;
+  c.scheme = o.flow.scheme;
   c.n_vertices = tri.n_vertices();
   for (int f = 0; f < tri.n_faces(); ++f) {
     const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
@@ -116,32 +110,12 @@ int run_flow(const FlowCommandOptions& o) {
   const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  FlatMetricOptions fo;
-  fo.scheme = o.scheme == "thurston"    ? ConformalScheme::thurston
-              : o.scheme == "inversive" ? ConformalScheme::inversive_distance
-                                        : ConformalScheme::vertex_scaling;
-  fo.boundary = o.boundary == "fixed" ? BoundaryMode::fixed
-                : o.boundary == "circle" ? BoundaryMode::circle
-                : o.boundary == "straight" ? BoundaryMode::straight
-                                           : BoundaryMode::free;
-  if (o.cones == "auto") fo.cones = ConeMode::automatic;
-  else if (o.cones == "none") fo.cones = ConeMode::none;
-  else {
-    fo.cones = ConeMode::user;
-    for (const ConeLine& c : read_cone_file(o.cones)) fo.user_cones.push_back({c.vertex, c.curvature});
-  }
-  if (o.singular_vertex >= 0) fo.singular_vertex = o.singular_vertex;
-  fo.flow.tolerance = o.tolerance;
-  fo.flow.max_iterations = o.max_iterations;
-  fo.flow.method = o.method == "gradient" ? RicciFlowMethod::gradient : RicciFlowMethod::newton;
-  fo.flow.progress = &progress;
-  std::string why;
-  if (!fo.flow.is_valid(&why)) throw InvalidInput(why);
+  const FlatMetricOptions fo = to_flat_metric_options(o.flow, &progress);
 
   const FlatMetricResult r = compute_flat_metric(mesh, fo);
 
   std::printf("%s: genus %d, %d boundary loop%s, %s metric (%s), %s\n", o.mesh.c_str(), r.genus, r.boundary_loops,
-              r.boundary_loops == 1 ? "" : "s", o.scheme.c_str(), r.boundary_loops > 0 ? o.boundary.c_str() : "closed",
+              r.boundary_loops == 1 ? "" : "s", o.flow.scheme.c_str(), r.boundary_loops > 0 ? o.flow.boundary.c_str() : "closed",
               r.converged ? "converged" : "NOT converged");
   for (const SingularVertexReport& s : r.singular_vertices)
     std::printf("  singular vertex %d: curvature %.12g (cone angle %.6g pi)%s\n", s.vertex, s.target_curvature,
@@ -172,19 +146,7 @@ Command add_flow_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("flow", "Compute a flat metric by discrete Ricci flow (one singular vertex, none, or "
                                              "curvature on the boundary)");
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
-  sub->add_option("--scheme", o->scheme,
-                  "Discrete conformal metric: yamabe (vertex scaling with intrinsic Delaunay flips, default), thurston "
-                  "(circle packing), inversive (inversive-distance circle packing)")
-      ->check(CLI::IsMember({"yamabe", "thurston", "inversive"}));
-  sub->add_option("--boundary", o->boundary, "Open surfaces: free (natural), fixed (uniform), circle (uniform flat metric), "
-                                             "straight (chi = 0)")
-      ->check(CLI::IsMember({"free", "fixed", "circle", "straight"}));
-  sub->add_option("--cones", o->cones, "auto (one singular vertex where needed), none, or a cone file 'VERTEX CURVATURE' per line");
-  sub->add_option("--singular-vertex", o->singular_vertex, "Vertex to carry the singularity (default: chosen automatically)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--tol", o->tolerance, "Stop when max |K - K_target| is below this (radians)")->check(CLI::PositiveNumber);
-  sub->add_option("--method", o->method, "newton, or the papers' gradient flow")->check(CLI::IsMember({"newton", "gradient"}));
-  sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per flow")->check(CLI::PositiveNumber);
+  add_flow_options(sub, o->flow);
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_option("-o,--output", o->output, "Write the metric (edge lengths, u, the modified mesh) as JSON");

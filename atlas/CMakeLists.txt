@@ -1,7 +1,14 @@
 # msp::atlas — from a metric to an atlas: discrete Ricci flow, cut graph, layout, transition
 # maps, signatures, hyperbolic structure (issues 3-5).
 add_library(msp_atlas
+  affine_atlas.cpp
+  atlas_verification.cpp
+  flat_atlas.cpp
+  canonical_generators.cpp
   deck_transformations.cpp
+  circle_domain.cpp
+  fundamental_polygon.cpp
+  conformal_signature.cpp
   cut_graph.cpp
   planar_layout.cpp
   boundary_loops.cpp

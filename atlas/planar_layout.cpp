@@ -84,87 +84,155 @@ Measure measure(const IntrinsicTriangulation& tri, const std::vector<int>& corne
 //! Σ_h w_h |x_head(h) − x_tail(h) − R_f(h) ê_h|² over copy positions x and per-face rotations R_f,
 //! ê_h the edge vector of h in its face's own flat triangle, w_h = 1/ℓ_h² (relative residuals).
 //! The copy `pinned` stays fixed (translation gauge). The global step solves for a correction
-//! δ with the residual formed in long double, so the solve's rounding scales with |δ|, not |x|.
-//! \return false if the factorisation failed (x is then unchanged).
-bool polish(const IntrinsicTriangulation& tri, const std::vector<int>& corner_copy, int n_copies, int pinned,
-            int iterations, std::vector<P2>& x, int& done) {
-  const int nh = tri.n_halfedges();
-  std::vector<P2> local(nh);  // ê_h
-  std::vector<long double> w(nh);
-  for (int f = 0; f < tri.n_faces(); ++f) {
+//! δ with the residual formed from x_head − x_tail taken in long double, so the solve's rounding
+//! scales with |δ|, not |x|; everything else (frames, rotations, residuals) is double: each is a
+//! quantity of the size of one edge, where double's relative 1e-16 is far below the 1e-13 the
+//! positions can reach.
+//! Each round evaluates the max relative edge error of the iterate it starts from (the same pass
+//! as the rotation fit); the best iterate is returned, and the rounds stop early once one does
+//! not lower the error below stall_factor × the best so far.
+struct PolishResult {
+  bool solved = false;  //!< false if the factorisation or a solve failed (x is then unchanged)
+  int iterations = 0;   //!< rounds that produced the returned iterate
+};
+
+PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>& len,
+                    const std::vector<int>& corner_copy, int n_copies, int pinned, int max_iterations,
+                    double stall_factor, std::vector<P2>& x) {
+  PolishResult result;
+  auto T0 = Clock::now();
+  const bool verbose = std::getenv("MSP_POLISH_VERBOSE") != nullptr;
+  auto lap = [&](const char* what) {
+    if (verbose) std::fprintf(stderr, "  [polish] %-10s %.4f\n", what, seconds_since(T0));
+    T0 = Clock::now();
+  };
+  const int nf = tri.n_faces();
+  // Per face corner k (k = 0, 1, 2 from face_halfedge): the copy at its tail, the edge vector
+  // ê of its halfedge in the face's own frame, and the weight 1/ℓ².
+  std::vector<int> copy(3 * static_cast<std::size_t>(nf));
+  std::vector<Eigen::Vector2d> frame(3 * static_cast<std::size_t>(nf));
+  std::vector<double> w(3 * static_cast<std::size_t>(nf));
+  for (int f = 0; f < nf; ++f) {
     const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
-    const P2 a{0, 0}, b{tri.length(tri.edge(h0)), 0};
-    const P2 c = place_third(tri, h0, a, b);
-    local[h0] = b - a;
-    local[h1] = c - b;
-    local[h2] = a - c;
+    const long double l0 = len[tri.edge(h0)], l1 = len[tri.edge(h1)], l2 = len[tri.edge(h2)];
+    // a = 0, b = (ℓ0, 0), c = (ℓ0² + ℓ2² − ℓ1²) / 2ℓ0, 2·area / ℓ0); ℓ2² − ℓ1² as a product and
+    // the area by Kahan's Heron formula (sides sorted), so needles keep their relative accuracy.
+    long double s[3] = {l0, l1, l2};
+    std::sort(s, s + 3, std::greater<long double>());
+    const long double q = (s[0] + (s[1] + s[2])) * (s[2] - (s[0] - s[1])) * (s[2] + (s[0] - s[1])) *
+                          (s[0] + (s[1] - s[2]));
+    const long double cx = (l0 * l0 + (l2 - l1) * (l2 + l1)) / (2 * l0);
+    const long double cy = q > 0 ? 0.5L * std::sqrt(q) / l0 : 0.0L;
+    const std::size_t k = 3 * static_cast<std::size_t>(f);
+    frame[k] = Eigen::Vector2d(static_cast<double>(l0), 0.0);
+    frame[k + 1] = Eigen::Vector2d(static_cast<double>(cx - l0), static_cast<double>(cy));
+    frame[k + 2] = Eigen::Vector2d(static_cast<double>(-cx), static_cast<double>(-cy));
+    copy[k] = corner_copy[h0];
+    copy[k + 1] = corner_copy[h1];
+    copy[k + 2] = corner_copy[h2];
+    w[k] = 1.0 / (len[tri.edge(h0)] * len[tri.edge(h0)]);
+    w[k + 1] = 1.0 / (len[tri.edge(h1)] * len[tri.edge(h1)]);
+    w[k + 2] = 1.0 / (len[tri.edge(h2)] * len[tri.edge(h2)]);
   }
-  for (int h = 0; h < nh; ++h) {
-    const long double l = tri.length(tri.edge(h));
-    w[h] = 1.0L / (l * l);
-  }
+  lap("frames");
   // Unknown index per copy (−1 for the pinned one).
   std::vector<int> index(n_copies, -1);
   int n = 0;
   for (int c = 0; c < n_copies; ++c)
     if (c != pinned) index[c] = n++;
-  if (n == 0) return true;
+  if (n == 0) {
+    result.solved = true;
+    return result;
+  }
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(4 * static_cast<std::size_t>(nh));
-  for (int h = 0; h < nh; ++h) {
-    const int i = index[corner_copy[h]], j = index[corner_copy[tri.next(h)]];
-    if (corner_copy[h] == corner_copy[tri.next(h)]) continue;
-    const double wh = static_cast<double>(w[h]);
-    if (i >= 0) trip.emplace_back(i, i, wh);
-    if (j >= 0) trip.emplace_back(j, j, wh);
-    if (i >= 0 && j >= 0) {
-      trip.emplace_back(std::max(i, j), std::min(i, j), -wh);
-    }
+  trip.reserve(9 * static_cast<std::size_t>(nf));
+  for (std::size_t k = 0; k < copy.size(); ++k) {
+    const int ci = copy[k], cj = copy[k % 3 == 2 ? k - 2 : k + 1];
+    if (ci == cj) continue;
+    const int i = index[ci], j = index[cj];
+    if (i >= 0) trip.emplace_back(i, i, w[k]);
+    if (j >= 0) trip.emplace_back(j, j, w[k]);
+    if (i >= 0 && j >= 0) trip.emplace_back(std::max(i, j), std::min(i, j), -w[k]);
   }
   Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(trip.begin(), trip.end());
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
+  std::vector<Eigen::Triplet<double>>().swap(trip);
+  lap("assemble");
+  const char* sv = std::getenv("MSP_POLISH_SOLVER");
+  const std::string solver = sv ? sv : "simp";
+  const char* ov = std::getenv("MSP_POLISH_ORDER");
+  const std::string order = ov ? ov : "amd";
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
   chol.cholmod().print = 0;
-  chol.compute(L);
-  if (chol.info() != Eigen::Success) return false;
+  if (solver == "sn") chol.setMode(Eigen::CholmodSupernodalLLt);
+  else if (solver == "simpllt") chol.setMode(Eigen::CholmodSimplicialLLt);
+  else chol.setMode(Eigen::CholmodLDLt);
+  if (order != "default") {
+    chol.cholmod().nmethods = 1;
+    chol.cholmod().method[0].ordering = order == "amd" ? CHOLMOD_AMD : order == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
+    chol.cholmod().postorder = 1;
+  }
+  chol.analyzePattern(L);
+  lap("analyse");
+  chol.factorize(L);
+  lap("factorize");
+  if (chol.info() != Eigen::Success) return result;
 
-  std::vector<P2> rot(tri.n_faces());  // (cos φ_f, sin φ_f)
+  std::vector<P2> best = x;
+  double best_error = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd g(n, 2);
-  for (done = 0; done < iterations; ++done) {
-    // Local step: the best rotation of each face onto its current edge vectors.
-    for (int f = 0; f < tri.n_faces(); ++f) {
-      long double sc = 0, ss = 0;
-      int h = tri.face_halfedge(f);
-      for (int k = 0; k < 3; ++k, h = tri.next(h)) {
-        const P2 d = x[corner_copy[tri.next(h)]] - x[corner_copy[h]];
-        sc += w[h] * dot(local[h], d);
-        ss += w[h] * cross(local[h], d);
+  std::vector<Eigen::Vector2d> res(n_copies);
+  for (int it = 0;; ++it) {
+    // Local step (the best rotation of each face onto its current edge vectors), the residual
+    // Σ w (R ê − (x_j − x_i)) per endpoint, and the max relative edge error of x, in one pass.
+    std::fill(res.begin(), res.end(), Eigen::Vector2d::Zero());
+    double error = 0;
+    for (int f = 0; f < nf; ++f) {
+      const std::size_t k = 3 * static_cast<std::size_t>(f);
+      Eigen::Vector2d d[3];
+      double sc = 0, ss = 0;
+      for (int c = 0; c < 3; ++c) {
+        const P2 dl = x[copy[k + (c + 1) % 3]] - x[copy[k + c]];
+        d[c] = Eigen::Vector2d(static_cast<double>(dl.x), static_cast<double>(dl.y));
+        const Eigen::Vector2d& e = frame[k + c];
+        sc += w[k + c] * (e.x() * d[c].x() + e.y() * d[c].y());
+        ss += w[k + c] * (e.x() * d[c].y() - e.y() * d[c].x());
+        error = std::max(error, std::abs(d[c].norm() * std::sqrt(w[k + c]) - 1.0));
       }
-      const long double r = std::hypot(sc, ss);
-      rot[f] = r > 0 ? P2{sc / r, ss / r} : P2{1, 0};
+      const double r = std::hypot(sc, ss);
+      const double co = r > 0 ? sc / r : 1.0, si = r > 0 ? ss / r : 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const int ci = copy[k + c], cj = copy[k + (c + 1) % 3];
+        if (ci == cj) continue;
+        const Eigen::Vector2d& e = frame[k + c];
+        const Eigen::Vector2d target(co * e.x() - si * e.y(), si * e.x() + co * e.y());
+        const Eigen::Vector2d rr = w[k + c] * (target - d[c]);
+        res[cj] += rr;
+        res[ci] -= rr;
+      }
     }
-    // Global step: L δ = Σ w (R ê − (x_j − x_i)) assembled per endpoint.
-    std::vector<P2> res(n_copies);
-    for (int h = 0; h < nh; ++h) {
-      const int ci = corner_copy[h], cj = corner_copy[tri.next(h)];
-      if (ci == cj) continue;
-      const P2 R = rot[tri.face(h)], e = local[h];
-      const P2 target{R.x * e.x - R.y * e.y, R.y * e.x + R.x * e.y};
-      const P2 r = w[h] * (target - (x[cj] - x[ci]));
-      res[cj] = res[cj] + r;
-      res[ci] = res[ci] - r;
+    if (verbose) std::fprintf(stderr, "  [polish] iterate %d error %.3e\n", it, error);
+    if (error < best_error) {
+      const bool stalled = error > stall_factor * best_error;
+      best_error = error;
+      best = x;
+      result.iterations = it;
+      if (stalled) break;
+    } else {
+      break;
     }
+    if (it == max_iterations) break;
     for (int c = 0; c < n_copies; ++c)
-      if (index[c] >= 0) {
-        g(index[c], 0) = static_cast<double>(res[c].x);
-        g(index[c], 1) = static_cast<double>(res[c].y);
-      }
+      if (index[c] >= 0) g.row(index[c]) = res[c].transpose();
     const Eigen::MatrixXd delta = chol.solve(g);
-    if (chol.info() != Eigen::Success) return false;
+    if (chol.info() != Eigen::Success) return result;
     for (int c = 0; c < n_copies; ++c)
       if (index[c] >= 0) x[c] = x[c] + P2{delta(index[c], 0), delta(index[c], 1)};
+    lap("round");
   }
-  return true;
+  x.swap(best);
+  result.solved = true;
+  return result;
 }
 
 }  // namespace

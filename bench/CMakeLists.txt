@@ -5,3 +5,10 @@ target_include_directories(msp_bench_flow PRIVATE ${PROJECT_SOURCE_DIR}/tests)  
 target_compile_definitions(msp_bench_flow PRIVATE
   MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
 target_link_libraries(msp_bench_flow PRIVATE msp_atlas msp_io msp_options)
+
+# msp_bench_atlas: the affine-atlas pipeline (cut, layout, deck, charts, verify) against the flow.
+add_executable(msp_bench_atlas atlas_bench.cpp)
+target_include_directories(msp_bench_atlas PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
+target_compile_definitions(msp_bench_atlas PRIVATE
+  MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
+target_link_libraries(msp_bench_atlas PRIVATE msp_atlas msp_io msp_options)

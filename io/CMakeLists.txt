@@ -5,11 +5,13 @@ add_library(msp_io
   cone_file.cpp
   edge_table.cpp
   file_precheck.cpp
+  gltf_writer.cpp
   inspect_report.cpp
   metric_file.cpp
   progress.cpp
   read_mesh.cpp
   repair.cpp
+  svg_picture.cpp
   topology.cpp
   triangle_mesh.cpp
   validate.cpp
@@ -20,4 +22,4 @@ target_include_directories(msp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/msp>)
 target_link_libraries(msp_io
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF $<BUILD_INTERFACE:msp_options>)
+  PRIVATE OpenMeshCore TinyGLTF::TinyGLTF Stb::Stb $<BUILD_INTERFACE:msp_options>)

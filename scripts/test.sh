@@ -6,12 +6,15 @@ cd "$(dirname "$0")/.."
 jobs="$(nproc)"
 
 scripts/install-deps.sh
+# The Khronos glTF-Validator for the glTF tests (npm, outside the source tree); prints its prefix.
+gltf_validator_dir="$(scripts/install-gltf-validator.sh)"
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSP_SANITIZE=ON -DMSP_BUILD_BENCH=OFF
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSP_SANITIZE=ON -DMSP_BUILD_BENCH=OFF \
+  -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"

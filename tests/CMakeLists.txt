@@ -29,6 +29,12 @@ msp_add_test(shared_meshes_test shared_meshes_test.cpp)
 msp_add_test(inspect_command_test inspect_command_test.cpp)
 add_dependencies(inspect_command_test msp)
 msp_add_test(toolchain_test toolchain_test.cpp LIBS msp_atlas msp_spline)
+msp_add_test(svg_picture_test svg_picture_test.cpp)
+# Reads its output back with tinygltf and stb, and runs the Khronos glTF-Validator on it.
+msp_add_test(gltf_writer_test gltf_writer_test.cpp LIBS TinyGLTF::TinyGLTF Stb::Stb)
+target_compile_definitions(gltf_writer_test PRIVATE
+  MSP_NODE_EXECUTABLE="${MSP_NODE_EXECUTABLE}" MSP_GLTF_VALIDATOR_DIR="${MSP_GLTF_VALIDATOR_DIR}"
+  MSP_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/validate-gltf.js")
 
 # Tests of atlas/ (the Ricci flow and what follows) register themselves here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/atlas_tests.cmake OPTIONAL)

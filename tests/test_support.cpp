@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -120,6 +121,125 @@ TriangleMesh make_genus_surface(int genus) {
         if (side) add_quad(mesh, q[0], q[1], q[2], q[3]);
         else add_quad(mesh, q[0], q[3], q[2], q[1]);
       }
+  return mesh;
+}
+
+namespace {
+//! Splits quad a b c d (counter-clockwise) along a random diagonal.
+void add_random_quad(TriangleMesh& m, int a, int b, int c, int d, std::mt19937& rng) {
+  if (std::bernoulli_distribution(0.5)(rng)) {
+    add_quad(m, a, b, c, d);
+  } else {
+    m.triangles.push_back({a, b, d});
+    m.triangles.push_back({b, c, d});
+  }
+}
+double signed_area_xy(const TriangleMesh& m, const Triangle& t) {
+  const Vec3 a = m.points[t[1]] - m.points[t[0]], b = m.points[t[2]] - m.points[t[0]];
+  return 0.5 * (a.x() * b.y() - a.y() * b.x());
+}
+}  // namespace
+
+TriangleMesh make_irregular_torus(double R, double r, int n, int m, double jitter, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> offset(-jitter, jitter);
+  TriangleMesh mesh;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double du = offset(rng), dv = offset(rng);
+      const double u = 2 * pi * (i + du) / n, v = 2 * pi * (j + dv) / m;
+      const double rho = R + r * std::cos(v);
+      mesh.points.emplace_back(rho * std::cos(u), rho * std::sin(u), r * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return ((i + n) % n) * m + (j + m) % m; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) add_random_quad(mesh, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1), rng);
+  return mesh;
+}
+
+TriangleMesh make_planar_annulus(double inner, double outer, int n, int m, double jitter, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> offset(-jitter, jitter);
+  const double growth = std::log(outer / inner) / m;  // ln of the ratio of consecutive ring radii
+  TriangleMesh mesh;
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double da = offset(rng), dr = (j == 0 || j == m) ? 0.0 : offset(rng);
+      const double radius = j == m ? outer : inner * std::exp(growth * (j + dr)), angle = 2 * pi * (i + da) / n;
+      mesh.points.emplace_back(radius * std::cos(angle), radius * std::sin(angle), 0.0);
+    }
+  auto id = [&](int i, int j) { return j * n + (i + n) % n; };
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) add_random_quad(mesh, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1), rng);
+  for (Triangle& t : mesh.triangles)
+    if (signed_area_xy(mesh, t) < 0) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+TriangleMesh make_circle_domain(const std::vector<Disk2>& holes, double spacing, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<Disk2> circles{{0, 0, 1}};
+  circles.insert(circles.end(), holes.begin(), holes.end());
+  TriangleMesh mesh;
+  for (const Disk2& c : circles) {
+    const int k = static_cast<int>(std::ceil(2 * pi * c.radius / spacing));
+    for (int i = 0; i < k; ++i) {
+      const double a = 2 * pi * i / k, rad = c.radius + 1e-7 * spacing * unit(rng);
+      mesh.points.emplace_back(c.x + rad * std::cos(a), c.y + rad * std::sin(a), 0.0);
+    }
+  }
+  auto clearance = [&](double x, double y) {  // distance to the nearest circle, negative outside
+    double d = 1 - std::hypot(x, y);
+    for (const Disk2& h : holes) d = std::min(d, std::hypot(x - h.x, y - h.y) - h.radius);
+    return d;
+  };
+  const double row = spacing * std::sqrt(3.0) / 2;
+  for (int r = -static_cast<int>(1 / row) - 1; r * row <= 1; ++r)
+    for (int q = -static_cast<int>(1 / spacing) - 2; q * spacing <= 1 + spacing; ++q) {
+      const double x = (q + 0.5 * (r & 1) + 0.25 * unit(rng)) * spacing, y = (r + 0.25 * unit(rng)) * row;
+      if (clearance(x, y) > 0.6 * spacing) mesh.points.emplace_back(x, y, 0.0);
+    }
+
+  // Bowyer–Watson: insert points one by one into a super-triangle; the triangles whose
+  // circumcircle contains the new point form a star-shaped cavity, re-triangulated from it.
+  const int n = static_cast<int>(mesh.points.size());
+  std::vector<Vec3> p = mesh.points;
+  p.emplace_back(-50, -50, 0);
+  p.emplace_back(50, -50, 0);
+  p.emplace_back(0, 50, 0);
+  std::vector<Triangle> tris{{n, n + 1, n + 2}};
+  auto in_circumcircle = [&](const Triangle& t, const Vec3& x) {  // t counter-clockwise
+    const Vec3 a = p[t[0]] - x, b = p[t[1]] - x, c = p[t[2]] - x;
+    const double det = (a.x() * a.x() + a.y() * a.y()) * (b.x() * c.y() - c.x() * b.y()) -
+                       (b.x() * b.x() + b.y() * b.y()) * (a.x() * c.y() - c.x() * a.y()) +
+                       (c.x() * c.x() + c.y() * c.y()) * (a.x() * b.y() - b.x() * a.y());
+    return det > 0;
+  };
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int v : order) {
+    std::vector<Triangle> kept;
+    std::set<std::pair<int, int>> cavity_edges;
+    for (const Triangle& t : tris) {
+      if (!in_circumcircle(t, p[v])) {
+        kept.push_back(t);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) cavity_edges.insert({t[k], t[(k + 1) % 3]});
+    }
+    for (const auto& [a, b] : cavity_edges)
+      if (!cavity_edges.count({b, a})) kept.push_back({a, b, v});
+    tris = std::move(kept);
+  }
+  for (const Triangle& t : tris) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    const Vec3 centroid = (p[t[0]] + p[t[1]] + p[t[2]]) / 3;
+    if (clearance(centroid.x(), centroid.y()) > 0) mesh.triangles.push_back(t);
+  }
+  for (const Triangle& t : mesh.triangles)
+    if (!(signed_area_xy(mesh, t) > 0)) throw std::runtime_error("make_circle_domain: a triangle is not positive");
   return mesh;
 }
 

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace msp::test {
 
@@ -22,6 +23,25 @@ TriangleMesh make_disk(int rings, int segments, double radius = 1.0);
 TriangleMesh make_cylinder(int n, int m, double radius = 1.0, double height = 2.0);
 //! Closed surface of genus g: the boundary of a one-voxel-thick plate with g square holes.
 TriangleMesh make_genus_surface(int genus);
+//! Irregular torus of revolution (radii R > r): an n x m grid of parameter samples (angle around
+//! the axis, angle around the tube), each moved by a uniform random offset of at most `jitter`
+//! cells in both parameters, every quad split along a random diagonal. Points lie on the torus.
+TriangleMesh make_irregular_torus(double R, double r, int n, int m, double jitter, unsigned seed);
+//! Planar annulus inner < |z| < outer in z = 0: n samples around each of m + 1 rings at
+//! geometrically spaced radii (near-square cells), interior samples jittered by at most `jitter`
+//! cells in angle and radius, boundary samples in angle only (they stay on the circles); random
+//! diagonals, counter-clockwise seen from +z.
+TriangleMesh make_planar_annulus(double inner, double outer, int n, int m, double jitter, unsigned seed);
+//! A hole of a planar circle domain: centre (x, y) and radius.
+struct Disk2 {
+  double x = 0, y = 0, radius = 0;
+};
+//! Unit disk minus disjoint holes inside it, in z = 0, by a Bowyer–Watson Delaunay triangulation
+//! (Bowyer 1981, Watson 1981) of the circles sampled every `spacing` (moved radially by at most
+//! 1e-7 spacing, which removes exact cocircularity) and a jittered hexagonal grid of interior
+//! points kept 0.6 spacing away from the circles; triangles whose centroid is outside the domain
+//! are dropped. \throw std::runtime_error if the result is not a triangulation (a bug).
+TriangleMesh make_circle_domain(const std::vector<Disk2>& holes, double spacing, unsigned seed);
 
 // ---- writers (return the path written) ----
 void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path);

@@ -1,0 +1,195 @@
+// msp atlas MESH [-o atlas.glb] [--picture domain.svg] [--json FILE] [flow options]
+#include <nlohmann/json.hpp>
+
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <cstdio>
+#include <memory>
+
+#include "apps/atlas_export.h"
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "apps/flow_options.h"
+#include "apps/load_mesh.h"
+#include "atlas/flat_atlas.h"
+#include "io/atomic_file.h"
+#include "io/errors.h"
+#include "io/progress.h"
+
+namespace msp::cli {
+
+namespace {
+
+struct AtlasCommandOptions {
+  std::string mesh, json, output, picture;
+  FlowCliOptions flow;
+  AtlasPictureOptions picture_options;
+  bool repair = false, quiet = false;
+};
+
+nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+
+nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& r, double read_seconds) {
+  const FlatMetricResult& m = r.metric;
+  nlohmann::json j;
+  j["mesh"] = o.mesh;
+  j["genus"] = m.genus;
+  j["boundary_loops"] = m.boundary_loops;
+  j["euler_characteristic"] = m.euler_characteristic;
+  j["converged"] = m.converged;
+  j["max_curvature_error"] = m.max_curvature_error;
+  j["ok"] = r.ok;
+  j["message"] = r.message;
+  j["flips"] = m.flow.n_flips;
+  j["vertices"] = m.mesh.n_vertices();
+  j["faces"] = m.mesh.n_faces();
+  j["singular_vertex"] = r.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.singular_vertex) : nlohmann::json();
+  j["base_vertex"] = r.base_vertex;
+  if (!m.converged) return j;
+  const IntrinsicTriangulation& tri = m.flow.triangulation;
+  j["cut_loops"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.cut.loops.size(); ++k) {
+    nlohmann::json vertices = nlohmann::json::array();
+    for (int s : r.cut.loops[k]) vertices.push_back(side_tail(tri, s));
+    vertices.push_back(r.cut.base_vertex);
+    j["cut_loops"].push_back({{"kind", r.cut.loop_kind[k] == CutLoopKind::handle ? "handle" : "boundary"},
+                              {"length", r.cut.loop_length[k]},
+                              {"vertices", vertices}});
+  }
+  j["boundary_word"] = r.cut.check.boundary_word;
+  j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
+  j["flipped_triangles"] = r.layout.flipped_triangles;
+  j["deck_transformations"] = nlohmann::json::array();
+  for (const DeckTransformation& d : r.deck.loops)
+    j["deck_transformations"].push_back({{"loop", d.loop},
+                                         {"applicable", d.applicable},
+                                         {"matrix", matrix_json(d.matrix)},
+                                         {"angle", d.angle},
+                                         {"is_translation", d.is_translation},
+                                         {"residual", d.residual}});
+  j["canonical_generators"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.canonical_a.size(); ++i)
+    j["canonical_generators"].push_back({{"a", r.canonical.a[i]},
+                                         {"b", r.canonical.b[i]},
+                                         {"a_matrix", matrix_json(r.canonical_a[i])},
+                                         {"b_matrix", matrix_json(r.canonical_b[i])}});
+  j["canonical_relation_residual"] = r.canonical_relation_residual;
+  j["holonomy_consistency_residual"] = r.holonomies.consistency_residual;
+  j["relation_checked"] = r.deck.relation_checked;
+  j["relation_residual"] = r.deck.relation_residual;
+  j["charts"] = nlohmann::json::array();
+  for (const AtlasChart& c : r.atlas.charts)
+    j["charts"].push_back({{"kind", to_string(c.kind)},
+                           {"faces", c.faces.size()},
+                           {"centre_vertices", c.centre_vertices.size()},
+                           {"loop", c.loop},
+                           {"diameter", c.diameter}});
+  j["transitions"] = nlohmann::json::array();
+  for (std::size_t t = 0; t < r.atlas.transitions.size(); ++t) {
+    const AtlasTransition& a = r.atlas.transitions[t];
+    const TransitionCheck& c = r.verification.transitions[t];
+    j["transitions"].push_back({{"charts", {a.chart_a, a.chart_b}},
+                                {"faces", a.faces.size()},
+                                {"kind", to_string(a.kind)},
+                                {"matrix", matrix_json(a.matrix)},
+                                {"fit_residual", c.fit_residual},
+                                {"matrix_residual", c.matrix_residual},
+                                {"orthogonality_residual", c.orthogonality_residual}});
+  }
+  const AtlasVerification& v = r.verification;
+  j["transition_group"] = v.transition_group;
+  j["max_transition_residual"] = v.max_transition_residual;
+  j["max_orthogonality_residual"] = v.max_orthogonality_residual;
+  j["max_cocycle_residual"] = v.max_cocycle_residual;
+  j["triple_overlap_faces"] = v.triple_overlap_faces;
+  j["max_chart_seam"] = v.max_chart_seam;
+  j["precision_floor"] = v.precision_floor;
+  j["uncovered_vertices"] = v.uncovered_vertices;
+  j["uncovered_edges"] = v.uncovered_edges;
+  const FlatAtlasTimings& t = r.timings;
+  j["timings_s"] = {{"read", read_seconds}, {"metric", t.metric},  {"cut_graph", t.cut},
+                    {"layout", t.layout},   {"deck", t.deck},      {"charts", t.charts},
+                    {"verify", t.verify},   {"atlas_total", t.atlas_total}};
+  return j;
+}
+
+//! Refuse output names msp cannot write before any work is done.
+void check_output_names(const AtlasCommandOptions& o) {
+  auto extension = [](const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return e;
+  };
+  if (!o.output.empty() && extension(o.output) != ".glb" && extension(o.output) != ".gltf")
+    throw IOError(o.output + ": unknown output format (expected .glb or .gltf)");
+  if (!o.picture.empty() && extension(o.picture) != ".svg")
+    throw IOError(o.picture + ": unknown picture format (expected .svg)");
+}
+
+int run_atlas(const AtlasCommandOptions& o) {
+  check_output_names(o);
+  Progress progress = Progress::for_stderr(o.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  FlatAtlasOptions ao;
+  ao.metric = to_flat_metric_options(o.flow, &progress);
+  const FlatAtlasResult r = compute_flat_atlas(mesh, ao);
+
+  std::printf("%s: genus %d, %d boundary loop%s: %s\n", o.mesh.c_str(), r.metric.genus, r.metric.boundary_loops,
+              r.metric.boundary_loops == 1 ? "" : "s", r.ok ? "atlas verified" : r.message.c_str());
+  if (r.metric.converged)
+    std::printf("  %zu charts, %zu transitions (%s), max residual %.3g, cocycle %.3g, layout edge error %.3g, %d "
+                "flipped; atlas %.3f s after a %.3f s flow\n",
+                r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
+                r.verification.max_transition_residual, r.verification.max_cocycle_residual,
+                r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.metric);
+  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!r.metric.converged) {
+    std::fprintf(stderr, "msp atlas: %s: the flat metric did not converge: %s\n", o.mesh.c_str(),
+                 r.metric.message.c_str());
+    return exit_code::solver_failed;
+  }
+  AtlasPictureOptions pictures = o.picture_options;
+  if (r.deck.all_translations && pictures.tile_depth < 2) pictures.tile_depth = 2;  // the 8 lattice neighbours
+  if (!o.output.empty()) write_gltf(o.output, atlas_gltf_scene(r, r.metric.mesh, pictures));
+  if (!o.picture.empty()) {
+    SvgOptions so;
+    so.background = SvgColour(1, 1, 1);
+    write_svg_picture(o.picture, atlas_svg_picture(r, pictures), so);
+  }
+  if (!r.ok) {
+    std::fprintf(stderr, "msp atlas: %s: %s\n", o.mesh.c_str(), r.message.c_str());
+    return exit_code::solver_failed;
+  }
+  return exit_code::success;
+}
+
+}  // namespace
+
+Command add_atlas_command(CLI::App& app) {
+  auto o = std::make_shared<AtlasCommandOptions>();
+  CLI::App* sub = app.add_subcommand("atlas", "Flat metric, cut graph, fundamental domain, deck transformations and the "
+                                              "affine atlas with explicit, verified transition maps");
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  add_flow_options(sub, o->flow);
+  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)");
+  sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies");
+  sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: deck words up to this length")
+      ->check(CLI::Range(0, 4));
+  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->footer("Exit status: 0 atlas verified; 5 metric not converged or a check failed (the report is still written); 3 "
+              "file errors; 4 unusable mesh or options; 2 bad command line.");
+  return {sub, [o] { return run_atlas(*o); }};
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,177 @@
+#include "apps/atlas_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace msp::cli {
+
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+Eigen::Vector2d apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
+  return m.topLeftCorner<2, 2>() * p + m.topRightCorner<2, 1>();
+}
+
+//! Deck group elements given by words of length 1..depth in the applicable generators and their
+//! inverses, without repeats (and without the identity).
+std::vector<Eigen::Matrix3d> group_words(const DeckTransformations& deck, int depth, double scale) {
+  std::vector<Eigen::Matrix3d> letters;
+  for (const DeckTransformation& g : deck.loops)
+    if (g.applicable) {
+      letters.push_back(g.matrix);
+      letters.push_back(rigid_inverse(g.matrix));
+    }
+  auto same = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+    return (a.topLeftCorner<2, 2>() - b.topLeftCorner<2, 2>()).cwiseAbs().maxCoeff() < 1e-6 &&
+           (a.topRightCorner<2, 1>() - b.topRightCorner<2, 1>()).norm() < 1e-6 * scale;
+  };
+  std::vector<Eigen::Matrix3d> all{Eigen::Matrix3d::Identity()}, frontier = all;
+  for (int d = 0; d < depth; ++d) {
+    std::vector<Eigen::Matrix3d> next;
+    for (const Eigen::Matrix3d& w : frontier)
+      for (const Eigen::Matrix3d& l : letters) {
+        const Eigen::Matrix3d x = w * l;
+        if (std::none_of(all.begin(), all.end(), [&](const Eigen::Matrix3d& y) { return same(x, y); })) {
+          all.push_back(x);
+          next.push_back(x);
+        }
+      }
+    frontier = std::move(next);
+  }
+  all.erase(all.begin());
+  return all;
+}
+
+//! Both copies of every cut loop in layout coordinates, chained into polylines.
+std::vector<std::vector<Eigen::Vector2d>> loop_polylines(const FlatAtlasResult& r, int loop) {
+  const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
+  const PlanarLayout& L = r.layout;
+  std::vector<std::vector<Eigen::Vector2d>> lines;
+  auto add_segment = [&](std::vector<Eigen::Vector2d>& open, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    if (open.empty() || open.back() != a) {
+      if (open.size() >= 2) lines.push_back(open);
+      open = {a};
+    }
+    open.push_back(b);
+  };
+  std::vector<Eigen::Vector2d> left, right;
+  for (int s : r.cut.loops[at(loop)]) {
+    if (s < 0 || tri.twin(s) < 0) continue;  // along a boundary: no cut
+    const int t = tri.twin(s);
+    add_segment(left, L.corner_uv[at(s)], L.corner_uv[at(tri.next(s))]);
+    add_segment(right, L.corner_uv[at(tri.next(t))], L.corner_uv[at(t)]);
+  }
+  if (left.size() >= 2) lines.push_back(left);
+  if (right.size() >= 2) lines.push_back(right);
+  return lines;
+}
+
+}  // namespace
+
+Eigen::Vector3d palette(int i) {
+  static const Eigen::Vector3d colours[] = {{0.85, 0.16, 0.16}, {0.13, 0.55, 0.13}, {0.12, 0.35, 0.85},
+                                            {0.90, 0.55, 0.05}, {0.55, 0.20, 0.70}, {0.05, 0.65, 0.70},
+                                            {0.75, 0.35, 0.45}, {0.45, 0.45, 0.10}};
+  return colours[static_cast<std::size_t>(i) % (sizeof colours / sizeof colours[0])];
+}
+
+GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o) {
+  const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
+  const PlanarLayout& L = r.layout;
+  GltfScene scene;
+  scene.name = "atlas";
+  const double scale = o.checker_squares / 8.0 / std::max(L.diameter, 1e-300);  // the image holds 8 squares
+  Eigen::Vector2d lo = L.copy_uv.empty() ? Eigen::Vector2d::Zero() : L.copy_uv[0];
+  for (const Eigen::Vector2d& p : L.copy_uv) lo = lo.cwiseMin(p);
+  for (std::size_t c = 0; c < L.copy_uv.size(); ++c) {
+    scene.positions.push_back(mesh.points[at(L.copy_vertex[c])]);
+    scene.texcoord0.push_back((L.copy_uv[c] - lo) * scale);
+  }
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    scene.triangles.push_back({L.corner_copy[at(h)], L.corner_copy[at(tri.next(h))],
+                               L.corner_copy[at(tri.next(tri.next(h)))]});
+  }
+  // Normals per surface vertex (shared by its copies, so seams shade smoothly).
+  std::vector<Vec3> vertex_normal(mesh.points.size(), Vec3::Zero());
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    const Vec3 &a = mesh.points[at(tri.tail(h))], &b = mesh.points[at(tri.head(h))],
+               &c = mesh.points[at(tri.head(tri.next(h)))];
+    const Vec3 n = (b - a).cross(c - a);
+    for (int v : {tri.tail(h), tri.head(h), tri.head(tri.next(h))}) vertex_normal[at(v)] += n;
+  }
+  for (std::size_t c = 0; c < L.copy_vertex.size(); ++c) {
+    Vec3 n = vertex_normal[at(L.copy_vertex[c])];
+    scene.normals.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 0, 1));
+  }
+  scene.checkerboard = GltfCheckerboard{};
+  for (std::size_t k = 0; k < r.cut.loops.size(); ++k) {
+    GltfLines lines;
+    lines.name = "cut_loop_" + std::to_string(k);
+    lines.colour = palette(static_cast<int>(k));
+    for (int s : r.cut.loops[k]) {
+      lines.positions.push_back(mesh.points[at(side_tail(tri, s))]);
+      lines.positions.push_back(mesh.points[at(side_head(tri, s))]);
+      const int n = static_cast<int>(lines.positions.size());
+      lines.segments.push_back({n - 2, n - 1});
+    }
+    if (!lines.segments.empty()) scene.lines.push_back(std::move(lines));
+  }
+  return scene;
+}
+
+SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions& o) {
+  const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
+  const PlanarLayout& L = r.layout;
+  SvgPicture pic;
+  pic.title = "fundamental domain and neighbouring copies under the deck transformations";
+  const std::vector<Eigen::Matrix3d> tiles = group_words(r.deck, o.tile_depth, L.diameter);
+  SvgTriangleLayer domain;
+  domain.points = L.copy_uv;
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    domain.triangles.push_back(
+        {L.corner_copy[at(h)], L.corner_copy[at(tri.next(h))], L.corner_copy[at(tri.next(tri.next(h)))]});
+  }
+  domain.fill = {0.62, 0.72, 0.90};
+  const bool filled_tiles = static_cast<long>(tiles.size() + 1) * tri.n_faces() <= o.max_tile_faces;
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    if (filled_tiles) {
+      SvgTriangleLayer copy = domain;
+      for (Eigen::Vector2d& p : copy.points) p = apply(tiles[i], p);
+      copy.fill = 0.55 * Eigen::Vector3d(1, 1, 1) + 0.45 * palette(static_cast<int>(i));
+      copy.fill_opacity = 0.55;
+      pic.triangle_layers.push_back(std::move(copy));
+    }
+  }
+  pic.triangle_layers.push_back(std::move(domain));
+  // Outlines of every tile: the cut loops' copies mapped by the tile's motion.
+  for (std::size_t k = 0; k < r.cut.loops.size(); ++k)
+    for (const std::vector<Eigen::Vector2d>& line : loop_polylines(r, static_cast<int>(k))) {
+      SvgPolyline p;
+      p.points = line;
+      p.colour = palette(static_cast<int>(k));
+      p.width = 2.0;
+      pic.polylines.push_back(p);
+      for (const Eigen::Matrix3d& m : tiles) {
+        SvgPolyline q = p;
+        for (Eigen::Vector2d& x : q.points) x = apply(m, x);
+        q.width = 1.0;
+        q.opacity = 0.6;
+        pic.polylines.push_back(std::move(q));
+      }
+    }
+  if (r.atlas.singular_vertex >= 0) {
+    SvgMarkers cone;
+    for (std::size_t c = 0; c < L.copy_vertex.size(); ++c)
+      if (L.copy_vertex[c] == r.atlas.singular_vertex) cone.points.push_back(L.copy_uv[c]);
+    cone.colour = {0.1, 0.1, 0.1};
+    if (!cone.points.empty()) pic.markers.push_back(std::move(cone));
+  }
+  return pic;
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,32 @@
+#pragma once
+//! Turning a computed flat atlas into files people look at: the glTF surface with the atlas
+//! coordinates as texture coordinates under a checkerboard (the papers' figures of the
+//! one-singularity atlas), the cut loops as line meshes, and an SVG picture of the fundamental
+//! domain with its neighbouring copies under the deck transformations (the universal cover).
+#include "atlas/flat_atlas.h"
+#include "io/gltf_writer.h"
+#include "io/svg_picture.h"
+
+namespace msp::cli {
+
+struct AtlasPictureOptions {
+  double checker_squares = 40;  //!< checkerboard squares across the fundamental domain's diameter
+  int tile_depth = 1;           //!< neighbouring copies: words of length ≤ this in the generators
+  int max_tile_faces = 400000;  //!< above this many drawn faces, copies are drawn as outlines only
+};
+
+//! The surface as the flat metric's triangulation: one glTF vertex per layout copy (position
+//! from mesh, the 3D points of the triangulation's vertices), TEXCOORD_0 = layout coordinates
+//! scaled so the checkerboard shows checker_squares squares across the domain, one line mesh
+//! per cut loop.
+GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o);
+
+//! The fundamental domain (filled), its copies under the deck group words of length ≤
+//! tile_depth (lighter), the cut loops in colour on both sides of the cut, the singular
+//! vertex's copies as markers.
+SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions& o);
+
+//! A distinct colour for index i (cut loops, tiles).
+Eigen::Vector3d palette(int i);
+
+}  // namespace msp::cli

@@ -1,0 +1,30 @@
+#pragma once
+//! The flat-metric options every metric-based subcommand accepts (`msp flow`, `msp atlas`, ...):
+//! one definition of the flags, their checks and their mapping onto FlatMetricOptions.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "atlas/flat_metric.h"
+
+namespace msp {
+class Progress;
+namespace cli {
+
+struct FlowCliOptions {
+  std::string scheme = "yamabe";
+  std::string boundary = "free";
+  std::string cones = "auto";
+  int singular_vertex = -1;
+  double tolerance = 1e-10;
+  std::string method = "newton";
+  int max_iterations = 200;
+};
+
+//! Adds --scheme, --boundary, --cones, --singular-vertex, --tol, --method, --max-iterations.
+void add_flow_options(CLI::App* sub, FlowCliOptions& o);
+
+//! \throw InvalidInput for invalid values; IOError if the cone file cannot be read.
+FlatMetricOptions to_flat_metric_options(const FlowCliOptions& o, Progress* progress);
+
+}  // namespace cli
+}  // namespace msp

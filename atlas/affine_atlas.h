@@ -1,0 +1,136 @@
+#pragma once
+//! The affine atlas of a flat metric (issue 4, item 4), after Gu, He, Jin, Luo, Qin, Yau,
+//! "Manifold splines with a single extraordinary point" (2008), §4 step 4: an open cover of the
+//! surface minus the singular vertex's star by
+//!   * the central chart — the interior of the fundamental domain: every face with its layout
+//!     coordinates (atlas/planar_layout.h), adjacent only across non-cut edges;
+//!   * one chart per cut-graph chain — a maximal path of cut edges whose inner vertices meet no
+//!     other cut edge: the union of the stars of its inner vertices ("the one-rings of the
+//!     interior vertices of the loop", the paper's construction; per chain rather than per loop
+//!     because the tree paths of several loops coincide near the base vertex, and the union
+//!     over a whole loop would be an annulus with no planar chart);
+//!   * one chart per cut-graph node — a vertex with cut degree ≠ 2 (branch points, the base
+//!     vertex of a torus, ends of cuts on a boundary): its star.
+//! The singular vertex's star (the faces at the singular vertex) belongs to no chart.
+//!
+//! Chart coordinates. Every chart face f carries a rigid motion T(f) and its coordinates are
+//! T(f) applied to the face's layout corners. Charts are grown across their interior edges (for
+//! a star chart: the edges at one of its centre vertices); crossing a cut edge e from face f₁ to
+//! f₂ composes T(f₂) = T(f₁)·M_e⁻¹, where M_e is the rigid motion carrying f₁'s copy of e onto
+//! f₂'s copy (fitted to the two end points; it is a deck transformation — atlas/
+//! deck_transformations.h). If a chain's star union is not simply connected (a short chain
+//! closing around a handle), growing it meets a face whose two neighbours disagree by a whole
+//! deck transformation; the chain is then split in two and each half becomes a chart.
+//!
+//! Transitions. Two charts overlap on their common faces; a connected component of the overlap
+//! (faces joined across edges interior to both charts) has one transition map
+//! φ = T_b(f)·T_a(f)⁻¹ (chart a → chart b), the same for every face f of the component: a
+//! product of deck transformations, so a rigid motion of the plane (a translation on a torus).
+//! atlas/atlas_verification.h checks all of this against the coordinates themselves.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "atlas/cut_graph.h"
+#include "atlas/intrinsic_triangulation.h"
+#include "atlas/planar_layout.h"
+
+namespace msp {
+
+struct AffineAtlasOptions {
+  //! The vertex whose star no chart covers (the cone of a one-singularity metric); −1: none.
+  int singular_vertex = -1;
+  //! Growing a chart, a face reached again with coordinates differing by more than this
+  //! (relative to the layout diameter) marks a non-simply-connected chart, which is split.
+  //! Far above the layout error (~1e-12), far below any deck translation.
+  double split_tolerance = 1e-6;
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+enum class ChartKind {
+  central,  //!< the fundamental domain
+  chain,    //!< stars of the inner vertices of a cut-graph chain (or part of one)
+  node,     //!< star of one cut-graph vertex of cut degree ≠ 2
+};
+
+enum class TransitionKind {
+  identity,     //!< the two charts agree there (e.g. the central chart on its own side of a cut)
+  translation,  //!< linear part the identity (to 1e-9)
+  rigid,        //!< linear part a rotation (to 1e-9)
+  affine,       //!< anything else (never for a flat metric; reported, not hidden)
+};
+
+struct AtlasChart {
+  ChartKind kind = ChartKind::central;
+  std::vector<int> centre_vertices;  //!< chain / node charts: the vertices whose stars it is
+  int loop = -1;                     //!< chain charts: CutGraph::loop_of_edge of its edges
+  std::vector<int> faces;            //!< in the order they were reached (first: the anchor face)
+  std::vector<Eigen::Matrix3d> face_motion;  //!< per chart face: T(f), layout → chart
+  //! Per chart face: corner coordinates, corner c at tail of the c-th halfedge of the face
+  //! starting from IntrinsicTriangulation::face_halfedge(f).
+  std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
+  //! Per chart face, per corner halfedge slot: whether the edge of that halfedge is interior to
+  //! the chart (both faces in it, coordinates glued across it).
+  std::vector<std::array<char, 3>> interior_edge;
+  double diameter = 0;  //!< bounding-box diagonal of corner_uv
+};
+
+struct AtlasTransition {
+  int chart_a = -1, chart_b = -1;  //!< chart_a < chart_b; matrix maps chart_a → chart_b coordinates
+  std::vector<int> faces;          //!< the overlap component
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  //!< homogeneous [A b; 0 0 1]
+  TransitionKind kind = TransitionKind::identity;
+};
+
+struct AffineAtlasStats {
+  int chains = 0, split_chains = 0, nodes = 0, excluded_faces = 0;
+  double seconds = 0;
+};
+
+struct AffineAtlas {
+  std::vector<AtlasChart> charts;  //!< [0] is the central chart
+  std::vector<AtlasTransition> transitions;
+  int singular_vertex = -1;
+  std::vector<char> excluded_face;  //!< per face: in the singular vertex's star
+  double layout_diameter = 0;
+  AffineAtlasStats stats;
+
+  // ---- lookup ----
+  //! Charts containing face f, ascending (empty for an excluded face).
+  std::vector<int> charts_of_face(int face) const;
+  //! Local index of face in chart, −1 if not in it.
+  int local_face(int chart, int face) const;
+  //! Coordinates in chart of the point with barycentric coordinates (b0, b1, b2) in face (corner
+  //! order as in AtlasChart::corner_uv). \throw InvalidInput if the face is not in the chart.
+  Eigen::Vector2d coordinates(int chart, int face, const Eigen::Vector3d& barycentric) const;
+  //! Index into transitions of the overlap component of charts a, b (either order) containing
+  //! face; −1 if the face is not in both. Same chart: −1.
+  int transition_index(int chart_a, int chart_b, int face) const;
+  //! The map from chart_from's coordinates to chart_to's near face (identity if equal).
+  //! \throw InvalidInput if the face is not in both charts.
+  Eigen::Matrix3d transition(int chart_from, int chart_to, int face) const;
+
+  //! Per face: (chart, local index) pairs, ascending chart.
+  std::vector<std::vector<std::array<int, 2>>> face_charts;
+  //! Per face: indices into transitions of the overlap components containing it.
+  std::vector<std::vector<int>> face_transitions;
+};
+
+//! \pre layout = layout_cut_disk(tri, cut.is_cut_edge) and cut = compute_cut_graph(tri).
+//! \throw InvalidInput on size mismatches or invalid options.
+AffineAtlas build_affine_atlas(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
+                               const AffineAtlasOptions& options = {});
+
+//! Rigid motion [R b; 0 1] inverted exactly as [Rᵀ −Rᵀb; 0 1] (also correct for any affine map
+//! with orthogonal linear part; use Eigen's inverse for general ones).
+Eigen::Matrix3d rigid_inverse(const Eigen::Matrix3d& m);
+
+//! identity / translation / rigid / affine by the linear part, with tolerance tol (absolute,
+//! on matrix entries) and the translation relative to scale.
+TransitionKind classify_transition(const Eigen::Matrix3d& m, double scale, double tol = 1e-9);
+
+const char* to_string(ChartKind kind);
+const char* to_string(TransitionKind kind);
+
+}  // namespace msp

@@ -1,0 +1,170 @@
+// msp_bench_atlas: times the affine-atlas pipeline (atlas/flat_atlas.h) stage by stage on
+// generated meshes (and the shared skull mesh when present): the flat metric, then the cut
+// graph, the layout (gluing and polish separately), the deck transformations, the charts and the
+// verification. The reference is the flow's own time in the same run: issue 4's target is
+// "cut graph + layout + atlas + verification under 1 s for 100k faces, well below the flow".
+// The accuracy columns (ok, layout edge error, transition residual) are there so that a fast but
+// wrong result cannot look good. Prints a markdown table. Not a test: run it by hand.
+//
+//   msp_bench_atlas [--repeat N] [--case SUBSTRING] [--skull PATH] [--large]
+//
+// Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
+// the child) is the peak of that case alone.
+#include "atlas/flat_atlas.h"
+#include "atlas_test_meshes.h"
+#include "io/read_mesh.h"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+double median(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+struct Case {
+  std::string name;
+  std::function<msp::TriangleMesh()> build;  // not timed
+};
+
+double peak_rss_mib() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+// Runs one case `repeat` times and prints its table row; called in a child process.
+int run_case(const Case& c, int repeat) {
+  msp::TriangleMesh mesh;
+  try {
+    mesh = c.build();
+  } catch (const std::exception& e) {
+    std::printf("| %s | skipped: %s |\n", c.name.c_str(), e.what());
+    return 0;
+  }
+  std::vector<double> flow, cut, layout, glue, polish, deck, charts, verify, total, ratio;
+  msp::FlatAtlasResult last;
+  for (int r = 0; r < repeat; ++r) {
+    msp::FlatAtlasResult R = msp::compute_flat_atlas(mesh);
+    const msp::FlatAtlasTimings& t = R.timings;
+    flow.push_back(t.metric);
+    cut.push_back(t.cut);
+    layout.push_back(t.layout);
+    glue.push_back(R.layout.timings.glue);
+    polish.push_back(R.layout.timings.polish);
+    deck.push_back(t.deck);
+    charts.push_back(t.charts);
+    verify.push_back(t.verify);
+    total.push_back(t.atlas_total);
+    ratio.push_back(t.metric > 0 ? t.atlas_total / t.metric : 0.0);
+    last = std::move(R);
+    if (!last.metric.converged) break;  // nothing after the metric ran: no point in repeating
+  }
+  const msp::PlanarLayout& L = last.layout;
+  const std::string ok = last.ok ? "yes" : "no: " + last.message;
+  std::printf("| %s | %d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1e → %.1e "
+              "(%s, %d) | %.1e | %.0f |\n",
+              c.name.c_str(), static_cast<int>(mesh.triangles.size()), ok.c_str(), median(flow), median(cut),
+              median(layout), median(glue), median(polish), median(deck), median(charts), median(verify),
+              median(total), median(ratio), L.glue_max_relative_edge_error, L.max_relative_edge_error,
+              L.polish_accepted ? "kept" : (L.polish_run ? "dropped" : "not run"), L.polish_iterations,
+              last.verification.max_transition_residual, peak_rss_mib());
+  std::fflush(stdout);
+  return last.ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 3;
+  bool large = false;
+  std::string filter, skull = MSP_BENCH_SKULL;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--large") {
+      large = true;
+    } else if (a == "--case" && i + 1 < argc) {
+      filter = argv[++i];
+    } else if (a == "--skull" && i + 1 < argc) {
+      skull = argv[++i];
+    } else {
+      std::fprintf(stderr,
+                   "usage: %s [--repeat N] [--case SUBSTRING] [--skull PATH] [--large]\n"
+                   "  --repeat N   runs per case (default 3); times are medians\n"
+                   "  --case S     only cases whose name contains S\n"
+                   "  --skull P    the skull mesh (default %s)\n"
+                   "  --large      add a 1M-face torus\n",
+                   argv[0], MSP_BENCH_SKULL);
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
+  }
+  std::vector<Case> cases;
+  // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split 32 x 32: 102400 faces; the
+  // flat metric puts one cone of angle 6π at one vertex.
+  cases.push_back({"genus-2 plate, one cone",
+                   [] { return msp::test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32); }});
+  const bool have_skull = std::filesystem::exists(skull);
+  if (have_skull) cases.push_back({"skull.obj, one cone", [skull] { return msp::read_mesh(skull).mesh; }});
+  std::vector<std::array<int, 2>> tori{{316, 158}};
+  if (large) tori.push_back({1000, 500});
+  for (const auto& nm : tori) {
+    const int n = nm[0], m = nm[1];
+    cases.push_back({"torus " + std::to_string(n) + "x" + std::to_string(m) + ", flat",
+                     [n, m] { return msp::test::torus_mesh(3.0, 1.0, n, m); }});
+  }
+
+  std::printf("compute_flat_atlas with default options; times in s, median of %d; atlas = cut + layout + deck + "
+              "charts + verify; atlas/flow = the ratio per run (median), the flow measured in the same run; edge "
+              "error = max relative edge error of the layout, glued → returned (polish kept / dropped / not run, "
+              "iterations); transition = max transition residual of the verification; RSS = peak of the case's "
+              "process.\n\n",
+              repeat);
+  if (!have_skull && (filter.empty() || std::string("skull.obj, one cone").find(filter) != std::string::npos))
+    std::printf("(skull.obj row skipped: %s not found)\n\n", skull.c_str());
+  std::printf("| case | faces | ok | flow | cut | layout | glue | polish | deck | charts | verify | atlas | "
+              "atlas/flow | edge error | transition | peak RSS MiB |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  int failures = 0;
+  for (const Case& c : cases) {
+    if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
+    const pid_t pid = fork();
+    if (pid < 0) {
+      std::perror("fork");
+      return 2;
+    }
+    if (pid == 0) {
+      int rc = 3;
+      try {
+        rc = run_case(c, repeat);
+      } catch (const std::exception& e) {
+        std::printf("| %s | failed: %s |\n", c.name.c_str(), e.what());
+      }
+      std::fflush(stdout);
+      std::fflush(stderr);
+      _exit(rc);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status)) std::printf("| %s | failed: signal %d |\n", c.name.c_str(), WTERMSIG(status));
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
+  }
+  return failures == 0 ? 0 : 1;
+}
