@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's pictures in data/pictures/ from the bundled and shared meshes:
+# Regenerates the README's pictures in data/pictures/ from the bundled meshes (data/):
 # glTF checkerboards of the one-singularity atlas rendered with f3d (headless, under xvfb), and
 # SVG fundamental domains with their neighbouring copies, rasterised with rsvg-convert.
 # Needs: a built build/apps/msp, and Debian's f3d, xvfb and librsvg2-bin (not test dependencies).
@@ -7,7 +7,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 msp=build/apps/msp
 out=data/pictures
-shared=../shared/data/meshes
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out"
@@ -20,9 +19,8 @@ render() {  # glb png [extra f3d options...]
 
 $msp atlas data/skull_low_resolution.obj -q -o "$tmp/skull.glb" --checker 60
 render "$tmp/skull.glb" "$out/atlas-skull-genus2.png"
-$msp atlas "$shared/3holes.off" -q -o "$tmp/3holes.glb" --picture "$tmp/3holes.svg" --checker 60
-render "$tmp/3holes.glb" "$out/atlas-3holes-genus3.png"
-rsvg-convert -w 700 "$tmp/3holes.svg" -o "$out/domain-3holes-genus3.png"
+$msp atlas data/skull_low_resolution.obj -q --picture "$tmp/skull.svg"
+rsvg-convert -w 700 "$tmp/skull.svg" -o "$out/domain-skull-genus2.png"
 $msp atlas data/eight.off -q -o "$tmp/eight.glb" --picture "$tmp/eight.svg"
 render "$tmp/eight.glb" "$out/atlas-eight-genus2.png"
 rsvg-convert -w 700 "$tmp/eight.svg" -o "$out/domain-eight-genus2.png"
