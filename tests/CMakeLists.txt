@@ -11,7 +11,9 @@ target_include_directories(msp_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(msp_test_support PUBLIC msp_io GTest::gtest msp_options)
 target_compile_definitions(msp_test_support PUBLIC
   MSP_DATA_DIR="${MSP_DATA_DIR}" MSP_SHARED_MESH_DIR="${MSP_SHARED_MESH_DIR}"
-  MSP_BINARY="$<TARGET_FILE:msp>")
+  MSP_BINARY="$<TARGET_FILE:msp>"
+  MSP_NODE_EXECUTABLE="${MSP_NODE_EXECUTABLE}" MSP_GLTF_VALIDATOR_DIR="${MSP_GLTF_VALIDATOR_DIR}"
+  MSP_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/validate-gltf.js")
 
 # msp_add_test(NAME source... [LIBS lib...])
 function(msp_add_test name)
@@ -32,9 +34,6 @@ msp_add_test(toolchain_test toolchain_test.cpp LIBS msp_atlas msp_spline)
 msp_add_test(svg_picture_test svg_picture_test.cpp)
 # Reads its output back with tinygltf and stb, and runs the Khronos glTF-Validator on it.
 msp_add_test(gltf_writer_test gltf_writer_test.cpp LIBS TinyGLTF::TinyGLTF Stb::Stb)
-target_compile_definitions(gltf_writer_test PRIVATE
-  MSP_NODE_EXECUTABLE="${MSP_NODE_EXECUTABLE}" MSP_GLTF_VALIDATOR_DIR="${MSP_GLTF_VALIDATOR_DIR}"
-  MSP_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/validate-gltf.js")
 
 # Tests of atlas/ (the Ricci flow and what follows) register themselves here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/atlas_tests.cmake OPTIONAL)

@@ -4,8 +4,6 @@
 // a non-zero exit code and no output written.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,23 +17,6 @@ namespace msp {
 namespace {
 
 namespace fs = std::filesystem;
-
-void expect_valid_gltf(const fs::path& file) {
-  const fs::path node = MSP_NODE_EXECUTABLE, validator = MSP_GLTF_VALIDATOR_DIR;
-  ASSERT_TRUE(fs::exists(node)) << "node not found; CI installs it";
-  ASSERT_TRUE(fs::exists(validator / "node_modules" / "gltf-validator" / "package.json"))
-      << "the glTF-Validator is not installed in '" << validator.string() << "' (scripts/install-gltf-validator.sh)";
-  const std::string command = "'" + node.string() + "' '" + MSP_VALIDATE_GLTF_SCRIPT + "' --validator-dir '" +
-                              validator.string() + "' '" + file.string() + "' 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) output += buf;
-  const int status = pclose(pipe);
-  std::cout << output;
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
-}
 
 TEST(AtlasCommand, GenusTwoReportGltfAndPicture) {
   test::ScratchDir dir;
@@ -74,7 +55,7 @@ TEST(AtlasCommand, GenusTwoReportGltfAndPicture) {
   EXPECT_LT(j["relation_residual"].get<double>(), 1e-8);
   for (const auto& t : j["transitions"]) EXPECT_NE(t["kind"], "affine");
   EXPECT_GT(fs::file_size(glb), 1000u);
-  expect_valid_gltf(glb);
+  test::expect_valid_gltf({glb});
   std::ifstream in(svg);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("<svg"), std::string::npos);
@@ -92,7 +73,7 @@ TEST(AtlasCommand, TorusTransitionsAreTranslations) {
   EXPECT_TRUE(j["singular_vertex"].is_null());
   EXPECT_EQ(j["cut_loops"].size(), 2u);
   for (const auto& d : j["deck_transformations"]) EXPECT_TRUE(d["is_translation"].get<bool>());
-  expect_valid_gltf(gltf);
+  test::expect_valid_gltf({gltf});
 }
 
 TEST(AtlasCommand, BadInputIsAClearErrorAndWritesNothing) {

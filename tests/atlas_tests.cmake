@@ -21,7 +21,4 @@ msp_add_test(affine_atlas_test affine_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(flat_atlas_test flat_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(atlas_command_test atlas_command_test.cpp)
 add_dependencies(atlas_command_test msp)
-target_compile_definitions(atlas_command_test PRIVATE
-  MSP_NODE_EXECUTABLE="${MSP_NODE_EXECUTABLE}" MSP_GLTF_VALIDATOR_DIR="${MSP_GLTF_VALIDATOR_DIR}"
-  MSP_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/validate-gltf.js")
 msp_add_test(canonical_generators_test canonical_generators_test.cpp LIBS msp_atlas)

@@ -211,31 +211,6 @@ TEST(GltfWriter, FlatDiskGetsUpNormalsAndNoNormalsWhenAsked) {
   EXPECT_EQ(flat.meshes.at(0).primitives.at(0).attributes.count("NORMAL"), 0u);
 }
 
-//! Runs scripts/validate-gltf.js --strict on the files; fails (never skips) when node or the
-//! validator is missing, since CI installs both (scripts/install-gltf-validator.sh).
-void expect_valid_gltf(const std::vector<std::filesystem::path>& files) {
-  const std::filesystem::path node = MSP_NODE_EXECUTABLE, validator = MSP_GLTF_VALIDATOR_DIR;
-  ASSERT_TRUE(std::filesystem::exists(node))
-      << "node was not found at configure time (MSP_NODE_EXECUTABLE='" << node.string()
-      << "'): install Node.js and re-run cmake";
-  ASSERT_TRUE(std::filesystem::exists(validator / "node_modules" / "gltf-validator" / "package.json"))
-      << "the glTF-Validator is not installed in MSP_GLTF_VALIDATOR_DIR='" << validator.string()
-      << "': run scripts/install-gltf-validator.sh and pass the directory it prints to cmake";
-  std::string command = "'" + node.string() + "' '" + MSP_VALIDATE_GLTF_SCRIPT + "' --strict --validator-dir '" +
-                        validator.string() + "'";
-  for (const auto& f : files) command += " '" + f.string() + "'";
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pclose(pipe);
-  std::cout << output;  // the validator's report, errors and warnings included, in the test log
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "validate-gltf.js failed:\n" << output;
-  for (const auto& f : files)
-    EXPECT_NE(output.find(f.string() + ": numErrors 0, numWarnings 0,"), std::string::npos) << f;
-}
-
 TEST(GltfWriter, KhronosValidatorReportsNoErrorsOrWarnings) {
   test::ScratchDir dir;
   const GltfScene scene = make_scene();
@@ -249,7 +224,7 @@ TEST(GltfWriter, KhronosValidatorReportsNoErrorsOrWarnings) {
   GltfScene lines_only;
   lines_only.lines = scene.lines;
   write_gltf(dir / "lines.glb", lines_only);
-  expect_valid_gltf({dir / "torus.glb", dir / "torus.gltf", dir / "disk.gltf", dir / "lines.glb"});
+  test::expect_valid_gltf({dir / "torus.glb", dir / "torus.gltf", dir / "disk.gltf", dir / "lines.glb"});
 }
 
 //! write_gltf must throw E with `needle` in the message and leave the directory empty.

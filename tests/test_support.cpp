@@ -1,5 +1,7 @@
 #include "tests/test_support.h"
 
+#include <gtest/gtest.h>
+
 #include <unistd.h>
 #include <sys/wait.h>
 
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <random>
 #include <set>
@@ -357,5 +360,29 @@ nlohmann::json load_json(const std::filesystem::path& path) {
 
 std::string data_path(const std::string& name) { return std::string(MSP_DATA_DIR) + "/" + name; }
 std::filesystem::path shared_mesh_dir() { return MSP_SHARED_MESH_DIR; }
+
+void expect_valid_gltf(const std::vector<std::filesystem::path>& files) {
+  const std::filesystem::path node = MSP_NODE_EXECUTABLE, validator = MSP_GLTF_VALIDATOR_DIR;
+  ASSERT_TRUE(std::filesystem::exists(node))
+      << "node was not found at configure time (MSP_NODE_EXECUTABLE='" << node.string()
+      << "'): install Node.js and re-run cmake";
+  ASSERT_TRUE(std::filesystem::exists(validator / "node_modules" / "gltf-validator" / "package.json"))
+      << "the glTF-Validator is not installed in MSP_GLTF_VALIDATOR_DIR='" << validator.string()
+      << "': run scripts/install-gltf-validator.sh and pass the directory it prints to cmake";
+  std::string command = "'" + node.string() + "' '" + MSP_VALIDATE_GLTF_SCRIPT + "' --strict --validator-dir '" +
+                        validator.string() + "'";
+  for (const auto& f : files) command += " '" + f.string() + "'";
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  std::cout << output;  // the validator's report, errors and warnings included, in the test log
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "validate-gltf.js failed:\n" << output;
+  for (const auto& f : files)
+    EXPECT_NE(output.find(f.string() + ": numErrors 0, numWarnings 0,"), std::string::npos) << f;
+}
+
 
 }  // namespace msp::test

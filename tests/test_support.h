@@ -72,6 +72,11 @@ CommandResult run_msp(const std::string& args);
 //! Parse a JSON file (a report or metric file written by msp).
 nlohmann::json load_json(const std::filesystem::path& path);
 
+//! Runs scripts/validate-gltf.js --strict (the Khronos glTF-Validator) on the files and expects
+//! 0 errors and 0 warnings in each; fails (never skips) when node or the validator is missing,
+//! since CI installs both (scripts/install-gltf-validator.sh).
+void expect_valid_gltf(const std::vector<std::filesystem::path>& files);
+
 std::string data_path(const std::string& name);         //!< file in data/
 std::filesystem::path shared_mesh_dir();                //!< ../shared/data/meshes (may not exist)
 
