@@ -10,10 +10,6 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-Eigen::Vector2d apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
-  return m.topLeftCorner<2, 2>() * p + m.topRightCorner<2, 1>();
-}
-
 //! Deck group elements given by words of length 1..depth in the applicable generators and their
 //! inverses, without repeats (and without the identity).
 std::vector<Eigen::Matrix3d> group_words(const DeckTransformations& deck, int depth, double scale) {
@@ -141,7 +137,7 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     if (filled_tiles) {
       SvgTriangleLayer copy = domain;
-      for (Eigen::Vector2d& p : copy.points) p = apply(tiles[i], p);
+      for (Eigen::Vector2d& p : copy.points) p = apply_motion(tiles[i], p);
       copy.fill = 0.55 * Eigen::Vector3d(1, 1, 1) + 0.45 * palette(static_cast<int>(i));
       copy.fill_opacity = 0.55;
       pic.triangle_layers.push_back(std::move(copy));
@@ -158,7 +154,7 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
       pic.polylines.push_back(p);
       for (const Eigen::Matrix3d& m : tiles) {
         SvgPolyline q = p;
-        for (Eigen::Vector2d& x : q.points) x = apply(m, x);
+        for (Eigen::Vector2d& x : q.points) x = apply_motion(m, x);
         q.width = 1.0;
         q.opacity = 0.6;
         pic.polylines.push_back(std::move(q));

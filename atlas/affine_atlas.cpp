@@ -17,16 +17,6 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-//! The three halfedges of face f, starting at face_halfedge(f).
-std::array<int, 3> face_sides(const IntrinsicTriangulation& tri, int f) {
-  const int h = tri.face_halfedge(f);
-  return {h, tri.next(h), tri.next(tri.next(h))};
-}
-
-Eigen::Vector2d apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
-  return m.topLeftCorner<2, 2>() * p + m.topRightCorner<2, 1>();
-}
-
 //! Everything the chart construction needs about the triangulation, computed once.
 struct AtlasContext {
   const IntrinsicTriangulation& tri;
@@ -89,9 +79,9 @@ AtlasContext make_context(const IntrinsicTriangulation& tri, const CutGraph& cut
 }
 
 void set_corners(const AtlasContext& c, AtlasChart& chart, int f, const Eigen::Matrix3d& motion) {
-  const std::array<int, 3> hs = face_sides(c.tri, f);
+  const std::array<int, 3> hs = c.tri.face_halfedges(f);
   std::array<Eigen::Vector2d, 3> uv;
-  for (int k = 0; k < 3; ++k) uv[at(k)] = apply(motion, c.layout.corner_uv[at(hs[at(k)])]);
+  for (int k = 0; k < 3; ++k) uv[at(k)] = apply_motion(motion, c.layout.corner_uv[at(hs[at(k)])]);
   chart.faces.push_back(f);
   chart.face_motion.push_back(motion);
   chart.corner_uv.push_back(uv);
@@ -117,7 +107,7 @@ AtlasChart central_chart(const AtlasContext& c) {
   std::vector<int> local(at(c.tri.n_faces()), -1);
   for (std::size_t i = 0; i < chart.faces.size(); ++i) local[at(chart.faces[i])] = static_cast<int>(i);
   for (std::size_t i = 0; i < chart.faces.size(); ++i) {
-    const std::array<int, 3> hs = face_sides(c.tri, chart.faces[i]);
+    const std::array<int, 3> hs = c.tri.face_halfedges(chart.faces[i]);
     for (int k = 0; k < 3; ++k) {
       const int t = c.tri.twin(hs[at(k)]);
       chart.interior_edge[i][at(k)] = t >= 0 && !c.is_cut(c.tri.edge(t)) && local[at(c.tri.face(t))] >= 0;
@@ -157,7 +147,7 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
     const int f = queue.front();
     queue.pop_front();
     const int i = c.region_slot[at(f)];
-    const std::array<int, 3> hs = face_sides(tri, f);
+    const std::array<int, 3> hs = tri.face_halfedges(f);
     for (int k = 0; k < 3; ++k) {
       const int h = hs[at(k)];
       if (!interior(h)) continue;
@@ -173,7 +163,7 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
       } else {  // reached before: its coordinates of the shared edge must agree
         const Eigen::Matrix3d& reached = chart.face_motion[at(c.region_slot[at(g)])];
         for (int corner : {t, tri.next(t)})
-          if ((apply(reached, c.layout.corner_uv[at(corner)]) - apply(motion, c.layout.corner_uv[at(corner)])).norm() >
+          if ((apply_motion(reached, c.layout.corner_uv[at(corner)]) - apply_motion(motion, c.layout.corner_uv[at(corner)])).norm() >
               tol)
             simply_connected = false;
       }
@@ -307,7 +297,7 @@ void build_transitions(const IntrinsicTriangulation& tri, AffineAtlas& atlas) {
         queue.pop_front();
         t.faces.push_back(f);
         const int ia = atlas.local_face(a, f), ib = atlas.local_face(b, f);
-        const std::array<int, 3> hs = face_sides(tri, f);
+        const std::array<int, 3> hs = tri.face_halfedges(f);
         for (int k = 0; k < 3; ++k) {
           if (!ca.interior_edge[at(ia)][at(k)] || !cb.interior_edge[at(ib)][at(k)]) continue;
           const int g = tri.face(tri.twin(hs[at(k)]));
@@ -334,14 +324,6 @@ bool AffineAtlasOptions::is_valid(std::string* why) const {
     return false;
   }
   return true;
-}
-
-Eigen::Matrix3d rigid_inverse(const Eigen::Matrix3d& m) {
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix2d rt = m.topLeftCorner<2, 2>().transpose();
-  r.topLeftCorner<2, 2>() = rt;
-  r.topRightCorner<2, 1>() = -rt * m.topRightCorner<2, 1>();
-  return r;
 }
 
 TransitionKind classify_transition(const Eigen::Matrix3d& m, double scale, double tol) {

@@ -35,6 +35,7 @@
 #include "atlas/cut_graph.h"
 #include "atlas/intrinsic_triangulation.h"
 #include "atlas/planar_layout.h"
+#include "atlas/rigid_motion.h"
 
 namespace msp {
 
@@ -121,10 +122,6 @@ struct AffineAtlas {
 //! \throw InvalidInput on size mismatches or invalid options.
 AffineAtlas build_affine_atlas(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
                                const AffineAtlasOptions& options = {});
-
-//! Rigid motion [R b; 0 1] inverted exactly as [Rᵀ −Rᵀb; 0 1] (also correct for any affine map
-//! with orthogonal linear part; use Eigen's inverse for general ones).
-Eigen::Matrix3d rigid_inverse(const Eigen::Matrix3d& m);
 
 //! identity / translation / rigid / affine by the linear part, with tolerance tol (absolute,
 //! on matrix entries) and the translation relative to scale.

@@ -16,15 +16,6 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-Eigen::Vector2d apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
-  return m.topLeftCorner<2, 2>() * p + m.topRightCorner<2, 1>();
-}
-
-std::array<int, 3> face_sides(const IntrinsicTriangulation& tri, int f) {
-  const int h = tri.face_halfedge(f);
-  return {h, tri.next(h), tri.next(tri.next(h))};
-}
-
 int rank(TransitionKind k) { return static_cast<int>(k); }
 
 TransitionCheck check_transition(const AffineAtlas& atlas, int index) {
@@ -45,8 +36,8 @@ TransitionCheck check_transition(const AffineAtlas& atlas, int index) {
   c.fitted = fit_affine_map(p, q);
   const double diam = std::max({ca.diameter, cb.diameter, 1e-300});
   for (std::size_t i = 0; i < p.size(); ++i) {
-    c.fit_residual = std::max(c.fit_residual, (apply(c.fitted, p[i]) - q[i]).norm() / diam);
-    c.matrix_residual = std::max(c.matrix_residual, (apply(t.matrix, p[i]) - q[i]).norm() / diam);
+    c.fit_residual = std::max(c.fit_residual, (apply_motion(c.fitted, p[i]) - q[i]).norm() / diam);
+    c.matrix_residual = std::max(c.matrix_residual, (apply_motion(t.matrix, p[i]) - q[i]).norm() / diam);
   }
   const Eigen::Matrix2d l = c.fitted.topLeftCorner<2, 2>();
   c.orthogonality_residual = (l.transpose() * l - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
@@ -58,12 +49,12 @@ double chart_seam(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, i
   const AtlasChart& chart = atlas.charts[at(chart_index)];
   double seam = 0;
   for (std::size_t i = 0; i < chart.faces.size(); ++i) {
-    const std::array<int, 3> hs = face_sides(tri, chart.faces[i]);
+    const std::array<int, 3> hs = tri.face_halfedges(chart.faces[i]);
     for (int k = 0; k < 3; ++k) {
       if (!chart.interior_edge[i][at(k)]) continue;
       const int t = tri.twin(hs[at(k)]), g = tri.face(t);
       const int j = atlas.local_face(chart_index, g);
-      const std::array<int, 3> gs = face_sides(tri, g);
+      const std::array<int, 3> gs = tri.face_halfedges(g);
       const int kt = static_cast<int>(std::find(gs.begin(), gs.end(), t) - gs.begin());
       // tail(h) = head(t) = tail(next t); head(h) = tail(t).
       const Eigen::Vector2d& tail_f = chart.corner_uv[i][at(k)];
@@ -85,7 +76,7 @@ void check_cover(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, At
     const int f = tri.face(h);
     const int i = atlas.local_face(chart, f);
     if (i < 0) return false;
-    const std::array<int, 3> hs = face_sides(tri, f);
+    const std::array<int, 3> hs = tri.face_halfedges(f);
     const int k = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
     return atlas.charts[at(chart)].interior_edge[at(i)][at(k)] != 0;
   };
@@ -186,7 +177,7 @@ AtlasVerification verify_affine_atlas(const IntrinsicTriangulation& tri, const A
           const Eigen::Matrix3d lhs = fitted(b, c, f) * fitted(a, b, f), rhs = fitted(a, c, f);
           const double diam = std::max(atlas.charts[at(a)].diameter, 1e-300);
           for (const Eigen::Vector2d& p : atlas.charts[at(a)].corner_uv[at(fc[i][1])])
-            v.max_cocycle_residual = std::max(v.max_cocycle_residual, (apply(lhs, p) - apply(rhs, p)).norm() / diam);
+            v.max_cocycle_residual = std::max(v.max_cocycle_residual, (apply_motion(lhs, p) - apply_motion(rhs, p)).norm() / diam);
         }
   }
   double smallest_chart = atlas.layout_diameter;

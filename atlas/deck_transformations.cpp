@@ -1,5 +1,7 @@
 #include "atlas/deck_transformations.h"
 
+#include "atlas/rigid_motion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,19 +14,6 @@ namespace {
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 double angle_of(const Eigen::Matrix3d& m) { return std::atan2(m(1, 0), m(0, 0)); }
-
-Eigen::Vector2d apply(const Eigen::Matrix3d& m, const Eigen::Vector2d& p) {
-  return m.topLeftCorner<2, 2>() * p + m.topRightCorner<2, 1>();
-}
-
-//! Rigid inverse [Rᵀ −Rᵀb].
-Eigen::Matrix3d rigid_inverse(const Eigen::Matrix3d& m) {
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix2d rt = m.topLeftCorner<2, 2>().transpose();
-  r.topLeftCorner<2, 2>() = rt;
-  r.topRightCorner<2, 1>() = -rt * m.topRightCorner<2, 1>();
-  return r;
-}
 
 //! Left copy (face(h)) and right copy (face(twin h)) of the endpoints of interior halfedge h.
 void add_pairs(const IntrinsicTriangulation& tri, const PlanarLayout& layout, int h, std::vector<Eigen::Vector2d>& p,
@@ -39,7 +28,7 @@ void add_pairs(const IntrinsicTriangulation& tri, const PlanarLayout& layout, in
 double max_misfit(const Eigen::Matrix3d& m, const std::vector<Eigen::Vector2d>& p,
                   const std::vector<Eigen::Vector2d>& q) {
   double worst = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, (apply(m, p[i]) - q[i]).norm());
+  for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, (apply_motion(m, p[i]) - q[i]).norm());
   return worst;
 }
 
@@ -196,7 +185,7 @@ DeckTransformations compute_deck_transformations(const IntrinsicTriangulation& t
   }
   if (layout.copy_uv.empty()) lo = hi = Eigen::Vector2d::Zero();
   for (const Eigen::Vector2d& corner : {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())})
-    out.relation_residual = std::max(out.relation_residual, (apply(product, corner) - corner).norm() / diam);
+    out.relation_residual = std::max(out.relation_residual, (apply_motion(product, corner) - corner).norm() / diam);
   return out;
 }
 

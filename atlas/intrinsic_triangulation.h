@@ -12,6 +12,7 @@
 #include "io/triangle_mesh.h"
 
 #include <cstddef>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,11 @@ class IntrinsicTriangulation {
   int edge(int h) const { return edge_[h]; }
   int edge_halfedge(int e) const { return edge_half_[e]; }    //!< an interior side if there is one
   int face_halfedge(int f) const { return face_half_[f]; }
+  //! The three halfedges of face f, from face_halfedge(f) on.
+  std::array<int, 3> face_halfedges(int f) const {
+    const int h = face_half_[f];
+    return {h, next_[h], next_[next_[h]]};
+  }
   int vertex_halfedge(int v) const { return vertex_half_[v]; }  //!< outgoing
   bool is_boundary_edge(int e) const { return twin_[edge_half_[e]] < 0; }
   bool is_boundary_vertex(int v) const { return boundary_vertex_[v] != 0; }
