@@ -14,6 +14,7 @@
 #include "apps/load_mesh.h"
 #include "atlas/flat_atlas.h"
 #include "io/atomic_file.h"
+#include "io/cut_file.h"
 #include "io/errors.h"
 #include "io/progress.h"
 
@@ -22,7 +23,7 @@ namespace msp::cli {
 namespace {
 
 struct AtlasCommandOptions {
-  std::string mesh, json, output, picture;
+  std::string mesh, json, output, picture, cut;
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
   bool repair = false, quiet = false;
@@ -139,6 +140,11 @@ int run_atlas(const AtlasCommandOptions& o) {
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
   ao.metric = to_flat_metric_options(o.flow, &progress);
+  if (!o.cut.empty()) {
+    CutFile cut = read_cut_file(o.cut);
+    ao.cut_loops = std::move(cut.loops);
+    ao.cut_kinds = std::move(cut.kinds);
+  }
   const FlatAtlasResult r = compute_flat_atlas(mesh, ao);
 
   std::printf("%s: genus %d, %d boundary loop%s: %s\n", o.mesh.c_str(), r.metric.genus, r.metric.boundary_loops,
@@ -178,6 +184,8 @@ Command add_atlas_command(CLI::App& app) {
                                               "affine atlas with explicit, verified transition maps");
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
   add_flow_options(sub, o->flow);
+  sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or an msp atlas report's "
+                                   "cut_loops (JSON)");
   sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)");
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies");
   sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")

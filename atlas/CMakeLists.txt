@@ -5,6 +5,7 @@ add_library(msp_atlas
   atlas_verification.cpp
   flat_atlas.cpp
   canonical_generators.cpp
+  user_cut_graph.cpp
   deck_transformations.cpp
   circle_domain.cpp
   fundamental_polygon.cpp
@@ -24,7 +25,9 @@ add_library(msp_atlas
   uniform_flat_metric.cpp
   vertex_scaling_energy.cpp
   unified_metric.cpp
-  circle_packing_flow.cpp)
+  circle_packing_flow.cpp
+  hyperbolic_triangle.cpp
+  hyperbolic_metric.cpp)
 add_library(msp::atlas ALIAS msp_atlas)
 set_target_properties(msp_atlas PROPERTIES EXPORT_NAME atlas)
 target_link_libraries(msp_atlas PUBLIC msp_io Eigen3::Eigen CHOLMOD::CHOLMOD PRIVATE $<BUILD_INTERFACE:msp_options>)

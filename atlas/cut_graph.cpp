@@ -268,23 +268,7 @@ CutGraph compute_cut_graph(const IntrinsicTriangulation& tri, const CutGraphOpti
   for (int e : handle_edges) add_loop(e, CutLoopKind::handle);
   for (int e : boundary_edges) add_loop(e, CutLoopKind::boundary);
 
-  cut.is_cut_edge.assign(at(ne), 0);
-  cut.loop_of_edge.assign(at(ne), -1);
-  cut.loop_count_of_edge.assign(at(ne), 0);
-  {
-    std::vector<int> last(at(ne), -1);  // last loop counted on each edge
-    for (int k = 0; k < static_cast<int>(cut.loops.size()); ++k)
-      for (int s : cut.loops[at(k)]) {
-        const int e = side_edge(tri, s);
-        if (last[at(e)] == k) continue;  // a loop may run an edge twice (shared tree path)
-        last[at(e)] = k;
-        if (cut.loop_of_edge[at(e)] < 0) cut.loop_of_edge[at(e)] = k;
-        ++cut.loop_count_of_edge[at(e)];
-        if (!tri.is_boundary_edge(e)) cut.is_cut_edge[at(e)] = 1;
-      }
-  }
-  for (int e = 0; e < ne; ++e)
-    if (cut.is_cut_edge[at(e)]) cut.total_cut_length += tri.length(e);
+  index_cut_edges(tri, cut);
   cut.seconds = seconds_since(t0);
 
   if (options.verify) {
@@ -293,6 +277,26 @@ CutGraph compute_cut_graph(const IntrinsicTriangulation& tri, const CutGraphOpti
     cut.verify_seconds = seconds_since(t1);
   }
   return cut;
+}
+
+void index_cut_edges(const IntrinsicTriangulation& tri, CutGraph& cut) {
+  const int ne = tri.n_edges();
+  cut.is_cut_edge.assign(at(ne), 0);
+  cut.loop_of_edge.assign(at(ne), -1);
+  cut.loop_count_of_edge.assign(at(ne), 0);
+  cut.total_cut_length = 0;
+  std::vector<int> last(at(ne), -1);  // last loop counted on each edge
+  for (int k = 0; k < static_cast<int>(cut.loops.size()); ++k)
+    for (int s : cut.loops[at(k)]) {
+      const int e = side_edge(tri, s);
+      if (last[at(e)] == k) continue;  // a loop may run an edge twice (shared tree path)
+      last[at(e)] = k;
+      if (cut.loop_of_edge[at(e)] < 0) cut.loop_of_edge[at(e)] = k;
+      ++cut.loop_count_of_edge[at(e)];
+      if (!tri.is_boundary_edge(e)) cut.is_cut_edge[at(e)] = 1;
+    }
+  for (int e = 0; e < ne; ++e)
+    if (cut.is_cut_edge[at(e)]) cut.total_cut_length += tri.length(e);
 }
 
 CutSurface cut_open(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge) {

@@ -97,6 +97,9 @@ struct CutGraph {
 //!        triangulation is not connected.
 CutGraph compute_cut_graph(const IntrinsicTriangulation& tri, const CutGraphOptions& options = {});
 
+//! Fills is_cut_edge, loop_of_edge, loop_count_of_edge and total_cut_length from cut.loops.
+void index_cut_edges(const IntrinsicTriangulation& tri, CutGraph& cut);
+
 //! The surface cut open along the given interior edges (boundary edges in the set are ignored):
 //! vertices duplicated by corner fans. Corner h is the corner of face(h) at tail(h).
 struct CutSurface {

@@ -1,5 +1,8 @@
 #include "atlas/flat_atlas.h"
 
+#include "atlas/user_cut_graph.h"
+#include "io/errors.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -94,7 +97,15 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
   CutGraphOptions cut_options;
   cut_options.base_vertex = singular;
   t = std::chrono::steady_clock::now();
-  r.cut = compute_cut_graph(tri, cut_options);
+  if (options.cut_loops.empty()) {
+    r.cut = compute_cut_graph(tri, cut_options);
+  } else {
+    r.cut = cut_graph_from_loops(tri, options.cut_loops, options.cut_kinds);
+    if (singular >= 0 && r.cut.base_vertex != singular)
+      throw InvalidInput("cut graph: the loops must pass through the singular vertex " + std::to_string(singular) +
+                         " (they start at " + std::to_string(r.cut.base_vertex) + ")");
+    if (!r.cut.check.ok) throw InvalidInput("cut graph: " + r.cut.check.message);
+  }
   r.base_vertex = r.cut.base_vertex;
   r.timings.cut = seconds_since(t);
   t = std::chrono::steady_clock::now();

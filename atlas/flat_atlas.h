@@ -20,6 +20,10 @@ namespace msp {
 
 struct FlatAtlasOptions {
   FlatMetricOptions metric;
+  //! A user cut graph (atlas/user_cut_graph.h): loops as vertex sequences of the metric's mesh,
+  //! through the singular vertex when there is one. Empty: tree–cotree (atlas/cut_graph.h).
+  std::vector<std::vector<int>> cut_loops;
+  std::vector<std::string> cut_kinds;  //!< per user loop "handle" / "boundary" / "" (see cut_graph_from_loops)
   PlanarLayoutOptions layout;
   AtlasVerificationOptions verification;
 };

@@ -34,7 +34,6 @@ P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
 P2 operator*(long double s, P2 a) { return {s * a.x, s * a.y}; }
 long double norm(P2 a) { return std::hypot(a.x, a.y); }
 long double cross(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
-long double dot(P2 a, P2 b) { return a.x * b.x + a.y * b.y; }
 
 bool cut(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge, int e) {
   return is_cut_edge[e] != 0 || tri.is_boundary_edge(e);
@@ -66,11 +65,15 @@ struct Measure {
   int flipped = 0;
 };
 
-Measure measure(const IntrinsicTriangulation& tri, const std::vector<int>& corner_copy, const std::vector<P2>& x) {
+//! len: per edge, tri.length(e) (cached: each call of length() is an exp).
+Measure measure(const IntrinsicTriangulation& tri, const std::vector<double>& len, const std::vector<int>& corner_copy,
+                const std::vector<P2>& x) {
   Measure m;
   for (int h = 0; h < tri.n_halfedges(); ++h) {
-    const long double l = norm(x[corner_copy[tri.next(h)]] - x[corner_copy[h]]);
-    m.max_edge_error = std::max(m.max_edge_error, static_cast<double>(std::abs(l / tri.length(tri.edge(h)) - 1.0L)));
+    // The difference in long double (positions are far larger than edges), the rest in double.
+    const P2 d = x[corner_copy[tri.next(h)]] - x[corner_copy[h]];
+    const double l = std::hypot(static_cast<double>(d.x), static_cast<double>(d.y));
+    m.max_edge_error = std::max(m.max_edge_error, std::abs(l / len[tri.edge(h)] - 1.0));
   }
   for (int f = 0; f < tri.n_faces(); ++f) {
     const int h = tri.face_halfedge(f);
@@ -80,61 +83,121 @@ Measure measure(const IntrinsicTriangulation& tri, const std::vector<int>& corne
   return m;
 }
 
+//! Lower triangle (diagonal first in each column, rows ascending) of the weighted graph
+//! Laplacian Σ_k w_k (e_i − e_j)(e_i − e_j)ᵀ over the corner edges k = (i, j) with i ≠ j, rows
+//! and columns by `index` (−1: pinned, dropped). Built column by column instead of through
+//! triplets (a third of the time): count, fill, then sort and merge each short column.
+Eigen::SparseMatrix<double> copy_laplacian(const std::vector<int>& copy, const std::vector<double>& w,
+                                           const std::vector<int>& index, int n) {
+  auto other = [](std::size_t k) { return k % 3 == 2 ? k - 2 : k + 1; };  // head corner of corner k's edge
+  std::vector<int> start(n + 2, 0);
+  std::vector<double> diag(n, 0.0);
+  for (std::size_t k = 0; k < copy.size(); ++k) {
+    const int i = index[copy[k]], j = index[copy[other(k)]];
+    if (copy[k] == copy[other(k)]) continue;
+    if (i >= 0) diag[i] += w[k];
+    if (j >= 0) diag[j] += w[k];
+    if (i >= 0 && j >= 0) ++start[std::min(i, j) + 2];
+  }
+  for (int c = 0; c < n; ++c) start[c + 2] += start[c + 1] + 1;  // + 1: the diagonal
+  std::vector<int> row(start[n + 1]);
+  std::vector<double> value(start[n + 1]);
+  for (int c = 0; c < n; ++c) {
+    row[start[c + 1]] = c;
+    value[start[c + 1]++] = diag[c];
+  }
+  for (std::size_t k = 0; k < copy.size(); ++k) {
+    const int i = index[copy[k]], j = index[copy[other(k)]];
+    if (copy[k] == copy[other(k)] || i < 0 || j < 0) continue;
+    const int col = std::min(i, j);
+    row[start[col + 1]] = std::max(i, j);
+    value[start[col + 1]++] = -w[k];
+  }
+  // start[c] .. start[c + 1] is now column c; sort its off-diagonal rows, merge repeats.
+  Eigen::SparseMatrix<double> L(n, n);
+  L.resizeNonZeros(start[n]);
+  int* outer = L.outerIndexPtr();
+  int* inner = L.innerIndexPtr();
+  double* val = L.valuePtr();
+  int nnz = 0;
+  std::vector<std::pair<int, double>> column;
+  for (int c = 0; c < n; ++c) {
+    outer[c] = nnz;
+    inner[nnz] = c;
+    val[nnz++] = value[start[c]];
+    column.clear();
+    for (int p = start[c] + 1; p < start[c + 1]; ++p) column.emplace_back(row[p], value[p]);
+    std::sort(column.begin(), column.end());
+    for (std::size_t p = 0; p < column.size(); ++p) {
+      if (p > 0 && column[p].first == column[p - 1].first) {
+        val[nnz - 1] += column[p].second;
+      } else {
+        inner[nnz] = column[p].first;
+        val[nnz++] = column[p].second;
+      }
+    }
+  }
+  outer[n] = nnz;
+  L.data().resize(nnz);
+  return L;
+}
+
 //! 2D as-rigid-as-possible polish (Sorkine & Alexa 2007, Eqs. (3)-(9) in the plane): minimise
 //! Σ_h w_h |x_head(h) − x_tail(h) − R_f(h) ê_h|² over copy positions x and per-face rotations R_f,
 //! ê_h the edge vector of h in its face's own flat triangle, w_h = 1/ℓ_h² (relative residuals).
-//! The copy `pinned` stays fixed (translation gauge). The global step solves for a correction
-//! δ with the residual formed from x_head − x_tail taken in long double, so the solve's rounding
-//! scales with |δ|, not |x|; everything else (frames, rotations, residuals) is double: each is a
-//! quantity of the size of one edge, where double's relative 1e-16 is far below the 1e-13 the
-//! positions can reach.
-//! Each round evaluates the max relative edge error of the iterate it starts from (the same pass
-//! as the rotation fit); the best iterate is returned, and the rounds stop early once one does
-//! not lower the error below stall_factor × the best so far.
+//! The copy `pinned` stays fixed (translation gauge). One sparse factorisation serves every
+//! round: CHOLMOD's simplicial LDLᵀ with AMD. Measured on 100k-face meshes, it factorises about
+//! as fast as the supernodal LLᵀ, solves twice as fast and needs no BLAS threads (on botijo.off
+//! the supernodal LLᵀ failed where it succeeds); METIS saves a quarter of the flops but costs
+//! five times AMD's ordering time.
+//! The global step solves for a correction δ with the residual formed from x_head − x_tail taken
+//! in long double, so the solve's rounding scales with |δ|, not |x|. Everything else (frames,
+//! rotations, residuals) is a quantity of the size of one edge and is computed in double, whose
+//! relative 1e-16 is far below the ~1e-13 the layout reaches.
+//! Each round starts by evaluating the max relative edge error of its iterate (in the pass that
+//! fits the rotations); the rounds stop at the first iterate that is not better than the one
+//! before, and the best iterate is returned.
 struct PolishResult {
-  bool solved = false;  //!< false if the factorisation or a solve failed (x is then unchanged)
-  int iterations = 0;   //!< rounds that produced the returned iterate
+  bool solved = false;  //!< false if the factorisation or a solve failed (x is then to be discarded)
+  int iterations = 0;   //!< rounds that produced the returned iterate (0: the input was best)
 };
 
 PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>& len,
                     const std::vector<int>& corner_copy, int n_copies, int pinned, int max_iterations,
-                    double stall_factor, std::vector<P2>& x) {
+                    std::vector<P2>& x) {
   PolishResult result;
-  auto T0 = Clock::now();
-  const bool verbose = std::getenv("MSP_POLISH_VERBOSE") != nullptr;
-  auto lap = [&](const char* what) {
-    if (verbose) std::fprintf(stderr, "  [polish] %-10s %.4f\n", what, seconds_since(T0));
-    T0 = Clock::now();
-  };
   const int nf = tri.n_faces();
-  // Per face corner k (k = 0, 1, 2 from face_halfedge): the copy at its tail, the edge vector
-  // ê of its halfedge in the face's own frame, and the weight 1/ℓ².
-  std::vector<int> copy(3 * static_cast<std::size_t>(nf));
-  std::vector<Eigen::Vector2d> frame(3 * static_cast<std::size_t>(nf));
-  std::vector<double> w(3 * static_cast<std::size_t>(nf));
+  // Per face corner k = 3f + c (c-th halfedge from face_halfedge(f)): the copy at its tail, the
+  // vector ê of its halfedge in the face's own frame, and the weight 1/ℓ².
+  const std::size_t nk = 3 * static_cast<std::size_t>(nf);
+  std::vector<int> copy(nk);
+  std::vector<Eigen::Vector2d> frame(nk);
+  std::vector<double> w(nk);
   for (int f = 0; f < nf; ++f) {
+    const std::size_t k = 3 * static_cast<std::size_t>(f);
     const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
-    const long double l0 = len[tri.edge(h0)], l1 = len[tri.edge(h1)], l2 = len[tri.edge(h2)];
-    // a = 0, b = (ℓ0, 0), c = (ℓ0² + ℓ2² − ℓ1²) / 2ℓ0, 2·area / ℓ0); ℓ2² − ℓ1² as a product and
-    // the area by Kahan's Heron formula (sides sorted), so needles keep their relative accuracy.
-    long double s[3] = {l0, l1, l2};
-    std::sort(s, s + 3, std::greater<long double>());
-    const long double q = (s[0] + (s[1] + s[2])) * (s[2] - (s[0] - s[1])) * (s[2] + (s[0] - s[1])) *
-                          (s[0] + (s[1] - s[2]));
+    const double d0 = len[tri.edge(h0)], d1 = len[tri.edge(h1)], d2 = len[tri.edge(h2)];
+    // a = 0, b = (ℓ0, 0), c = ((ℓ0² + ℓ2² − ℓ1²) / 2ℓ0, 2·area / ℓ0), in long double; ℓ2² − ℓ1²
+    // as a product and the area by Kahan's Heron formula (sides sorted), so that needles keep
+    // their relative accuracy (Kahan, "Miscalculating area and angles of a needle-like triangle").
+    const long double l0 = d0, l1 = d1, l2 = d2;
+    long double s0 = l0, s1 = l1, s2 = l2;  // sorted: s0 ≥ s1 ≥ s2
+    if (s0 < s1) std::swap(s0, s1);
+    if (s1 < s2) std::swap(s1, s2);
+    if (s0 < s1) std::swap(s0, s1);
+    const long double q = (s0 + (s1 + s2)) * (s2 - (s0 - s1)) * (s2 + (s0 - s1)) * (s0 + (s1 - s2));
     const long double cx = (l0 * l0 + (l2 - l1) * (l2 + l1)) / (2 * l0);
     const long double cy = q > 0 ? 0.5L * std::sqrt(q) / l0 : 0.0L;
-    const std::size_t k = 3 * static_cast<std::size_t>(f);
-    frame[k] = Eigen::Vector2d(static_cast<double>(l0), 0.0);
+    frame[k] = Eigen::Vector2d(d0, 0.0);
     frame[k + 1] = Eigen::Vector2d(static_cast<double>(cx - l0), static_cast<double>(cy));
     frame[k + 2] = Eigen::Vector2d(static_cast<double>(-cx), static_cast<double>(-cy));
     copy[k] = corner_copy[h0];
     copy[k + 1] = corner_copy[h1];
     copy[k + 2] = corner_copy[h2];
-    w[k] = 1.0 / (len[tri.edge(h0)] * len[tri.edge(h0)]);
-    w[k + 1] = 1.0 / (len[tri.edge(h1)] * len[tri.edge(h1)]);
-    w[k + 2] = 1.0 / (len[tri.edge(h2)] * len[tri.edge(h2)]);
+    w[k] = 1.0 / (d0 * d0);
+    w[k + 1] = 1.0 / (d1 * d1);
+    w[k + 2] = 1.0 / (d2 * d2);
   }
-  lap("frames");
   // Unknown index per copy (−1 for the pinned one).
   std::vector<int> index(n_copies, -1);
   int n = 0;
@@ -144,38 +207,11 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
     result.solved = true;
     return result;
   }
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(9 * static_cast<std::size_t>(nf));
-  for (std::size_t k = 0; k < copy.size(); ++k) {
-    const int ci = copy[k], cj = copy[k % 3 == 2 ? k - 2 : k + 1];
-    if (ci == cj) continue;
-    const int i = index[ci], j = index[cj];
-    if (i >= 0) trip.emplace_back(i, i, w[k]);
-    if (j >= 0) trip.emplace_back(j, j, w[k]);
-    if (i >= 0 && j >= 0) trip.emplace_back(std::max(i, j), std::min(i, j), -w[k]);
-  }
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(trip.begin(), trip.end());
-  std::vector<Eigen::Triplet<double>>().swap(trip);
-  lap("assemble");
-  const char* sv = std::getenv("MSP_POLISH_SOLVER");
-  const std::string solver = sv ? sv : "simp";
-  const char* ov = std::getenv("MSP_POLISH_ORDER");
-  const std::string order = ov ? ov : "amd";
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
   chol.cholmod().print = 0;
-  if (solver == "sn") chol.setMode(Eigen::CholmodSupernodalLLt);
-  else if (solver == "simpllt") chol.setMode(Eigen::CholmodSimplicialLLt);
-  else chol.setMode(Eigen::CholmodLDLt);
-  if (order != "default") {
-    chol.cholmod().nmethods = 1;
-    chol.cholmod().method[0].ordering = order == "amd" ? CHOLMOD_AMD : order == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
-    chol.cholmod().postorder = 1;
-  }
-  chol.analyzePattern(L);
-  lap("analyse");
-  chol.factorize(L);
-  lap("factorize");
+  chol.cholmod().nmethods = 1;  // AMD only: the default may also try METIS, several times slower here
+  chol.cholmod().method[0].ordering = CHOLMOD_AMD;
+  chol.compute(copy_laplacian(copy, w, index, n));
   if (chol.info() != Eigen::Success) return result;
 
   std::vector<P2> best = x;
@@ -205,22 +241,16 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
         const int ci = copy[k + c], cj = copy[k + (c + 1) % 3];
         if (ci == cj) continue;
         const Eigen::Vector2d& e = frame[k + c];
-        const Eigen::Vector2d target(co * e.x() - si * e.y(), si * e.x() + co * e.y());
-        const Eigen::Vector2d rr = w[k + c] * (target - d[c]);
+        const Eigen::Vector2d rr =
+            w[k + c] * (Eigen::Vector2d(co * e.x() - si * e.y(), si * e.x() + co * e.y()) - d[c]);
         res[cj] += rr;
         res[ci] -= rr;
       }
     }
-    if (verbose) std::fprintf(stderr, "  [polish] iterate %d error %.3e\n", it, error);
-    if (error < best_error) {
-      const bool stalled = error > stall_factor * best_error;
-      best_error = error;
-      best = x;
-      result.iterations = it;
-      if (stalled) break;
-    } else {
-      break;
-    }
+    if (!(error < best_error)) break;  // the last round made it worse: keep the one before
+    best_error = error;
+    best = x;
+    result.iterations = it;
     if (it == max_iterations) break;
     for (int c = 0; c < n_copies; ++c)
       if (index[c] >= 0) g.row(index[c]) = res[c].transpose();
@@ -228,7 +258,6 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
     if (chol.info() != Eigen::Success) return result;
     for (int c = 0; c < n_copies; ++c)
       if (index[c] >= 0) x[c] = x[c] + P2{delta(index[c], 0), delta(index[c], 1)};
-    lap("round");
   }
   x.swap(best);
   result.solved = true;
@@ -389,16 +418,20 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
 
   // ---- polish ----
   t = Clock::now();
-  Measure m = measure(tri, R.corner_copy, x);
+  std::vector<double> len(tri.n_edges());
+  for (int e = 0; e < tri.n_edges(); ++e) len[e] = tri.length(e);
+  Measure m = measure(tri, len, R.corner_copy, x);
   R.glue_max_relative_edge_error = m.max_edge_error;
   // With no closure event (the non-cut dual graph is a tree) every face was placed from its own
   // lengths and the gluing is exact up to rounding: nothing to spread.
   if (options.polish && options.polish_iterations > 0 && max_mismatch > 0) {
     std::vector<P2> y = x;
-    R.polish_run = polish(tri, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)],
-                          options.polish_iterations, y, R.polish_iterations);
+    const PolishResult p = polish(tri, len, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)],
+                                  options.polish_iterations, y);
+    R.polish_run = p.solved;
+    R.polish_iterations = p.iterations;
     if (R.polish_run) {
-      const Measure mp = measure(tri, R.corner_copy, y);
+      const Measure mp = measure(tri, len, R.corner_copy, y);
       if (mp.flipped <= m.flipped && mp.max_edge_error < m.max_edge_error) {
         x.swap(y);
         m = mp;

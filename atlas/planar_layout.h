@@ -30,7 +30,10 @@ struct PlanarLayoutOptions {
   //! relative edge error and flips no triangle (PlanarLayout::polish_accepted says which).
   //! Skipped when the gluing closed no cycle (non-cut dual graph a tree: nothing to spread).
   bool polish = true;
-  int polish_iterations = 4;  //!< local/global rounds (each: rotation fit + one linear solve)
+  //! Most local/global rounds (each: a rotation fit and one linear solve; one factorisation
+  //! serves all). They stop early at the first round that does not lower the max relative edge
+  //! error, which is then dropped (the best iterate is the polish).
+  int polish_iterations = 4;
   //! PlanarLayout::ok requires max_relative_edge_error ≤ this (dimensionless).
   double edge_tolerance = 1e-9;
   bool is_valid(std::string* why = nullptr) const;
@@ -68,6 +71,7 @@ struct PlanarLayout {
   int flipped_triangles = 0;                         //!< faces whose layout has signed area ≤ 0
   double diameter = 0;                               //!< bounding-box diagonal of copy_uv
   bool polish_run = false, polish_accepted = false;  //!< run (and solved), kept
+  //! Rounds behind the polish: ≤ the option, fewer when a round did not improve.
   int polish_iterations = 0;
   bool ok = false;      //!< no flipped triangle and max_relative_edge_error ≤ options.edge_tolerance
   std::string message;  //!< what went wrong when !ok

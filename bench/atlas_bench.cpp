@@ -10,10 +10,6 @@
 //
 // Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
 // the child) is the peak of that case alone.
-#include "atlas/flat_atlas.h"
-#include "atlas_test_meshes.h"
-#include "io/read_mesh.h"
-
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,6 +23,10 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "atlas/flat_atlas.h"
+#include "atlas_test_meshes.h"
+#include "io/read_mesh.h"
 
 namespace {
 
@@ -77,13 +77,14 @@ int run_case(const Case& c, int repeat) {
   }
   const msp::PlanarLayout& L = last.layout;
   const std::string ok = last.ok ? "yes" : "no: " + last.message;
-  std::printf("| %s | %d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1e → %.1e "
-              "(%s, %d) | %.1e | %.0f |\n",
-              c.name.c_str(), static_cast<int>(mesh.triangles.size()), ok.c_str(), median(flow), median(cut),
-              median(layout), median(glue), median(polish), median(deck), median(charts), median(verify),
-              median(total), median(ratio), L.glue_max_relative_edge_error, L.max_relative_edge_error,
-              L.polish_accepted ? "kept" : (L.polish_run ? "dropped" : "not run"), L.polish_iterations,
-              last.verification.max_transition_residual, peak_rss_mib());
+  std::printf(
+      "| %s | %d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1e → %.1e "
+      "(%s, %d) | %.1e | %.0f |\n",
+      c.name.c_str(), static_cast<int>(mesh.triangles.size()), ok.c_str(), median(flow), median(cut), median(layout),
+      median(glue), median(polish), median(deck), median(charts), median(verify), median(total), median(ratio),
+      L.glue_max_relative_edge_error, L.max_relative_edge_error,
+      L.polish_accepted ? "kept" : (L.polish_run ? "dropped" : "not run"), L.polish_iterations,
+      last.verification.max_transition_residual, peak_rss_mib());
   std::fflush(stdout);
   return last.ok ? 0 : 1;
 }
@@ -118,8 +119,7 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split 32 x 32: 102400 faces; the
   // flat metric puts one cone of angle 6π at one vertex.
-  cases.push_back({"genus-2 plate, one cone",
-                   [] { return msp::test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32); }});
+  cases.push_back({"genus-2 plate, one cone", [] { return msp::test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32); }});
   const bool have_skull = std::filesystem::exists(skull);
   if (have_skull) cases.push_back({"skull.obj, one cone", [skull] { return msp::read_mesh(skull).mesh; }});
   std::vector<std::array<int, 2>> tori{{316, 158}};
@@ -130,16 +130,18 @@ int main(int argc, char** argv) {
                      [n, m] { return msp::test::torus_mesh(3.0, 1.0, n, m); }});
   }
 
-  std::printf("compute_flat_atlas with default options; times in s, median of %d; atlas = cut + layout + deck + "
-              "charts + verify; atlas/flow = the ratio per run (median), the flow measured in the same run; edge "
-              "error = max relative edge error of the layout, glued → returned (polish kept / dropped / not run, "
-              "iterations); transition = max transition residual of the verification; RSS = peak of the case's "
-              "process.\n\n",
-              repeat);
+  std::printf(
+      "compute_flat_atlas with default options; times in s, median of %d; atlas = cut + layout + deck + "
+      "charts + verify; atlas/flow = the ratio per run (median), the flow measured in the same run; edge "
+      "error = max relative edge error of the layout, glued → returned (polish kept / dropped / not run, "
+      "iterations); transition = max transition residual of the verification; RSS = peak of the case's "
+      "process.\n\n",
+      repeat);
   if (!have_skull && (filter.empty() || std::string("skull.obj, one cone").find(filter) != std::string::npos))
     std::printf("(skull.obj row skipped: %s not found)\n\n", skull.c_str());
-  std::printf("| case | faces | ok | flow | cut | layout | glue | polish | deck | charts | verify | atlas | "
-              "atlas/flow | edge error | transition | peak RSS MiB |\n");
+  std::printf(
+      "| case | faces | ok | flow | cut | layout | glue | polish | deck | charts | verify | atlas | "
+      "atlas/flow | edge error | transition | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   int failures = 0;

@@ -3,6 +3,7 @@
 add_library(msp_io
   atomic_file.cpp
   cone_file.cpp
+  cut_file.cpp
   edge_table.cpp
   file_precheck.cpp
   gltf_writer.cpp

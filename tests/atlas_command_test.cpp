@@ -76,6 +76,60 @@ TEST(AtlasCommand, TorusTransitionsAreTranslations) {
   test::expect_valid_gltf({gltf});
 }
 
+TEST(AtlasCommand, UserCutGraphRoundTripAndBadCuts) {
+  test::ScratchDir dir;
+  const fs::path first = dir.path() / "first.json", second = dir.path() / "second.json";
+  const std::string mesh = "'" + test::data_path("eight.off") + "'";
+  ASSERT_EQ(test::run_msp("atlas " + mesh + " -q --json '" + first.string() + "'").exit_code, 0);
+  // The report's own loops, fed back as a text file (one loop per line) and as the JSON itself.
+  const nlohmann::json a = test::load_json(first);
+  const fs::path text = dir.path() / "loops.txt";
+  {
+    std::ofstream out(text);
+    out << "# the loops of a previous run\n";
+    for (const auto& loop : a["cut_loops"]) {
+      for (const auto& v : loop["vertices"]) out << v.get<int>() << " ";
+      out << "\n";
+    }
+  }
+  for (const fs::path& cut : {text, first}) {
+    SCOPED_TRACE(cut.string());
+    const test::CommandResult r =
+        test::run_msp("atlas " + mesh + " -q --cut '" + cut.string() + "' --json '" + second.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json b = test::load_json(second);
+    EXPECT_EQ(b["boundary_word"], a["boundary_word"]);
+    EXPECT_EQ(b["charts"].size(), a["charts"].size());
+    EXPECT_LT(b["max_transition_residual"].get<double>(), 1e-9);
+    EXPECT_LT(b["relation_residual"].get<double>(), 1e-8);
+  }
+  // Only two of the four loops: the cut surface is not a disk.
+  const fs::path half = dir.path() / "half.txt";
+  {
+    std::ofstream out(half);
+    for (int k = 0; k < 2; ++k) {
+      for (const auto& v : a["cut_loops"][static_cast<std::size_t>(k)]["vertices"]) out << v.get<int>() << " ";
+      out << "\n";
+    }
+  }
+  test::CommandResult r = test::run_msp("atlas " + mesh + " -q --cut '" + half.string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("cut graph"), std::string::npos) << r.output;
+  // Vertices that are not adjacent.
+  const int base = a["singular_vertex"].get<int>();
+  const fs::path jump = dir.path() / "jump.txt";
+  std::ofstream(jump) << base << " " << (base + 100) % 700 << " " << (base + 300) % 700 << " " << base << "\n";
+  r = test::run_msp("atlas " + mesh + " -q --cut '" + jump.string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("not joined by an edge"), std::string::npos) << r.output;
+  // A token that is not a vertex index: a file error naming the line.
+  const fs::path junk = dir.path() / "junk.txt";
+  std::ofstream(junk) << "1 2 3\n4 x 6\n";
+  r = test::run_msp("atlas " + mesh + " -q --cut '" + junk.string() + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("junk.txt:2"), std::string::npos) << r.output;
+}
+
 TEST(AtlasCommand, BadInputIsAClearErrorAndWritesNothing) {
   test::ScratchDir dir;
   const fs::path json = dir.path() / "r.json", glb = dir.path() / "r.glb";

@@ -1,0 +1,294 @@
+// Tests of atlas/hyperbolic_metric: the hyperbolic Ricci flows (Thurston circle packing with
+// u = ln tanh(γ/2), and hyperbolic vertex scaling). Ground truth: ∂K/∂u against finite
+// differences, symmetry and definiteness of the Hessian, Gauss–Bonnet through L'Huilier's
+// area (independent of the angles the flow drives), quadratic convergence. The shared-mesh run
+// is a measurement: it prints what happened and checks only that the report is honest.
+#include "atlas/hyperbolic_metric.h"
+#include "atlas/hyperbolic_triangle.h"
+#include "atlas_test_meshes.h"
+#include "io/errors.h"
+#include "io/read_mesh.h"
+#include "test_support.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <random>
+#include <string>
+
+namespace msp {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+IntrinsicTriangulation eight() {
+  return IntrinsicTriangulation::from_mesh(read_mesh((std::filesystem::path(MSP_DATA_DIR) / "eight.off").string()).mesh);
+}
+// Genus 3 voxel plate, every unit square split 2 x 2.
+IntrinsicTriangulation genus3() {
+  return IntrinsicTriangulation::from_mesh(test::voxel_plate(7, 3, {{1, 1}, {3, 1}, {5, 1}}, 2));
+}
+
+void print_history(const std::string& name, const HyperbolicFlowResult& r, int chi) {
+  std::printf("%s: %s\n  %s\n  errors:", name.c_str(), r.brief_report().c_str(), r.message.c_str());
+  for (double e : r.error_history) std::printf(" %.2e", e);
+  const HyperbolicFlowTimings& t = r.timings;
+  std::printf("\n  area %.15f, -2 pi chi %.15f, diff %.2e; timings [s]: evaluate %.4f factorize %.4f total %.4f\n",
+              r.hyperbolic_area, -2 * pi * chi, r.hyperbolic_area + 2 * pi * chi, t.evaluate, t.factorize, t.total);
+}
+
+// Whatever the outcome: finite values, converged only with a verified error.
+void expect_honest(const IntrinsicTriangulation& T, const HyperbolicMetric& m, const std::vector<double>& target,
+                   const HyperbolicFlowResult& r, double tol) {
+  ASSERT_EQ(static_cast<int>(r.u.size()), T.n_vertices());
+  for (double u : r.u) ASSERT_TRUE(std::isfinite(u));
+  for (double l : r.edge_lengths) ASSERT_TRUE(std::isfinite(l) && l > 0);
+  const HyperbolicEvaluation ev = evaluate_hyperbolic(T, m, r.u, false);
+  EXPECT_EQ(ev.n_degenerate_faces, r.n_degenerate_faces);
+  double worst = 0;
+  for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(ev.curvature[v] - target[v]));
+  EXPECT_DOUBLE_EQ(worst, r.max_curvature_error);
+  EXPECT_EQ(r.converged, worst < tol);
+}
+
+// e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored); at least one such step.
+void expect_quadratic(const HyperbolicFlowResult& r, double C) {
+  int checked = 0;
+  for (std::size_t k = 0; k + 1 < r.error_history.size(); ++k) {
+    const double e = r.error_history[k], e1 = r.error_history[k + 1];
+    if (e < 1e-1 && e1 > 1e-13) {
+      EXPECT_LT(e1 / (e * e), C) << "iteration " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 1) << "no iteration in the quadratic regime was observed";
+}
+
+// Gauss–Bonnet makes area + 2πχ = Σ K, so |K| ≤ 1e-10 per vertex only bounds it by V·1e-10;
+// the tests solve to 1e-12 and then ask for the area to 1e-9.
+HyperbolicFlowOptions tight() {
+  HyperbolicFlowOptions opt;
+  opt.tolerance = 1e-12;
+  return opt;
+}
+
+// Converged K ≡ 0 metric: Gauss–Bonnet with the lengths-only area, to 1e-9.
+void expect_uniformized(const IntrinsicTriangulation& T, const HyperbolicFlowResult& r) {
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_LT(r.max_curvature_error, 1e-12);
+  EXPECT_NEAR(r.hyperbolic_area, -2 * pi * T.euler_characteristic(), 1e-9);
+  EXPECT_NEAR(r.target_area, -2 * pi * T.euler_characteristic(), 1e-12);
+  EXPECT_EQ(r.n_degenerate_faces, 0);
+}
+
+// Central differences of K in u, column by column, against the assembled ∂K/∂u.
+void check_jacobian(const IntrinsicTriangulation& T, const HyperbolicMetric& m, const std::vector<double>& u,
+                    double tol) {
+  const Eigen::MatrixXd H = Eigen::MatrixXd(hyperbolic_curvature_jacobian(T, m, u));
+  const int n = T.n_vertices();
+  double worst = 0;
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-6;
+    std::vector<double> up = u, um = u;
+    up[j] += h;
+    um[j] -= h;
+    const std::vector<double> Kp = evaluate_hyperbolic(T, m, up, false).curvature;
+    const std::vector<double> Km = evaluate_hyperbolic(T, m, um, false).curvature;
+    for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs((Kp[i] - Km[i]) / (2 * h) - H(i, j)));
+  }
+  EXPECT_LT(worst, tol) << to_string(m.scheme);
+  // Symmetric, positive definite (no kernel in hyperbolic geometry).
+  EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));
+  std::printf("%s: n = %d, dK/du eigenvalues in [%.3e, %.3e], max |FD - H| = %.2e\n", to_string(m.scheme), n,
+              eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff(), worst);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+}
+
+TEST(HyperbolicMetric, JacobianAgainstFiniteDifferences) {
+  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::make_genus_surface(2));
+  const double scale = uniformization_length_scale(T);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-0.2, 0.2);
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, s, scale);
+    std::vector<double> u = m.u0;
+    for (double& x : u) x += U(rng);  // a generic point, not the start
+    ASSERT_EQ(evaluate_hyperbolic(T, m, u, false).n_degenerate_faces, 0);
+    check_jacobian(T, m, u, 1e-7);
+  }
+}
+
+TEST(HyperbolicMetric, CirclePackingLengthsAgainstCosineLaw) {
+  // The stable sinh² form against cosh l = cosh γ_i cosh γ_j + sinh γ_i sinh γ_j cos Φ, γ = 2 artanh e^u.
+  const IntrinsicTriangulation T = eight();
+  const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, 2.0);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-0.3, 0.3);
+  std::vector<double> u = m.u0;
+  for (double& x : u) x = std::min(x + U(rng), -1e-3);
+  const std::vector<double> l = hyperbolic_edge_lengths(T, m, u);
+  double worst = 0, max_rel_dev = 0;
+  const std::vector<double> l0 = hyperbolic_edge_lengths(T, m, m.u0);
+  for (int e = 0; e < T.n_edges(); ++e) {
+    const int h = T.edge_halfedge(e);
+    const double gi = 2 * std::atanh(std::exp(u[T.tail(h)])), gj = 2 * std::atanh(std::exp(u[T.head(h)]));
+    const double c = std::cosh(gi) * std::cosh(gj) + std::sinh(gi) * std::sinh(gj) * m.eta[e];
+    worst = std::max(worst, std::abs(l[e] - std::acosh(c)) / l[e]);
+    max_rel_dev = std::max(max_rel_dev, std::abs(l0[e] / (2.0 * T.length(e)) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-10);
+  // The clamped start metric only approximates the input (Algorithm 1's "as much as possible").
+  std::printf("eight.off scale 2: start circle packing vs input lengths, max relative deviation %.3f\n", max_rel_dev);
+  for (double c : m.eta) EXPECT_TRUE(c >= 0.0 && c <= 1.0);
+}
+
+TEST(HyperbolicMetric, StartMetricReproducesInputForVertexScaling) {
+  const IntrinsicTriangulation T = eight();
+  const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::vertex_scaling, 0.5);
+  const std::vector<double> l = hyperbolic_edge_lengths(T, m, m.u0);
+  for (int e = 0; e < T.n_edges(); ++e) EXPECT_NEAR(l[e], 0.5 * T.length(e), 1e-14);
+}
+
+TEST(HyperbolicMetric, CirclePackingEight) {
+  const IntrinsicTriangulation T = eight();
+  ASSERT_EQ(T.euler_characteristic(), -2);
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  for (double scale : {uniformization_length_scale(T), 1.0}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, scale);
+    std::printf("eight.off scale %.4f: %d cos Phi clamped to 1, %d to 0 of %d edges\n", scale, m.n_clamped_low,
+                m.n_clamped_high, T.n_edges());
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+    print_history("eight.off circle packing, scale " + std::to_string(scale), r, T.euler_characteristic());
+    expect_honest(T, m, target, r, 1e-12);
+    expect_uniformized(T, r);
+    expect_quadratic(r, 50.0);
+    EXPECT_LE(r.iterations, 20);
+  }
+}
+
+TEST(HyperbolicMetric, CirclePackingGenus3) {
+  const IntrinsicTriangulation T = genus3();
+  ASSERT_EQ(T.euler_characteristic(), -4);
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, uniformization_length_scale(T));
+  const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+  print_history("genus-3 plate circle packing", r, T.euler_characteristic());
+  expect_honest(T, m, target, r, 1e-12);
+  expect_uniformized(T, r);
+  expect_quadratic(r, 50.0);
+  // At the solution the Hessian is still symmetric positive definite and matches differences.
+  check_jacobian(T, m, r.u, 1e-6);
+}
+
+TEST(HyperbolicMetric, VertexScaling) {
+  for (const bool plate : {false, true}) {
+    const IntrinsicTriangulation T = plate ? genus3() : eight();
+    const std::vector<double> target(T.n_vertices(), 0.0);
+    const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::vertex_scaling, uniformization_length_scale(T));
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+    print_history(plate ? "genus-3 plate vertex scaling" : "eight.off vertex scaling", r, T.euler_characteristic());
+    expect_honest(T, m, target, r, 1e-12);
+    if (!r.converged) continue;  // no flips: a triangle inequality may block it (reported)
+    expect_uniformized(T, r);
+    expect_quadratic(r, 50.0);
+  }
+}
+
+TEST(HyperbolicMetric, GradientFlowAgrees) {
+  // The papers' gradient flow reaches the same metric as Newton (the solution is unique).
+  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::make_genus_surface(2));
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, uniformization_length_scale(T));
+  const HyperbolicFlowResult newton = hyperbolic_flow(T, m, target);
+  HyperbolicFlowOptions opt;
+  opt.method = FlowMethod::gradient;
+  opt.gradient_step = 0.2;
+  opt.tolerance = 1e-9;
+  opt.max_iterations = 20000;
+  const HyperbolicFlowResult grad = hyperbolic_flow(T, m, target, opt);
+  std::printf("genus-2 coarse: newton %d iterations, gradient %d iterations (%s)\n", newton.iterations,
+              grad.iterations, grad.message.c_str());
+  ASSERT_TRUE(newton.converged);
+  ASSERT_TRUE(grad.converged) << grad.message;
+  for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(grad.u[v], newton.u[v], 1e-7);
+}
+
+TEST(HyperbolicMetric, RejectsInvalidInput) {
+  const IntrinsicTriangulation torus = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 12, 8));
+  const HyperbolicMetric m = make_hyperbolic_metric(torus, HyperbolicScheme::circle_packing, 0.1);
+  EXPECT_THROW(hyperbolic_flow(torus, m, std::vector<double>(torus.n_vertices(), 0.0)), InvalidInput);
+  EXPECT_THROW(uniformization_length_scale(torus), InvalidInput);
+  const IntrinsicTriangulation T = eight();
+  const HyperbolicMetric e = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing);
+  EXPECT_THROW(hyperbolic_flow(T, e, std::vector<double>(3, 0.0)), InvalidInput);
+  HyperbolicFlowOptions opt;
+  opt.initial_u.assign(T.n_vertices(), 0.0);  // γ = ∞
+  EXPECT_THROW(hyperbolic_flow(T, e, std::vector<double>(T.n_vertices(), 0.0), opt), InvalidInput);
+  EXPECT_THROW(make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, -1.0), InvalidInput);
+}
+
+// An open surface with χ < 0 and K̄ ≡ 0 at every vertex, boundary included: geodesic boundary
+// (geodesic curvature π − Σθ = 0), solved directly on the mesh, no double cover.
+TEST(HyperbolicMetric, GeodesicBoundary) {
+  const IntrinsicTriangulation T =
+      IntrinsicTriangulation::from_mesh(read_mesh((std::filesystem::path(MSP_DATA_DIR) / "eight.hole.off").string()).mesh);
+  ASSERT_TRUE(T.has_boundary());
+  ASSERT_LT(T.euler_characteristic(), 0);
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+    print_history(std::string("eight.hole.off ") + to_string(s), r, T.euler_characteristic());
+    expect_honest(T, m, target, r, 1e-12);
+    expect_uniformized(T, r);
+  }
+}
+
+// Measurement on the shared meshes (skipped where ../shared is absent): both schemes, K̄ ≡ 0.
+TEST(HyperbolicMetric, SharedMeshes) {
+  const std::filesystem::path dir = test::shared_mesh_dir();
+  for (const char* name : {"eight.off", "3holes.off", "skull_low_resolution.obj", "fertility.off"}) {
+    const std::filesystem::path f = dir / name;
+    if (!std::filesystem::exists(f)) {
+      std::printf("%s: not found, skipped\n", f.string().c_str());
+      continue;
+    }
+    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(f.string()).mesh);
+    if (T.euler_characteristic() >= 0 || T.has_boundary()) continue;
+    const std::vector<double> target(T.n_vertices(), 0.0);
+    for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+      const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
+      const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+      print_history(std::string(name) + " (" + std::to_string(T.n_faces()) + " faces, chi " +
+                        std::to_string(T.euler_characteristic()) + ") " + to_string(s),
+                    r, T.euler_characteristic());
+      expect_honest(T, m, target, r, 1e-12);
+      if (r.converged) {
+        EXPECT_NEAR(r.hyperbolic_area, -2 * pi * T.euler_characteristic(), 1e-9);
+      }
+    }
+  }
+}
+
+// Timing on a ~100k-face genus-2 plate (issue 5's benchmark size); run with
+// --gtest_also_run_disabled_tests. Not a test of correctness beyond convergence.
+TEST(HyperbolicMetric, DISABLED_Timing100kFaces) {
+  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32));
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+    print_history("genus-2 plate, " + std::to_string(T.n_faces()) + " faces, " + to_string(s), r,
+                  T.euler_characteristic());
+    EXPECT_TRUE(r.converged) << r.message;
+  }
+}
+
+}  // namespace
+}  // namespace msp
