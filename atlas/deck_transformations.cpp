@@ -92,9 +92,21 @@ DeckTransformations compute_deck_transformations(const IntrinsicTriangulation& t
     DeckTransformation& d = out.loops[at(k)];
     d.loop = k;
     const std::vector<int>& sides = cut.loops[at(k)];
-    const int closing = cut.loop_closing_side[at(k)];
+    int closing = cut.loop_closing_side[at(k)];
+    if (!interior(closing)) {
+      // A boundary loop: its closing side is a boundary edge with one copy. Its own cut path
+      // (base → boundary, run out and back) has two copies, glued by the holonomy around the
+      // boundary component: fit that, on the outgoing run's first edge of its own.
+      all_applicable = false;
+      closing = -1;
+      for (int s : sides)
+        if (interior(s) && cut.loop_count_of_edge[at(tri.edge(s))] == 1) {
+          closing = s;
+          break;
+        }
+    }
     const auto cit = std::find(sides.begin(), sides.end(), closing);
-    if (!interior(closing) || cit == sides.end()) {
+    if (closing < 0 || cit == sides.end()) {
       all_applicable = false;
       continue;
     }

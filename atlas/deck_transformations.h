@@ -35,9 +35,13 @@
 //! letter occurs once with each sign, so they cancel); the cone angle enters through the corner
 //! count of the cycle and is reported as base_cone_angle.
 //!
-//! Not done: boundary loops of open surfaces (their closing side is a boundary edge with no
-//! second copy; such loops are reported with applicable = false); deck transformations of tree
-//! edges shared by several loops (products of generators) are not fitted or checked.
+//! Boundary loops of open surfaces: their closing side is a boundary edge with no second copy;
+//! the motion fitted is the one across the loop's own cut path (from where it leaves the other
+//! loops' tree paths to its boundary component), left copy of its outgoing run → right copy: the
+//! holonomy around that boundary (a rotation by its total geodesic curvature). The relation is
+//! checked on closed surfaces only (with boundaries it involves these holonomies: not done).
+//! Deck transformations of tree edges shared by several loops (products of generators) are not
+//! fitted here; the atlas's transitions cover them (atlas/affine_atlas.h).
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -55,7 +59,7 @@ struct DeckTransformationOptions {
 
 struct DeckTransformation {
   int loop = -1;
-  bool applicable = false;                                //!< a handle loop whose closing edge has two sides
+  bool applicable = false;  //!< a handle loop, or a boundary loop with a cut path of its own
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();   //!< homogeneous [R b; 0 0 1]
   double angle = 0;                                       //!< of R, in (−π, π]
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();  //!< b

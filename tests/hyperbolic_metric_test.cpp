@@ -5,6 +5,7 @@
 // is a measurement: it prints what happened and checks only that the report is honest.
 #include "atlas/hyperbolic_metric.h"
 #include "atlas/hyperbolic_triangle.h"
+#include "atlas/unified_metric.h"
 #include "atlas_test_meshes.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
@@ -146,6 +147,47 @@ TEST(HyperbolicMetric, CirclePackingLengthsAgainstCosineLaw) {
   // The clamped start metric only approximates the input (Algorithm 1's "as much as possible").
   std::printf("eight.off scale 2: start circle packing vs input lengths, max relative deviation %.3f\n", max_rel_dev);
   for (double c : m.eta) EXPECT_TRUE(c >= 0.0 && c <= 1.0);
+}
+
+TEST(HyperbolicMetric, EuclideanLimitMatchesEuclideanCirclePacking) {
+  // Scaled down by s, hyperbolic geometry becomes Euclidean up to O(s²): the start curvatures of
+  // hyperbolic circle packing must approach those of the Euclidean Thurston metric
+  // (atlas/unified_metric, same face_mean radii, Φ from the Euclidean cosine law).
+  const IntrinsicTriangulation T = eight();
+  const UnifiedMetric e = make_unified_metric(T, ConformalScheme::thurston, RadiusInit::face_mean);
+  const std::vector<double> Ke = evaluate_unified(T, e, e.u0, false).curvature;
+  double previous = 1.0;
+  for (double scale : {1e-1, 1e-2, 1e-3}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, scale);
+    EXPECT_EQ(m.n_clamped_low, e.n_clamped_low);
+    const std::vector<double> Kh = evaluate_hyperbolic(T, m, m.u0, false).curvature;
+    double worst = 0;
+    for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(Kh[v] - Ke[v]));
+    std::printf("scale %g: max |K_hyperbolic - K_euclidean| at the start = %.3e\n", scale, worst);
+    EXPECT_LT(worst, previous * 0.05);  // falls like scale²
+    previous = worst;
+  }
+  EXPECT_LT(previous, 1e-5);
+}
+
+// A target no triangulation-fixed metric can reach easily: one cone of angle 2π + 10 on
+// eight.off. Whatever happens must be reported honestly and stop within the budget.
+TEST(HyperbolicMetric, ExtremeTargetIsReportedHonestly) {
+  const IntrinsicTriangulation T = eight();
+  std::vector<double> target(T.n_vertices(), 0.0);
+  target[0] = -10.0;
+  HyperbolicFlowOptions opt;
+  opt.max_iterations = 60;
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, opt);
+    std::printf("eight.off, cone 2pi+10, %s: %s\n", to_string(s), r.brief_report().c_str());
+    expect_honest(T, m, target, r, opt.tolerance);
+    EXPECT_LE(r.iterations, opt.max_iterations);
+    if (r.converged) {
+      EXPECT_NEAR(r.hyperbolic_area, r.target_area, T.n_vertices() * opt.tolerance + 1e-10);
+    }
+  }
 }
 
 TEST(HyperbolicMetric, StartMetricReproducesInputForVertexScaling) {
