@@ -10,9 +10,6 @@
 //
 // Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
 // the child) is the peak of that case alone.
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -26,27 +23,18 @@
 
 #include "atlas/flat_atlas.h"
 #include "atlas_test_meshes.h"
+#include "bench_support.h"
 #include "io/read_mesh.h"
 
 namespace {
 
-double median(std::vector<double> x) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
+using msp::bench::median;
+using msp::bench::peak_rss_mib;
 
 struct Case {
   std::string name;
   std::function<msp::TriangleMesh()> build;  // not timed
 };
-
-double peak_rss_mib() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
 
 // Runs one case `repeat` times and prints its table row; called in a child process.
 int run_case(const Case& c, int repeat) {
@@ -144,29 +132,5 @@ int main(int argc, char** argv) {
       "atlas/flow | edge error | transition | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  int failures = 0;
-  for (const Case& c : cases) {
-    if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
-    const pid_t pid = fork();
-    if (pid < 0) {
-      std::perror("fork");
-      return 2;
-    }
-    if (pid == 0) {
-      int rc = 3;
-      try {
-        rc = run_case(c, repeat);
-      } catch (const std::exception& e) {
-        std::printf("| %s | failed: %s |\n", c.name.c_str(), e.what());
-      }
-      std::fflush(stdout);
-      std::fflush(stderr);
-      _exit(rc);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (WIFSIGNALED(status)) std::printf("| %s | failed: signal %d |\n", c.name.c_str(), WTERMSIG(status));
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
-  }
-  return failures == 0 ? 0 : 1;
+  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat); });
 }

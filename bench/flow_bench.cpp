@@ -11,14 +11,12 @@
 #include "atlas/ricci_flow.h"
 #include "atlas/vertex_scaling_energy.h"
 #include "atlas_test_meshes.h"
+#include "bench_support.h"
 #include "io/read_mesh.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -33,15 +31,11 @@
 
 namespace {
 
+using msp::bench::median;
+using msp::bench::peak_rss_mib;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double median(std::vector<double> x) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 struct Case {
   std::string name;
@@ -116,12 +110,6 @@ void compare_orderings(const std::string& name, const msp::IntrinsicTriangulatio
                 solver.cholmod().lnz, solver.cholmod().fl);
   }
   std::fflush(stdout);
-}
-
-double peak_rss_mib() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
 // Runs one case `repeat` times and prints its table row; called in a child process.
@@ -242,28 +230,5 @@ int main(int argc, char** argv) {
               "evaluate | assemble | analyse | factorize | solve | total | reference | total/ref | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  int failures = 0;
-  for (const Case& c : cases) {
-    if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
-    const pid_t pid = fork();
-    if (pid < 0) {
-      std::perror("fork");
-      return 2;
-    }
-    if (pid == 0) {
-      int rc = 3;
-      try {
-        rc = run_case(c, repeat, verbose);
-      } catch (const std::exception& e) {
-        std::printf("| %s | failed: %s |\n", c.name.c_str(), e.what());
-      }
-      std::fflush(stdout);
-      std::fflush(stderr);
-      _exit(rc);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
-  }
-  return failures == 0 ? 0 : 1;
+  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, verbose); });
 }
