@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
+#include <string>
 
 namespace msp::cli {
 
@@ -10,19 +12,21 @@ namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-//! Deck group elements given by words of length 1..depth in the applicable generators and their
-//! inverses, without repeats (and without the identity).
-std::vector<Eigen::Matrix3d> group_words(const DeckTransformations& deck, int depth, double scale) {
+//! The applicable deck transformations and their inverses.
+std::vector<Eigen::Matrix3d> deck_letters(const DeckTransformations& deck) {
   std::vector<Eigen::Matrix3d> letters;
   for (const DeckTransformation& g : deck.loops)
     if (g.applicable) {
       letters.push_back(g.matrix);
       letters.push_back(rigid_inverse(g.matrix));
     }
-  auto same = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-    return (a.topLeftCorner<2, 2>() - b.topLeftCorner<2, 2>()).cwiseAbs().maxCoeff() < 1e-6 &&
-           (a.topRightCorner<2, 1>() - b.topRightCorner<2, 1>()).norm() < 1e-6 * scale;
-  };
+  return letters;
+}
+
+}  // namespace
+
+std::vector<Eigen::Matrix3d> group_words(const std::vector<Eigen::Matrix3d>& letters, int depth,
+                                         const std::function<bool(const Eigen::Matrix3d&, const Eigen::Matrix3d&)>& same) {
   std::vector<Eigen::Matrix3d> all{Eigen::Matrix3d::Identity()}, frontier = all;
   for (int d = 0; d < depth; ++d) {
     std::vector<Eigen::Matrix3d> next;
@@ -40,10 +44,8 @@ std::vector<Eigen::Matrix3d> group_words(const DeckTransformations& deck, int de
   return all;
 }
 
-//! Both copies of every cut loop in layout coordinates, chained into polylines.
-std::vector<std::vector<Eigen::Vector2d>> loop_polylines(const FlatAtlasResult& r, int loop) {
-  const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
-  const PlanarLayout& L = r.layout;
+std::vector<std::vector<Eigen::Vector2d>> cut_loop_polylines(const IntrinsicTriangulation& tri, const CutGraph& cut,
+                                                             const std::vector<Eigen::Vector2d>& corner_uv, int loop) {
   std::vector<std::vector<Eigen::Vector2d>> lines;
   auto add_segment = [&](std::vector<Eigen::Vector2d>& open, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     if (open.empty() || open.back() != a) {
@@ -53,18 +55,57 @@ std::vector<std::vector<Eigen::Vector2d>> loop_polylines(const FlatAtlasResult& 
     open.push_back(b);
   };
   std::vector<Eigen::Vector2d> left, right;
-  for (int s : r.cut.loops[at(loop)]) {
+  for (int s : cut.loops[at(loop)]) {
     if (s < 0 || tri.twin(s) < 0) continue;  // along a boundary: no cut
     const int t = tri.twin(s);
-    add_segment(left, L.corner_uv[at(s)], L.corner_uv[at(tri.next(s))]);
-    add_segment(right, L.corner_uv[at(tri.next(t))], L.corner_uv[at(t)]);
+    add_segment(left, corner_uv[at(s)], corner_uv[at(tri.next(s))]);
+    add_segment(right, corner_uv[at(tri.next(t))], corner_uv[at(t)]);
   }
   if (left.size() >= 2) lines.push_back(left);
   if (right.size() >= 2) lines.push_back(right);
   return lines;
 }
 
-}  // namespace
+GltfScene copies_scene(const IntrinsicTriangulation& tri, const TriangleMesh& mesh, const std::vector<int>& copy_vertex,
+                       const std::vector<int>& corner_copy) {
+  GltfScene scene;
+  for (int v : copy_vertex) scene.positions.push_back(mesh.points[at(v)]);
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    scene.triangles.push_back({corner_copy[at(h)], corner_copy[at(tri.next(h))], corner_copy[at(tri.next(tri.next(h)))]});
+  }
+  // Normals per surface vertex (shared by its copies, so seams shade smoothly).
+  std::vector<Vec3> vertex_normal(mesh.points.size(), Vec3::Zero());
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    const Vec3 &a = mesh.points[at(tri.tail(h))], &b = mesh.points[at(tri.head(h))],
+               &c = mesh.points[at(tri.head(tri.next(h)))];
+    const Vec3 n = (b - a).cross(c - a);
+    for (int v : {tri.tail(h), tri.head(h), tri.head(tri.next(h))}) vertex_normal[at(v)] += n;
+  }
+  for (int v : copy_vertex) {
+    const Vec3 n = vertex_normal[at(v)];
+    scene.normals.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 0, 1));
+  }
+  return scene;
+}
+
+std::vector<GltfLines> cut_loop_lines(const IntrinsicTriangulation& tri, const CutGraph& cut, const TriangleMesh& mesh) {
+  std::vector<GltfLines> out;
+  for (std::size_t k = 0; k < cut.loops.size(); ++k) {
+    GltfLines lines;
+    lines.name = "cut_loop_" + std::to_string(k);
+    lines.colour = palette(static_cast<int>(k));
+    for (int s : cut.loops[k]) {
+      lines.positions.push_back(mesh.points[at(side_tail(tri, s))]);
+      lines.positions.push_back(mesh.points[at(side_head(tri, s))]);
+      const int n = static_cast<int>(lines.positions.size());
+      lines.segments.push_back({n - 2, n - 1});
+    }
+    if (!lines.segments.empty()) out.push_back(std::move(lines));
+  }
+  return out;
+}
 
 Eigen::Vector3d palette(int i) {
   static const Eigen::Vector3d colours[] = {{0.85, 0.16, 0.16}, {0.13, 0.55, 0.13}, {0.12, 0.35, 0.85},
@@ -76,46 +117,14 @@ Eigen::Vector3d palette(int i) {
 GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o) {
   const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
   const PlanarLayout& L = r.layout;
-  GltfScene scene;
+  GltfScene scene = copies_scene(tri, mesh, L.copy_vertex, L.corner_copy);
   scene.name = "atlas";
   const double scale = o.checker_squares / 8.0 / std::max(L.diameter, 1e-300);  // the image holds 8 squares
   Eigen::Vector2d lo = L.copy_uv.empty() ? Eigen::Vector2d::Zero() : L.copy_uv[0];
   for (const Eigen::Vector2d& p : L.copy_uv) lo = lo.cwiseMin(p);
-  for (std::size_t c = 0; c < L.copy_uv.size(); ++c) {
-    scene.positions.push_back(mesh.points[at(L.copy_vertex[c])]);
-    scene.texcoord0.push_back((L.copy_uv[c] - lo) * scale);
-  }
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    scene.triangles.push_back({L.corner_copy[at(h)], L.corner_copy[at(tri.next(h))],
-                               L.corner_copy[at(tri.next(tri.next(h)))]});
-  }
-  // Normals per surface vertex (shared by its copies, so seams shade smoothly).
-  std::vector<Vec3> vertex_normal(mesh.points.size(), Vec3::Zero());
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    const Vec3 &a = mesh.points[at(tri.tail(h))], &b = mesh.points[at(tri.head(h))],
-               &c = mesh.points[at(tri.head(tri.next(h)))];
-    const Vec3 n = (b - a).cross(c - a);
-    for (int v : {tri.tail(h), tri.head(h), tri.head(tri.next(h))}) vertex_normal[at(v)] += n;
-  }
-  for (std::size_t c = 0; c < L.copy_vertex.size(); ++c) {
-    Vec3 n = vertex_normal[at(L.copy_vertex[c])];
-    scene.normals.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 0, 1));
-  }
+  for (const Eigen::Vector2d& p : L.copy_uv) scene.texcoord0.push_back((p - lo) * scale);
   scene.checkerboard = GltfCheckerboard{};
-  for (std::size_t k = 0; k < r.cut.loops.size(); ++k) {
-    GltfLines lines;
-    lines.name = "cut_loop_" + std::to_string(k);
-    lines.colour = palette(static_cast<int>(k));
-    for (int s : r.cut.loops[k]) {
-      lines.positions.push_back(mesh.points[at(side_tail(tri, s))]);
-      lines.positions.push_back(mesh.points[at(side_head(tri, s))]);
-      const int n = static_cast<int>(lines.positions.size());
-      lines.segments.push_back({n - 2, n - 1});
-    }
-    if (!lines.segments.empty()) scene.lines.push_back(std::move(lines));
-  }
+  scene.lines = cut_loop_lines(tri, r.cut, mesh);
   return scene;
 }
 
@@ -124,7 +133,12 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
   const PlanarLayout& L = r.layout;
   SvgPicture pic;
   pic.title = "fundamental domain and neighbouring copies under the deck transformations";
-  const std::vector<Eigen::Matrix3d> tiles = group_words(r.deck, o.tile_depth, L.diameter);
+  const double scale = L.diameter;
+  const std::vector<Eigen::Matrix3d> tiles =
+      group_words(deck_letters(r.deck), o.tile_depth, [scale](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+        return (a.topLeftCorner<2, 2>() - b.topLeftCorner<2, 2>()).cwiseAbs().maxCoeff() < 1e-6 &&
+               (a.topRightCorner<2, 1>() - b.topRightCorner<2, 1>()).norm() < 1e-6 * scale;
+      });
   SvgTriangleLayer domain;
   domain.points = L.copy_uv;
   for (int f = 0; f < tri.n_faces(); ++f) {
@@ -146,7 +160,7 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
   pic.triangle_layers.push_back(std::move(domain));
   // Outlines of every tile: the cut loops' copies mapped by the tile's motion.
   for (std::size_t k = 0; k < r.cut.loops.size(); ++k)
-    for (const std::vector<Eigen::Vector2d>& line : loop_polylines(r, static_cast<int>(k))) {
+    for (const std::vector<Eigen::Vector2d>& line : cut_loop_polylines(tri, r.cut, L.corner_uv, static_cast<int>(k))) {
       SvgPolyline p;
       p.points = line;
       p.colour = palette(static_cast<int>(k));

@@ -7,6 +7,9 @@
 #include "io/gltf_writer.h"
 #include "io/svg_picture.h"
 
+#include <functional>
+#include <vector>
+
 namespace msp::cli {
 
 struct AtlasPictureOptions {
@@ -25,6 +28,23 @@ GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, c
 //! tile_depth (lighter), the cut loops in colour on both sides of the cut, the singular
 //! vertex's copies as markers.
 SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions& o);
+
+//! Group elements given by words of length 1..depth in letters (which should hold every
+//! generator and its inverse), without repeats by `same`, without the identity.
+std::vector<Eigen::Matrix3d> group_words(const std::vector<Eigen::Matrix3d>& letters, int depth,
+                                         const std::function<bool(const Eigen::Matrix3d&, const Eigen::Matrix3d&)>& same);
+
+//! Both copies of cut loop `loop` in the given per-halfedge corner coordinates, as polylines.
+std::vector<std::vector<Eigen::Vector2d>> cut_loop_polylines(const IntrinsicTriangulation& tri, const CutGraph& cut,
+                                                             const std::vector<Eigen::Vector2d>& corner_uv, int loop);
+
+//! The surface with one glTF vertex per layout copy (position from mesh, normal from the
+//! surface vertex shared by its copies) and tri's faces on the copies; no texture coordinates.
+GltfScene copies_scene(const IntrinsicTriangulation& tri, const TriangleMesh& mesh, const std::vector<int>& copy_vertex,
+                       const std::vector<int>& corner_copy);
+
+//! One line mesh per cut loop, on the surface (mesh.points), coloured by palette.
+std::vector<GltfLines> cut_loop_lines(const IntrinsicTriangulation& tri, const CutGraph& cut, const TriangleMesh& mesh);
 
 //! A distinct colour for index i (cut loops, tiles).
 Eigen::Vector3d palette(int i);

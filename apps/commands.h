@@ -17,5 +17,7 @@ Command add_inspect_command(CLI::App& app);
 Command add_flow_command(CLI::App& app);
 Command add_signature_command(CLI::App& app);
 Command add_atlas_command(CLI::App& app);
+Command add_hyperbolic_command(CLI::App& app);
+Command add_teichmuller_command(CLI::App& app);
 
 }  // namespace msp::cli

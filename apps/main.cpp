@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("msp ") + MSP_VERSION);
   app.require_subcommand(1);
   const std::vector<msp::cli::Command> commands{msp::cli::add_inspect_command(app), msp::cli::add_flow_command(app),
-                                              msp::cli::add_atlas_command(app), msp::cli::add_signature_command(app)};
+                                              msp::cli::add_atlas_command(app), msp::cli::add_signature_command(app),
+                                              msp::cli::add_hyperbolic_command(app), msp::cli::add_teichmuller_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

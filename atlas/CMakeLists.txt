@@ -2,6 +2,7 @@
 # maps, signatures, hyperbolic structure (issues 3-5).
 add_library(msp_atlas
   affine_atlas.cpp
+  homography_fit.cpp
   atlas_verification.cpp
   flat_atlas.cpp
   canonical_generators.cpp
@@ -12,6 +13,7 @@ add_library(msp_atlas
   conformal_signature.cpp
   cut_graph.cpp
   planar_layout.cpp
+  cut_disk_development.cpp
   boundary_loops.cpp
   cone_refinement.cpp
   flat_metric.cpp
@@ -27,7 +29,14 @@ add_library(msp_atlas
   unified_metric.cpp
   circle_packing_flow.cpp
   hyperbolic_triangle.cpp
-  hyperbolic_metric.cpp)
+  hyperbolic_metric.cpp
+  curvature_newton.cpp
+  hyperbolic_geometry.cpp
+  hyperbolic_layout.cpp
+  fuchsian_group.cpp
+  length_spectrum.cpp
+  teichmuller_coordinates.cpp
+  hyperbolic_atlas.cpp)
 add_library(msp::atlas ALIAS msp_atlas)
 set_target_properties(msp_atlas PROPERTIES EXPORT_NAME atlas)
 target_link_libraries(msp_atlas PUBLIC msp_io Eigen3::Eigen CHOLMOD::CHOLMOD PRIVATE $<BUILD_INTERFACE:msp_options>)

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "atlas/deck_transformations.h"
+#include "atlas/hyperbolic_geometry.h"
 #include "io/errors.h"
 
 namespace msp {
@@ -32,22 +33,29 @@ struct AtlasContext {
 
   // per cut edge: its chain and the halfedge that runs in the chain's walk direction
   std::vector<int> chain_of_edge, walk_half;
-  std::vector<Eigen::Matrix3d> chain_motion;  // per chain: M for its walk halfedges
+  std::vector<Eigen::Matrix3d> chain_motion;          // per chain: M for its walk halfedges
+  std::vector<Eigen::Matrix3d> chain_motion_inverse;  // per chain: M⁻¹ (projective model only)
 
   bool is_cut(int e) const { return cut_edge[at(e)] != 0; }
 
-  //! M_e for the interior halfedge h on the cut (face(h) → face(twin h)): the rigid motion
-  //! carrying face(h)'s copy of the edge onto face(twin h)'s copy (see deck_transformations.h).
-  //! Every edge of a chain is glued by the same motion (its inner vertices have two copies
-  //! each), so it is fitted once per chain over all of the chain's edges: far better
-  //! conditioned than two end points of one short edge, whose rotation error the chart's
-  //! extent would amplify.
-  Eigen::Matrix3d edge_motion(int h) const {
+  //! M_e for the interior halfedge h on the cut (face(h) → face(twin h)) is the motion carrying
+  //! face(h)'s copy of the edge onto face(twin h)'s copy (see deck_transformations.h). Every
+  //! edge of a chain is glued by the same motion (its inner vertices have two copies each), so
+  //! it is fitted once per chain over all of the chain's edges: far better conditioned than two
+  //! end points of one short edge, whose rotation error the chart's extent would amplify.
+  //! Returns M_e⁻¹, the factor of crossing h: T(face(twin h)) = T(face(h)) · M_e⁻¹.
+  Eigen::Matrix3d crossing_motion(int h) const {
     const int e = tri.edge(h);
-    const Eigen::Matrix3d& m = chain_motion[at(chain_of_edge[at(e)])];
-    return h == walk_half[at(e)] ? m : rigid_inverse(m);
+    const std::size_t k = at(chain_of_edge[at(e)]);
+    const bool forward = h == walk_half[at(e)];
+    if (options.model == MotionModel::rigid) return rigid_inverse(forward ? chain_motion[k] : rigid_inverse(chain_motion[k]));
+    return forward ? chain_motion_inverse[k] : chain_motion[k];
   }
 };
+
+Eigen::Matrix3d inverse_motion(MotionModel model, const Eigen::Matrix3d& m) {
+  return model == MotionModel::rigid ? rigid_inverse(m) : projective_inverse(m);
+}
 
 //! Point pairs (face(h)'s copy → face(twin h)'s copy) of cut halfedge h.
 void add_edge_pairs(const AtlasContext& c, int h, std::vector<Eigen::Vector2d>& p, std::vector<Eigen::Vector2d>& q) {
@@ -60,7 +68,7 @@ void add_edge_pairs(const AtlasContext& c, int h, std::vector<Eigen::Vector2d>& 
 
 AtlasContext make_context(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
                           const AffineAtlasOptions& options) {
-  AtlasContext c{tri, cut, layout, options, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  AtlasContext c{tri, cut, layout, options, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   c.excluded.assign(at(tri.n_faces()), 0);
   c.out_begin.assign(at(tri.n_vertices() + 1), 0);
   for (int h = 0; h < tri.n_halfedges(); ++h) ++c.out_begin[at(tri.tail(h) + 1)];
@@ -153,9 +161,9 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
       if (!interior(h)) continue;
       chart.interior_edge[at(i)][at(k)] = 1;
       const int t = tri.twin(h), g = tri.face(t);
-      const Eigen::Matrix3d motion =
-          c.is_cut(tri.edge(h)) ? Eigen::Matrix3d(chart.face_motion[at(i)] * rigid_inverse(c.edge_motion(h)))
-                                : chart.face_motion[at(i)];
+      const Eigen::Matrix3d motion = c.is_cut(tri.edge(h))
+                                         ? Eigen::Matrix3d(chart.face_motion[at(i)] * c.crossing_motion(h))
+                                         : chart.face_motion[at(i)];
       if (c.region_slot[at(g)] == -2) {
         c.region_slot[at(g)] = static_cast<int>(chart.faces.size());
         set_corners(c, chart, g, motion);
@@ -181,7 +189,24 @@ struct ChainDecomposition {
   std::vector<std::vector<int>> chains;  // inner vertices (may be empty: one edge node–node)
   std::vector<int> chain_loop;           // loop_of_edge of the chain's first edge
   std::vector<int> nodes;                // cut degree ≠ 2 (and vertices forced to be nodes)
+  std::vector<std::vector<int>> walk;    // per chain: its halfedges in walk order
 };
+
+//! M for one chain: options.chain_motion_fitter on the chain's walk-ordered edge end points.
+Eigen::Matrix3d fitted_chain_motion(const AtlasContext& c, const std::vector<int>& walk, std::size_t chain) {
+  std::vector<Eigen::Vector2d> p, q;
+  for (int h : walk) add_edge_pairs(c, h, p, q);
+  Eigen::Matrix3d m = c.options.chain_motion_fitter(p, q);
+  const std::string where = "build_affine_atlas: chain " + std::to_string(chain) + " (" +
+                            std::to_string(walk.size()) + " edges from vertex " +
+                            std::to_string(c.tri.tail(walk.front())) + "): ";
+  if (!m.allFinite() || !(std::abs(m.determinant()) > 0))
+    throw InvalidInput(where + "the fitter returned a singular or non-finite matrix");
+  if (c.options.model == MotionModel::projective) return normalize_homography(m);
+  if (classify_transition(m, c.layout.diameter) > TransitionKind::rigid || m.row(2) != Eigen::RowVector3d(0, 0, 1))
+    throw InvalidInput(where + "the fitter returned a motion that is not rigid, with the rigid model");
+  return m;
+}
 
 //! Also fills c.chain_of_edge, c.walk_half and c.chain_motion.
 ChainDecomposition decompose_cut_graph(AtlasContext& c) {
@@ -205,13 +230,14 @@ ChainDecomposition decompose_cut_graph(AtlasContext& c) {
   auto walk_from = [&](int start) {
     for (int h0 : cut_out[at(start)]) {
       if (edge_done[at(tri.edge(h0))]) continue;
-      std::vector<int> inner;
+      std::vector<int> inner, walk;
       int h = h0;
       const int chain = static_cast<int>(d.chains.size());
       auto take = [&](int half) {
         edge_done[at(tri.edge(half))] = 1;
         c.chain_of_edge[at(tri.edge(half))] = chain;
         c.walk_half[at(tri.edge(half))] = half;
+        walk.push_back(half);
       };
       take(h);
       while (!is_node[at(tri.head(h))]) {
@@ -224,6 +250,7 @@ ChainDecomposition decompose_cut_graph(AtlasContext& c) {
         h = next;
       }
       d.chains.push_back(std::move(inner));
+      d.walk.push_back(std::move(walk));
       d.chain_loop.push_back(c.cut.loop_of_edge[at(tri.edge(h0))]);
     }
   };
@@ -237,10 +264,16 @@ ChainDecomposition decompose_cut_graph(AtlasContext& c) {
     }
   for (int v = 0; v < tri.n_vertices(); ++v)
     if (is_node[at(v)] && v != c.options.singular_vertex) d.nodes.push_back(v);
-  std::vector<std::vector<Eigen::Vector2d>> p(d.chains.size()), q(d.chains.size());
-  for (int e = 0; e < tri.n_edges(); ++e)
-    if (c.chain_of_edge[at(e)] >= 0) add_edge_pairs(c, c.walk_half[at(e)], p[at(c.chain_of_edge[at(e)])], q[at(c.chain_of_edge[at(e)])]);
-  for (std::size_t k = 0; k < d.chains.size(); ++k) c.chain_motion.push_back(fit_rigid_motion(p[k], q[k]));
+  if (!c.options.chain_motion_fitter) {  // the rigid default, in edge-index order as it always was
+    std::vector<std::vector<Eigen::Vector2d>> p(d.chains.size()), q(d.chains.size());
+    for (int e = 0; e < tri.n_edges(); ++e)
+      if (c.chain_of_edge[at(e)] >= 0) add_edge_pairs(c, c.walk_half[at(e)], p[at(c.chain_of_edge[at(e)])], q[at(c.chain_of_edge[at(e)])]);
+    for (std::size_t k = 0; k < d.chains.size(); ++k) c.chain_motion.push_back(fit_rigid_motion(p[k], q[k]));
+  } else {
+    for (std::size_t k = 0; k < d.chains.size(); ++k) c.chain_motion.push_back(fitted_chain_motion(c, d.walk[k], k));
+  }
+  if (c.options.model == MotionModel::projective)
+    for (const Eigen::Matrix3d& m : c.chain_motion) c.chain_motion_inverse.push_back(projective_inverse(m));
   return d;
 }
 
@@ -289,7 +322,10 @@ void build_transitions(const IntrinsicTriangulation& tri, AffineAtlas& atlas) {
       t.chart_a = a;
       t.chart_b = b;
       const int la = atlas.local_face(a, f0), lb = atlas.local_face(b, f0);
-      t.matrix = cb.face_motion[at(lb)] * rigid_inverse(ca.face_motion[at(la)]);
+      if (atlas.model == MotionModel::rigid)
+        t.matrix = cb.face_motion[at(lb)] * rigid_inverse(ca.face_motion[at(la)]);
+      else
+        t.matrix = normalize_homography(cb.face_motion[at(lb)] * projective_inverse(ca.face_motion[at(la)]));
       std::deque<int> queue{f0};
       seen[at(f0)] = 1;
       while (!queue.empty()) {
@@ -323,10 +359,40 @@ bool AffineAtlasOptions::is_valid(std::string* why) const {
     if (why) *why = "split_tolerance must be positive and finite";
     return false;
   }
+  if (model == MotionModel::projective && !chain_motion_fitter) {
+    if (why) *why = "the projective model needs a chain_motion_fitter (e.g. the hyperbolic isometry of a Klein layout)";
+    return false;
+  }
   return true;
 }
 
-TransitionKind classify_transition(const Eigen::Matrix3d& m, double scale, double tol) {
+Eigen::Matrix3d fit_klein_isometry(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to) {
+  if (from.empty() || from.size() != to.size())
+    throw InvalidInput("fit_klein_isometry: point lists are empty or differ in size");
+  std::vector<Eigen::Vector3d> p, q;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    if (!(from[i].squaredNorm() < 1) || !(to[i].squaredNorm() < 1))
+      throw InvalidInput("fit_klein_isometry: point pair " + std::to_string(i) + " is not inside the Klein disk");
+    p.push_back(klein_to_hyperboloid(from[i]));
+    q.push_back(klein_to_hyperboloid(to[i]));
+  }
+  std::size_t far = 0;
+  double best = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const double d = hyperbolic_distance(p[0], p[i]);
+    if (d > best) {
+      best = d;
+      far = i;
+    }
+  }
+  if (!(best > 0)) throw InvalidInput("fit_klein_isometry: all source points coincide");
+  return isometry_from_two_points(p[0], p[far], q[0], q[far]);
+}
+
+TransitionKind classify_transition(const Eigen::Matrix3d& matrix, double scale, double tol) {
+  if (matrix(2, 2) == 0) return TransitionKind::projective;
+  const Eigen::Matrix3d m = matrix(2, 2) == 1 ? matrix : Eigen::Matrix3d(matrix / matrix(2, 2));
+  if (Eigen::Vector2d(m(2, 0), m(2, 1)).norm() * scale > tol) return TransitionKind::projective;
   const Eigen::Matrix2d l = m.topLeftCorner<2, 2>();
   const double shift = m.topRightCorner<2, 1>().norm() / std::max(scale, 1e-300);
   if ((l - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() <= tol)
@@ -372,7 +438,7 @@ Eigen::Matrix3d AffineAtlas::transition(int chart_from, int chart_to, int face) 
                        std::to_string(chart_from) + " and " + std::to_string(chart_to));
   if (chart_from == chart_to) return Eigen::Matrix3d::Identity();
   const AtlasTransition& t = transitions[at(transition_index(chart_from, chart_to, face))];
-  return chart_from == t.chart_a ? t.matrix : rigid_inverse(t.matrix);
+  return chart_from == t.chart_a ? t.matrix : inverse_motion(model, t.matrix);
 }
 
 AffineAtlas build_affine_atlas(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
@@ -388,6 +454,7 @@ AffineAtlas build_affine_atlas(const IntrinsicTriangulation& tri, const CutGraph
                        " out of range");
   AtlasContext c = make_context(tri, cut, layout, options);
   AffineAtlas atlas;
+  atlas.model = options.model;
   atlas.singular_vertex = options.singular_vertex;
   atlas.excluded_face = c.excluded;
   atlas.layout_diameter = layout.diameter;
@@ -430,6 +497,15 @@ const char* to_string(TransitionKind kind) {
     case TransitionKind::translation: return "translation";
     case TransitionKind::rigid: return "rigid";
     case TransitionKind::affine: return "affine";
+    case TransitionKind::projective: return "projective";
+  }
+  return "?";
+}
+
+const char* to_string(MotionModel model) {
+  switch (model) {
+    case MotionModel::rigid: return "rigid";
+    case MotionModel::projective: return "projective";
   }
   return "?";
 }

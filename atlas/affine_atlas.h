@@ -27,8 +27,19 @@
 //! φ = T_b(f)·T_a(f)⁻¹ (chart a → chart b), the same for every face f of the component: a
 //! product of deck transformations, so a rigid motion of the plane (a translation on a torus).
 //! atlas/atlas_verification.h checks all of this against the coordinates themselves.
+//!
+//! Motion models. The construction only needs M_e, a group to compose in and inverses, so the
+//! same code builds the real projective atlas of a hyperbolic metric (issue 5, item 4): with the
+//! layout in the Klein disk, the isometries are Lorentz matrices acting on (x, y, 1) ~ (X, Y, T),
+//! i.e. homographies, M_e is the isometry carrying one copy of a chain onto the other, and every
+//! T(f) and φ is a 3×3 homography (TransitionKind::projective). MotionModel::rigid is the flat
+//! atlas (M_e by rigid Kabsch fit, exact rigid inverses); MotionModel::projective takes M_e from
+//! a caller-supplied fitter (atlas/hyperbolic_geometry.h's isometry through the chain's end
+//! points for a Klein layout) and inverts by the general 3×3 inverse. Points are mapped
+//! homogeneously (apply_motion).
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +50,20 @@
 
 namespace msp {
 
+//! The group the chart motions and transitions live in.
+enum class MotionModel {
+  rigid,       //!< rigid motions [R b; 0 0 1] of a flat layout (issue 4)
+  projective,  //!< homographies, e.g. hyperbolic isometries of a Klein-disk layout (issue 5)
+};
+
+//! Fits the chain motion M: from[i] ↦ to[i] (homogeneous 3×3, any non-zero scale). For a chain
+//! of n cut edges it receives 2n pairs, the (tail, head) end points of each edge in the chain's
+//! walk order: from is face(h)'s copy, to is face(twin h)'s copy, inner vertices appear twice,
+//! from.front() / from.back() are the copies of the chain's first / last vertex (a chain may
+//! be a single edge: 2 pairs, 2 distinct points). May throw; the exception propagates.
+using ChainMotionFitter =
+    std::function<Eigen::Matrix3d(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to)>;
+
 struct AffineAtlasOptions {
   //! The vertex whose star no chart covers (the cone of a one-singularity metric); −1: none.
   int singular_vertex = -1;
@@ -46,6 +71,14 @@ struct AffineAtlasOptions {
   //! (relative to the layout diameter) marks a non-simply-connected chart, which is split.
   //! Far above the layout error (~1e-12), far below any deck translation.
   double split_tolerance = 1e-6;
+  //! rigid: flat layouts (the default; results identical to the rigid-only atlas). projective:
+  //! the layout coordinates are affine coordinates of a projective plane (Klein disk) and
+  //! chain_motion_fitter is required.
+  MotionModel model = MotionModel::rigid;
+  //! Empty with the rigid model: fit_rigid_motion (deck_transformations.h) over the chain's
+  //! edges in edge-index order, exactly as before the fitter existed. Set: called once per
+  //! chain (see ChainMotionFitter); with the rigid model its result must be a rigid motion.
+  ChainMotionFitter chain_motion_fitter;
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -59,7 +92,8 @@ enum class TransitionKind {
   identity,     //!< the two charts agree there (e.g. the central chart on its own side of a cut)
   translation,  //!< linear part the identity (to 1e-9)
   rigid,        //!< linear part a rotation (to 1e-9)
-  affine,       //!< anything else (never for a flat metric; reported, not hidden)
+  affine,       //!< last row (0, 0, 1) (to tol), any other linear part (never for a flat metric)
+  projective,   //!< a homography that is not affine (the Klein-model atlas of a hyperbolic metric)
 };
 
 struct AtlasChart {
@@ -67,7 +101,7 @@ struct AtlasChart {
   std::vector<int> centre_vertices;  //!< chain / node charts: the vertices whose stars it is
   int loop = -1;                     //!< chain charts: CutGraph::loop_of_edge of its edges
   std::vector<int> faces;            //!< in the order they were reached (first: the anchor face)
-  std::vector<Eigen::Matrix3d> face_motion;  //!< per chart face: T(f), layout → chart
+  std::vector<Eigen::Matrix3d> face_motion;  //!< per chart face: T(f), layout → chart (homogeneous)
   //! Per chart face: corner coordinates, corner c at tail of the c-th halfedge of the face
   //! starting from IntrinsicTriangulation::face_halfedge(f).
   std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
@@ -80,7 +114,9 @@ struct AtlasChart {
 struct AtlasTransition {
   int chart_a = -1, chart_b = -1;  //!< chart_a < chart_b; matrix maps chart_a → chart_b coordinates
   std::vector<int> faces;          //!< the overlap component
-  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  //!< homogeneous [A b; 0 0 1]
+  //! Homogeneous: [A b; 0 0 1] for the rigid model; a homography scaled to determinant 1 for
+  //! the projective one (the chart motions are composed, then φ is normalised once).
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
   TransitionKind kind = TransitionKind::identity;
 };
 
@@ -92,6 +128,7 @@ struct AffineAtlasStats {
 struct AffineAtlas {
   std::vector<AtlasChart> charts;  //!< [0] is the central chart
   std::vector<AtlasTransition> transitions;
+  MotionModel model = MotionModel::rigid;  //!< AffineAtlasOptions::model it was built with
   int singular_vertex = -1;
   std::vector<char> excluded_face;  //!< per face: in the singular vertex's star
   double layout_diameter = 0;
@@ -108,7 +145,9 @@ struct AffineAtlas {
   //! Index into transitions of the overlap component of charts a, b (either order) containing
   //! face; −1 if the face is not in both. Same chart: −1.
   int transition_index(int chart_a, int chart_b, int face) const;
-  //! The map from chart_from's coordinates to chart_to's near face (identity if equal).
+  //! The map from chart_from's coordinates to chart_to's near face (identity if equal; the
+  //! inverse of the stored matrix when chart_from > chart_to: rigid_inverse for the rigid
+  //! model, projective_inverse for the projective one).
   //! \throw InvalidInput if the face is not in both charts.
   Eigen::Matrix3d transition(int chart_from, int chart_to, int face) const;
 
@@ -118,16 +157,33 @@ struct AffineAtlas {
   std::vector<std::vector<int>> face_transitions;
 };
 
-//! \pre layout = layout_cut_disk(tri, cut.is_cut_edge) and cut = compute_cut_graph(tri).
-//! \throw InvalidInput on size mismatches or invalid options.
+//! \pre cut is a cut graph of tri (compute_cut_graph) and layout its development: the flat
+//! layout_cut_disk(tri, cut.is_cut_edge) for the rigid model; for the projective model any
+//! development whose two copies of every chain differ by a homography (the Klein-disk layout
+//! of a hyperbolic metric), with options.chain_motion_fitter to fit it.
+//! \throw InvalidInput on size mismatches or invalid options (projective without a fitter).
 AffineAtlas build_affine_atlas(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
                                const AffineAtlasOptions& options = {});
 
-//! identity / translation / rigid / affine by the linear part, with tolerance tol (absolute,
-//! on matrix entries) and the translation relative to scale.
+//! The chain fitter of a Klein-disk layout (use with MotionModel::projective): the hyperbolic
+//! isometry (a Lorentz matrix, atlas/hyperbolic_geometry.h, acting on the Klein disk as a
+//! homography) through two point pairs, isometry_from_two_points(a, b, a2, b2) with a =
+//! from.front() and b the point of `from` hyperbolically farthest from it (the chain's other
+//! end for an open chain; well defined also for a chain that closes up), a2, b2 their images.
+//! It carries a → a2 exactly and b onto the geodesic ray a2 → b2; the other pairs are not used.
+//! \throw InvalidInput if the lists differ in size or are empty, a point is not inside the unit
+//! disk, or all points of from coincide.
+Eigen::Matrix3d fit_klein_isometry(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to);
+
+//! identity / translation / rigid / affine / projective. m is first scaled to m(2,2) = 1 (a
+//! no-op for an affine matrix); it is projective when m(2,2) = 0 or the perspective row
+//! |(m(2,0), m(2,1))|·scale exceeds tol (the relative change of the homogeneous weight over a
+//! chart of diameter scale); otherwise it is classified by its linear part, with tolerance tol
+//! (absolute, on matrix entries) and the translation relative to scale.
 TransitionKind classify_transition(const Eigen::Matrix3d& m, double scale, double tol = 1e-9);
 
 const char* to_string(ChartKind kind);
 const char* to_string(TransitionKind kind);
+const char* to_string(MotionModel model);
 
 }  // namespace msp

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "atlas/homography_fit.h"
 #include "io/errors.h"
 
 namespace msp {
@@ -33,14 +34,27 @@ TransitionCheck check_transition(const AffineAtlas& atlas, int index) {
   TransitionCheck c;
   c.transition = index;
   c.shared_points = static_cast<int>(p.size());
-  c.fitted = fit_affine_map(p, q);
+  const Eigen::Matrix3d affine = fit_affine_map(p, q);
+  if (atlas.model == MotionModel::rigid) {
+    c.fitted = affine;
+  } else {
+    try {
+      c.fitted = fit_homography(p, q).matrix;
+    } catch (const InvalidInput&) {  // the shared corners do not determine a homography
+      c.fitted = t.matrix;
+      c.fit_determined = false;
+    }
+  }
   const double diam = std::max({ca.diameter, cb.diameter, 1e-300});
   for (std::size_t i = 0; i < p.size(); ++i) {
     c.fit_residual = std::max(c.fit_residual, (apply_motion(c.fitted, p[i]) - q[i]).norm() / diam);
     c.matrix_residual = std::max(c.matrix_residual, (apply_motion(t.matrix, p[i]) - q[i]).norm() / diam);
+    c.affine_fit_residual = std::max(c.affine_fit_residual, (apply_motion(affine, p[i]) - q[i]).norm() / diam);
   }
-  const Eigen::Matrix2d l = c.fitted.topLeftCorner<2, 2>();
-  c.orthogonality_residual = (l.transpose() * l - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+  if (atlas.model == MotionModel::rigid) {
+    const Eigen::Matrix2d l = c.fitted.topLeftCorner<2, 2>();
+    c.orthogonality_residual = (l.transpose() * l - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+  }
   return c;
 }
 
@@ -151,6 +165,7 @@ AtlasVerification verify_affine_atlas(const IntrinsicTriangulation& tri, const A
   if (atlas.face_charts.size() != at(tri.n_faces()))
     throw InvalidInput("verify_affine_atlas: the atlas does not belong to this triangulation");
   AtlasVerification v;
+  v.model = atlas.model;
   int group = rank(TransitionKind::translation);
   for (int t = 0; t < static_cast<int>(atlas.transitions.size()); ++t) {
     TransitionCheck c = check_transition(atlas, t);
@@ -159,6 +174,8 @@ AtlasVerification verify_affine_atlas(const IntrinsicTriangulation& tri, const A
     group = std::max(group, rank(c.fitted_kind));
     v.max_transition_residual = std::max({v.max_transition_residual, c.fit_residual, c.matrix_residual});
     v.max_orthogonality_residual = std::max(v.max_orthogonality_residual, c.orthogonality_residual);
+    v.max_affine_fit_residual = std::max(v.max_affine_fit_residual, c.affine_fit_residual);
+    if (!c.fit_determined) ++v.underdetermined_fits;
     v.transitions.push_back(c);
   }
   v.transition_group = to_string(static_cast<TransitionKind>(group));

@@ -1,10 +1,15 @@
 #pragma once
 //! Verification of an affine atlas (issue 4, item 5), from the chart coordinates themselves:
-//!   * transitions — for every overlap component of every chart pair, the affine map fitted by
-//!     least squares to the shared corners (chart a → chart b); its residual (max misfit over
-//!     the corners relative to the larger chart's diameter), the residual of the explicit
-//!     transition matrix of the atlas, and how far the fitted linear part is from orthogonal
-//!     (max |AᵀA − I|: a flat metric gives rigid motions);
+//!   * transitions — for every overlap component of every chart pair, the map of the atlas's
+//!     motion model fitted by least squares to the shared corners (chart a → chart b): the
+//!     affine map for the rigid model, the homography (atlas/homography_fit.h: normalised DLT
+//!     and Levenberg–Marquardt on the geometric error) for the projective one; its residual
+//!     (max misfit over the corners relative to the larger chart's diameter), the residual of
+//!     the explicit transition matrix of the atlas, the residual of the best affine fit (equal
+//!     to the fit residual for the rigid model; large for a genuinely projective transition),
+//!     and, for the rigid model only, how far the fitted linear part is from orthogonal
+//!     (max |AᵀA − I|: a flat metric gives rigid motions; reported as 0 for the projective
+//!     model, where the linear part of a homography has no such meaning);
 //!   * the cocycle condition φ_bc ∘ φ_ab = φ_ac on every face in three charts, with the fitted
 //!     maps: max |φ_bc φ_ab p − φ_ac p| over the face's corners p, relative to chart a's diameter;
 //!   * chart seams — every edge interior to a chart must get the same coordinates from both of
@@ -27,17 +32,28 @@ struct AtlasVerificationOptions {
 struct TransitionCheck {
   int transition = -1;
   int shared_points = 0;               //!< corner pairs fitted (3 per face)
+  //! The least-squares fit (affine for the rigid model, homography for the projective one).
+  //! Projective model with shared corners that do not determine a homography (fewer than 4 in
+  //! general position, e.g. a one-face overlap): fit_determined is false and fitted is the
+  //! atlas's own matrix, so only matrix_residual tests anything there.
   Eigen::Matrix3d fitted = Eigen::Matrix3d::Identity();
-  double fit_residual = 0;             //!< of the least-squares affine fit
+  bool fit_determined = true;
+  double fit_residual = 0;             //!< of the least-squares fit
   double matrix_residual = 0;          //!< of AffineAtlas::transitions[t].matrix
-  double orthogonality_residual = 0;   //!< max |AᵀA − I| of the fitted linear part
+  double affine_fit_residual = 0;      //!< of the least-squares affine fit (= fit_residual for rigid)
+  double orthogonality_residual = 0;   //!< max |AᵀA − I| of the fitted linear part (rigid model; else 0)
   TransitionKind fitted_kind = TransitionKind::identity;
 };
 
 struct AtlasVerification {
   std::vector<TransitionCheck> transitions;  //!< one per AffineAtlas::transitions entry
+  MotionModel model = MotionModel::rigid;     //!< the atlas's, which chose the fits
   double max_transition_residual = 0;        //!< max of fit and matrix residuals
-  double max_orthogonality_residual = 0;
+  //! Max over transitions of the best affine fit's residual: ≤ the tolerance for the rigid
+  //! model; for a projective atlas it measures how far from affine the transitions are.
+  double max_affine_fit_residual = 0;
+  int underdetermined_fits = 0;              //!< transitions with fit_determined false
+  double max_orthogonality_residual = 0;     //!< rigid model only (0 for projective)
   double max_cocycle_residual = 0;
   int triple_overlap_faces = 0;  //!< faces in ≥ 3 charts (where the cocycle was tested)
   double max_chart_seam = 0;     //!< relative to the chart's diameter
@@ -49,12 +65,16 @@ struct AtlasVerification {
   //! near or above the tolerance with a floor above ~1e-11 are the limit of double precision on
   //! this metric's dynamic range (high genus, one cone), not a flaw of the atlas.
   double precision_floor = 0;
-  std::string transition_group;  //!< "translation", "rigid" or "affine": the largest kind among the fitted maps
+  //! "translation", "rigid", "affine" or "projective": the largest kind among the fitted maps.
+  std::string transition_group;
   bool ok = false;
   std::string message;  //!< first failure when !ok
   double seconds = 0;
 };
 
+//! Verify the atlas as described in the file comment, with the fits of atlas.model (the name is
+//! historical: it verifies the projective model as well).
+//! \throw InvalidInput if the atlas does not belong to tri.
 AtlasVerification verify_affine_atlas(const IntrinsicTriangulation& tri, const AffineAtlas& atlas,
                                       const AtlasVerificationOptions& options = {});
 

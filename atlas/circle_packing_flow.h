@@ -17,6 +17,7 @@
 //!    with line_search_failed if no step stays valid.
 //!  - Vertex scaling works too but without flips; vertex_scaling_flow (ricci_flow.h) is the
 //!    robust solver for that scheme.
+#include "atlas/curvature_newton.h"
 #include "atlas/flow_control.h"
 #include "atlas/unified_metric.h"
 #include "io/progress.h"
@@ -31,50 +32,31 @@ using CirclePackingMethod = FlowMethod;
 //! The shared controls (atlas/flow_control.h); an empty initial_u means the metric's u0.
 struct CirclePackingFlowOptions : FlowControl {};
 
-enum class CirclePackingStop {
-  converged,           //!< max |K − K̄| < tolerance
-  max_iterations,      //!< iteration budget spent
-  line_search_failed,  //!< no step of length ≥ 2^-max_line_search_steps was valid and decreasing
-  invalid_triangles,   //!< the start metric violates a triangle inequality
-  solver_failed,       //!< neither CHOLMOD nor the LU fallback gave a finite Newton direction
-};
-std::string to_string(CirclePackingStop stop);
+//! converged, max_iterations, line_search_failed, invalid_triangles (the start metric violates a
+//! triangle inequality), solver_failed (neither CHOLMOD nor the LU fallback gave a finite
+//! Newton direction); see atlas/curvature_newton.h.
+using CirclePackingStop = CurvatureFlowStop;
+using CirclePackingTimings = CurvatureFlowTimings;
 
-struct CirclePackingTimings {  //!< seconds, wall clock
-  double setup = 0, evaluate = 0, assemble = 0, analyse = 0, factorize = 0, solve = 0, total = 0;
-};
-
-struct CirclePackingFlowResult {
+//! The driver's report (atlas/curvature_newton.h: stop, histories, counters, timings, u) and the
+//! Euclidean scheme's own results.
+struct CirclePackingFlowResult : CurvatureNewtonReport {
   ConformalScheme scheme = ConformalScheme::thurston;
-  bool converged = false;
-  CirclePackingStop stop = CirclePackingStop::max_iterations;
-  std::string message;                //!< why it stopped, in words
-  int iterations = 0;
-  std::vector<double> error_history;  //!< max |K − K̄|: [0] at the start, [k] after iteration k
-  std::vector<double> step_history;   //!< accepted step length t of iteration k (k ≥ 1 at [k−1])
-  double max_curvature_error = 0;     //!< of the returned u
   double gauss_bonnet_residual = 0;   //!< Σ K̄ − 2πχ as given
-  std::vector<double> u;              //!< final conformal factors (log radii)
   std::vector<double> edge_lengths;   //!< final l per edge; empty only if the start had l² ≤ 0
-  int n_degenerate_faces = 0;         //!< of the returned metric (0 unless the start was invalid)
-  int n_factorizations = 0;           //!< CHOLMOD numeric factorisations (one symbolic analysis)
-  int n_lu_fallbacks = 0;             //!< Newton systems CHOLMOD rejected as not SPD (SparseLU used)
-  int n_step_halvings = 0;            //!< line-search rejections, summed
-  int n_invalid_trials = 0;           //!< of those, trials with a face violating the triangle inequality
-  CirclePackingTimings timings;
   std::string brief_report() const;   //!< one line: scheme, stop reason, iterations, error, time
 };
 
 //! Solve K(u) = K̄ for the unified metric on tri's connectivity (tri's lengths are not used:
 //! the metric is `metric` + u). Boundary vertices take the prescribed geodesic curvature.
-//! Newton step: ∂K/∂u d = K̄ − K with u_gauge fixed (the constants are the Jacobian's kernel on
-//! every Euclidean scheme, with or without boundary), CHOLMOD supernodal LLT with one symbolic
-//! analysis (the pattern never changes); where CHOLMOD reports the matrix not positive
-//! definite (possible for inversive distance) Eigen's SparseLU solves the same system and
-//! n_lu_fallbacks counts it. Step control: t = 1, halved while a face violates the triangle
-//! inequality, a value is not finite, or neither of two decrease tests holds:
-//! the energy change estimated by the trapezoid rule, t/2 (g(0) + g(t))·d ≤ c t g(0)·d (exact
-//! for quadratics), or the residual ‖K − K̄‖₂ decreasing by the factor (1 − c t).
+//! Solved by the shared driver, curvature_newton (atlas/curvature_newton.h): Newton step
+//! ∂K/∂u d = K̄ − K with u_gauge fixed (the constants are the Jacobian's kernel on every
+//! Euclidean scheme, with or without boundary), CHOLMOD supernodal LLT with one symbolic
+//! analysis (the pattern, the triangulation's edges, never changes); where CHOLMOD reports the
+//! matrix not positive definite (possible for inversive distance) Eigen's SparseLU solves the
+//! same system and n_lu_fallbacks counts it. Step control as documented there: t = 1, halved
+//! while a face violates the triangle inequality, a value is not finite, or neither the
+//! trapezoid energy estimate nor the residual-decrease test holds.
 //! The admitted Gauss–Bonnet residual (≤ 1e-9) is spread evenly over K̄ as in
 //! vertex_scaling_flow; errors are measured against the caller's K̄.
 //! \throw InvalidInput if options are invalid, sizes do not match, K̄ is not finite, or

@@ -1,5 +1,6 @@
 #include "atlas/flat_atlas.h"
 
+#include "atlas/rigid_motion.h"
 #include "atlas/user_cut_graph.h"
 #include "io/errors.h"
 
@@ -31,18 +32,18 @@ double identity_residual(const Eigen::Matrix3d& m, const PlanarLayout& layout) {
 
 }  // namespace
 
-LoopHolonomies loop_holonomies(const DeckTransformations& deck, const PlanarLayout& layout) {
+LoopHolonomies loop_holonomies(const std::vector<int>& w, const std::vector<Eigen::Matrix3d>& pairings,
+                               const HolonomyGroup& group) {
   LoopHolonomies out;
-  const std::vector<int>& w = deck.boundary_word;
   const int n = static_cast<int>(w.size());
   if (n == 0) return out;
   auto position = [&](int letter) {
     return static_cast<int>(std::find(w.begin(), w.end(), letter) - w.begin());
   };
-  auto pairing = [&](int letter) -> Eigen::Matrix3d {  // n(x): n(+k) = g_k⁻¹, n(−k) = g_k
-    Eigen::Matrix3d m = deck.loops.at(static_cast<std::size_t>(std::abs(letter) - 1)).matrix;
-    if (letter > 0) m = rigid_inverse(m);
-    return m;
+  // n(x)⁻¹ with n(+k) = g_k⁻¹, n(−k) = g_k: g_k for a positive letter, g_k⁻¹ for a negative one.
+  auto pairing_inverse = [&](int letter) -> Eigen::Matrix3d {
+    const Eigen::Matrix3d& g = pairings.at(static_cast<std::size_t>(std::abs(letter) - 1));
+    return letter > 0 ? g : group.inverse(g);
   };
   std::vector<Eigen::Matrix3d> delta(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
   std::vector<char> seen(static_cast<std::size_t>(n), 0);
@@ -53,29 +54,39 @@ LoopHolonomies loop_holonomies(const DeckTransformations& deck, const PlanarLayo
     if (partner >= n) return out;
     const int next = (partner + 1) % n;
     if (next == 0) break;
-    delta[static_cast<std::size_t>(next)] = rigid_inverse(pairing(w[static_cast<std::size_t>(i)])) * delta[static_cast<std::size_t>(i)];
+    delta[static_cast<std::size_t>(next)] = pairing_inverse(w[static_cast<std::size_t>(i)]) * delta[static_cast<std::size_t>(i)];
     i = next;
   }
   if (std::count(seen.begin(), seen.end(), 1) != n) return out;  // more than one vertex class
   auto side = [&](int p) -> Eigen::Matrix3d {
-    return rigid_inverse(delta[static_cast<std::size_t>(p)]) * delta[static_cast<std::size_t>((p + 1) % n)];
+    return group.inverse(delta[static_cast<std::size_t>(p)]) * delta[static_cast<std::size_t>((p + 1) % n)];
   };
-  for (std::size_t k = 0; k < deck.loops.size(); ++k) {
+  for (std::size_t k = 0; k < pairings.size(); ++k) {
     const int plus = position(static_cast<int>(k) + 1), minus = position(-static_cast<int>(k) - 1);
     if (plus >= n || minus >= n) return out;
-    out.loop.push_back(side(plus));
-    out.consistency_residual = std::max(out.consistency_residual, identity_residual(side(plus) * side(minus), layout));
+    const Eigen::Matrix3d m = side(plus);
+    out.loop.push_back(m);
+    out.loop_inverse.push_back(group.inverse(m));
+    out.consistency_residual = std::max(out.consistency_residual, group.identity_residual(m * side(minus)));
   }
   out.ok = true;
   return out;
 }
 
+LoopHolonomies loop_holonomies(const DeckTransformations& deck, const PlanarLayout& layout) {
+  std::vector<Eigen::Matrix3d> pairings;
+  for (const DeckTransformation& d : deck.loops) pairings.push_back(d.matrix);
+  HolonomyGroup rigid;
+  rigid.inverse = [](const Eigen::Matrix3d& m) { return rigid_inverse(m); };
+  rigid.identity_residual = [&layout](const Eigen::Matrix3d& m) { return identity_residual(m, layout); };
+  return loop_holonomies(deck.boundary_word, pairings, rigid);
+}
+
 Eigen::Matrix3d evaluate_loop_word(const LoopHolonomies& h, const GroupWord& word) {
   Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
   for (int x : word) {
-    Eigen::Matrix3d g = h.loop.at(static_cast<std::size_t>(std::abs(x) - 1));
-    if (x < 0) g = rigid_inverse(g);
-    m = m * g;
+    const std::size_t k = static_cast<std::size_t>(std::abs(x) - 1);
+    m = m * (x > 0 ? h.loop.at(k) : h.loop_inverse.at(k));
   }
   return m;
 }

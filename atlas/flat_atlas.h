@@ -5,6 +5,7 @@
 //! transition maps (atlas/affine_atlas.h) → verification (atlas/atlas_verification.h). Gu et al.
 //! 2008, "Manifold splines with a single extraordinary point", §4 steps 1–5. Used by `msp atlas`
 //! and by the spline fitting.
+#include <functional>
 #include <string>
 
 #include "atlas/affine_atlas.h"
@@ -40,13 +41,32 @@ struct FlatAtlasTimings {  //!< seconds
 //! partner(i) + 1 (DeckTransformations' convention), so p_i = δ_i p_0 with δ_0 = I and
 //! δ_σ(i) = n(x_i)⁻¹ δ_i around the vertex cycle; the loop along side i lifted from p_0 ends at
 //! δ_i⁻¹ δ_{i+1} p_0, so its holonomy is δ_i⁻¹ δ_{i+1}, and loops compose as a homomorphism.
+//! The same combinatorics serves any group of homogeneous 3×3 matrices: the rigid motions here,
+//! the Lorentz matrices of the Fuchsian group (atlas/fuchsian_group.h).
 struct LoopHolonomies {
   std::vector<Eigen::Matrix3d> loop;  //!< per cut loop k: the holonomy of letter +(k+1)
-  //! max over letters of |hol(x at its + position) · hol(x⁻¹ at its − position) − I| (bbox
-  //! corners / diameter): both occurrences of a letter must give inverse holonomies.
+  std::vector<Eigen::Matrix3d> loop_inverse;  //!< per cut loop k: loop[k]⁻¹, by the group's exact inverse
+  //! max over letters of the group's identity residual of hol(x at its + position) ·
+  //! hol(x⁻¹ at its − position): both occurrences of a letter must give inverse holonomies.
   double consistency_residual = 0;
   bool ok = false;
 };
+
+//! A group of 3×3 matrices for loop_holonomies: its exact inverse and how far an element is from
+//! the identity (the unit of the residuals).
+struct HolonomyGroup {
+  std::function<Eigen::Matrix3d(const Eigen::Matrix3d&)> inverse;
+  std::function<double(const Eigen::Matrix3d&)> identity_residual;
+};
+
+//! \param boundary_word the cut disk's (DeckTransformations::boundary_word convention)
+//! \param pairings per cut loop k: the side pairing g_k (left copy → right copy)
+//! ok = false if the word does not pair every letter once with each sign or has more than one
+//! vertex class.
+LoopHolonomies loop_holonomies(const std::vector<int>& boundary_word, const std::vector<Eigen::Matrix3d>& pairings,
+                               const HolonomyGroup& group);
+//! The Euclidean case: the deck matrices, rigid inverses, residual max |M p − p| / diameter over
+//! the layout's bounding-box corners.
 LoopHolonomies loop_holonomies(const DeckTransformations& deck, const PlanarLayout& layout);
 
 struct FlatAtlasResult {
@@ -72,7 +92,7 @@ struct FlatAtlasResult {
   FlatAtlasTimings timings;
 };
 
-//! The holonomy of a word in the cut loops.
+//! The holonomy of a word in the cut loops (inverse letters from LoopHolonomies::loop_inverse).
 Eigen::Matrix3d evaluate_loop_word(const LoopHolonomies& h, const GroupWord& word);
 
 //! \throw InvalidInput as compute_flat_metric does.

@@ -3,8 +3,6 @@
 #include "atlas/hyperbolic_triangle.h"
 #include "io/errors.h"
 
-#include <Eigen/CholmodSupport>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace msp {
 namespace {
@@ -58,12 +57,6 @@ std::string describe_edge(const IntrinsicTriangulation& tri, int e) {
   return s.str();
 }
 
-double norm2(const std::vector<double>& g) {
-  double s = 0.0;
-  for (double x : g) s += x * x;
-  return std::sqrt(s);
-}
-
 // The preconditions of hyperbolic_flow (see the header); returns Σ K̄.
 double check_flow_input(const IntrinsicTriangulation& tri, const HyperbolicMetric& metric,
                         const std::vector<double>& target, const HyperbolicFlowOptions& opt) {
@@ -92,6 +85,21 @@ double check_flow_input(const IntrinsicTriangulation& tri, const HyperbolicMetri
       throw InvalidInput("hyperbolic flow: target curvature of vertex " + std::to_string(v) + " is not finite");
     }
     sum += target[v];
+  }
+  // A boundary vertex with a single corner has K = π − θ ∈ (0, π) for every hyperbolic triangle:
+  // a target outside that interval (K̄ = 0, a geodesic boundary, in particular) is unreachable.
+  std::vector<int> corners(nv, 0);
+  for (int h = 0; h < tri.n_halfedges(); ++h) ++corners[static_cast<std::size_t>(tri.tail(h))];
+  for (std::size_t v = 0; v < nv; ++v) {
+    const int i = static_cast<int>(v);
+    if (!tri.is_boundary_vertex(i) || corners[v] != 1) continue;
+    if (!(target[v] > 0.0 && target[v] < std::numbers::pi)) {
+      std::ostringstream s;
+      s << "hyperbolic flow: boundary vertex " << v << " lies in one face only, so its geodesic curvature pi - theta"
+        << " is in (0, pi) for every metric; the target " << target[v]
+        << " cannot be reached on this triangulation (split the edge opposite it first)";
+      throw InvalidInput(s.str());
+    }
   }
   return sum;
 }
@@ -276,170 +284,45 @@ HyperbolicFlowResult hyperbolic_flow(const IntrinsicTriangulation& tri, const Hy
       << "): Gauss-Bonnet needs a positive hyperbolic area";
     throw InvalidInput(s.str());
   }
-  const bool newton = opt.method == FlowMethod::newton;
-  std::vector<double> u = opt.initial_u.empty() ? metric.u0 : opt.initial_u;
-  std::vector<double> u_trial(nv), grad(nv), grad_trial(nv), J, J_trial;
-  auto evaluate = [&](const std::vector<double>& x, std::vector<double>& g, std::vector<double>& jac) {
-    const auto t = Clock::now();
-    HyperbolicEvaluation ev = evaluate_hyperbolic(tri, metric, x, newton);
+  const double setup = seconds_since(t0);
+
+  CurvatureNewtonProblem P;
+  P.n = nv;
+  P.evaluate = [&](const std::vector<double>& x, bool with_jacobian, std::vector<double>& g,
+                   std::vector<double>& jac) {
+    HyperbolicEvaluation ev = evaluate_hyperbolic(tri, metric, x, with_jacobian);
     for (int v = 0; v < nv; ++v) g[v] = ev.curvature[v] - target_curvature[v];
     jac.swap(ev.face_jacobian);
-    R.timings.evaluate += seconds_since(t);
     return ev.n_degenerate_faces;
   };
-  auto error_of = [&](const std::vector<double>& g) {
-    double m = 0.0;
-    for (double x : g) {
-      if (!std::isfinite(x)) return std::numeric_limits<double>::infinity();
-      m = std::max(m, std::abs(x));
-    }
-    return m;
-  };
-  // Newton matrix ∂K/∂u: pattern of all corner pairs, built once; slot[9f + 3a + b] is the value
-  // index of (v_a, v_b). Both triangles are stored; CHOLMOD reads the lower one.
-  Eigen::SparseMatrix<double> A(nv, nv);
+  if (metric.scheme == HyperbolicScheme::circle_packing) {
+    P.admissible = [](const std::vector<double>& x) {
+      return std::all_of(x.begin(), x.end(), [](double ui) { return ui < 0.0; });  // γ = 2 artanh e^u
+    };
+  }
+  // ∂K/∂u on the pattern of all corner pairs; slot[9f + 3a + b] is the value index of (v_a, v_b).
   std::vector<int> slot;
-  if (newton) {
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(9 * static_cast<std::size_t>(nf) + nv);
-    for (int v = 0; v < nv; ++v) trip.emplace_back(v, v, 0.0);
+  P.build_pattern = [&] {
+    std::vector<std::pair<int, int>> pairs;
+    pairs.reserve(9 * static_cast<std::size_t>(nf));
     for (int f = 0; f < nf; ++f) {
       const auto h = tri.face_halfedges(f);
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) trip.emplace_back(tri.tail(h[a]), tri.tail(h[b]), 0.0);
+        for (int b = 0; b < 3; ++b) pairs.emplace_back(tri.tail(h[a]), tri.tail(h[b]));
     }
-    A.setFromTriplets(trip.begin(), trip.end());
-    A.makeCompressed();
+    FixedSparsePattern pattern(nv, pairs);
     slot.resize(9 * static_cast<std::size_t>(nf));
-    const int* inner = A.innerIndexPtr();
-    for (int f = 0; f < nf; ++f) {
-      const auto h = tri.face_halfedges(f);
-      for (int a = 0; a < 3; ++a) {
-        for (int b = 0; b < 3; ++b) {
-          const int row = tri.tail(h[a]), col = tri.tail(h[b]);
-          const int* it = std::lower_bound(inner + A.outerIndexPtr()[col], inner + A.outerIndexPtr()[col + 1], row);
-          slot[9 * f + 3 * a + b] = static_cast<int>(it - inner);
-        }
-      }
-    }
-  }
-  R.timings.setup += seconds_since(t0);
-
-  int n_degenerate = evaluate(u, grad, J);
-  double err = error_of(grad);
-  R.error_history.push_back(err);
-  if (n_degenerate > 0) {
-    R.stop = HyperbolicFlowStop::invalid_triangles;
-    R.message = std::to_string(n_degenerate) + " faces of the start metric are not hyperbolic triangles";
-  }
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholmod;
-  cholmod.cholmod().print = 0;
-  bool analysed = false;
-  Eigen::VectorXd rhs(nv), dir(nv);
-  while (R.stop != HyperbolicFlowStop::invalid_triangles) {
-    if (err < opt.tolerance) {
-      R.stop = HyperbolicFlowStop::converged;
-      break;
-    }
-    if (R.iterations >= opt.max_iterations) {
-      R.stop = HyperbolicFlowStop::max_iterations;
-      break;
-    }
-    if (newton) {
-      auto t = Clock::now();
-      double* val = A.valuePtr();
-      std::fill(val, val + A.nonZeros(), 0.0);
-      for (std::size_t k = 0; k < slot.size(); ++k) val[slot[k]] -= J[k];
-      R.timings.assemble += seconds_since(t);
-      if (!analysed) {
-        t = Clock::now();
-        cholmod.analyzePattern(A);
-        analysed = true;
-        R.timings.analyse += seconds_since(t);
-      }
-      t = Clock::now();
-      cholmod.factorize(A);
-      ++R.n_factorizations;
-      R.timings.factorize += seconds_since(t);
-      bool ok = cholmod.info() == Eigen::Success;
-      if (ok) {
-        t = Clock::now();
-        for (int v = 0; v < nv; ++v) rhs[v] = -grad[v];
-        dir = cholmod.solve(rhs);
-        R.timings.solve += seconds_since(t);
-        ok = cholmod.info() == Eigen::Success && dir.allFinite();
-      }
-      if (!ok) {
-        R.stop = HyperbolicFlowStop::solver_failed;
-        R.message = "CHOLMOD could not factorise dK/du (not positive definite?) at iteration " +
-                    std::to_string(R.iterations + 1);
-        break;
-      }
-    } else {
-      for (int v = 0; v < nv; ++v) dir[v] = -opt.gradient_step * grad[v];
-    }
-    double slope = 0.0;  // g(0)·d, the energy's directional derivative
-    for (int v = 0; v < nv; ++v) slope += grad[v] * dir[v];
-    const double res0 = norm2(grad);
-    double step = 1.0, err_trial = 0.0;
-    bool accepted = false;
-    for (int ls = 0; ls < opt.max_line_search_steps; ++ls, step *= 0.5) {
-      bool inside = true;
-      for (int v = 0; v < nv; ++v) {
-        u_trial[v] = u[v] + step * dir[v];
-        if (metric.scheme == HyperbolicScheme::circle_packing && !(u_trial[v] < 0.0)) inside = false;
-      }
-      if (!inside || evaluate(u_trial, grad_trial, J_trial) > 0) {
-        ++R.n_step_halvings;
-        ++R.n_invalid_trials;
-        continue;
-      }
-      err_trial = error_of(grad_trial);
-      double slope_trial = 0.0;
-      for (int v = 0; v < nv; ++v) slope_trial += grad_trial[v] * dir[v];
-      const bool finite = std::isfinite(err_trial) && std::isfinite(slope_trial);
-      const bool energy_decrease = slope < 0.0 && 0.5 * step * (slope + slope_trial) <= opt.armijo * step * slope;
-      const bool residual_decrease = norm2(grad_trial) <= (1.0 - opt.armijo * step) * res0;
-      if (finite && (energy_decrease || residual_decrease)) {
-        accepted = true;
-        break;
-      }
-      ++R.n_step_halvings;
-    }
-    if (!accepted) {
-      R.stop = HyperbolicFlowStop::line_search_failed;
-      std::ostringstream s;
-      s << "no valid decreasing step after " << opt.max_line_search_steps << " halvings at iteration "
-        << R.iterations + 1 << " (max|K-Kbar| = " << err << ")";
-      R.message = s.str();
-      break;
-    }
-    u.swap(u_trial);
-    grad.swap(grad_trial);
-    J.swap(J_trial);
-    err = err_trial;
-    n_degenerate = 0;  // accepted trials have none
-    ++R.iterations;
-    R.error_history.push_back(err);
-    R.step_history.push_back(step);
-    if (opt.progress) {
-      char line[160];
-      std::snprintf(line, sizeof line, "%s iteration %3d: max|K-Kbar| = %.3e, step %.3g", to_string(metric.scheme),
-                    R.iterations, err, step);
-      opt.progress->line(line);
-    }
-  }
-  R.max_curvature_error = err;
-  R.converged = R.stop == HyperbolicFlowStop::converged && err < opt.tolerance;
-  if (R.message.empty()) {
-    std::ostringstream s;
-    s << to_string(R.stop) << ": max|K-Kbar| = " << err << " (tolerance " << opt.tolerance << ") after "
-      << R.iterations << " iterations";
-    R.message = s.str();
-  }
-  R.u = u;
-  R.edge_lengths = hyperbolic_edge_lengths(tri, metric, u);
-  R.n_degenerate_faces = n_degenerate;
+    for (std::size_t k = 0; k < pairs.size(); ++k) slot[k] = pattern.slot(pairs[k].first, pairs[k].second);
+    return pattern;
+  };
+  P.assemble = [&](const std::vector<double>& J, double* val) {
+    for (std::size_t k = 0; k < slot.size(); ++k) val[slot[k]] -= J[k];
+  };
+  P.label = to_string(metric.scheme);
+  P.invalid_start = "are not hyperbolic triangles";
+  static_cast<CurvatureNewtonReport&>(R) = curvature_newton(P, opt.initial_u.empty() ? metric.u0 : opt.initial_u, opt);
+  R.timings.setup += setup;
+  R.edge_lengths = hyperbolic_edge_lengths(tri, metric, R.u);
   long double area = 0.0;
   for (int f = 0; f < nf; ++f) {
     const auto h = tri.face_halfedges(f);

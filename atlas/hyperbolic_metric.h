@@ -17,7 +17,7 @@
 //! The input triangulation's current (Euclidean) edge lengths, times length_scale, are read as
 //! hyperbolic lengths. No edge flips: circle-packing metrics are not flip-compatible, and the
 //! vertex-scaling flow here does not flip either, so it may stop at a triangle inequality.
-#include "atlas/circle_packing_flow.h"
+#include "atlas/curvature_newton.h"
 #include "atlas/flow_control.h"
 #include "atlas/intrinsic_triangulation.h"
 
@@ -94,39 +94,34 @@ Eigen::SparseMatrix<double> hyperbolic_curvature_jacobian(const IntrinsicTriangu
 //! initial_u means metric.u0.
 struct HyperbolicFlowOptions : FlowControl {};
 
-using HyperbolicFlowStop = CirclePackingStop;  //!< same reasons; solver_failed: CHOLMOD failed
-using HyperbolicFlowTimings = CirclePackingTimings;
+//! converged, max_iterations, line_search_failed, invalid_triangles, solver_failed (CHOLMOD
+//! found ∂K/∂u not positive definite: no LU fallback here); see atlas/curvature_newton.h.
+using HyperbolicFlowStop = CurvatureFlowStop;
+using HyperbolicFlowTimings = CurvatureFlowTimings;
 
-struct HyperbolicFlowResult {
+//! The driver's report (atlas/curvature_newton.h: stop, histories, counters, timings, u;
+//! n_lu_fallbacks is always 0) and the hyperbolic results.
+struct HyperbolicFlowResult : CurvatureNewtonReport {
   HyperbolicScheme scheme = HyperbolicScheme::circle_packing;
-  bool converged = false;
-  HyperbolicFlowStop stop = HyperbolicFlowStop::max_iterations;
-  std::string message;                //!< why it stopped, in words
-  int iterations = 0;
-  std::vector<double> error_history;  //!< max |K − K̄|: [0] at the start, [k] after iteration k
-  std::vector<double> step_history;   //!< accepted step t of iteration k at [k−1]
-  double max_curvature_error = 0;     //!< of the returned u
   //! Σ over faces of L'Huilier's area of the returned lengths (independent of the angles).
   double hyperbolic_area = 0;
   double target_area = 0;             //!< Σ K̄ − 2πχ: the area Gauss–Bonnet requires at K = K̄
-  std::vector<double> u;              //!< final conformal factors
   std::vector<double> edge_lengths;   //!< final hyperbolic length per edge
-  int n_degenerate_faces = 0;         //!< of the returned metric
-  int n_factorizations = 0;           //!< CHOLMOD numeric factorisations (one symbolic analysis)
-  int n_step_halvings = 0;            //!< line-search rejections, summed
-  int n_invalid_trials = 0;           //!< of those, trials with an invalid face or u_i ≥ 0
-  HyperbolicFlowTimings timings;
   std::string brief_report() const;   //!< one line: scheme, stop, iterations, error, area, time
 };
 
-//! Solve K(u) = K̄ for the hyperbolic metric on tri's connectivity. Newton: ∂K/∂u d = K̄ − K by
-//! CHOLMOD supernodal LLT (one symbolic analysis; the pattern is fixed). Step control as in
-//! circle_packing_flow (no closed-form energy is used): t = 1, halved while a face is invalid,
-//! (circle packing) some u_i ≥ 0, a value is not finite, or neither the trapezoid energy
-//! estimate t/2 (g(0) + g(t))·d ≤ c t g(0)·d nor ‖K − K̄‖₂ ≤ (1 − c t)‖K − K̄‖₂(0) holds.
+//! Solve K(u) = K̄ for the hyperbolic metric on tri's connectivity, by the driver shared with
+//! circle_packing_flow (curvature_newton, atlas/curvature_newton.h). Newton: ∂K/∂u d = K̄ − K by
+//! CHOLMOD supernodal LLT (one symbolic analysis; the pattern, all corner pairs of the faces,
+//! is fixed), nothing pinned. Step control as documented there (no closed-form energy is
+//! used): t = 1, halved while a face is invalid, (circle packing) some u_i ≥ 0 (not admissible),
+//! a value is not finite, or neither the trapezoid energy estimate t/2 (g(0) + g(t))·d ≤
+//! c t g(0)·d nor ‖K − K̄‖₂ ≤ (1 − c t)‖K − K̄‖₂(0) holds.
 //! Boundary vertices take their K̄ as geodesic curvature (K̄ = 0: geodesic boundary).
 //! \throw InvalidInput if options are invalid, sizes do not match, K̄ is not finite, (circle
-//!        packing) an initial_u is ≥ 0, or Σ K̄ ≤ 2πχ (Gauss–Bonnet would need a non-positive area).
+//!        packing) an initial_u is ≥ 0, Σ K̄ ≤ 2πχ (Gauss–Bonnet would need a non-positive area),
+//!        or a boundary vertex with one face has K̄ ∉ (0, π) (its π − θ is always in there; so a
+//!        geodesic boundary needs every boundary vertex in two faces or more).
 //! Never reports converged unless the returned u meets the tolerance; returned values finite.
 HyperbolicFlowResult hyperbolic_flow(const IntrinsicTriangulation& tri, const HyperbolicMetric& metric,
                                      const std::vector<double>& target_curvature,

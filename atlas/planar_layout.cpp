@@ -6,13 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <limits>
-#include <queue>
-#include <tuple>
 
+#include "atlas/cut_disk_development.h"
 #include "io/errors.h"
-#include "io/union_find.h"
 
 namespace msp {
 namespace {
@@ -34,10 +31,6 @@ P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
 P2 operator*(long double s, P2 a) { return {s * a.x, s * a.y}; }
 long double norm(P2 a) { return std::hypot(a.x, a.y); }
 long double cross(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
-
-bool cut(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge, int e) {
-  return is_cut_edge[e] != 0 || tri.is_boundary_edge(e);
-}
 
 //! Third vertex c of the face of h (a = tail h, b = head h, counter-clockwise a, b, c), from the
 //! placed a and b and the corner angles at a and b: the mean of the placement from a (ray at
@@ -295,89 +288,28 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
 
   // ---- slice: corners glued across non-cut edges are one vertex copy ----
   auto t = Clock::now();
-  UnionFind uf(nh);
-  int n_cut_interior = 0, n_boundary = 0, n_glued = 0;
-  for (int e = 0; e < tri.n_edges(); ++e) {
-    const int h = tri.edge_halfedge(e), o = tri.twin(h);
-    if (o < 0) {
-      ++n_boundary;
-    } else if (is_cut_edge[e] != 0) {
-      ++n_cut_interior;
-    } else {
-      ++n_glued;
-      uf.unite(h, tri.next(o));  // tail(h) = head(o)
-      uf.unite(tri.next(h), o);  // head(h) = tail(o)
-    }
-  }
-  R.corner_copy.assign(nh, -1);
-  std::vector<int> root_of(nh, -1);
-  for (int h = 0; h < nh; ++h) {
-    const int r = static_cast<int>(uf.find(h));
-    if (root_of[r] < 0) {
-      root_of[r] = static_cast<int>(R.copy_vertex.size());
-      R.copy_vertex.push_back(tri.tail(h));
-    }
-    R.corner_copy[h] = root_of[r];
-  }
+  CutDiskSlices slices = slice_cut_surface(tri, is_cut_edge);
+  R.corner_copy = std::move(slices.corner_copy);
+  R.copy_vertex = std::move(slices.copy_vertex);
+  R.euler_characteristic = slices.euler_characteristic;
   const int n_copies = static_cast<int>(R.copy_vertex.size());
-  R.euler_characteristic = n_copies - (n_glued + 2 * n_cut_interior + n_boundary) + nf;
   R.timings.slice = seconds_since(t);
 
-  // ---- order: the root is the face farthest from the cut (multi-source BFS in the dual) ----
+  // ---- order: the root is the face farthest from the cut; Dijkstra front keyed by lever arm ----
   t = Clock::now();
-  R.root_face = options.root_face;
-  if (R.root_face < 0) {
-    std::vector<int> dist(nf, -1), queue;
-    queue.reserve(nf);
-    for (int f = 0; f < nf; ++f) {
-      int h = tri.face_halfedge(f);
-      for (int k = 0; k < 3; ++k, h = tri.next(h))
-        if (cut(tri, is_cut_edge, tri.edge(h))) {
-          dist[f] = 0;
-          queue.push_back(f);
-          break;
-        }
-    }
-    if (queue.empty()) {  // nothing is cut (not a disk): any face will do
-      dist[0] = 0;
-      queue.push_back(0);
-    }
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      const int f = queue[q];
-      int h = tri.face_halfedge(f);
-      for (int k = 0; k < 3; ++k, h = tri.next(h)) {
-        if (cut(tri, is_cut_edge, tri.edge(h))) continue;
-        const int g = tri.face(tri.twin(h));
-        if (dist[g] < 0) {
-          dist[g] = dist[f] + 1;
-          queue.push_back(g);
-        }
-      }
-    }
-    R.root_face = static_cast<int>(std::max_element(dist.begin(), dist.end()) - dist.begin());
-  }
+  std::vector<double> len(tri.n_edges());
+  for (int e = 0; e < tri.n_edges(); ++e) len[e] = tri.length(e);
+  R.root_face = options.root_face >= 0 ? options.root_face : face_farthest_from_cut(tri, is_cut_edge);
+  const std::vector<GluingStep> order = gluing_order(tri, is_cut_edge, len, R.root_face, "layout_cut_disk");
   R.timings.order = seconds_since(t);
 
-  // ---- glue: Dijkstra front keyed by Σ max(ℓ_ac, ℓ_bc)/ℓ_ab, the lever arm of each placement ----
+  // ---- glue ----
   t = Clock::now();
   std::vector<P2> x(n_copies);
-  std::vector<char> placed_copy(n_copies, 0), placed_face(nf, 0);
+  std::vector<char> placed_copy(n_copies, 0);
   R.parent_halfedge.assign(nf, -1);
   R.face_order.reserve(nf);
-  using Item = std::tuple<double, int, int>;  // key, face, entering halfedge (in that face)
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> front;
   long double max_mismatch = 0;
-  auto push_neighbours = [&](int f, double key) {
-    int h = tri.face_halfedge(f);
-    for (int k = 0; k < 3; ++k, h = tri.next(h)) {
-      if (cut(tri, is_cut_edge, tri.edge(h))) continue;
-      const int o = tri.twin(h), g = tri.face(o);
-      if (placed_face[g]) continue;
-      const double l_ab = tri.length(tri.edge(o));
-      const double arm = std::max(tri.length(tri.edge(tri.next(o))), tri.length(tri.edge(tri.prev(o))));
-      front.emplace(key + arm / l_ab, g, o);
-    }
-  };
   {
     const int h = tri.face_halfedge(R.root_face);
     const P2 a{0, 0}, b{tri.length(tri.edge(h)), 0};
@@ -385,14 +317,10 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
     x[R.corner_copy[tri.next(h)]] = b;
     x[R.corner_copy[tri.prev(h)]] = place_third(tri, h, a, b);
     for (int k = 0, g = h; k < 3; ++k, g = tri.next(g)) placed_copy[R.corner_copy[g]] = 1;
-    placed_face[R.root_face] = 1;
     R.face_order.push_back(R.root_face);
-    push_neighbours(R.root_face, 0.0);
   }
-  while (!front.empty()) {
-    const auto [key, f, h] = front.top();
-    front.pop();
-    if (placed_face[f]) continue;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int f = order[i].face, h = order[i].halfedge;
     // tail(h), head(h) are the copies of the placed neighbour's side of the edge.
     const int ca = R.corner_copy[h], cb = R.corner_copy[tri.next(h)], cc = R.corner_copy[tri.prev(h)];
     const P2 c = place_third(tri, h, x[ca], x[cb]);
@@ -402,24 +330,14 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
       x[cc] = c;
       placed_copy[cc] = 1;
     }
-    placed_face[f] = 1;
     R.parent_halfedge[f] = h;
     R.face_order.push_back(f);
-    push_neighbours(f, key);
-  }
-  if (static_cast<int>(R.face_order.size()) != nf) {
-    const int missing = static_cast<int>(std::find(placed_face.begin(), placed_face.end(), 0) - placed_face.begin());
-    throw InvalidInput("layout_cut_disk: the cut does not leave one piece: face " + std::to_string(missing) +
-                       " cannot be reached from face " + std::to_string(R.root_face) + " across non-cut edges (" +
-                       std::to_string(R.face_order.size()) + " of " + std::to_string(nf) + " faces reached)");
   }
   R.is_disk = R.euler_characteristic == 1;
   R.timings.glue = seconds_since(t);
 
   // ---- polish ----
   t = Clock::now();
-  std::vector<double> len(tri.n_edges());
-  for (int e = 0; e < tri.n_edges(); ++e) len[e] = tri.length(e);
   Measure m = measure(tri, len, R.corner_copy, x);
   R.glue_max_relative_edge_error = m.max_edge_error;
   // With no closure event (the non-cut dual graph is a tree) every face was placed from its own

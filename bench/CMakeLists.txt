@@ -12,3 +12,11 @@ target_include_directories(msp_bench_atlas PRIVATE ${PROJECT_SOURCE_DIR}/tests) 
 target_compile_definitions(msp_bench_atlas PRIVATE
   MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
 target_link_libraries(msp_bench_atlas PRIVATE msp_atlas msp_io msp_options)
+
+# msp_bench_hyperbolic: the hyperbolic Ricci flow (both schemes) per phase against one CHOLMOD
+# analyse + factorize + solve of the same Hessian.
+add_executable(msp_bench_hyperbolic hyperbolic_bench.cpp)
+target_include_directories(msp_bench_hyperbolic PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
+target_compile_definitions(msp_bench_hyperbolic PRIVATE
+  MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io msp_options)

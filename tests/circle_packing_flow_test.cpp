@@ -56,15 +56,9 @@ void expect_honest(const IntrinsicTriangulation& T, const UnifiedMetric& m, cons
 
 // e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored).
 void expect_quadratic(const CirclePackingFlowResult& r, double C) {
-  int checked = 0;
-  for (std::size_t k = 0; k + 1 < r.error_history.size(); ++k) {
-    const double e = r.error_history[k], e1 = r.error_history[k + 1];
-    if (e < 1e-1 && e1 > 1e-13) {
-      EXPECT_LT(e1 / (e * e), C) << "iteration " << k;
-      ++checked;
-    }
-  }
-  EXPECT_GE(checked, 1) << "no iteration in the quadratic regime was observed";
+  const ConvergenceRate q = quadratic_convergence(r.error_history);
+  EXPECT_LT(q.constant, C);
+  EXPECT_GE(q.steps, 1) << "no iteration in the quadratic regime was observed";
 }
 
 TEST(CirclePackingFlow, TorusFlatThurston) {

@@ -1,14 +1,17 @@
 // Tests of atlas/hyperbolic_metric: the hyperbolic Ricci flows (Thurston circle packing with
 // u = ln tanh(γ/2), and hyperbolic vertex scaling). Ground truth: ∂K/∂u against finite
 // differences, symmetry and definiteness of the Hessian, Gauss–Bonnet through L'Huilier's
-// area (independent of the angles the flow drives), quadratic convergence. The shared-mesh run
-// is a measurement: it prints what happened and checks only that the report is honest.
+// area (independent of the angles the flow drives), quadratic convergence, invariance under
+// rotation and scaling of the input. The shared meshes with χ < 0 (closed, and open with a
+// geodesic boundary) must all be uniformized: converged, quadratic, area −2πχ.
 #include "atlas/hyperbolic_metric.h"
+#include "atlas/curvature_newton.h"
 #include "atlas/hyperbolic_triangle.h"
 #include "atlas/unified_metric.h"
 #include "atlas_test_meshes.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
+#include "io/repair.h"
 #include "test_support.h"
 
 #include <Eigen/Dense>
@@ -18,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
@@ -59,15 +63,9 @@ void expect_honest(const IntrinsicTriangulation& T, const HyperbolicMetric& m, c
 
 // e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored); at least one such step.
 void expect_quadratic(const HyperbolicFlowResult& r, double C) {
-  int checked = 0;
-  for (std::size_t k = 0; k + 1 < r.error_history.size(); ++k) {
-    const double e = r.error_history[k], e1 = r.error_history[k + 1];
-    if (e < 1e-1 && e1 > 1e-13) {
-      EXPECT_LT(e1 / (e * e), C) << "iteration " << k;
-      ++checked;
-    }
-  }
-  EXPECT_GE(checked, 1) << "no iteration in the quadratic regime was observed";
+  const ConvergenceRate q = quadratic_convergence(r.error_history);
+  EXPECT_LT(q.constant, C);
+  EXPECT_GE(q.steps, 1) << "no iteration in the quadratic regime was observed";
 }
 
 // Gauss–Bonnet makes area + 2πχ = Σ K, so |K| ≤ 1e-10 per vertex only bounds it by V·1e-10;
@@ -292,43 +290,188 @@ TEST(HyperbolicMetric, GeodesicBoundary) {
   }
 }
 
-// Measurement on the shared meshes (skipped where ../shared is absent): both schemes, K̄ ≡ 0.
-TEST(HyperbolicMetric, SharedMeshes) {
+// A mesh of the shared corpus, repaired as the other shared-mesh tests do (io/repair: re-orients
+// lionstatue.obj's flipped faces, welds exact duplicates, drops unreferenced vertices; no
+// geometry change).
+IntrinsicTriangulation load_shared(const std::filesystem::path& f) {
+  return IntrinsicTriangulation::from_mesh(repair_mesh(read_mesh(f.string()).mesh).mesh);
+}
+
+// Splits the interior edge opposite every boundary vertex that lies in one face only (an "ear":
+// its geodesic curvature π − θ is > 0 for every metric, so a geodesic boundary needs a second
+// face there) at its midpoint, in both faces at it. Returns how many were split.
+int split_boundary_ears(TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> edge_count;  // undirected edge -> faces
+  std::vector<int> corners(mesh.points.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      ++edge_count[std::minmax(t[k], t[(k + 1) % 3])];
+      ++corners[t[k]];
+    }
+  int split = 0;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const auto t = mesh.triangles[f];
+      const int v = t[k], a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+      if (corners[v] != 1 || edge_count[std::minmax(a, b)] != 2) continue;
+      const int m = static_cast<int>(mesh.points.size());
+      mesh.points.push_back(0.5 * (mesh.points[a] + mesh.points[b]));
+      mesh.triangles[f] = {v, a, m};
+      mesh.triangles.push_back({v, m, b});
+      for (std::size_t g = 0; g < mesh.triangles.size(); ++g) {  // the other face at a-b: b -> a
+        const auto u = mesh.triangles[g];
+        const int j = u[0] == b ? 0 : u[1] == b ? 1 : u[2] == b ? 2 : -1;
+        if (j < 0 || u[(j + 1) % 3] != a) continue;
+        const int w = u[(j + 2) % 3];
+        mesh.triangles[g] = {b, m, w};
+        mesh.triangles.push_back({m, a, w});
+        break;
+      }
+      corners[v] = 2;
+      corners.push_back(4);
+      ++split;
+      break;
+    }
+  }
+  return split;
+}
+
+// K_i recomputed from the returned lengths alone (not from u): 2π − Σθ inside, π − Σθ on the
+// boundary (the geodesic curvature of the boundary at i).
+std::vector<double> curvature_from_lengths(const IntrinsicTriangulation& T, const std::vector<double>& l) {
+  std::vector<double> K(T.n_vertices());
+  for (int v = 0; v < T.n_vertices(); ++v) K[v] = (T.is_boundary_vertex(v) ? 1.0 : 2.0) * pi;
+  for (int f = 0; f < T.n_faces(); ++f) {
+    const auto h = T.face_halfedges(f);
+    const HyperbolicTriangleAngles a = hyperbolic_triangle_angles(l[T.edge(h[0])], l[T.edge(h[1])], l[T.edge(h[2])]);
+    EXPECT_TRUE(a.valid) << "face " << f;
+    for (int k = 0; k < 3; ++k) K[T.tail(h[(k + 2) % 3])] -= a.angle[k];  // side h_k is opposite v_{k+2}
+  }
+  return K;
+}
+
+// Quadratic-convergence bounds of the shared-mesh runs: C in e_{k+1} ≤ C e_k² over the steps with
+// e_k < 0.1 (quadratic_convergence). Measured (printed per run): at most 22.3 on the closed meshes
+// and eight.hole.off (botijo.off, vertex scaling), 102 / 174 on lionstatue.obj (circle packing /
+// vertex scaling: its skinny triangles make ∂K/∂u ill-conditioned, so the constant is larger,
+// the order is not). Linear convergence e_{k+1} = ρ e_k would give ρ/e_k: ≥ 1e4 for ρ ≥ 0.01 once
+// e_k < 1e-6, so both bounds still tell the two apart.
+constexpr double shared_mesh_C = 50.0;
+constexpr double lionstatue_C = 500.0;
+
+// Both schemes, K̄ ≡ 0 on T (closed: the uniformization metric; open: geodesic boundary). Asserts
+// converged below 1e-12, e_{k+1} ≤ C e_k², area = −2πχ to 1e-8 relative, |K| (boundary: geodesic
+// curvature) < 1e-10 at every vertex when recomputed from the lengths.
+void expect_uniformization(const std::string& name, const IntrinsicTriangulation& T, double C = shared_mesh_C) {
+  ASSERT_LT(T.euler_characteristic(), 0) << name;
+  const std::vector<double> target(T.n_vertices(), 0.0);
+  const double area = -2 * pi * T.euler_characteristic();
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
+    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
+    const ConvergenceRate q = quadratic_convergence(r.error_history);
+    print_history(name + " (" + std::to_string(T.n_faces()) + " faces, chi " + std::to_string(T.euler_characteristic()) +
+                      (T.has_boundary() ? ", boundary" : "") + ") " + to_string(s),
+                  r, T.euler_characteristic());
+    std::printf("  quadratic: max e_{k+1}/e_k^2 = %.2f over %d steps; relative area error %.2e\n", q.constant, q.steps,
+                std::abs(r.hyperbolic_area - area) / area);
+    expect_honest(T, m, target, r, 1e-12);
+    ASSERT_TRUE(r.converged) << name << " " << to_string(s) << ": " << r.message;
+    EXPECT_EQ(r.n_degenerate_faces, 0);
+    EXPECT_GE(q.steps, 1) << name;
+    EXPECT_LT(q.constant, C) << name << " " << to_string(s);
+    EXPECT_LT(std::abs(r.hyperbolic_area - area), 1e-8 * area) << name << " " << to_string(s);
+    const std::vector<double> K = curvature_from_lengths(T, r.edge_lengths);
+    double worst_inside = 0, worst_boundary = 0;
+    int n_boundary = 0;
+    for (int v = 0; v < T.n_vertices(); ++v) {
+      if (T.is_boundary_vertex(v)) {
+        worst_boundary = std::max(worst_boundary, std::abs(K[v]));
+        ++n_boundary;
+      } else {
+        worst_inside = std::max(worst_inside, std::abs(K[v]));
+      }
+    }
+    std::printf("  from the lengths: max |K| inside %.2e, max |geodesic curvature| at %d boundary vertices %.2e\n",
+                worst_inside, n_boundary, worst_boundary);
+    EXPECT_LT(worst_inside, 1e-10) << name;
+    EXPECT_LT(worst_boundary, 1e-10) << name;
+  }
+}
+
+// Every closed shared mesh with χ < 0 (skipped where ../shared is absent). skull.obj (100k faces)
+// is left to msp_bench_hyperbolic: with it the test would take ~10 s more.
+TEST(HyperbolicMetric, SharedClosedMeshesAreUniformized) {
   const std::filesystem::path dir = test::shared_mesh_dir();
-  for (const char* name : {"eight.off", "3holes.off", "skull_low_resolution.obj", "fertility.off"}) {
+  int ran = 0;
+  for (const char* name : {"eight.off", "skull_low_resolution.obj", "3holes.off", "fertility.off", "botijo.off"}) {
     const std::filesystem::path f = dir / name;
     if (!std::filesystem::exists(f)) {
       std::printf("%s: not found, skipped\n", f.string().c_str());
       continue;
     }
-    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(f.string()).mesh);
-    if (T.euler_characteristic() >= 0 || T.has_boundary()) continue;
-    const std::vector<double> target(T.n_vertices(), 0.0);
-    for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
-      const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
-      const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-      print_history(std::string(name) + " (" + std::to_string(T.n_faces()) + " faces, chi " +
-                        std::to_string(T.euler_characteristic()) + ") " + to_string(s),
-                    r, T.euler_characteristic());
-      expect_honest(T, m, target, r, 1e-12);
-      if (r.converged) {
-        EXPECT_NEAR(r.hyperbolic_area, -2 * pi * T.euler_characteristic(), 1e-9);
-      }
-    }
+    const IntrinsicTriangulation T = load_shared(f);
+    ASSERT_FALSE(T.has_boundary()) << name;
+    expect_uniformization(name, T);
+    ++ran;
   }
+  if (ran == 0) GTEST_SKIP() << "no shared mesh found in " << dir;
 }
 
-// Timing on a ~100k-face genus-2 plate (issue 5's benchmark size); run with
-// --gtest_also_run_disabled_tests. Not a test of correctness beyond convergence.
-TEST(HyperbolicMetric, DISABLED_Timing100kFaces) {
-  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32));
-  const std::vector<double> target(T.n_vertices(), 0.0);
+// Open shared meshes with χ < 0, K̄ ≡ 0 everywhere: geodesic boundary (geodesic curvature
+// π − Σθ = 0 at every boundary vertex, solved directly, no double cover), and Gauss–Bonnet
+// with a geodesic boundary: area = −2πχ.
+TEST(HyperbolicMetric, SharedOpenMeshesGetGeodesicBoundary) {
+  const std::filesystem::path dir = test::shared_mesh_dir();
+  int ran = 0;
+  for (const char* name : {"eight.hole.off", "lionstatue.obj"}) {
+    const std::filesystem::path f = dir / name;
+    if (!std::filesystem::exists(f)) {
+      std::printf("%s: not found, skipped\n", f.string().c_str());
+      continue;
+    }
+    TriangleMesh mesh = repair_mesh(read_mesh(f.string()).mesh).mesh;
+    TriangleMesh refined = mesh;
+    const int ears = split_boundary_ears(refined);
+    std::printf("%s: %d boundary vertices in one face only\n", name, ears);
+    if (ears > 0) {  // K̄ = 0 is unreachable there: refused up front, not left to stall
+      const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(mesh);
+      const std::vector<double> target(T.n_vertices(), 0.0);
+      for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+        EXPECT_THROW(hyperbolic_flow(T, make_hyperbolic_metric(T, s, uniformization_length_scale(T)), target),
+                     InvalidInput);
+      }
+    }
+    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(refined);
+    ASSERT_TRUE(T.has_boundary()) << name;
+    expect_uniformization(std::string(name) + (ears > 0 ? " (ears split)" : ""), T,
+                          std::string(name) == "lionstatue.obj" ? lionstatue_C : shared_mesh_C);
+    ++ran;
+  }
+  if (ran == 0) GTEST_SKIP() << "no shared mesh found in " << dir;
+}
+
+// Rotating and uniformly scaling the input changes no final hyperbolic length (beyond 1e-9
+// relative): uniformization_length_scale normalises the area, and the flow reads only lengths.
+TEST(HyperbolicMetric, InvariantUnderRotationAndScaling) {
+  const TriangleMesh mesh = read_mesh((std::filesystem::path(MSP_DATA_DIR) / "eight.off").string()).mesh;
+  TriangleMesh moved = mesh;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 shift(0.3, -1.2, 5.0);
+  for (Vec3& p : moved.points) p = 3.7 * (R * p) + shift;
+  const IntrinsicTriangulation A = IntrinsicTriangulation::from_mesh(mesh), B = IntrinsicTriangulation::from_mesh(moved);
+  const std::vector<double> target(A.n_vertices(), 0.0);
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
-    const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
-    const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-    print_history("genus-2 plate, " + std::to_string(T.n_faces()) + " faces, " + to_string(s), r,
-                  T.euler_characteristic());
-    EXPECT_TRUE(r.converged) << r.message;
+    const HyperbolicFlowResult a =
+        hyperbolic_flow(A, make_hyperbolic_metric(A, s, uniformization_length_scale(A)), target, tight());
+    const HyperbolicFlowResult b =
+        hyperbolic_flow(B, make_hyperbolic_metric(B, s, uniformization_length_scale(B)), target, tight());
+    ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
+    double worst = 0;
+    for (int e = 0; e < A.n_edges(); ++e)
+      worst = std::max(worst, std::abs(a.edge_lengths[e] - b.edge_lengths[e]) / a.edge_lengths[e]);
+    std::printf("eight.off, rotated and scaled by 3.7, %s: max relative length change %.2e\n", to_string(s), worst);
+    EXPECT_LT(worst, 1e-9) << to_string(s);
   }
 }
 

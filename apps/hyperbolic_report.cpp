@@ -1,0 +1,44 @@
+#include "apps/hyperbolic_report.h"
+
+namespace msp::cli {
+
+nlohmann::json matrix_json(const Eigen::Matrix2d& m) {
+  return nlohmann::json::array({{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}});
+}
+
+nlohmann::json matrix3_json(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+
+nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
+  nlohmann::json j;
+  j["genus"] = r.genus;
+  j["coordinates_computed"] = r.teichmuller_computed;
+  j["spectrum_computed"] = r.spectrum_computed;
+  j["message"] = r.teichmuller_message;
+  j["length_coordinates"] = nlohmann::json::array();
+  if (r.teichmuller_computed)
+    for (const LengthCoordinate& c : r.coordinates.coordinates)
+      j["length_coordinates"].push_back(
+          {{"name", c.word.name}, {"role", c.word.role}, {"word", c.word.word}, {"length", c.length}});
+  if (!r.spectrum_computed) return j;
+  const LengthSpectrum& s = r.spectrum;
+  j["length_spectrum"] = s.lengths;
+  j["geodesics"] = nlohmann::json::array();
+  for (const ClosedGeodesic& g : s.geodesics)
+    j["geodesics"].push_back({{"length", g.length},
+                              {"multiplicity", g.multiplicity},
+                              {"multiplicity_certified", g.multiplicity_certified},
+                              {"word", word_to_string(g.word)}});
+  j["systole"] = s.systole;
+  j["systole_word"] = word_to_string(s.systole_word);
+  j["systole_multiplicity"] = s.systole_multiplicity;
+  j["spectrum_complete"] = s.complete;
+  j["certified_bound"] = s.certified_bound;
+  j["spectrum_message"] = s.message;
+  return j;
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,120 @@
+// msp teichmuller MESH... [--json FILE]: Teichmüller length coordinates and the length spectrum
+// of each mesh's hyperbolic structure, and the distances between meshes of the same genus.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "apps/hyperbolic_report.h"
+#include "apps/load_mesh.h"
+#include "atlas/hyperbolic_atlas.h"
+#include "io/atomic_file.h"
+#include "io/errors.h"
+#include "io/progress.h"
+
+namespace msp::cli {
+
+namespace {
+
+struct TeichmullerCommandOptions {
+  std::vector<std::string> meshes;
+  std::string json, scheme = "vertex-scaling";
+  int count = 20;
+  bool repair = false, quiet = false;
+};
+
+int run_teichmuller(const TeichmullerCommandOptions& o) {
+  Progress progress = Progress::for_stderr(o.quiet);
+  std::vector<HyperbolicAtlasResult> results;
+  nlohmann::json report;
+  report["meshes"] = nlohmann::json::array();
+  bool all_ok = true;
+  for (const std::string& path : o.meshes) {
+    const TriangleMesh mesh = load_surface(path, o.repair, &progress);
+    HyperbolicAtlasOptions ho;
+    ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
+    ho.spectrum.count = o.count;
+    ho.flow.progress = &progress;
+    HyperbolicAtlasResult r;
+    try {
+      r = compute_hyperbolic_atlas(mesh, ho);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(path + ": " + e.what());
+    }
+    progress.finish();
+    if (r.boundary_loops > 0)
+      throw InvalidInput(path + ": Teichmüller coordinates of surfaces with boundary are not computed (" +
+                         std::to_string(r.boundary_loops) + " boundary loops)");
+    nlohmann::json m = teichmuller_json(r);
+    m["mesh"] = path;
+    m["faces"] = r.faces;
+    m["ok"] = r.ok;
+    m["message"] = r.message;
+    m["relation_residual"] = r.group.relation_residual;
+    m["seconds"] = r.timings.total;
+    report["meshes"].push_back(m);
+    all_ok = all_ok && r.spectrum_computed && r.spectrum.complete;
+    std::printf("%s: genus %d: %s", path.c_str(), r.genus, r.ok ? "ok" : r.message.c_str());
+    if (!r.teichmuller_message.empty()) std::printf(" (%s)", r.teichmuller_message.c_str());
+    if (r.spectrum_computed)
+      std::printf(", systole %.10g, %zu lengths%s", r.spectrum.systole, r.spectrum.lengths.size(),
+                  r.spectrum.complete ? "" : (" (incomplete: " + r.spectrum.message + ")").c_str());
+    std::printf("\n");
+    results.push_back(std::move(r));
+  }
+  // Distances between meshes of the same genus (null across genera or without a descriptor).
+  const std::size_t n = results.size();
+  nlohmann::json spectrum_d = nlohmann::json::array(), coordinate_d = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    nlohmann::json srow = nlohmann::json::array(), crow = nlohmann::json::array();
+    for (std::size_t k = 0; k < n; ++k) {
+      const HyperbolicAtlasResult &a = results[i], &b = results[k];
+      const bool comparable = a.spectrum_computed && b.spectrum_computed && a.genus == b.genus;
+      const bool coordinates = a.teichmuller_computed && b.teichmuller_computed && a.genus == b.genus;
+      const int count = comparable ? static_cast<int>(std::min(a.spectrum.lengths.size(), b.spectrum.lengths.size())) : 0;
+      srow.push_back(count > 0 ? nlohmann::json(length_spectrum_distance(a.spectrum, b.spectrum, count))
+                               : nlohmann::json());
+      crow.push_back(coordinates ? nlohmann::json(coordinate_distance(a.coordinates, b.coordinates)) : nlohmann::json());
+    }
+    spectrum_d.push_back(srow);
+    coordinate_d.push_back(crow);
+  }
+  if (n >= 2) {
+    report["spectrum_distances"] = spectrum_d;
+    report["coordinate_distances"] = coordinate_d;
+    std::printf("spectrum distances (relative L2 of the sorted lengths):\n");
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < n; ++k)
+        std::printf(spectrum_d[i][k].is_null() ? "       -" : " %7.4f",
+                    spectrum_d[i][k].is_null() ? 0.0 : spectrum_d[i][k].get<double>());
+      std::printf("\n");
+    }
+  }
+  report["ok"] = all_ok;
+  if (!o.json.empty()) write_file_atomically(o.json, report.dump(2) + "\n");
+  return all_ok ? exit_code::success : exit_code::solver_failed;
+}
+
+}  // namespace
+
+Command add_teichmuller_command(CLI::App& app) {
+  auto o = std::make_shared<TeichmullerCommandOptions>();
+  CLI::App* sub = app.add_subcommand("teichmuller", "Teichmüller length coordinates and the length spectrum of closed "
+                                                    "surfaces of genus >= 2, with distances between meshes");
+  sub->add_option("meshes", o->meshes, "Input meshes (.obj, .off, .ply, .stl), closed, genus >= 2")->required();
+  sub->add_option("--scheme", o->scheme, "vertex-scaling (default) or circle-packing")
+      ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
+  sub->add_option("--count", o->count, "Closed geodesics in the length spectrum (with multiplicity)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->footer("Exit status: 0 every mesh has a complete, certified length spectrum (length coordinates may be missing and the Fuchsian group above its 1e-8 tolerance: see each mesh's ok and message); 5 a metric, check or spectrum failed (the "
+              "report is still written); 3 file errors; 4 unusable mesh or options; 2 bad command line.");
+  return {sub, [o] { return run_teichmuller(*o); }};
+}
+
+}  // namespace msp::cli

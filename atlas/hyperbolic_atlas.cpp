@@ -1,0 +1,188 @@
+#include "atlas/hyperbolic_atlas.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "atlas/boundary_loops.h"
+#include "atlas/user_cut_graph.h"
+#include "io/errors.h"
+
+namespace msp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+//! tri's connectivity (same vertex, edge and face ids) with the given per-edge lengths.
+IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths) {
+  std::vector<Triangle> face_vertices(tri.n_faces()), face_edges(tri.n_faces());
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const auto h = tri.face_halfedges(f);
+    for (int c = 0; c < 3; ++c) {
+      face_vertices[f][c] = tri.tail(h[c]);
+      face_edges[f][c] = tri.edge(h[c]);
+    }
+  }
+  return IntrinsicTriangulation::from_gluing(tri.n_vertices(), face_vertices, face_edges, edge_lengths);
+}
+
+std::string format_g(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.3g", v);
+  return s;
+}
+
+}  // namespace
+
+PlanarLayout klein_planar_layout(const HyperbolicLayout& layout) {
+  PlanarLayout k;
+  k.corner_copy = layout.corner_copy;
+  k.copy_vertex = layout.copy_vertex;
+  k.copy_uv = layout.copy_klein;
+  k.corner_uv.resize(layout.corner_copy.size());
+  for (std::size_t h = 0; h < layout.corner_copy.size(); ++h) k.corner_uv[h] = layout.copy_klein[layout.corner_copy[h]];
+  k.face_order = layout.face_order;
+  k.parent_halfedge = layout.parent_halfedge;
+  k.root_face = layout.root_face;
+  k.euler_characteristic = layout.euler_characteristic;
+  k.is_disk = layout.is_disk;
+  k.max_relative_edge_error = layout.max_relative_edge_error;  // hyperbolic lengths
+  k.flipped_triangles = layout.flipped_triangles;
+  if (!k.copy_uv.empty()) {
+    Eigen::Vector2d lo = k.copy_uv[0], hi = lo;
+    for (const Eigen::Vector2d& p : k.copy_uv) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    k.diameter = (hi - lo).norm();
+  }
+  k.ok = layout.ok;
+  k.message = layout.message;
+  return k;
+}
+
+HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const HyperbolicAtlasOptions& options) {
+  const auto t_total = Clock::now();
+  HyperbolicAtlasResult r;
+  const IntrinsicTriangulation input = IntrinsicTriangulation::from_mesh(mesh);
+  r.vertices = input.n_vertices();
+  r.faces = input.n_faces();
+  r.euler_characteristic = input.euler_characteristic();
+  r.boundary_loops = static_cast<int>(boundary_loops(input).size());
+  r.genus = (2 - r.euler_characteristic - r.boundary_loops) / 2;  // one component (cut graph checks)
+  if (r.euler_characteristic >= 0)
+    throw InvalidInput("hyperbolic structure: the surface has Euler characteristic " +
+                       std::to_string(r.euler_characteristic) +
+                       " (genus " + std::to_string(r.genus) + ", " + std::to_string(r.boundary_loops) +
+                       " boundary loops); a hyperbolic metric needs χ < 0");
+
+  // ---- metric: K̄ ≡ 0 (geodesic curvature 0 on the boundary) ----
+  auto t = Clock::now();
+  r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
+  r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), options.flow);
+  r.timings.metric = seconds_since(t);
+  if (!r.flow.converged) {
+    r.message = "the hyperbolic metric did not converge: " + r.flow.message;
+    r.timings.total = seconds_since(t_total);
+    return r;
+  }
+  const double area_target = -2.0 * std::numbers::pi * r.euler_characteristic;
+  const double area_error = std::abs(r.flow.hyperbolic_area - area_target) / area_target;
+  r.triangulation = with_lengths(input, r.flow.edge_lengths);
+  const IntrinsicTriangulation& tri = r.triangulation;
+
+  // ---- cut graph, shortest in the hyperbolic lengths ----
+  t = Clock::now();
+  if (options.cut_loops.empty()) {
+    CutGraphOptions co;
+    co.base_vertex = options.base_vertex;
+    r.cut = compute_cut_graph(tri, co);
+  } else {
+    r.cut = cut_graph_from_loops(tri, options.cut_loops, options.cut_kinds);
+    if (!r.cut.check.ok) throw InvalidInput("cut graph: " + r.cut.check.message);
+  }
+  r.timings.cut = seconds_since(t);
+
+  // ---- development in H², Fuchsian group ----
+  t = Clock::now();
+  r.layout = layout_hyperbolic_disk(tri, r.flow.edge_lengths, r.cut.is_cut_edge, options.layout);
+  r.timings.layout = seconds_since(t);
+  t = Clock::now();
+  if (r.boundary_loops == 0) {
+    r.group = compute_fuchsian_group(tri, r.cut, r.layout, options.group);
+  } else {
+    r.group.applicable = false;
+    r.group.message = "surface with boundary: its Fuchsian group (a free group) is not computed";
+  }
+  r.timings.group = seconds_since(t);
+
+  // ---- the real projective atlas in the Klein model ----
+  t = Clock::now();
+  r.klein = klein_planar_layout(r.layout);
+  AffineAtlasOptions ao;
+  ao.model = MotionModel::projective;
+  ao.chain_motion_fitter = fit_klein_isometry;
+  r.atlas = build_affine_atlas(tri, r.cut, r.klein, ao);
+  r.timings.charts = seconds_since(t);
+  t = Clock::now();
+  r.verification = verify_affine_atlas(tri, r.atlas, options.verification);
+  r.timings.verify = seconds_since(t);
+
+  // ---- the length spectrum and Teichmüller coordinates (closed surfaces) ----
+  // The spectrum from the side pairings with their vertex-cycle relation (well conditioned);
+  // the coordinates need the canonical generators (see the header).
+  t = Clock::now();
+  // Gated on a usable group, not on r.group.ok: the spectrum checks its own input (relation to
+  // LengthSpectrumOptions::relation_tolerance), and a relation residual just above the group's
+  // 1e-8 still gives lengths accurate to far better than the discretisation.
+  if (r.group.applicable && r.group.all_hyperbolic && r.group.holonomies.ok) {
+    try {
+      if (options.compute_spectrum) {
+        std::vector<Eigen::Matrix2d> pairings;
+        for (const FuchsianGenerator& g : r.group.generators) pairings.push_back(g.element.sl2r);
+        LengthSpectrumOptions so = options.spectrum;
+        so.relator = r.group.relation_word;
+        r.spectrum = length_spectrum(pairings, so);
+        r.spectrum_computed = true;
+      }
+    } catch (const Error& e) {
+      r.teichmuller_message = std::string("length spectrum: ") + e.what();
+    }
+    try {
+      std::vector<Eigen::Matrix2d> generators;
+      for (std::size_t i = 0; i < r.group.alpha.size(); ++i) {
+        generators.push_back(r.group.alpha[i].sl2r);
+        generators.push_back(r.group.beta[i].sl2r);
+      }
+      r.coordinates = teichmuller_coordinates(generators);
+      r.teichmuller_computed = true;
+    } catch (const Error& e) {
+      if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
+      r.teichmuller_message += std::string("length coordinates: ") + e.what();
+    }
+  } else {
+    r.teichmuller_message = r.boundary_loops > 0 ? "not computed for surfaces with boundary"
+                                                 : "no verified Fuchsian group";
+  }
+  r.timings.teichmuller = seconds_since(t);
+
+  if (!(area_error <= 1e-8))
+    r.message = "hyperbolic area " + format_g(r.flow.hyperbolic_area) + " differs from -2 pi chi = " +
+                format_g(area_target) + " by " + format_g(area_error) + " (relative)";
+  else if (!r.cut.check.ok)
+    r.message = "cut graph: " + r.cut.check.message;
+  else if (!r.layout.ok)
+    r.message = "layout: " + r.layout.message;
+  else if (r.boundary_loops == 0 && !r.group.ok)
+    r.message = "Fuchsian group: " + r.group.message;
+  else if (!r.verification.ok)
+    r.message = "projective atlas: " + r.verification.message;
+  r.ok = r.message.empty();
+  r.timings.total = seconds_since(t_total);
+  return r;
+}
+
+}  // namespace msp

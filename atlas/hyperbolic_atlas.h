@@ -1,0 +1,106 @@
+#pragma once
+//! The whole hyperbolic pipeline of issue 5 on one mesh, the counterpart of atlas/flat_atlas.h:
+//! hyperbolic Ricci flow to K ≡ 0 (atlas/hyperbolic_metric.h) → cut graph (atlas/cut_graph.h,
+//! shortest paths in the hyperbolic metric) → isometric development of the cut disk in H²
+//! (atlas/hyperbolic_layout.h) → Fuchsian group and canonical generators
+//! (atlas/fuchsian_group.h) → the real projective atlas in the Klein model: the same charts and
+//! verification as the affine atlas (atlas/affine_atlas.h, MotionModel::projective) on the Klein
+//! coordinates β(z) = 2z/(1 + |z|²) of the development → Teichmüller length coordinates and the
+//! length spectrum (atlas/teichmuller_coordinates.h, atlas/length_spectrum.h). Jin, Luo, Gu,
+//! "Computing surface hyperbolic structure and real projective structure", SPM 2006; Jin, Zeng,
+//! Luo, Gu, "Computing Teichmüller shape space", TVCG 2009, Algorithm 1 and §4.
+//!
+//! Closed surfaces with χ < 0. Surfaces with boundary (χ < 0) get the metric with geodesic
+//! boundary, the cut, the layout and the atlas; their Fuchsian group (a free group) and
+//! Teichmüller coordinates are not computed (FuchsianGroup::applicable = false).
+#include <string>
+#include <vector>
+
+#include "atlas/affine_atlas.h"
+#include "atlas/atlas_verification.h"
+#include "atlas/cut_graph.h"
+#include "atlas/fuchsian_group.h"
+#include "atlas/hyperbolic_layout.h"
+#include "atlas/hyperbolic_metric.h"
+#include "atlas/intrinsic_triangulation.h"
+#include "atlas/length_spectrum.h"
+#include "atlas/planar_layout.h"
+#include "atlas/teichmuller_coordinates.h"
+#include "io/triangle_mesh.h"
+
+namespace msp {
+
+struct HyperbolicAtlasOptions {
+  //! Vertex scaling is the discrete conformal scheme (Bobenko–Pinkall–Springborn 2015): its
+  //! metric is conformal to the mesh's own, which the Teichmüller descriptors are about.
+  //! Circle packing is the papers' scheme; its intersection angles are clamped on real meshes.
+  HyperbolicScheme scheme = HyperbolicScheme::vertex_scaling;
+  //! Flow controls; the default tolerance is tighter than the Euclidean one so that the layout
+  //! and group residuals reach 1e-9.
+  HyperbolicFlowOptions flow = [] {
+    HyperbolicFlowOptions f;
+    f.tolerance = 1e-12;
+    return f;
+  }();
+  //! A user cut graph (atlas/user_cut_graph.h) as vertex loops through one base vertex; empty:
+  //! tree–cotree with the hyperbolic lengths.
+  std::vector<std::vector<int>> cut_loops;
+  std::vector<std::string> cut_kinds;
+  int base_vertex = -1;  //!< of the computed cut graph; −1: automatic (CutGraphOptions)
+  HyperbolicLayoutOptions layout;
+  FuchsianGroupOptions group;
+  AtlasVerificationOptions verification;
+  bool compute_spectrum = true;  //!< compute the marking-independent descriptor (closed surfaces)
+  LengthSpectrumOptions spectrum;
+};
+
+struct HyperbolicAtlasTimings {  //!< seconds
+  double metric = 0, cut = 0, layout = 0, group = 0, charts = 0, verify = 0, teichmuller = 0;
+  double total = 0;
+};
+
+struct HyperbolicAtlasResult {
+  int genus = 0, boundary_loops = 0, euler_characteristic = 0;
+  int vertices = 0, faces = 0;
+  HyperbolicMetric metric;   //!< scheme data of the start metric
+  HyperbolicFlowResult flow;  //!< the metric: flow.edge_lengths per edge of `triangulation`
+  //! The mesh's connectivity with the hyperbolic lengths (its Euclidean reading is used only for
+  //! the cut graph's shortest paths; every later step takes flow.edge_lengths).
+  IntrinsicTriangulation triangulation;
+  CutGraph cut;
+  HyperbolicLayout layout;
+  FuchsianGroup group;
+  //! The development in Klein coordinates as a PlanarLayout (corner_uv, face_order, diameter),
+  //! the input of build_affine_atlas with MotionModel::projective.
+  PlanarLayout klein;
+  AffineAtlas atlas;
+  AtlasVerification verification;
+  //! The length spectrum (marking independent) is computed from the side pairings with their
+  //! vertex-cycle relation. The Teichmüller length coordinates need canonical generators
+  //! accurate enough that Π [α_i, β_i] = ±I holds to TeichmullerCoordinateOptions::
+  //! relation_tolerance; the canonical words are long products of side pairings, so on real
+  //! meshes this fails (FuchsianGroup::canonical_relation_residual): teichmuller_computed is then
+  //! false and teichmuller_message says why. Neither is part of ok.
+  bool spectrum_computed = false;
+  bool teichmuller_computed = false;
+  std::string teichmuller_message;
+  TeichmullerCoordinates coordinates;
+  LengthSpectrum spectrum;
+  //! The flow converged, the hyperbolic area equals −2πχ to 1e-8 relative, the cut is a disk,
+  //! the layout is within tolerance without flips, the group (closed surfaces) passes its
+  //! checks, the projective atlas verifies.
+  bool ok = false;
+  std::string message;  //!< first failure when !ok
+  HyperbolicAtlasTimings timings;
+};
+
+//! Klein-disk coordinates of a hyperbolic development as a PlanarLayout (corner_uv from the
+//! copies' Klein points, copy data, face order, diameter, flips and edge error carried over).
+PlanarLayout klein_planar_layout(const HyperbolicLayout& layout);
+
+//! \throw InvalidInput if the mesh is not a connected surface with χ < 0, or as the steps do
+//!        (invalid options, a user cut graph that is not valid).
+//! Stops after the metric (ok = false, later parts empty) when the flow did not converge.
+HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const HyperbolicAtlasOptions& options = {});
+
+}  // namespace msp

@@ -1,0 +1,76 @@
+#include "atlas/teichmuller_coordinates.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+#include "atlas/length_spectrum.h"
+#include "io/errors.h"
+
+namespace msp {
+
+namespace {
+
+int a_letter(int i) { return 2 * i - 1; }  // i 1-based
+int b_letter(int i) { return 2 * i; }
+
+}  // namespace
+
+std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus) {
+  if (genus < 2) throw InvalidInput("teichmuller_coordinate_words: genus " + std::to_string(genus) + " < 2");
+  std::vector<LengthCoordinateWord> w;
+  for (int i = 1; i <= genus; ++i) {
+    const std::string s = std::to_string(i);
+    w.push_back({"a" + s, "torus", {a_letter(i)}});
+    w.push_back({"b" + s, "torus", {b_letter(i)}});
+    w.push_back({"a" + s + " b" + s, "torus", {a_letter(i), b_letter(i)}});
+  }
+  for (int k = 2; k <= genus - 2; ++k) {
+    LengthCoordinateWord d{"", "cuff", {}};
+    for (int i = 1; i <= k; ++i) {
+      d.name += "[a" + std::to_string(i) + ",b" + std::to_string(i) + "]";
+      d.word.insert(d.word.end(), {a_letter(i), b_letter(i), -a_letter(i), -b_letter(i)});
+    }
+    w.push_back(d);
+  }
+  for (int k = 2; k <= genus; ++k) {
+    const std::string p = std::to_string(k - 1), q = std::to_string(k);
+    w.push_back({"a" + p + " a" + q, "twist", {a_letter(k - 1), a_letter(k)}});
+    if (genus > 2) w.push_back({"b" + p + " b" + q, "twist", {b_letter(k - 1), b_letter(k)}});
+  }
+  return w;
+}
+
+TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d>& generators,
+                                               const TeichmullerCoordinateOptions& options) {
+  const SurfaceGroupCheck check = check_surface_group(generators, options.det_tolerance, options.relation_tolerance);
+  TeichmullerCoordinates out;
+  out.genus = check.genus;
+  out.relation_residual = check.relation_residual;
+  std::vector<Eigen::Matrix2d> g;
+  for (const Eigen::Matrix2d& m : generators) g.push_back(m / std::sqrt(m.determinant()));
+  for (const LengthCoordinateWord& w : teichmuller_coordinate_words(out.genus)) {
+    LengthCoordinate c;
+    c.word = w;
+    c.abs_trace = std::abs(evaluate_word(g, w.word).trace());
+    if (!(c.abs_trace > 2.0))
+      throw InvalidInput("teichmuller_coordinates: the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+                         " ≤ 2: the generators are not a Fuchsian surface group");
+    c.length = geodesic_length_from_trace(c.abs_trace);
+    out.coordinates.push_back(c);
+  }
+  return out;
+}
+
+double coordinate_distance(const TeichmullerCoordinates& a, const TeichmullerCoordinates& b) {
+  if (a.genus != b.genus || a.coordinates.size() != b.coordinates.size())
+    throw InvalidInput("coordinate_distance: genus " + std::to_string(a.genus) + " vs " + std::to_string(b.genus));
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < a.coordinates.size(); ++i) {
+    const double d = a.coordinates[i].length - b.coordinates[i].length;
+    d2 += d * d;
+  }
+  return std::sqrt(d2);
+}
+
+}  // namespace msp

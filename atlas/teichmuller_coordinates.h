@@ -1,0 +1,71 @@
+#pragma once
+//! Teichmüller length coordinates of a marked closed hyperbolic surface from its canonical
+//! Fuchsian generators (Teichmüller paper §3.4 and §4.3: Luo's coordinates, the lengths of the
+//! geodesics in a fixed set of homotopy classes built from the building blocks of Fig. 5,
+//! computed from traces |tr φ_γ| = 2 cosh(l_γ/2), §3.3).
+//!
+//! Count. The paper uses 6g − 5 + 3r lengths (7 for genus 2 — its Table 1 — and 13 for genus
+//! 3, §5), one more than dim T = 6g − 6 + 3r, because no 6g − 6 length functions embed T
+//! (Wolpert) while 6g − 5 suitable ones do (Schmutz 1993). The OCR'd paper has no figures, so
+//! the exact loops of its Fig. 5f cannot be read off; this is the set used here, for the
+//! decomposition of Fig. 5d (one-holed tori T_i joined by pairs of pants), closed surfaces
+//! only (r = 0):
+//!  - for every handle i = 1..g: a_i, b_i, a_i b_i (3g words). They determine the one-holed torus
+//!    T_i, including its boundary c_i = [a_i, b_i] (tr c_i = x² + y² + z² − xyz − 2);
+//!  - for g ≥ 4, the separating curves d_k = [a1,b1]⋯[a_k,b_k], k = 2..g−2 (the interior cuffs
+//!    of the pants P_k bounded by d_{k−1}, c_k, d_k; d_1 = c_1 and d_{g−1} = c_g⁻¹ are redundant);
+//!  - twist words across the cuffs between consecutive handles: a_{k−1} a_k and b_{k−1} b_k for
+//!    k = 2..g, except that genus 2 uses only a1 a2 (one cuff c1 = c2⁻¹, whose length both tori
+//!    determine: that redundant length is the paper's extra coordinate).
+//! Total 3g + max(0, g−3) + 2(g−1) = 6g − 5 for g ≥ 3, and 6 + 1 = 7 for g = 2.
+//! These depend on the marking: another choice of canonical generators gives other values (the
+//! marking-independent descriptor is the length spectrum, atlas/length_spectrum.h). Injectivity
+//! of this particular set on T is not proven here.
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "atlas/canonical_generators.h"
+
+namespace msp {
+
+//! One coordinate: a named word in a1..bg (letters as in atlas/length_spectrum.h).
+struct LengthCoordinateWord {
+  std::string name;  //!< e.g. "a1 b1", "[a1,b1][a2,b2]"
+  std::string role;  //!< "torus" (block I), "cuff" (separating curve), "twist"
+  GroupWord word;
+};
+
+//! The coordinate words for genus g ≥ 2, in the order documented above.
+//! \throw InvalidInput if genus < 2.
+std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus);
+
+struct TeichmullerCoordinateOptions {
+  double det_tolerance = 1e-9;       //!< see check_surface_group (atlas/length_spectrum.h)
+  double relation_tolerance = 1e-6;  //!< see check_surface_group
+};
+
+struct LengthCoordinate {
+  LengthCoordinateWord word;
+  double abs_trace = 0.0;  //!< |tr| of the product matrix
+  double length = 0.0;     //!< 2 acosh(|tr|/2)
+};
+
+struct TeichmullerCoordinates {
+  int genus = 0;
+  std::vector<LengthCoordinate> coordinates;  //!< 6g − 5 entries (7 for g = 2)
+  double relation_residual = 0.0;             //!< of the input (check_surface_group)
+};
+
+//! \throw InvalidInput as check_surface_group, or if a coordinate word is not hyperbolic (the
+//! matrices are then no Fuchsian surface group).
+TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d>& generators,
+                                               const TeichmullerCoordinateOptions& options = {});
+
+//! Euclidean distance between the length coordinates of two surfaces of the same genus (the
+//! paper's approximation of the Teichmüller distance, §5, Table 2). Marking-dependent.
+//! \throw InvalidInput if the genera differ.
+double coordinate_distance(const TeichmullerCoordinates& a, const TeichmullerCoordinates& b);
+
+}  // namespace msp

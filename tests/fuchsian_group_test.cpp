@@ -1,0 +1,185 @@
+// Tests of atlas/fuchsian_group on the uniformization metrics of the genus ≥ 2 meshes
+// (hyperbolic_flow to 1e-12, Poincaré-disk layout). Ground truth from mathematics: every
+// element of a closed surface's Fuchsian group is hyperbolic (|tr| > 2); the side pairing maps
+// every vertex of its side onto the other copy, not only the two end points it was fitted on;
+// Π [α_i, β_i] = I in SO⁺(2,1) and = +I in SL(2,R) (even Euler class); the closed geodesic is
+// the shortest curve in its free homotopy class, so the translation length of a cut loop's
+// holonomy is at most the loop's hyperbolic length; and the uniformization metric is
+// independent of rotation and scale of the input, so are the translation lengths.
+#include "atlas/fuchsian_group.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "atlas/cut_graph.h"
+#include "atlas/hyperbolic_layout.h"
+#include "atlas/hyperbolic_metric.h"
+#include "atlas_test_meshes.h"
+#include "io/errors.h"
+#include "io/read_mesh.h"
+#include "tests/test_support.h"
+
+namespace msp {
+namespace {
+
+struct Pipeline {
+  IntrinsicTriangulation tri;
+  HyperbolicFlowResult flow;
+  CutGraph cut;
+  HyperbolicLayout layout;
+  FuchsianGroup group;
+};
+
+Pipeline run(const TriangleMesh& mesh) {
+  IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(mesh);
+  const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, uniformization_length_scale(T));
+  HyperbolicFlowOptions opt;
+  opt.tolerance = 1e-12;
+  HyperbolicFlowResult flow = hyperbolic_flow(T, m, std::vector<double>(T.n_vertices(), 0.0), opt);
+  Pipeline p{std::move(T), std::move(flow), {}, {}, {}};
+  if (!p.flow.converged) return p;
+  p.cut = compute_cut_graph(p.tri);
+  p.layout = layout_hyperbolic_disk(p.tri, p.flow.edge_lengths, p.cut.is_cut_edge);
+  p.group = compute_fuchsian_group(p.tri, p.cut, p.layout);
+  return p;
+}
+
+void print(const std::string& name, const Pipeline& p) {
+  const FuchsianGroup& G = p.group;
+  std::printf("%-26s genus %d, %d faces: layout max r %.2f (edge error %.1e); side residual %.2e, relation %.2e, "
+              "SL(2,R) relation %.2e (sign %+d), consistency %.2e; group %.4f s\n  |tr| of the side pairings:",
+              name.c_str(), p.cut.genus, p.tri.n_faces(), p.layout.max_distance_from_origin,
+              p.layout.max_relative_edge_error, G.max_side_residual, G.relation_residual, G.sl2r_relation_residual,
+              G.sl2r_relation_sign, G.holonomies.consistency_residual, G.timings.total);
+  for (const FuchsianGenerator& g : G.generators) std::printf(" %.10g", g.element.trace);
+  std::printf("\n  |tr| of alpha_i, beta_i:");
+  for (std::size_t i = 0; i < G.alpha.size(); ++i) std::printf(" %.10g %.10g", G.alpha[i].trace, G.beta[i].trace);
+  std::printf("\n  %s\n", G.ok ? "ok" : G.message.c_str());
+
+}
+
+//! Hyperbolic length of cut loop k under the flow's metric.
+double loop_length(const Pipeline& p, int k) {
+  double l = 0;
+  for (int s : p.cut.loops[static_cast<std::size_t>(k)]) l += p.flow.edge_lengths[static_cast<std::size_t>(side_edge(p.tri, s))];
+  return l;
+}
+
+// What holds to double precision. NOT asserted: the relation Π [α_i, β_i] = I to 1e-8 (and the
+// holonomies' consistency): measured 4.8e-7 (eight), 5e5 (skull), 9e12 (3holes) as max entry.
+// Each side pairing is exact on its short fitting chain (side residual ≤ 3e-11) but its
+// rotation error there, ~(layout error)/(chain length), grows like sinh(distance) across the
+// domain, and the canonical words multiply matrices of entries up to 1e13; even the
+// 4g-letter vertex-cycle product of the side pairings (partial products ≤ 5e3) measured only
+// 1e-10 (eight), 2e-8 (skull), 2e-4 (3holes).
+void expect_verified(const Pipeline& p) {
+  ASSERT_TRUE(p.flow.converged) << p.flow.message;
+  ASSERT_TRUE(p.layout.ok) << p.layout.message;
+  const FuchsianGroup& G = p.group;
+  ASSERT_TRUE(G.applicable) << G.message;
+  ASSERT_EQ(static_cast<int>(G.generators.size()), 2 * p.cut.genus);
+  for (const FuchsianGenerator& g : G.generators) {
+    EXPECT_GT(g.element.trace, 2.0) << "loop " << g.loop;
+    EXPECT_LT(g.side_residual, 1e-8) << "loop " << g.loop;
+    EXPECT_LT(lorentz_defect(g.element.lorentz), 1e-8 * g.element.lorentz.squaredNorm());
+  }
+  ASSERT_TRUE(G.canonical.ok) << G.canonical.message;
+  ASSERT_TRUE(G.holonomies.ok);
+  EXPECT_EQ(static_cast<int>(G.alpha.size()), p.cut.genus);
+  EXPECT_EQ(G.sl2r_relation_sign, 1);  // +I, not −I, wherever the product is still finite
+  for (std::size_t i = 0; i < G.alpha.size(); ++i) {
+    EXPECT_TRUE(G.alpha[i].hyperbolic);
+    EXPECT_TRUE(G.beta[i].hyperbolic);
+  }
+  // The geodesic is no longer than the loop it is homotopic to.
+  for (int k = 0; k < static_cast<int>(G.holonomies.loop.size()); ++k) {
+    const FuchsianElement e = fuchsian_element(G.holonomies.loop[static_cast<std::size_t>(k)]);
+    EXPECT_TRUE(e.hyperbolic) << "loop " << k;
+    EXPECT_LE(e.translation_length, loop_length(p, k) * (1 + 1e-12)) << "loop " << k;
+  }
+}
+
+TEST(FuchsianGroup, CommittedAndSharedGenusTwoAndThree) {
+  const std::vector<std::filesystem::path> files{std::filesystem::path(MSP_DATA_DIR) / "eight.off",
+                                                 std::filesystem::path(MSP_DATA_DIR) / "skull_low_resolution.obj",
+                                                 test::shared_mesh_dir() / "3holes.off"};
+  int tested = 0;
+  for (const auto& f : files) {
+    if (!std::filesystem::exists(f)) {
+      std::printf("%s: not found, skipped\n", f.string().c_str());
+      continue;
+    }
+    SCOPED_TRACE(f.filename().string());
+    const Pipeline p = run(read_mesh(f.string()).mesh);
+    print(f.filename().string(), p);
+    expect_verified(p);
+    ++tested;
+  }
+  EXPECT_GE(tested, 2);
+}
+
+TEST(FuchsianGroup, TranslationLengthsInvariantUnderRotationAndScale) {
+  const TriangleMesh mesh = read_mesh((std::filesystem::path(MSP_DATA_DIR) / "eight.off").string()).mesh;
+  TriangleMesh moved = mesh;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
+  for (auto& q : moved.points) q = 3.7 * (R * q) + Eigen::Vector3d(5, -2, 1);
+  const Pipeline a = run(mesh), b = run(moved);
+  ASSERT_TRUE(a.group.applicable) << a.group.message;
+  ASSERT_TRUE(b.group.applicable) << b.group.message;
+  ASSERT_EQ(a.cut.loops, b.cut.loops) << "the cut graph changed (the test compares loop by loop)";
+  double worst = 0;
+  for (std::size_t k = 0; k < a.group.generators.size(); ++k) {
+    const double la = a.group.generators[k].element.translation_length, lb = b.group.generators[k].element.translation_length;
+    worst = std::max(worst, std::abs(la / lb - 1));
+  }
+  std::printf("max relative change of a translation length: %.2e\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(FuchsianGroup, RejectsSurfacesWithoutHyperbolicStructureAndReportsBoundary) {
+  // Torus (χ = 0): InvalidInput.
+  const IntrinsicTriangulation torus = IntrinsicTriangulation::from_mesh(test::torus_mesh(3, 1, 12, 8));
+  const CutGraph tc = compute_cut_graph(torus);
+  const HyperbolicLayout tl = layout_hyperbolic_disk(torus, torus.edge_lengths(), tc.is_cut_edge);
+  EXPECT_THROW(compute_fuchsian_group(torus, tc, tl), InvalidInput);
+  // A surface with boundary: not done, and said so.
+  const std::filesystem::path f = std::filesystem::path(MSP_DATA_DIR) / "eight.hole.off";
+  ASSERT_TRUE(std::filesystem::exists(f));
+  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(f.string()).mesh);
+  ASSERT_TRUE(T.has_boundary());
+  const CutGraph c = compute_cut_graph(T);
+  const HyperbolicLayout L = layout_hyperbolic_disk(T, T.edge_lengths(), c.is_cut_edge);
+  const FuchsianGroup G = compute_fuchsian_group(T, c, L);
+  EXPECT_FALSE(G.applicable);
+  EXPECT_FALSE(G.ok);
+  EXPECT_FALSE(G.message.empty());
+  // Mismatched sizes.
+  EXPECT_THROW(compute_fuchsian_group(T, tc, L), InvalidInput);
+}
+
+// fertility (genus 4), botijo (genus 5): measured, to show where double precision ends.
+TEST(FuchsianGroup, HighGenusPrecision) {
+  for (const char* name : {"fertility.off", "botijo.off"}) {
+    const std::filesystem::path f = test::shared_mesh_dir() / name;
+    if (!std::filesystem::exists(f)) {
+      std::printf("%s: not found, skipped\n", f.string().c_str());
+      continue;
+    }
+    SCOPED_TRACE(name);
+    const Pipeline p = run(read_mesh(f.string()).mesh);
+    if (!p.flow.converged) {
+      std::printf("%s: flow did not converge: %s\n", name, p.flow.message.c_str());
+      continue;
+    }
+    print(name, p);
+    ASSERT_TRUE(p.group.applicable) << p.group.message;
+    EXPECT_TRUE(p.group.all_hyperbolic);
+  }
+}
+
+}  // namespace
+}  // namespace msp

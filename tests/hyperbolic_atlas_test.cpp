@@ -1,0 +1,162 @@
+// The whole hyperbolic pipeline (atlas/hyperbolic_atlas.h) on real meshes, checked against
+// mathematics rather than against itself: Gauss–Bonnet for the area, the surface-group relation,
+// every Fuchsian generator hyperbolic and exact on its whole side, projective (not affine)
+// transitions, the systole bounded by every closed curve the marking names, and invariance of
+// the lengths under rotation, scaling and refinement of the mesh.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "atlas/hyperbolic_atlas.h"
+#include "io/errors.h"
+#include "io/read_mesh.h"
+#include "tests/test_support.h"
+
+namespace msp {
+namespace {
+
+TriangleMesh data_mesh(const std::string& name) { return read_mesh(test::data_path(name)).mesh; }
+
+//! Every edge split at its midpoint (in 3D): the same polyhedral surface with 4× the faces.
+TriangleMesh midpoint_refined(const TriangleMesh& m) {
+  TriangleMesh out;
+  out.points = m.points;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+    auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    out.points.push_back(0.5 * (m.points[a] + m.points[b]));
+    const int i = static_cast<int>(out.points.size()) - 1;
+    midpoint.emplace(key, i);
+    return i;
+  };
+  for (const Triangle& t : m.triangles) {
+    const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+std::vector<double> generator_lengths(const HyperbolicAtlasResult& r) {
+  std::vector<double> l;
+  for (const FuchsianGenerator& g : r.group.generators) l.push_back(g.element.translation_length);
+  return l;
+}
+
+HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
+  HyperbolicAtlasOptions o;
+  o.scheme = s;
+  return o;
+}
+
+//! Everything issue 5 asks of a closed mesh, except the relation bound, which is the caller's:
+//! the measured floor (side pairings' angular error × e^(domain diameter)) lies at 1e-10–4e-8
+//! on the committed meshes, so it is passed in per mesh and scheme (see the README).
+void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, double relation_bound) {
+  SCOPED_TRACE(name);
+  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  const double area = -2 * std::numbers::pi * r.euler_characteristic;
+  EXPECT_NEAR(r.flow.hyperbolic_area, area, 1e-8 * area);
+  EXPECT_LT(r.layout.max_relative_edge_error, 1e-9);
+  EXPECT_EQ(r.layout.flipped_triangles, 0);
+  ASSERT_TRUE(r.group.applicable) << r.group.message;
+  ASSERT_EQ(static_cast<int>(r.group.generators.size()), 2 * r.genus);
+  for (const FuchsianGenerator& g : r.group.generators) {
+    EXPECT_GT(g.element.trace, 2.0);
+    EXPECT_LT(g.side_residual, 1e-8);
+  }
+  EXPECT_LT(r.group.relation_residual, relation_bound);
+  EXPECT_EQ(r.verification.transition_group, "projective");
+  EXPECT_LT(r.verification.max_transition_residual, 1e-9);
+  EXPECT_GT(r.verification.max_affine_fit_residual, 1e-3);  // genuinely projective
+  EXPECT_EQ(r.verification.uncovered_vertices, 0);
+  // The systole is the shortest closed geodesic: no side pairing can be shorter (up to the
+  // spectrum's clustering tolerance: its lengths are means over a cluster of products).
+  ASSERT_TRUE(r.spectrum_computed) << r.teichmuller_message;
+  ASSERT_TRUE(r.spectrum.complete) << r.spectrum.message;
+  EXPECT_EQ(r.spectrum.lengths.size(), 20u);
+  EXPECT_GT(r.spectrum.systole, 0.0);
+  for (double l : generator_lengths(r)) EXPECT_GE(l, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance));
+  std::printf("%s (%s): %d faces, area %.12f (target %.12f), layout %.2e, max r %.2f, side %.2e, relation %.2e "
+              "(canonical %.2e), projective %.2e, affine fit %.2e, systole %.6f, %.2f s%s%s\n",
+              name, to_string(r.metric.scheme), r.faces, r.flow.hyperbolic_area, area,
+              r.layout.max_relative_edge_error, r.layout.max_distance_from_origin, r.group.max_side_residual,
+              r.group.relation_residual, r.group.canonical_relation_residual, r.verification.max_transition_residual,
+              r.verification.max_affine_fit_residual, r.spectrum.systole, r.timings.total,
+              r.teichmuller_message.empty() ? "" : "; ", r.teichmuller_message.c_str());
+}
+
+TEST(HyperbolicAtlas, EightIsVerifiedEndToEnd) {
+  const TriangleMesh mesh = data_mesh("eight.off");
+  expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::circle_packing)), "eight.off", 1e-8);
+  expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::vertex_scaling)), "eight.off", 1e-7);
+}
+
+TEST(HyperbolicAtlas, SkullLowResolutionIsVerifiedEndToEnd) {
+  const TriangleMesh mesh = data_mesh("skull_low_resolution.obj");
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
+    expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "skull_low_resolution.obj", 1e-7);
+}
+
+TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
+  const TriangleMesh mesh = data_mesh("eight.off");
+  TriangleMesh moved = mesh;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  for (Vec3& p : moved.points) p = 3.7 * (R * p) + Vec3(5, -2, 1);
+  const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(moved);
+  ASSERT_TRUE(a.spectrum_computed && b.spectrum_computed) << a.teichmuller_message << " / " << b.teichmuller_message;
+  const std::vector<double> la = generator_lengths(a), lb = generator_lengths(b);
+  ASSERT_EQ(la.size(), lb.size());
+  for (std::size_t k = 0; k < la.size(); ++k) EXPECT_NEAR(la[k], lb[k], 1e-9 * la[k]);
+  ASSERT_EQ(a.spectrum.lengths.size(), b.spectrum.lengths.size());
+  for (std::size_t k = 0; k < a.spectrum.lengths.size(); ++k)
+    EXPECT_NEAR(a.spectrum.lengths[k], b.spectrum.lengths[k], 1e-9 * a.spectrum.lengths[k]);
+}
+
+// The same polyhedral surface at 4× the faces has the same conformal structure up to
+// discretisation: the marking-independent length spectrum must agree to 1% (issue 5).
+TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
+  const TriangleMesh mesh = data_mesh("eight.off");
+  const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(midpoint_refined(mesh));
+  ASSERT_TRUE(a.spectrum_computed && b.spectrum_computed) << a.teichmuller_message << " / " << b.teichmuller_message;
+  const double d = length_spectrum_distance(a.spectrum, b.spectrum, 20);
+  double worst = 0;
+  for (std::size_t k = 0; k < 20; ++k)
+    worst = std::max(worst, std::abs(a.spectrum.lengths[k] / b.spectrum.lengths[k] - 1));
+  std::printf("eight.off %d faces vs %d faces: spectrum distance %.3e, worst length ratio %.3e, systole %.6f vs %.6f\n",
+              a.faces, b.faces, d, worst, a.spectrum.systole, b.spectrum.systole);
+  EXPECT_LT(worst, 0.01);
+}
+
+// With boundary: the metric with geodesic boundary and its development. The projective atlas
+// is built and reported but does not verify yet (transition residuals ~1e-5: not done).
+TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.hole.off"));
+  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  const double area = -2 * std::numbers::pi * r.euler_characteristic;  // χ = −3: 6π
+  EXPECT_NEAR(r.flow.hyperbolic_area, area, 1e-8 * area);
+  EXPECT_LT(r.layout.max_relative_edge_error, 1e-9);
+  EXPECT_EQ(r.layout.flipped_triangles, 0);
+  EXPECT_FALSE(r.group.applicable);
+  EXPECT_FALSE(r.spectrum_computed);
+  std::printf("eight.hole.off: area %.12f (target %.12f), layout %.2e, projective atlas residual %.2e (%s)\n",
+              r.flow.hyperbolic_area, area, r.layout.max_relative_edge_error, r.verification.max_transition_residual,
+              r.message.c_str());
+}
+
+TEST(HyperbolicAtlas, NonNegativeEulerCharacteristicIsRefused) {
+  EXPECT_THROW(compute_hyperbolic_atlas(data_mesh("torus.obj")), InvalidInput);
+  EXPECT_THROW(compute_hyperbolic_atlas(data_mesh("spot.obj")), InvalidInput);
+}
+
+}  // namespace
+}  // namespace msp
