@@ -89,7 +89,10 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
                                          {"b_word", g.canonical.b[i]},
                                          {"a", element_json(g.alpha[i])},
                                          {"b", element_json(g.beta[i])}});
+  j["relation_word"] = g.relation_word;
   j["relation_residual"] = g.relation_residual;
+  j["lorentz_relation_residual"] = g.lorentz_relation_residual;
+  j["canonical_relation_residual"] = g.canonical_relation_residual;
   j["sl2r_relation_residual"] = g.sl2r_relation_residual;
   j["sl2r_relation_sign"] = g.sl2r_relation_sign;
   j["charts"] = nlohmann::json::array();

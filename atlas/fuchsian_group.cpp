@@ -210,17 +210,24 @@ FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const Cu
         if (out.boundary_word[at(j)] == -out.boundary_word[at(i)]) partner[at(i)] = j;
     if (std::count(partner.begin(), partner.end(), -1) == 0) {
       Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+      Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
       int i = 0, steps = 0;
       do {
         const int x = out.boundary_word[at(i)];
         const Eigen::Matrix3d& g = pairings[at(std::abs(x) - 1)];
+        const Eigen::Matrix2d& a = out.generators[at(std::abs(x) - 1)].element.sl2r;
         P = P * (x > 0 ? lorentz_inverse(g) : g);
+        Q = Q * (x > 0 ? Eigen::Matrix2d(a.inverse()) : a);
         out.relation_word.push_back(-x);
         i = (partner[at(i)] + 1) % n;
         ++steps;
       } while (i != 0 && steps <= n);
-      out.relation_product = P;
-      out.relation_residual = steps == n ? max_entry_from_identity(P) : std::numeric_limits<double>::infinity();
+      out.lorentz_relation_product = P;
+      out.relation_product = Q;
+      const double plus = (Q - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+      const double minus = (Q + Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+      out.relation_residual = steps == n ? std::min(plus, minus) : std::numeric_limits<double>::infinity();
+      out.lorentz_relation_residual = steps == n ? max_entry_from_identity(P) : std::numeric_limits<double>::infinity();
     }
   }
   out.timings.canonical = seconds_since(t);

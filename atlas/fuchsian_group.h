@@ -87,13 +87,17 @@ struct FuchsianGroup {
   std::vector<FuchsianElement> alpha, beta;  //!< the canonical generators α_i, β_i
   //! The surface relation read off the cut disk: the product of the side pairings around its
   //! one vertex cycle (as DeckTransformations::relation_word: n(+k) = g_k⁻¹, n(−k) = g_k), in the
-  //! layout's frame, max |(Π − I)_jk|. Equivalent to the canonical relation (the canonical words
-  //! are verified by free reduction) and far better conditioned: 4g factors with entries
-  //! ~cosh(domain diameter). Its floor is the pairings' angular error (side residual / side
+  //! layout's frame: in SL(2,R), max |(Π ∓ I)_jk| (the smaller sign) — the relation
+  //! residual — and in SO⁺(2,1), max |(Π − I)_jk| (entries are squares of the SL(2,R) ones, so it
+  //! loses twice the digits). Equivalent to the canonical relation (the canonical words are
+  //! verified by free reduction) and far better conditioned: 4g factors with entries
+  //! ~cosh(domain diameter / 2). Its floor is the pairings' angular error (side residual / side
   //! length) times e^(domain diameter).
   std::vector<int> relation_word;
-  Eigen::Matrix3d relation_product = Eigen::Matrix3d::Identity();
+  Eigen::Matrix2d relation_product = Eigen::Matrix2d::Identity();
   double relation_residual = 0;
+  Eigen::Matrix3d lorentz_relation_product = Eigen::Matrix3d::Identity();
+  double lorentz_relation_residual = 0;
   //! Π [α_i, β_i] in SO⁺(2,1) (base frame), max |(Π − I)_jk|. The canonical words are products
   //! of up to dozens of pairings, with entries up to e^(word length · loop length), so rounding
   //! and the pairings' errors grow like the square of those entries: reported, not required.

@@ -27,4 +27,6 @@ rsvg-convert -w 700 "$tmp/eight.svg" -o "$out/domain-eight-genus2.png"
 $msp atlas data/kitten.nf20k.off -q -o "$tmp/kitten.glb" --picture "$tmp/kitten.svg" --checker 30
 render "$tmp/kitten.glb" "$out/atlas-kitten-torus.png"
 rsvg-convert -w 700 "$tmp/kitten.svg" -o "$out/domain-kitten-torus.png"
+$msp hyperbolic data/eight.off -q --scheme circle-packing --picture "$tmp/eight-tiling.svg" --tiles 2
+rsvg-convert -w 600 "$tmp/eight-tiling.svg" -o "$out/eight-poincare-tiling.png"
 echo "pictures written to $out"

@@ -58,9 +58,9 @@ HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
   return o;
 }
 
-//! Everything issue 5 asks of a closed mesh, except the relation bound, which is the caller's:
-//! the measured floor (side pairings' angular error × e^(domain diameter)) lies at 1e-10–4e-8
-//! on the committed meshes, so it is passed in per mesh and scheme (see the README).
+//! Everything issue 5 asks of a closed mesh (the relation bound is the caller's; the issue's is
+//! 1e-8). Not asserted: r.ok, which also needs the chart seams and cocycles below 1e-9 — they
+//! reach 1e-9–2e-9 on these meshes (Klein coordinates in the layout's frame; README).
 void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, double relation_bound) {
   SCOPED_TRACE(name);
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
@@ -98,13 +98,13 @@ void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, do
 TEST(HyperbolicAtlas, EightIsVerifiedEndToEnd) {
   const TriangleMesh mesh = data_mesh("eight.off");
   expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::circle_packing)), "eight.off", 1e-8);
-  expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::vertex_scaling)), "eight.off", 1e-7);
+  expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::vertex_scaling)), "eight.off", 1e-8);
 }
 
 TEST(HyperbolicAtlas, SkullLowResolutionIsVerifiedEndToEnd) {
   const TriangleMesh mesh = data_mesh("skull_low_resolution.obj");
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
-    expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "skull_low_resolution.obj", 1e-7);
+    expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "skull_low_resolution.obj", 1e-8);
 }
 
 TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
