@@ -1,13 +1,12 @@
 // msp atlas MESH [-o atlas.glb] [--picture domain.svg] [--json FILE] [flow options]
 #include <nlohmann/json.hpp>
 
-#include <cctype>
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
 #include <memory>
 
 #include "apps/atlas_export.h"
+#include "apps/atlas_report.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flow_options.h"
@@ -29,12 +28,6 @@ struct AtlasCommandOptions {
   bool repair = false, quiet = false;
 };
 
-nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
-
 nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& r, double read_seconds) {
   const FlatMetricResult& m = r.metric;
   nlohmann::json j;
@@ -53,15 +46,7 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   j["base_vertex"] = r.base_vertex;
   if (!m.converged) return j;
   const IntrinsicTriangulation& tri = m.flow.triangulation;
-  j["cut_loops"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.cut.loops.size(); ++k) {
-    nlohmann::json vertices = nlohmann::json::array();
-    for (int s : r.cut.loops[k]) vertices.push_back(side_tail(tri, s));
-    vertices.push_back(r.cut.base_vertex);
-    j["cut_loops"].push_back({{"kind", r.cut.loop_kind[k] == CutLoopKind::handle ? "handle" : "boundary"},
-                              {"length", r.cut.loop_length[k]},
-                              {"vertices", vertices}});
-  }
+  j["cut_loops"] = cut_loops_json(tri, r.cut);
   j["boundary_word"] = r.cut.check.boundary_word;
   j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
   j["flipped_triangles"] = r.layout.flipped_triangles;
@@ -83,35 +68,7 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   j["holonomy_consistency_residual"] = r.holonomies.consistency_residual;
   j["relation_checked"] = r.deck.relation_checked;
   j["relation_residual"] = r.deck.relation_residual;
-  j["charts"] = nlohmann::json::array();
-  for (const AtlasChart& c : r.atlas.charts)
-    j["charts"].push_back({{"kind", to_string(c.kind)},
-                           {"faces", c.faces.size()},
-                           {"centre_vertices", c.centre_vertices.size()},
-                           {"loop", c.loop},
-                           {"diameter", c.diameter}});
-  j["transitions"] = nlohmann::json::array();
-  for (std::size_t t = 0; t < r.atlas.transitions.size(); ++t) {
-    const AtlasTransition& a = r.atlas.transitions[t];
-    const TransitionCheck& c = r.verification.transitions[t];
-    j["transitions"].push_back({{"charts", {a.chart_a, a.chart_b}},
-                                {"faces", a.faces.size()},
-                                {"kind", to_string(a.kind)},
-                                {"matrix", matrix_json(a.matrix)},
-                                {"fit_residual", c.fit_residual},
-                                {"matrix_residual", c.matrix_residual},
-                                {"orthogonality_residual", c.orthogonality_residual}});
-  }
-  const AtlasVerification& v = r.verification;
-  j["transition_group"] = v.transition_group;
-  j["max_transition_residual"] = v.max_transition_residual;
-  j["max_orthogonality_residual"] = v.max_orthogonality_residual;
-  j["max_cocycle_residual"] = v.max_cocycle_residual;
-  j["triple_overlap_faces"] = v.triple_overlap_faces;
-  j["max_chart_seam"] = v.max_chart_seam;
-  j["precision_floor"] = v.precision_floor;
-  j["uncovered_vertices"] = v.uncovered_vertices;
-  j["uncovered_edges"] = v.uncovered_edges;
+  add_atlas_json(j, r.atlas, r.verification);
   const FlatAtlasTimings& t = r.timings;
   j["timings_s"] = {{"read", read_seconds}, {"metric", t.metric},  {"cut_graph", t.cut},
                     {"layout", t.layout},   {"deck", t.deck},      {"charts", t.charts},
@@ -119,21 +76,8 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   return j;
 }
 
-//! Refuse output names msp cannot write before any work is done.
-void check_output_names(const AtlasCommandOptions& o) {
-  auto extension = [](const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return e;
-  };
-  if (!o.output.empty() && extension(o.output) != ".glb" && extension(o.output) != ".gltf")
-    throw IOError(o.output + ": unknown output format (expected .glb or .gltf)");
-  if (!o.picture.empty() && extension(o.picture) != ".svg")
-    throw IOError(o.picture + ": unknown picture format (expected .svg)");
-}
-
 int run_atlas(const AtlasCommandOptions& o) {
-  check_output_names(o);
+  check_output_names(o.output, o.picture);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);

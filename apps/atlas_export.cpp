@@ -107,6 +107,46 @@ std::vector<GltfLines> cut_loop_lines(const IntrinsicTriangulation& tri, const C
   return out;
 }
 
+void add_tiled_domain(SvgPicture& pic, const IntrinsicTriangulation& tri, const CutGraph& cut,
+                      const std::vector<Eigen::Vector2d>& copy_uv, const std::vector<int>& corner_copy,
+                      std::size_t n_tiles,
+                      const std::function<Eigen::Vector2d(std::size_t, const Eigen::Vector2d&)>& move,
+                      int max_tile_faces, double tile_line_width, double tile_line_opacity) {
+  SvgTriangleLayer domain;
+  domain.points = copy_uv;
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const int h = tri.face_halfedge(f);
+    domain.triangles.push_back({corner_copy[at(h)], corner_copy[at(tri.next(h))], corner_copy[at(tri.next(tri.next(h)))]});
+  }
+  domain.fill = {0.62, 0.72, 0.90};
+  if (static_cast<long>(n_tiles + 1) * tri.n_faces() <= max_tile_faces)
+    for (std::size_t i = 0; i < n_tiles; ++i) {
+      SvgTriangleLayer copy = domain;
+      for (Eigen::Vector2d& p : copy.points) p = move(i, p);
+      copy.fill = 0.55 * Eigen::Vector3d(1, 1, 1) + 0.45 * palette(static_cast<int>(i));
+      copy.fill_opacity = 0.55;
+      pic.triangle_layers.push_back(std::move(copy));
+    }
+  pic.triangle_layers.push_back(std::move(domain));
+  std::vector<Eigen::Vector2d> corner_uv(corner_copy.size());
+  for (std::size_t h = 0; h < corner_uv.size(); ++h) corner_uv[h] = copy_uv[at(corner_copy[h])];
+  for (std::size_t k = 0; k < cut.loops.size(); ++k)
+    for (const std::vector<Eigen::Vector2d>& line : cut_loop_polylines(tri, cut, corner_uv, static_cast<int>(k))) {
+      SvgPolyline p;
+      p.points = line;
+      p.colour = palette(static_cast<int>(k));
+      p.width = 2.0;
+      pic.polylines.push_back(p);
+      for (std::size_t i = 0; i < n_tiles; ++i) {
+        SvgPolyline q = p;
+        for (Eigen::Vector2d& x : q.points) x = move(i, x);
+        q.width = tile_line_width;
+        q.opacity = tile_line_opacity;
+        pic.polylines.push_back(std::move(q));
+      }
+    }
+}
+
 Eigen::Vector3d palette(int i) {
   static const Eigen::Vector3d colours[] = {{0.85, 0.16, 0.16}, {0.13, 0.55, 0.13}, {0.12, 0.35, 0.85},
                                             {0.90, 0.55, 0.05}, {0.55, 0.20, 0.70}, {0.05, 0.65, 0.70},
@@ -139,41 +179,9 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
         return (a.topLeftCorner<2, 2>() - b.topLeftCorner<2, 2>()).cwiseAbs().maxCoeff() < 1e-6 &&
                (a.topRightCorner<2, 1>() - b.topRightCorner<2, 1>()).norm() < 1e-6 * scale;
       });
-  SvgTriangleLayer domain;
-  domain.points = L.copy_uv;
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    domain.triangles.push_back(
-        {L.corner_copy[at(h)], L.corner_copy[at(tri.next(h))], L.corner_copy[at(tri.next(tri.next(h)))]});
-  }
-  domain.fill = {0.62, 0.72, 0.90};
-  const bool filled_tiles = static_cast<long>(tiles.size() + 1) * tri.n_faces() <= o.max_tile_faces;
-  for (std::size_t i = 0; i < tiles.size(); ++i) {
-    if (filled_tiles) {
-      SvgTriangleLayer copy = domain;
-      for (Eigen::Vector2d& p : copy.points) p = apply_motion(tiles[i], p);
-      copy.fill = 0.55 * Eigen::Vector3d(1, 1, 1) + 0.45 * palette(static_cast<int>(i));
-      copy.fill_opacity = 0.55;
-      pic.triangle_layers.push_back(std::move(copy));
-    }
-  }
-  pic.triangle_layers.push_back(std::move(domain));
-  // Outlines of every tile: the cut loops' copies mapped by the tile's motion.
-  for (std::size_t k = 0; k < r.cut.loops.size(); ++k)
-    for (const std::vector<Eigen::Vector2d>& line : cut_loop_polylines(tri, r.cut, L.corner_uv, static_cast<int>(k))) {
-      SvgPolyline p;
-      p.points = line;
-      p.colour = palette(static_cast<int>(k));
-      p.width = 2.0;
-      pic.polylines.push_back(p);
-      for (const Eigen::Matrix3d& m : tiles) {
-        SvgPolyline q = p;
-        for (Eigen::Vector2d& x : q.points) x = apply_motion(m, x);
-        q.width = 1.0;
-        q.opacity = 0.6;
-        pic.polylines.push_back(std::move(q));
-      }
-    }
+  const std::function<Eigen::Vector2d(std::size_t, const Eigen::Vector2d&)> move =
+      [&tiles](std::size_t i, const Eigen::Vector2d& p) { return apply_motion(tiles[i], p); };
+  add_tiled_domain(pic, tri, r.cut, L.copy_uv, L.corner_copy, tiles.size(), move, o.max_tile_faces, 1.0, 0.6);
   if (r.atlas.singular_vertex >= 0) {
     SvgMarkers cone;
     for (std::size_t c = 0; c < L.copy_vertex.size(); ++c)

@@ -46,6 +46,15 @@ GltfScene copies_scene(const IntrinsicTriangulation& tri, const TriangleMesh& me
 //! One line mesh per cut loop, on the surface (mesh.points), coloured by palette.
 std::vector<GltfLines> cut_loop_lines(const IntrinsicTriangulation& tri, const CutGraph& cut, const TriangleMesh& mesh);
 
+//! Adds to pic the domain (filled; its faces on the copies), its n_tiles images move(i, ·)
+//! (lighter, filled only while (n_tiles + 1) · faces ≤ max_tile_faces) and the cut loops' two
+//! sides in colour on the domain and on every image.
+void add_tiled_domain(SvgPicture& pic, const IntrinsicTriangulation& tri, const CutGraph& cut,
+                      const std::vector<Eigen::Vector2d>& copy_uv, const std::vector<int>& corner_copy,
+                      std::size_t n_tiles,
+                      const std::function<Eigen::Vector2d(std::size_t, const Eigen::Vector2d&)>& move,
+                      int max_tile_faces, double tile_line_width, double tile_line_opacity);
+
 //! A distinct colour for index i (cut loops, tiles).
 Eigen::Vector3d palette(int i);
 

@@ -1,14 +1,13 @@
 // msp hyperbolic MESH [-o klein.glb] [--picture tiling.svg] [--json FILE] [flow options]
 #include <nlohmann/json.hpp>
 
-#include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
+#include "apps/atlas_report.h"
 #include "apps/hyperbolic_export.h"
 #include "apps/hyperbolic_report.h"
 #include "apps/load_mesh.h"
@@ -35,7 +34,7 @@ nlohmann::json element_json(const FuchsianElement& e) {
           {"trace", e.trace},
           {"hyperbolic", e.hyperbolic},
           {"translation_length", e.translation_length},
-          {"lorentz", matrix3_json(e.lorentz)}};
+          {"lorentz", matrix_json(e.lorentz)}};
 }
 
 nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAtlasResult& r, double read_seconds) {
@@ -58,15 +57,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   if (!r.flow.converged) return j;
   const IntrinsicTriangulation& tri = r.triangulation;
   j["base_vertex"] = r.cut.base_vertex;
-  j["cut_loops"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.cut.loops.size(); ++k) {
-    nlohmann::json vertices = nlohmann::json::array();
-    for (int s : r.cut.loops[k]) vertices.push_back(side_tail(tri, s));
-    vertices.push_back(r.cut.base_vertex);
-    j["cut_loops"].push_back({{"kind", r.cut.loop_kind[k] == CutLoopKind::handle ? "handle" : "boundary"},
-                              {"length", r.cut.loop_length[k]},
-                              {"vertices", vertices}});
-  }
+  j["cut_loops"] = cut_loops_json(tri, r.cut);
   j["boundary_word"] = r.cut.check.boundary_word;
   j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
   j["flipped_triangles"] = r.layout.flipped_triangles;
@@ -95,36 +86,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["canonical_relation_residual"] = g.canonical_relation_residual;
   j["sl2r_relation_residual"] = g.sl2r_relation_residual;
   j["sl2r_relation_sign"] = g.sl2r_relation_sign;
-  j["charts"] = nlohmann::json::array();
-  for (const AtlasChart& c : r.atlas.charts)
-    j["charts"].push_back({{"kind", to_string(c.kind)},
-                           {"faces", c.faces.size()},
-                           {"loop", c.loop},
-                           {"diameter", c.diameter}});
-  j["transitions"] = nlohmann::json::array();
-  for (std::size_t t = 0; t < r.atlas.transitions.size(); ++t) {
-    const AtlasTransition& a = r.atlas.transitions[t];
-    const TransitionCheck& c = r.verification.transitions[t];
-    j["transitions"].push_back({{"charts", {a.chart_a, a.chart_b}},
-                                {"faces", a.faces.size()},
-                                {"kind", to_string(a.kind)},
-                                {"matrix", matrix3_json(a.matrix)},
-                                {"fit_determined", c.fit_determined},
-                                {"fit_residual", c.fit_residual},
-                                {"matrix_residual", c.matrix_residual},
-                                {"affine_fit_residual", c.affine_fit_residual}});
-  }
-  const AtlasVerification& v = r.verification;
-  j["transition_group"] = v.transition_group;
-  j["max_transition_residual"] = v.max_transition_residual;
-  j["max_affine_fit_residual"] = v.max_affine_fit_residual;
-  j["underdetermined_fits"] = v.underdetermined_fits;
-  j["max_cocycle_residual"] = v.max_cocycle_residual;
-  j["triple_overlap_faces"] = v.triple_overlap_faces;
-  j["max_chart_seam"] = v.max_chart_seam;
-  j["precision_floor"] = v.precision_floor;
-  j["uncovered_vertices"] = v.uncovered_vertices;
-  j["uncovered_edges"] = v.uncovered_edges;
+  add_atlas_json(j, r.atlas, r.verification);
   j["teichmuller"] = teichmuller_json(r);
   const HyperbolicAtlasTimings& t = r.timings;
   j["timings_s"] = {{"read", read_seconds}, {"metric", t.metric}, {"cut_graph", t.cut},
@@ -133,17 +95,8 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   return j;
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return e;
-}
-
 int run_hyperbolic(const HyperbolicCommandOptions& o) {
-  if (!o.output.empty() && lower_extension(o.output) != ".glb" && lower_extension(o.output) != ".gltf")
-    throw IOError(o.output + ": unknown output format (expected .glb or .gltf)");
-  if (!o.picture.empty() && lower_extension(o.picture) != ".svg")
-    throw IOError(o.picture + ": unknown picture format (expected .svg)");
+  check_output_names(o.output, o.picture);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);

@@ -11,7 +11,6 @@ namespace msp::cli {
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 //! The side pairings (Lorentz matrices) and their inverses.
 std::vector<Eigen::Matrix3d> group_letters(const FuchsianGroup& g) {
@@ -57,24 +56,6 @@ SvgPicture poincare_tiling_picture(const HyperbolicAtlasResult& r, const Hyperbo
   const std::vector<Eigen::Matrix3d> tiles =
       r.group.applicable ? group_words(group_letters(r.group), o.tile_depth, same_isometry)
                          : std::vector<Eigen::Matrix3d>{};
-  SvgTriangleLayer domain;
-  domain.points = L.copy_poincare;
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const int h = tri.face_halfedge(f);
-    domain.triangles.push_back(
-        {L.corner_copy[at(h)], L.corner_copy[at(tri.next(h))], L.corner_copy[at(tri.next(tri.next(h)))]});
-  }
-  domain.fill = {0.62, 0.72, 0.90};
-  const bool filled_tiles = static_cast<long>(tiles.size() + 1) * tri.n_faces() <= o.max_tile_faces;
-  if (filled_tiles)
-    for (std::size_t i = 0; i < tiles.size(); ++i) {
-      SvgTriangleLayer copy = domain;
-      for (Eigen::Vector2d& p : copy.points) p = moved(tiles[i], p);
-      copy.fill = 0.55 * Eigen::Vector3d(1, 1, 1) + 0.45 * palette(static_cast<int>(i));
-      copy.fill_opacity = 0.55;
-      pic.triangle_layers.push_back(std::move(copy));
-    }
-  pic.triangle_layers.push_back(std::move(domain));
   SvgPolyline circle;
   const int n_circle = 720;
   for (int k = 0; k < n_circle; ++k) {
@@ -84,23 +65,10 @@ SvgPicture poincare_tiling_picture(const HyperbolicAtlasResult& r, const Hyperbo
   circle.closed = true;
   circle.width = 1.5;
   pic.polylines.push_back(circle);
-  std::vector<Eigen::Vector2d> corner_z(L.corner_copy.size());
-  for (std::size_t h = 0; h < corner_z.size(); ++h) corner_z[h] = L.copy_poincare[at(L.corner_copy[h])];
-  for (std::size_t k = 0; k < r.cut.loops.size(); ++k)
-    for (const std::vector<Eigen::Vector2d>& line : cut_loop_polylines(tri, r.cut, corner_z, static_cast<int>(k))) {
-      SvgPolyline p;
-      p.points = line;
-      p.colour = palette(static_cast<int>(k));
-      p.width = 2.0;
-      pic.polylines.push_back(p);
-      for (const Eigen::Matrix3d& m : tiles) {
-        SvgPolyline q = p;
-        for (Eigen::Vector2d& x : q.points) x = moved(m, x);
-        q.width = 0.8;
-        q.opacity = 0.7;
-        pic.polylines.push_back(std::move(q));
-      }
-    }
+  const std::function<Eigen::Vector2d(std::size_t, const Eigen::Vector2d&)> move_tile =
+      [&tiles](std::size_t i, const Eigen::Vector2d& z) { return moved(tiles[i], z); };
+  add_tiled_domain(pic, tri, r.cut, L.copy_poincare, L.corner_copy, tiles.size(), move_tile, o.max_tile_faces, 0.8,
+                   0.7);
   return pic;
 }
 

@@ -2,16 +2,6 @@
 
 namespace msp::cli {
 
-nlohmann::json matrix_json(const Eigen::Matrix2d& m) {
-  return nlohmann::json::array({{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}});
-}
-
-nlohmann::json matrix3_json(const Eigen::Matrix3d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
-
 nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   nlohmann::json j;
   j["genus"] = r.genus;

@@ -1,0 +1,79 @@
+#include "apps/atlas_report.h"
+
+#include <cctype>
+#include <filesystem>
+
+#include "io/errors.h"
+
+namespace msp::cli {
+
+nlohmann::json matrix_json(const Eigen::Matrix2d& m) {
+  return nlohmann::json::array({{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}});
+}
+
+nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+
+nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph& cut) {
+  nlohmann::json loops = nlohmann::json::array();
+  for (std::size_t k = 0; k < cut.loops.size(); ++k) {
+    nlohmann::json vertices = nlohmann::json::array();
+    for (int s : cut.loops[k]) vertices.push_back(side_tail(tri, s));
+    vertices.push_back(cut.base_vertex);
+    loops.push_back({{"kind", cut.loop_kind[k] == CutLoopKind::handle ? "handle" : "boundary"},
+                     {"length", cut.loop_length[k]},
+                     {"vertices", vertices}});
+  }
+  return loops;
+}
+
+void add_atlas_json(nlohmann::json& j, const AffineAtlas& atlas, const AtlasVerification& v) {
+  j["charts"] = nlohmann::json::array();
+  for (const AtlasChart& c : atlas.charts)
+    j["charts"].push_back({{"kind", to_string(c.kind)},
+                           {"faces", c.faces.size()},
+                           {"centre_vertices", c.centre_vertices.size()},
+                           {"loop", c.loop},
+                           {"diameter", c.diameter}});
+  j["transitions"] = nlohmann::json::array();
+  for (std::size_t t = 0; t < atlas.transitions.size(); ++t) {
+    const AtlasTransition& a = atlas.transitions[t];
+    const TransitionCheck& c = v.transitions[t];
+    j["transitions"].push_back({{"charts", {a.chart_a, a.chart_b}},
+                                {"faces", a.faces.size()},
+                                {"kind", to_string(a.kind)},
+                                {"matrix", matrix_json(a.matrix)},
+                                {"fit_determined", c.fit_determined},
+                                {"fit_residual", c.fit_residual},
+                                {"matrix_residual", c.matrix_residual},
+                                {"affine_fit_residual", c.affine_fit_residual},
+                                {"orthogonality_residual", c.orthogonality_residual}});
+  }
+  j["transition_group"] = v.transition_group;
+  j["max_transition_residual"] = v.max_transition_residual;
+  j["max_orthogonality_residual"] = v.max_orthogonality_residual;
+  j["max_affine_fit_residual"] = v.max_affine_fit_residual;
+  j["underdetermined_fits"] = v.underdetermined_fits;
+  j["max_cocycle_residual"] = v.max_cocycle_residual;
+  j["triple_overlap_faces"] = v.triple_overlap_faces;
+  j["max_chart_seam"] = v.max_chart_seam;
+  j["precision_floor"] = v.precision_floor;
+  j["uncovered_vertices"] = v.uncovered_vertices;
+  j["uncovered_edges"] = v.uncovered_edges;
+}
+
+void check_output_names(const std::string& gltf, const std::string& svg) {
+  auto extension = [](const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return e;
+  };
+  if (!gltf.empty() && extension(gltf) != ".glb" && extension(gltf) != ".gltf")
+    throw IOError(gltf + ": unknown output format (expected .glb or .gltf)");
+  if (!svg.empty() && extension(svg) != ".svg") throw IOError(svg + ": unknown picture format (expected .svg)");
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,30 @@
+#pragma once
+//! JSON report pieces and output-name checks shared by `msp atlas` and `msp hyperbolic`: the
+//! same cut graph, charts, transitions and verification, whichever geometry built them.
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "atlas/affine_atlas.h"
+#include "atlas/atlas_verification.h"
+#include "atlas/cut_graph.h"
+
+namespace msp::cli {
+
+nlohmann::json matrix_json(const Eigen::Matrix2d& m);
+nlohmann::json matrix_json(const Eigen::Matrix3d& m);
+
+//! [{kind: handle|boundary, length, vertices}]: vertex sequences from the base vertex back to it.
+nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph& cut);
+
+//! Adds charts, transitions, transition_group, max_transition_residual,
+//! max_orthogonality_residual, max_affine_fit_residual, underdetermined_fits,
+//! max_cocycle_residual, triple_overlap_faces, max_chart_seam, precision_floor,
+//! uncovered_vertices, uncovered_edges to j.
+void add_atlas_json(nlohmann::json& j, const AffineAtlas& atlas, const AtlasVerification& v);
+
+//! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
+//! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.
+void check_output_names(const std::string& gltf, const std::string& svg);
+
+}  // namespace msp::cli
