@@ -28,6 +28,65 @@ double max_entry_from_identity(const Eigen::Matrix3d& m) {
   return (m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
 }
 
+//! The loop holonomies as words in the side pairings (letter ±(k+1): g_k^{±1}), by the recursion
+//! of loop_holonomies (atlas/flat_atlas.h): δ_0 = 1, δ_σ(i) = n(x_i)⁻¹ δ_i, where n(x_i)⁻¹ is the
+//! pairing letter x_i itself; the holonomy of loop k is δ_p⁻¹ δ_{p+1} at the position p of +(k+1).
+//! Empty when the word is not a one-vertex schema with every letter once each way.
+std::vector<GroupWord> holonomy_words(const std::vector<int>& w, int n_loops) {
+  const int n = static_cast<int>(w.size());
+  if (n != 2 * n_loops || n == 0) return {};
+  auto position = [&](int letter) { return static_cast<int>(std::find(w.begin(), w.end(), letter) - w.begin()); };
+  std::vector<GroupWord> delta(at(n));
+  std::vector<char> seen(at(n), 0);
+  int i = 0;
+  for (int steps = 0; steps < n; ++steps) {
+    seen[at(i)] = 1;
+    const int partner = position(-w[at(i)]);
+    if (partner >= n) return {};
+    const int next = (partner + 1) % n;
+    if (next == 0) break;
+    delta[at(next)] = reduce_word(concatenate(GroupWord{w[at(i)]}, delta[at(i)]));
+    i = next;
+  }
+  if (std::count(seen.begin(), seen.end(), 1) != n) return {};
+  std::vector<GroupWord> hol;
+  for (int k = 0; k < n_loops; ++k) {
+    const int plus = position(k + 1);
+    if (plus >= n) return {};
+    hol.push_back(reduce_word(concatenate(inverse_word(delta[at(plus)]), delta[at((plus + 1) % n)])));
+  }
+  return hol;
+}
+
+//! A word in loop letters rewritten in the side pairings.
+GroupWord in_pairings(const GroupWord& loop_word, const std::vector<GroupWord>& hol) {
+  GroupWord out;
+  for (int x : loop_word) {
+    const GroupWord& h = hol.at(at(std::abs(x) - 1));
+    out = concatenate(out, x > 0 ? h : inverse_word(h));
+  }
+  return reduce_word(out);
+}
+
+Eigen::Matrix2d sl2r_of_word(const std::vector<FuchsianGenerator>& g, const GroupWord& word) {
+  Eigen::Matrix2d m = Eigen::Matrix2d::Identity();
+  for (int x : word) {
+    const Eigen::Matrix2d& a = g.at(at(std::abs(x) - 1)).element.sl2r;
+    m = m * (x > 0 ? a : Eigen::Matrix2d(a.inverse()));
+  }
+  return m;
+}
+
+//! The element of an SL(2,R) matrix (its Lorentz and SU(1,1) forms derived from it).
+FuchsianElement element_from_sl2r(const Eigen::Matrix2d& a) {
+  FuchsianElement e = fuchsian_element(lorentz_matrix(su11_from_sl2r(a)));
+  e.sl2r = a;
+  e.trace = std::abs(a.trace());
+  e.hyperbolic = e.trace > 2;
+  e.translation_length = translation_length_from_trace(e.trace);
+  return e;
+}
+
 }  // namespace
 
 bool FuchsianGroupOptions::is_valid(std::string* why) const {
@@ -185,9 +244,14 @@ FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const Cu
   if (out.holonomies.ok && out.canonical.ok) {
     Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
     Eigen::Matrix2d P2 = Eigen::Matrix2d::Identity();
-    for (std::size_t i = 0; i < out.canonical.a.size(); ++i) {
-      const FuchsianElement a = fuchsian_element(evaluate_loop_word(out.holonomies, out.canonical.a[i]));
-      const FuchsianElement b = fuchsian_element(evaluate_loop_word(out.holonomies, out.canonical.b[i]));
+    // α_i, β_i as SL(2,R) products of the side pairings (layout frame): SL(2,R) entries are the
+    // square roots of the Lorentz ones, so these products keep about twice the digits.
+    const std::vector<GroupWord> hol = holonomy_words(out.boundary_word, n_loops);
+    for (std::size_t i = 0; i < out.canonical.a.size() && !hol.empty(); ++i) {
+      out.alpha_words.push_back(in_pairings(out.canonical.a[i], hol));
+      out.beta_words.push_back(in_pairings(out.canonical.b[i], hol));
+      const FuchsianElement a = element_from_sl2r(sl2r_of_word(out.generators, out.alpha_words.back()));
+      const FuchsianElement b = element_from_sl2r(sl2r_of_word(out.generators, out.beta_words.back()));
       P = P * a.lorentz * b.lorentz * lorentz_inverse(a.lorentz) * lorentz_inverse(b.lorentz);
       P2 = P2 * a.sl2r * b.sl2r * a.sl2r.inverse() * b.sl2r.inverse();  // det 1: the adjugate
       out.alpha.push_back(a);

@@ -84,7 +84,11 @@ struct FuchsianGroup {
   //! generators above are in the layout's frame.
   Eigen::Matrix3d base_frame = Eigen::Matrix3d::Identity();
   LoopHolonomies holonomies;       //!< Lorentz holonomies of the cut loops around the base vertex
-  std::vector<FuchsianElement> alpha, beta;  //!< the canonical generators α_i, β_i
+  //! The canonical generators α_i, β_i: the words a_i, b_i rewritten in the side pairings
+  //! (alpha_words, letter ±(k+1) = g_k^{±1}) and multiplied out in SL(2,R), in the layout's
+  //! frame (not base_frame).
+  std::vector<GroupWord> alpha_words, beta_words;
+  std::vector<FuchsianElement> alpha, beta;
   //! The surface relation read off the cut disk: the product of the side pairings around its
   //! one vertex cycle (as DeckTransformations::relation_word: n(+k) = g_k⁻¹, n(−k) = g_k), in the
   //! layout's frame: in SL(2,R), max |(Π ∓ I)_jk| (the smaller sign) — the relation

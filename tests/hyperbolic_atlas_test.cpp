@@ -101,6 +101,22 @@ TEST(HyperbolicAtlas, EightIsVerifiedEndToEnd) {
   expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(HyperbolicScheme::vertex_scaling)), "eight.off", 1e-8);
 }
 
+// The length coordinates (canonical generators multiplied out in SL(2,R)) where they are
+// accurate enough — eight.off: every coordinate curve is a closed curve, so no coordinate can be
+// shorter than the systole, and a1's coordinate is α1's translation length.
+TEST(HyperbolicAtlas, EightHasLengthCoordinatesNoShorterThanTheSystole) {
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+    const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.off"), scheme(s));
+    ASSERT_TRUE(r.teichmuller_computed) << r.teichmuller_message;
+    ASSERT_TRUE(r.spectrum_computed) << r.teichmuller_message;
+    ASSERT_EQ(r.coordinates.coordinates.size(), 7u);
+    for (const LengthCoordinate& c : r.coordinates.coordinates)
+      EXPECT_GE(c.length, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance)) << c.word.name;
+    EXPECT_NEAR(r.coordinates.coordinates[0].length, r.group.alpha[0].translation_length,
+                1e-9 * r.group.alpha[0].translation_length);
+  }
+}
+
 TEST(HyperbolicAtlas, SkullLowResolutionIsVerifiedEndToEnd) {
   const TriangleMesh mesh = data_mesh("skull_low_resolution.obj");
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
