@@ -1,5 +1,7 @@
 #include "atlas/circle_packing_flow.h"
 
+#include "io/stopwatch.h"
+
 #include "io/errors.h"
 #include "io/tolerances.h"
 
@@ -14,8 +16,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // The Newton matrix ∂K/∂u with the gauge vertex's row and column replaced by the identity, full
 // (both triangles) so that SparseLU can use it too; CHOLMOD reads the lower triangle. The

@@ -1,5 +1,7 @@
 #include "atlas/conformal_signature.h"
 
+#include "io/stopwatch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,8 +14,6 @@ namespace msp {
 namespace {
 
 using Complex = std::complex<double>;
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 Complex complex_of(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 

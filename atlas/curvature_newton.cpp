@@ -1,5 +1,7 @@
 #include "atlas/curvature_newton.h"
 
+#include "io/stopwatch.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseLU>
 
@@ -13,8 +15,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double norm2(const std::vector<double>& g) {
   double s = 0.0;

@@ -1,5 +1,7 @@
 #include "atlas/cut_graph.h"
 
+#include "io/stopwatch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
@@ -15,8 +17,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 

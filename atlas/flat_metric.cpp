@@ -1,5 +1,7 @@
 #include "atlas/flat_metric.h"
 
+#include "io/stopwatch.h"
+
 #include "atlas/boundary_loops.h"
 #include "atlas/circle_packing_flow.h"
 #include "atlas/cone_refinement.h"
@@ -29,8 +31,6 @@ const char* to_string(BoundaryMode mode) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 void require_surface(const TriangleMesh& mesh, const Topology& topo) {
   const ValidationReport r = validate_mesh(mesh, topo);

@@ -1,5 +1,7 @@
 #include "atlas/fuchsian_group.h"
 
+#include "io/stopwatch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,15 +13,7 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
-
-std::string format_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 //! The image of a point under a Lorentz matrix, put back on the hyperboloid (t from x, y).
 Eigen::Vector3d hyperboloid_of(const Eigen::Vector3d& v) { return hyperboloid_point(v.x(), v.y()); }

@@ -1,5 +1,7 @@
 #include "atlas/hyperbolic_atlas.h"
 
+#include "io/stopwatch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,8 +15,6 @@ namespace msp {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 //! tri's connectivity (same vertex, edge and face ids) with the given per-edge lengths.
 IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths) {
@@ -27,12 +27,6 @@ IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std
     }
   }
   return IntrinsicTriangulation::from_gluing(tri.n_vertices(), face_vertices, face_edges, edge_lengths);
-}
-
-std::string format_g(double v) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.3g", v);
-  return s;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "atlas/hyperbolic_layout.h"
 
+#include "io/stopwatch.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,14 +16,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string format_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 using ld = long double;
 using cld = std::complex<ld>;

@@ -1,5 +1,7 @@
 #include "atlas/hyperbolic_metric.h"
 
+#include "io/stopwatch.h"
+
 #include "atlas/hyperbolic_triangle.h"
 #include "io/errors.h"
 
@@ -15,8 +17,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 // sinh γ, cosh γ and γ of a circle-packing radius from u = ln tanh(γ/2) < 0, with t = e^u:

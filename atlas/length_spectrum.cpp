@@ -1,5 +1,7 @@
 #include "atlas/length_spectrum.h"
 
+#include "io/stopwatch.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -21,12 +23,6 @@ namespace {
 using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 std::string num(double x) {
   std::ostringstream s;
   s.precision(10);

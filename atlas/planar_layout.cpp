@@ -1,5 +1,7 @@
 #include "atlas/planar_layout.h"
 
+#include "io/stopwatch.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 #include <algorithm>
@@ -14,14 +16,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string format_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 struct P2 {  // a point in long double: placements are chained, so they are computed one notch wider
   long double x = 0, y = 0;

@@ -1,5 +1,7 @@
 #include "atlas/ricci_flow.h"
 
+#include "io/stopwatch.h"
+
 #include "io/tolerances.h"
 #include "atlas/vertex_scaling_energy.h"
 #include "io/errors.h"
@@ -18,8 +20,6 @@
 namespace msp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // The Newton system: the cotan Laplacian with the rows and columns of the pinned vertices (the
 // fixed vertices, or the gauge vertex when none is fixed) replaced by the identity, so that
