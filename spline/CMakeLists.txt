@@ -1,7 +1,24 @@
-# msp::spline — spline domain, Powell-Sabin and triangular B-splines, fitting with Ceres,
-# the OpenSubdiv baseline (issues 6-7). Interface-only until those land: the target wires
-# Ceres, OpenSubdiv and tinygltf once.
-add_library(msp_spline INTERFACE)
+# msp::spline — spline domain (decimation, scan projection), Powell-Sabin splines on the affine
+# atlas, fitting with Ceres, hole fill, tessellation (issue 6); triangular B-splines and the
+# OpenSubdiv baseline come with issue 7. OpenMesh appears only inside spline_domain.cpp (the
+# decimater); no OpenMesh, Ceres or tinygltf type is in a header.
+set(MSP_SPLINE_SOURCES
+  triangle_bvh.cpp
+  spline_domain.cpp
+  scan_parameterization.cpp
+  powell_sabin.cpp
+  spline_continuity.cpp
+  )
+# While issue 6 is being built, sources land one by one.
+set(_msp_spline_present "")
+foreach(_s IN LISTS MSP_SPLINE_SOURCES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_s})
+    list(APPEND _msp_spline_present ${_s})
+  endif()
+endforeach()
+add_library(msp_spline ${_msp_spline_present})
 add_library(msp::spline ALIAS msp_spline)
 set_target_properties(msp_spline PROPERTIES EXPORT_NAME spline)
-target_link_libraries(msp_spline INTERFACE msp_atlas Ceres::ceres OpenSubdiv::osdCPU TinyGLTF::TinyGLTF)
+target_link_libraries(msp_spline
+  PUBLIC msp_atlas
+  PRIVATE Ceres::ceres OpenSubdiv::osdCPU OpenMeshCore OpenMeshTools $<BUILD_INTERFACE:msp_options>)

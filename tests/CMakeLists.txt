@@ -37,3 +37,4 @@ msp_add_test(gltf_writer_test gltf_writer_test.cpp LIBS TinyGLTF::TinyGLTF Stb::
 
 # Tests of atlas/ (the Ricci flow and what follows) register themselves here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/atlas_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/spline_tests.cmake)

@@ -1,0 +1,413 @@
+#include "spline/powell_sabin.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "atlas/rigid_motion.h"
+#include "io/errors.h"
+#include "io/stopwatch.h"
+
+namespace msp {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Row9 = Eigen::Matrix<double, 1, 9>;
+
+//! The incenter of the triangle with side lengths opposite its corners.
+Vec2 incenter_of(const Vec2& a, const Vec2& b, const Vec2& c, double opp_a, double opp_b, double opp_c) {
+  return (opp_a * a + opp_b * b + opp_c * c) / (opp_a + opp_b + opp_c);
+}
+
+//! Third corner of a triangle on the base (0,0)–(l,0), at distances da from the origin and db from
+//! (l,0), above the base (sign +1) or below (−1).
+Vec2 apex(double l, double da, double db, double sign) {
+  const double x = (l * l + da * da - db * db) / (2 * l);
+  return {x, sign * std::sqrt(std::max(0.0, da * da - x * x))};
+}
+
+//! Bernstein weights of a quadratic net (P0, P1, P2, m01, m12, m20) at barycentrics l, and their
+//! partial derivatives with respect to l0, l1, l2.
+void quadratic_bernstein(const Eigen::Vector3d& l, std::array<double, 6>& w, std::array<std::array<double, 3>, 6>& dw) {
+  w = {l[0] * l[0], l[1] * l[1], l[2] * l[2], 2 * l[0] * l[1], 2 * l[1] * l[2], 2 * l[2] * l[0]};
+  dw = {{{2 * l[0], 0, 0},
+         {0, 2 * l[1], 0},
+         {0, 0, 2 * l[2]},
+         {2 * l[1], 2 * l[0], 0},
+         {0, 2 * l[2], 2 * l[1]},
+         {2 * l[2], 0, 2 * l[0]}}};
+}
+
+//! Gradients of the barycentric coordinates of the triangle (x0, x1, x2) (rows: ∇λ_a).
+Eigen::Matrix<double, 3, 2> barycentric_gradients(const Vec2& x0, const Vec2& x1, const Vec2& x2) {
+  const double area2 = (x1 - x0).x() * (x2 - x0).y() - (x1 - x0).y() * (x2 - x0).x();
+  Eigen::Matrix<double, 3, 2> g;
+  const std::array<Vec2, 3> x{x0, x1, x2};
+  for (int a = 0; a < 3; ++a) {
+    const Vec2 e = x[(a + 2) % 3] - x[(a + 1) % 3];  // the side opposite a, rotated inward
+    g(a, 0) = -e.y() / area2;
+    g(a, 1) = e.x() / area2;
+  }
+  return g;
+}
+
+//! Chart positions of the seven split points (V0..V2, R0..R2, Z) of a face.
+std::array<Vec2, 7> split_points(const std::array<Vec2, 3>& p, const Eigen::Vector3d& z, const std::array<double, 3>& s) {
+  std::array<Vec2, 7> x;
+  for (int i = 0; i < 3; ++i) {
+    x[i] = p[i];
+    x[3 + i] = (1 - s[i]) * p[i] + s[i] * p[(i + 1) % 3];
+  }
+  x[6] = z[0] * p[0] + z[1] * p[1] + z[2] * p[2];
+  return x;
+}
+
+//! Indices of a mini-triangle's three vertices among the seven split points.
+std::array<int, 3> mini_vertices(int mini) {
+  const int i = mini / 2;
+  if (mini % 2 == 0) return {i, 3 + i, 6};
+  return {3 + i, (i + 1) % 3, 6};
+}
+
+}  // namespace
+
+bool PowellSabinOptions::is_valid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (triangle_orientations < 3) return fail("triangle_orientations must be >= 3");
+  if (!(triangle_margin >= 0 && triangle_margin < 0.1)) return fail("triangle_margin must be in [0, 0.1)");
+  return true;
+}
+
+Eigen::Vector3d barycentric_in(const std::array<Vec2, 3>& t, const Vec2& p) {
+  const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0], d = p - t[0];
+  const double det = e1.x() * e2.y() - e1.y() * e2.x();
+  const double b1 = (d.x() * e2.y() - d.y() * e2.x()) / det;
+  const double b2 = (e1.x() * d.y() - e1.y() * d.x()) / det;
+  return {1 - b1 - b2, b1, b2};
+}
+
+std::array<Vec2, 3> smallest_equilateral_triangle(const std::vector<Vec2>& points, int orientations, double margin) {
+  if (points.empty()) throw InvalidInput("smallest_equilateral_triangle: no points");
+  for (const Vec2& p : points)
+    if (!p.allFinite()) throw InvalidInput("smallest_equilateral_triangle: a point is not finite");
+  constexpr double third = 2 * std::numbers::pi / 3;
+  // Outward normals n_k at θ + k·120°; support h_k = max n_k·p. For an equilateral triangle the
+  // distances of any inner point to the sides sum to 3r with Σ n_k = 0, so 3r = Σ h_k: minimise it.
+  auto support_sum = [&](double theta, std::array<double, 3>* h) {
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 n(std::cos(theta + k * third), std::sin(theta + k * third));
+      double best = -std::numeric_limits<double>::infinity();
+      for (const Vec2& p : points) best = std::max(best, n.dot(p));
+      if (h) (*h)[k] = best;
+      sum += best;
+    }
+    return sum;
+  };
+  double best_theta = 0, best = std::numeric_limits<double>::infinity();
+  const double step = third / orientations;
+  for (int i = 0; i < orientations; ++i) {
+    const double v = support_sum(i * step, nullptr);
+    if (v < best) best = v, best_theta = i * step;
+  }
+  // Golden-section refinement on [θ − step, θ + step] (the support sum is continuous).
+  double lo = best_theta - step, hi = best_theta + step;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 40; ++it) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (support_sum(a, nullptr) < support_sum(b, nullptr)) hi = b; else lo = a;
+  }
+  const double theta = support_sum(0.5 * (lo + hi), nullptr) < best ? 0.5 * (lo + hi) : best_theta;
+  std::array<double, 3> h{};
+  const double sum = support_sum(theta, &h);
+  // Inradius r = Σh/3; a point with single extent (all points equal) gets a tiny triangle.
+  double pad = margin * std::max(sum / 3, 0.0);
+  if (sum <= 0) pad = std::max(1e-12, 1e-9 * points.front().norm());
+  std::array<Vec2, 3> n;
+  for (int k = 0; k < 3; ++k) {
+    n[k] = Vec2(std::cos(theta + k * third), std::sin(theta + k * third));
+    h[k] += pad;
+  }
+  // Corner between sides k and k+1: solve n_k·x = h_k, n_{k+1}·x = h_{k+1}.
+  std::array<Vec2, 3> corner;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Matrix2d m;
+    m.row(0) = n[k].transpose();
+    m.row(1) = n[(k + 1) % 3].transpose();
+    corner[k] = m.inverse() * Vec2(h[k], h[(k + 1) % 3]);
+  }
+  // Counter-clockwise order.
+  const Vec2 e1 = corner[1] - corner[0], e2 = corner[2] - corner[0];
+  if (e1.x() * e2.y() - e1.y() * e2.x() < 0) std::swap(corner[1], corner[2]);
+  return corner;
+}
+
+MiniTrianglePoint locate_in_split(const Eigen::Vector3d& z, const std::array<double, 3>& s, const Eigen::Vector3d& p) {
+  // Sector i = triangle (V_i, V_{i+1}, Z) is the one whose opposite corner k = i+2 minimises
+  // p_k / z_k; there p = α V_i + β V_{i+1} + w Z with w = p_k / z_k.
+  int k = 0;
+  for (int m = 1; m < 3; ++m)
+    if (p[m] / z[m] < p[k] / z[k]) k = m;
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double w = p[k] / z[k];
+  const double alpha = std::max(0.0, p[i] - w * z[i]), beta = std::max(0.0, p[j] - w * z[j]);
+  MiniTrianglePoint r;
+  const double t = alpha + beta > 0 ? beta / (alpha + beta) : 0.0;
+  if (t <= s[i]) {  // (V_i, R_i, Z): β = γ s
+    const double gamma = beta / s[i];
+    r.mini = 2 * i;
+    r.barycentric = {alpha - gamma * (1 - s[i]), gamma, w};
+  } else {  // (R_i, V_{i+1}, Z): α = γ (1 − s)
+    const double gamma = alpha / (1 - s[i]);
+    r.mini = 2 * i + 1;
+    r.barycentric = {gamma, beta - gamma * s[i], w};
+  }
+  r.barycentric = r.barycentric.cwiseMax(0.0);
+  r.barycentric /= r.barycentric.sum();
+  return r;
+}
+
+std::array<int, 6> mini_triangle_net(int mini) {
+  const int i = mini / 2, n = (i + 1) % 3;
+  if (mini % 2 == 0) return {i, 3 + i, 6, 7 + i, 16 + i, 13 + i};
+  return {3 + i, n, 6, 10 + i, 13 + n, 16 + i};
+}
+
+PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas,
+                                   const PowellSabinOptions& options)
+    : tri_(&tri), atlas_(&atlas) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("PowellSabinSpace: " + why);
+  if (atlas.model != MotionModel::rigid)
+    throw InvalidInput("PowellSabinSpace: the atlas must be affine (rigid model), not projective");
+  const int nf = tri.n_faces(), nv = tri.n_vertices();
+  if (static_cast<int>(atlas.excluded_face.size()) != nf || static_cast<int>(atlas.face_charts.size()) != nf)
+    throw InvalidInput("PowellSabinSpace: the atlas was not built on this triangulation");
+
+  in_domain_.assign(nf, 0);
+  for (int f = 0; f < nf; ++f) in_domain_[f] = !atlas.excluded_face[f] && !atlas.face_charts[f].empty();
+  n_domain_faces_ = static_cast<int>(std::count(in_domain_.begin(), in_domain_.end(), 1));
+
+  // Incenters (barycentrics from the side lengths: z_k ∝ the side opposite corner k).
+  incenter_.assign(nf, Eigen::Vector3d::Constant(1.0 / 3));
+  for (int f = 0; f < nf; ++f) {
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    Eigen::Vector3d z;
+    for (int k = 0; k < 3; ++k) z[k] = tri.length(tri.edge(hs[(k + 1) % 3]));
+    incenter_[f] = z / z.sum();
+  }
+  // Edge split parameters by unfolding each interior domain edge's diamond.
+  split_.assign(nf, {0.5, 0.5, 0.5});
+  for (int f = 0; f < nf; ++f) {
+    if (!in_domain_[f]) continue;
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    for (int i = 0; i < 3; ++i) {
+      const int h = hs[i], t = tri.twin(h);
+      if (t < 0 || !in_domain_[tri.face(t)]) continue;
+      const double l = tri.length(tri.edge(h));
+      const double ac = tri.length(tri.edge(tri.prev(h))), bc = tri.length(tri.edge(tri.next(h)));
+      const double ad = tri.length(tri.edge(tri.next(t))), bd = tri.length(tri.edge(tri.prev(t)));
+      const Vec2 a(0, 0), b(l, 0), c = apex(l, ac, bc, 1), d = apex(l, ad, bd, -1);
+      const Vec2 z1 = incenter_of(a, b, c, bc, ac, l), z2 = incenter_of(a, b, d, bd, ad, l);
+      const double x = z1.x() + (z2.x() - z1.x()) * z1.y() / (z1.y() - z2.y());
+      const double s = x / l;
+      if (!(s > 0 && s < 1))
+        throw InvalidInput("PowellSabinSpace: edge " + std::to_string(tri.edge(h)) +
+                           ": the incenters' segment does not cross the edge inside (degenerate triangle)");
+      split_[f][i] = s;
+    }
+  }
+
+  // Domain vertices, outgoing halfedges.
+  out_.assign(nv, {});
+  for (int h = 0; h < tri.n_halfedges(); ++h) out_[tri.tail(h)].push_back(h);
+  vertex_slot_.assign(nv, -1);
+  for (int v = 0; v < nv; ++v)
+    for (int h : out_[v])
+      if (in_domain_[tri.face(h)]) {
+        vertex_slot_[v] = static_cast<int>(domain_vertex_.size());
+        domain_vertex_.push_back(v);
+        break;
+      }
+
+  // Home charts: the star chart centred at v, else the central chart; checked below.
+  home_chart_.assign(nv, -1);
+  for (int v : domain_vertex_) home_chart_[v] = 0;
+  for (std::size_t c = 0; c < atlas.charts.size(); ++c)
+    for (int v : atlas.charts[c].centre_vertices)
+      if (vertex_slot_[v] >= 0) home_chart_[v] = static_cast<int>(c);
+
+  ps_triangle_.assign(nv, {});
+  for (int v : domain_vertex_) {
+    const std::vector<Vec2> pts = ps_points(v);  // throws if the home chart misses a star face
+    ps_triangle_[v] = smallest_equilateral_triangle(pts, options.triangle_orientations, options.triangle_margin);
+  }
+
+  assembly_chart_.assign(nf, -1);
+  bezier_.assign(nf, FaceBezierMap{});
+  for (int f = 0; f < nf; ++f) {
+    if (!in_domain_[f]) continue;
+    assembly_chart_[f] = atlas.face_charts[f].front()[0];
+    bezier_[f] = bezier_map(f, assembly_chart_[f]);
+  }
+  seconds = seconds_since(start);
+}
+
+std::vector<Vec2> PowellSabinSpace::ps_points(int v) const {
+  const IntrinsicTriangulation& tri = *tri_;
+  std::vector<Vec2> pts;
+  if (vertex_slot_[v] < 0) return pts;
+  const int chart = home_chart_[v];
+  const AtlasChart& c = atlas_->charts[chart];
+  const double tol = 1e-9 * std::max(c.diameter, atlas_->layout_diameter);
+  for (int h : out_[v]) {
+    if (!in_domain_[tri.face(h)]) continue;
+    const int f = tri.face(h);
+    const int local = atlas_->local_face(chart, f);
+    if (local < 0)
+      throw InvalidInput("PowellSabinSpace: vertex " + std::to_string(v) + ": its home chart " +
+                         std::to_string(chart) + " does not contain face " + std::to_string(f) + " of its star");
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    const int i = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
+    const std::array<Vec2, 3>& p = c.corner_uv[local];
+    const std::array<Vec2, 7> x = split_points(p, incenter_[f], split_[f]);
+    if (pts.empty()) pts.push_back(p[i]);
+    else if ((p[i] - pts.front()).norm() > tol)
+      throw InvalidInput("PowellSabinSpace: vertex " + std::to_string(v) + " has two positions in its home chart " +
+                         std::to_string(chart) + " (its star is not glued there)");
+    pts.push_back(0.5 * (p[i] + x[3 + i]));            // toward R_i
+    pts.push_back(0.5 * (p[i] + x[3 + (i + 2) % 3]));  // toward R_{i−1}
+    pts.push_back(0.5 * (p[i] + x[6]));                // toward Z
+  }
+  return pts;
+}
+
+std::array<int, 9> PowellSabinSpace::face_controls(int face) const {
+  const std::array<int, 3> hs = tri_->face_halfedges(face);
+  std::array<int, 9> c{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c[3 * i + j] = control_index(tri_->tail(hs[i]), j);
+  return c;
+}
+
+std::array<Vec2, 3> PowellSabinSpace::corner_uv(int face, int chart) const {
+  if (chart < 0) chart = assembly_chart_[face];
+  const int local = atlas_->local_face(chart, face);
+  if (local < 0)
+    throw InvalidInput("PowellSabinSpace: face " + std::to_string(face) + " is not in chart " + std::to_string(chart));
+  return atlas_->charts[chart].corner_uv[local];
+}
+
+FaceBezierMap PowellSabinSpace::bezier_map(int face, int chart) const {
+  if (chart < 0) chart = assembly_chart_[face];
+  const std::array<int, 3> hs = tri_->face_halfedges(face);
+  const std::array<Vec2, 3> p = corner_uv(face, chart);
+  const std::array<double, 3>& s = split_[face];
+  const Eigen::Vector3d& z = incenter_[face];
+  const std::array<Vec2, 7> x = split_points(p, z, s);
+  // Each corner's PS triangle carried into this chart through the atlas transition.
+  std::array<std::array<Vec2, 3>, 3> q;
+  for (int i = 0; i < 3; ++i) {
+    const int v = tri_->tail(hs[i]);
+    const Eigen::Matrix3d m = atlas_->transition(home_chart_[v], chart, face);
+    for (int j = 0; j < 3; ++j) q[i][j] = apply_motion(m, ps_triangle_[v][j]);
+  }
+  FaceBezierMap map;
+  auto tangent = [&](int ordinate, int corner, const Vec2& point) {
+    const Eigen::Vector3d beta = barycentric_in(q[corner], point);
+    for (int j = 0; j < 3; ++j) map.matrix(ordinate, 3 * corner + j) = beta[j];
+  };
+  for (int i = 0; i < 3; ++i) {
+    const int n = (i + 1) % 3;
+    tangent(i, i, p[i]);
+    tangent(7 + i, i, 0.5 * (p[i] + x[3 + i]));   // mid(V_i, R_i)
+    tangent(10 + i, n, 0.5 * (x[3 + i] + p[n]));  // mid(R_i, V_{i+1})
+    tangent(13 + i, i, 0.5 * (p[i] + x[6]));      // mid(V_i, Z)
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int n = (i + 1) % 3;
+    map.matrix.row(3 + i) = (1 - s[i]) * map.matrix.row(7 + i) + s[i] * map.matrix.row(10 + i);
+    map.matrix.row(16 + i) = (1 - s[i]) * map.matrix.row(13 + i) + s[i] * map.matrix.row(13 + n);
+  }
+  map.matrix.row(6) = z[0] * map.matrix.row(13) + z[1] * map.matrix.row(14) + z[2] * map.matrix.row(15);
+  return map;
+}
+
+namespace {
+
+//! Weights (and chart derivatives) of the nine control points at a point, from a face's map.
+void basis_from_map(const FaceBezierMap& map, const std::array<Vec2, 3>& p, const Eigen::Vector3d& z,
+                    const std::array<double, 3>& s, const Eigen::Vector3d& barycentric, std::array<double, 9>& w,
+                    std::array<double, 9>& du, std::array<double, 9>& dv) {
+  const MiniTrianglePoint mp = locate_in_split(z, s, barycentric);
+  const std::array<int, 6> net = mini_triangle_net(mp.mini);
+  const std::array<Vec2, 7> x = split_points(p, z, s);
+  const std::array<int, 3> mv = mini_vertices(mp.mini);
+  const Eigen::Matrix<double, 3, 2> grad = barycentric_gradients(x[mv[0]], x[mv[1]], x[mv[2]]);
+  std::array<double, 6> b{};
+  std::array<std::array<double, 3>, 6> db{};
+  quadratic_bernstein(mp.barycentric, b, db);
+  Row9 rw = Row9::Zero(), ru = Row9::Zero(), rv = Row9::Zero();
+  for (int n = 0; n < 6; ++n) {
+    const auto row = map.matrix.row(net[n]);
+    rw += b[n] * row;
+    const double gu = db[n][0] * grad(0, 0) + db[n][1] * grad(1, 0) + db[n][2] * grad(2, 0);
+    const double gv = db[n][0] * grad(0, 1) + db[n][1] * grad(1, 1) + db[n][2] * grad(2, 1);
+    ru += gu * row;
+    rv += gv * row;
+  }
+  for (int m = 0; m < 9; ++m) w[m] = rw[m], du[m] = ru[m], dv[m] = rv[m];
+}
+
+SplinePoint combine(const std::array<int, 9>& control, const std::array<double, 9>& w, const std::array<double, 9>& du,
+                    const std::array<double, 9>& dv, const std::vector<Vec3>& points) {
+  SplinePoint r;
+  for (int m = 0; m < 9; ++m) {
+    const Vec3& c = points[static_cast<std::size_t>(control[m])];
+    r.position += w[m] * c;
+    r.du += du[m] * c;
+    r.dv += dv[m] * c;
+  }
+  const Vec3 n = r.du.cross(r.dv);
+  if (n.norm() > 0) r.normal = n.normalized();
+  return r;
+}
+
+}  // namespace
+
+SplineBasisValues PowellSabinSpace::basis(int face, const Eigen::Vector3d& barycentric) const {
+  SplineBasisValues r;
+  r.control = face_controls(face);
+  basis_from_map(bezier_[face], corner_uv(face), incenter_[face], split_[face], barycentric, r.weight, r.du, r.dv);
+  return r;
+}
+
+SplinePoint PowellSabinSpace::evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const {
+  const SplineBasisValues b = basis(face, barycentric);
+  return combine(b.control, b.weight, b.du, b.dv, control);
+}
+
+SplinePoint PowellSabinSpace::evaluate_in_chart(const std::vector<Vec3>& control, int face,
+                                                const Eigen::Vector3d& barycentric, int chart) const {
+  std::array<double, 9> w{}, du{}, dv{};
+  basis_from_map(bezier_map(face, chart), corner_uv(face, chart), incenter_[face], split_[face], barycentric, w, du, dv);
+  return combine(face_controls(face), w, du, dv, control);
+}
+
+std::array<Vec3, 19> PowellSabinSpace::ordinates(const std::vector<Vec3>& control, int face) const {
+  const std::array<int, 9> c = face_controls(face);
+  std::array<Vec3, 19> b;
+  for (int k = 0; k < 19; ++k) {
+    b[k] = Vec3::Zero();
+    for (int m = 0; m < 9; ++m) b[k] += bezier_[face].matrix(k, m) * control[static_cast<std::size_t>(c[m])];
+  }
+  return b;
+}
+
+}  // namespace msp

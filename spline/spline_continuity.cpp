@@ -1,0 +1,55 @@
+#include "spline/spline_continuity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace msp {
+
+ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                    const std::vector<char>& is_cut_edge, const ContinuityOptions& options) {
+  const IntrinsicTriangulation& tri = space.triangulation();
+  ContinuityReport r;
+  Eigen::AlignedBox3d box;
+  for (const Vec3& c : control) box.extend(c);
+  const double diag = control.empty() ? 1.0 : std::max(box.diagonal().norm(), 1e-300);
+  for (int e = 0; e < tri.n_edges(); ++e) {
+    const int h = tri.edge_halfedge(e), t = tri.twin(h);
+    if (t < 0) continue;
+    const int f = tri.face(h), g = tri.face(t);
+    if (!space.in_domain(f) || !space.in_domain(g)) continue;
+    // The home chart of an end point holds both faces glued across e.
+    const int a = tri.tail(h), b = tri.head(h);
+    const int chart = space.vertex_slot(a) >= 0 ? space.home_chart(a) : space.home_chart(b);
+    const std::array<int, 3> hf = tri.face_halfedges(f), hg = tri.face_halfedges(g);
+    const int i = static_cast<int>(std::find(hf.begin(), hf.end(), h) - hf.begin());
+    const int j = static_cast<int>(std::find(hg.begin(), hg.end(), t) - hg.begin());
+    const double s = space.split_parameter(f, i);
+    std::vector<double> params;
+    for (int k = 1; k <= options.samples_per_edge; ++k) params.push_back(static_cast<double>(k) / (options.samples_per_edge + 1));
+    params.push_back(std::max(0.0, s - 1e-3));
+    params.push_back(std::min(1.0, s + 1e-3));
+    ++r.edges;
+    if (!is_cut_edge.empty() && is_cut_edge[static_cast<std::size_t>(e)]) ++r.cut_edges;
+    for (double p : params) {
+      Eigen::Vector3d bf = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
+      bf[i] = 1 - p, bf[(i + 1) % 3] = p;  // (1−p) tail(h) + p head(h)
+      bg[j] = p, bg[(j + 1) % 3] = 1 - p;  // tail(t) = head(h)
+      const SplinePoint sf = space.evaluate_in_chart(control, f, bf, chart);
+      const SplinePoint sg = space.evaluate_in_chart(control, g, bg, chart);
+      r.max_position_jump = std::max(r.max_position_jump, (sf.position - sg.position).norm() / diag);
+      Eigen::Matrix<double, 3, 2> jf, jg;
+      jf << sf.du, sf.dv;
+      jg << sg.du, sg.dv;
+      const double scale = std::max(jf.norm(), jg.norm());
+      const double jump = scale > 0 ? (jf - jg).norm() / scale : 0.0;
+      if (jump > r.max_jacobian_jump) r.max_jacobian_jump = jump, r.worst_edge = e;
+      const double cosine = std::clamp(sf.normal.dot(sg.normal), -1.0, 1.0);
+      const double angle = std::atan2(sf.normal.cross(sg.normal).norm(), cosine) * 180 / std::numbers::pi;
+      r.max_normal_jump_deg = std::max(r.max_normal_jump_deg, angle);
+    }
+  }
+  return r;
+}
+
+}  // namespace msp
