@@ -8,6 +8,10 @@ set(MSP_SPLINE_SOURCES
   scan_parameterization.cpp
   powell_sabin.cpp
   spline_continuity.cpp
+  hole_fill.cpp
+  spline_tessellation.cpp
+  parameter_correction.cpp
+  spline_fit.cpp
   )
 # While issue 6 is being built, sources land one by one.
 set(_msp_spline_present "")

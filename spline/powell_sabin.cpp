@@ -40,19 +40,6 @@ void quadratic_bernstein(const Eigen::Vector3d& l, std::array<double, 6>& w, std
          {2 * l[2], 0, 2 * l[0]}}};
 }
 
-//! Gradients of the barycentric coordinates of the triangle (x0, x1, x2) (rows: ∇λ_a).
-Eigen::Matrix<double, 3, 2> barycentric_gradients(const Vec2& x0, const Vec2& x1, const Vec2& x2) {
-  const double area2 = (x1 - x0).x() * (x2 - x0).y() - (x1 - x0).y() * (x2 - x0).x();
-  Eigen::Matrix<double, 3, 2> g;
-  const std::array<Vec2, 3> x{x0, x1, x2};
-  for (int a = 0; a < 3; ++a) {
-    const Vec2 e = x[(a + 2) % 3] - x[(a + 1) % 3];  // the side opposite a, rotated inward
-    g(a, 0) = -e.y() / area2;
-    g(a, 1) = e.x() / area2;
-  }
-  return g;
-}
-
 //! Chart positions of the seven split points (V0..V2, R0..R2, Z) of a face.
 std::array<Vec2, 7> split_points(const std::array<Vec2, 3>& p, const Eigen::Vector3d& z, const std::array<double, 3>& s) {
   std::array<Vec2, 7> x;
@@ -81,6 +68,17 @@ bool PowellSabinOptions::is_valid(std::string* why) const {
   if (triangle_orientations < 3) return fail("triangle_orientations must be >= 3");
   if (!(triangle_margin >= 0 && triangle_margin < 0.1)) return fail("triangle_margin must be in [0, 0.1)");
   return true;
+}
+
+Eigen::Matrix<double, 3, 2> barycentric_gradients(const std::array<Vec2, 3>& x) {
+  const double area2 = (x[1] - x[0]).x() * (x[2] - x[0]).y() - (x[1] - x[0]).y() * (x[2] - x[0]).x();
+  Eigen::Matrix<double, 3, 2> g;
+  for (int a = 0; a < 3; ++a) {
+    const Vec2 e = x[(a + 2) % 3] - x[(a + 1) % 3];  // the side opposite a
+    g(a, 0) = -e.y() / area2;
+    g(a, 1) = e.x() / area2;
+  }
+  return g;
 }
 
 Eigen::Vector3d barycentric_in(const std::array<Vec2, 3>& t, const Vec2& p) {
@@ -304,6 +302,12 @@ std::array<Vec2, 3> PowellSabinSpace::corner_uv(int face, int chart) const {
   return atlas_->charts[chart].corner_uv[local];
 }
 
+std::array<Vec2, 3> PowellSabinSpace::mini_triangle_uv(int face, int mini, int chart) const {
+  const std::array<Vec2, 7> x = split_points(corner_uv(face, chart), incenter_[face], split_[face]);
+  const std::array<int, 3> v = mini_vertices(mini);
+  return {x[v[0]], x[v[1]], x[v[2]]};
+}
+
 FaceBezierMap PowellSabinSpace::bezier_map(int face, int chart) const {
   if (chart < 0) chart = assembly_chart_[face];
   const std::array<int, 3> hs = tri_->face_halfedges(face);
@@ -349,7 +353,7 @@ void basis_from_map(const FaceBezierMap& map, const std::array<Vec2, 3>& p, cons
   const std::array<int, 6> net = mini_triangle_net(mp.mini);
   const std::array<Vec2, 7> x = split_points(p, z, s);
   const std::array<int, 3> mv = mini_vertices(mp.mini);
-  const Eigen::Matrix<double, 3, 2> grad = barycentric_gradients(x[mv[0]], x[mv[1]], x[mv[2]]);
+  const Eigen::Matrix<double, 3, 2> grad = barycentric_gradients({x[mv[0]], x[mv[1]], x[mv[2]]});
   std::array<double, 6> b{};
   std::array<std::array<double, 3>, 6> db{};
   quadratic_bernstein(mp.barycentric, b, db);

@@ -140,6 +140,8 @@ class PowellSabinSpace {
   std::array<Vec3, 19> ordinates(const std::vector<Vec3>& control, int face) const;
   //! Corner coordinates of a face in a chart (the atlas's), for derivatives and fairing.
   std::array<Eigen::Vector2d, 3> corner_uv(int face, int chart = -1) const;
+  //! Chart coordinates of mini-triangle `mini`'s vertices (order as in locate_in_split).
+  std::array<Eigen::Vector2d, 3> mini_triangle_uv(int face, int mini, int chart = -1) const;
 
   double seconds = 0;  //!< construction time
 
@@ -175,6 +177,9 @@ std::array<int, 6> mini_triangle_net(int mini);
 //! finite.
 std::array<Eigen::Vector2d, 3> smallest_equilateral_triangle(const std::vector<Eigen::Vector2d>& points,
                                                              int orientations = 48, double margin = 1e-9);
+
+//! Gradients of the barycentric coordinates of a triangle w.r.t. the plane coordinates (rows ∇λ_a).
+Eigen::Matrix<double, 3, 2> barycentric_gradients(const std::array<Eigen::Vector2d, 3>& corners);
 
 //! Barycentric coordinates of p with respect to the triangle (a, b, c).
 Eigen::Vector3d barycentric_in(const std::array<Eigen::Vector2d, 3>& triangle, const Eigen::Vector2d& p);

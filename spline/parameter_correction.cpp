@@ -1,0 +1,106 @@
+#include "spline/parameter_correction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/stopwatch.h"
+
+namespace msp {
+
+bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& b, Eigen::Vector3d delta,
+                     int max_face_steps) {
+  const IntrinsicTriangulation& tri = space.triangulation();
+  for (int step = 0; step <= max_face_steps; ++step) {
+    // First barycentric coordinate to reach zero along b + t·delta.
+    double t_exit = 1;
+    int corner = -1;
+    for (int a = 0; a < 3; ++a)
+      if (delta[a] < 0 && b[a] + t_exit * delta[a] < 0) {
+        t_exit = b[a] / -delta[a];
+        corner = a;
+      }
+    if (corner < 0) {
+      b += delta;
+      b = b.cwiseMax(0.0);
+      b /= b.sum();
+      return true;
+    }
+    b += t_exit * delta;
+    b[corner] = 0;
+    b = b.cwiseMax(0.0);
+    b /= b.sum();
+    // The side opposite `corner` runs from corner+1 to corner+2: halfedge hs[corner+1].
+    const std::array<int, 3> hs = tri.face_halfedges(face);
+    const int h = hs[(corner + 1) % 3], twin = tri.twin(h);
+    if (twin < 0 || !space.in_domain(tri.face(twin))) return false;
+    const int g = tri.face(twin);
+    const int a = tri.tail(h);
+    const int chart = space.vertex_slot(a) >= 0 ? space.home_chart(a) : space.home_chart(tri.head(h));
+    // The rest of the displacement as a chart vector, then in g's barycentrics.
+    const Eigen::Vector3d rest = (1 - t_exit) * delta;
+    const std::array<Eigen::Vector2d, 3> pf = space.corner_uv(face, chart), pg = space.corner_uv(g, chart);
+    const Eigen::Vector2d d = rest[0] * pf[0] + rest[1] * pf[1] + rest[2] * pf[2];
+    const std::array<int, 3> hg = tri.face_halfedges(g);
+    const int j = static_cast<int>(std::find(hg.begin(), hg.end(), twin) - hg.begin());
+    Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+    bg[j] = b[(corner + 2) % 3];        // tail(twin) = head(h)
+    bg[(j + 1) % 3] = b[(corner + 1) % 3];  // head(twin) = tail(h)
+    face = g;
+    b = bg;
+    delta = barycentric_gradients(pg) * d;
+  }
+  return true;
+}
+
+ParameterCorrectionReport correct_parameters(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                             std::vector<SplineSample>& samples,
+                                             const ParameterCorrectionOptions& options) {
+  const auto start = Clock::now();
+  ParameterCorrectionReport r;
+  int counted = 0;
+  for (SplineSample& s : samples) {
+    if (s.face < 0) continue;
+    const int face0 = s.face;
+    const Eigen::Vector3d b0 = s.barycentric;
+    SplinePoint p = space.evaluate(control, s.face, s.barycentric);
+    double dist = (p.position - s.target).norm();
+    r.mean_distance_before += dist;
+    bool boundary = false;
+    for (int it = 0; it < options.iterations; ++it) {
+      Eigen::Matrix<double, 3, 2> j;
+      j << p.du, p.dv;
+      const Eigen::Matrix2d jtj = j.transpose() * j;
+      if (!(std::abs(jtj.determinant()) > 0)) break;
+      const Eigen::Vector2d step = jtj.ldlt().solve(j.transpose() * (s.target - p.position));
+      const Eigen::Vector3d delta = barycentric_gradients(space.corner_uv(s.face)) * step;
+      bool improved = false;
+      for (double scale = 1; scale > 1.0 / 32; scale /= 2) {
+        int f = s.face;
+        Eigen::Vector3d b = s.barycentric;
+        const bool inside = trace_in_domain(space, f, b, scale * delta, options.max_face_steps);
+        const SplinePoint q = space.evaluate(control, f, b);
+        const double d = (q.position - s.target).norm();
+        if (d < dist) {
+          s.face = f, s.barycentric = b, p = q, dist = d;
+          boundary = !inside;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved) break;
+    }
+    r.mean_distance_after += dist;
+    ++counted;
+    if (s.face != face0 || (s.barycentric - b0).norm() > 0) ++r.moved;
+    if (s.face != face0) ++r.changed_face;
+    if (boundary) ++r.stopped_at_boundary;
+  }
+  if (counted > 0) {
+    r.mean_distance_before /= counted;
+    r.mean_distance_after /= counted;
+  }
+  r.seconds = seconds_since(start);
+  return r;
+}
+
+}  // namespace msp

@@ -1,0 +1,49 @@
+#pragma once
+//! Parameter correction (issue 6, item 4): moving each scan point's parameter to its foot point
+//! on the current spline, so that the next least-squares fit measures distances rather than
+//! parametric offsets (Hoschek 1988, "Intrinsic parametrization for approximation"; the
+//! standard point-projection step of Wang–Pottmann–Liu 2006). Gauss–Newton on |s(u) − p|² in
+//! the chart of the current face; a step that leaves the face is traced straight across the
+//! domain: at an edge the rest of the step is carried into the neighbour through the home chart
+//! of an end point of the edge (both faces are glued there, so a straight line stays straight),
+//! and it stops at the boundary of the spline domain. A step is kept only if it brings the
+//! spline point closer (halved up to four times otherwise).
+#include <Eigen/Core>
+#include <vector>
+
+#include "spline/powell_sabin.h"
+
+namespace msp {
+
+//! A scan point and its parameter in the spline domain.
+struct SplineSample {
+  int face = -1;  //!< triangulation face (in the spline domain), −1: unplaced
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Constant(1.0 / 3);
+  Vec3 target = Vec3::Zero();  //!< the scan point
+  Vec3 normal = Vec3::Zero();  //!< the scan normal (FitDistance::tangent); may be zero
+};
+
+struct ParameterCorrectionOptions {
+  int iterations = 4;       //!< Gauss–Newton steps per sample
+  int max_face_steps = 32;  //!< edges a single step may cross
+};
+
+struct ParameterCorrectionReport {
+  int moved = 0;              //!< samples whose parameter changed
+  int changed_face = 0;       //!< of which now in another face
+  int stopped_at_boundary = 0;  //!< a step ended on the domain boundary
+  double mean_distance_before = 0, mean_distance_after = 0;  //!< |s(u) − p|, scan units
+  double seconds = 0;
+};
+
+//! \pre every sample's face is −1 or in the domain; samples with face −1 are left alone.
+ParameterCorrectionReport correct_parameters(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                             std::vector<SplineSample>& samples,
+                                             const ParameterCorrectionOptions& options = {});
+
+//! Trace the straight displacement `delta` (barycentric, summing to 0) from (face, barycentric)
+//! across the domain; returns false if it stopped on the domain boundary. Updates both in place.
+bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& barycentric, Eigen::Vector3d delta,
+                     int max_face_steps = 32);
+
+}  // namespace msp

@@ -1,0 +1,97 @@
+#pragma once
+//! Least-squares fitting of a Powell–Sabin spline to scan points with Ceres (issue 6, item 4).
+//!
+//! Unknowns: the control points (nine numbers per domain vertex, one Ceres parameter block).
+//! Energy, dimensionless (diag = the scan's bounding-box diagonal):
+//!   E = (1/N) Σ_k ρ_k² / diag²  +  λ Σ_t w_t Σ_{mini μ ⊂ t} ∫_μ (|s_uu|² + 2|s_uv|² + |s_vv|²) du dv,
+//! with ρ_k the data residual of sample k and the thin-plate energy of every quadratic piece
+//! integrated exactly in chart coordinates (its second derivatives are constant on a
+//! mini-triangle). The paper (Gu et al. 2008, Eq. 16) states its fairing as a constraint; msp
+//! uses this energy form, which Ceres minimises together with the data term. w_t = A_chart(t) /
+//! A_3D(t) converts chart area to the domain mesh's area, so the term measures bending in the
+//! scan's own units (∫|D²s|² dA is scale invariant) and λ is scale free: the same λ means the
+//! same trade-off on a tiny or a huge model and near or far from the cone, where the flat
+//! metric's scale varies by orders of magnitude.
+//!
+//! Data residual: the point distance s(u_k) − p_k (three components), or the squared-distance
+//! form of Wang, Pottmann, Liu, "Fitting B-spline curves to point clouds by curvature-based
+//! squared distance minimization", ACM TOG 25 (2006): (Δ·n)² + α |Δ − (Δ·n) n|², n the scan
+//! normal. With fixed parameters u_k both are linear in the control points: Ceres's sparse
+//! normal Cholesky solves each round exactly (one Levenberg–Marquardt step with a huge trust
+//! region); between rounds spline/parameter_correction.h moves every u_k to its foot point on the
+//! current spline and the fit is repeated.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spline/parameter_correction.h"
+#include "spline/powell_sabin.h"
+
+namespace msp {
+
+enum class FitDistance {
+  point,    //!< |s(u) − p|²
+  tangent,  //!< Wang–Pottmann–Liu: (Δ·n)² + α |Δ_tan|²
+};
+
+struct SplineFitOptions {
+  //! λ (dimensionless, see above). The bending term of a smooth closed model is O(10²) (a torus
+  //! of revolution: ~150) while a good fit's data term is O(10⁻⁹): λ = 1e-8 regularises without
+  //! visibly biasing the fit (README, "Fairing", has the measured sweep).
+  double fairing = 1e-8;
+  FitDistance distance = FitDistance::point;
+  double tangent_weight = 0.1;  //!< α of the tangent form
+  int rounds = 3;               //!< fits; a parameter correction between consecutive ones
+  ParameterCorrectionOptions correction;
+  int threads = 2;
+  //! Called after each round (round number from 0, rms, max relative errors); may be empty.
+  std::function<void(int, double, double)> on_round;
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+struct FitRound {
+  double rms_error = 0, max_error = 0;  //!< |s(u_k) − p_k| / diag over the samples, after the fit
+  double data_energy = 0, fairing_energy = 0;  //!< the two terms of E at the solution
+  std::string solver_report;                   //!< Ceres's brief report
+  ParameterCorrectionReport correction;        //!< the correction that followed (none after the last)
+  double fit_seconds = 0, correction_seconds = 0;
+};
+
+struct SplineFitResult {
+  std::vector<Vec3> control;          //!< the fitted control points
+  std::vector<SplineSample> samples;  //!< with their final (corrected) parameters
+  std::vector<FitRound> rounds;
+  double rms_error = 0, max_error = 0;  //!< of the final spline over the samples, relative to diag
+  bool converged = false;               //!< every Ceres solve ended in convergence
+  std::string message;
+};
+
+//! The thin-plate weights of one mini-triangle: s_uu, s_uv, s_vv = Σ_m coeff(·, m) c_{control[m]}
+//! in the face's assembly chart, and the mini-triangle's chart area.
+struct ThinPlateRows {
+  Eigen::Matrix<double, 3, 9> coeff = Eigen::Matrix<double, 3, 9>::Zero();
+  double area = 0;
+};
+ThinPlateRows thin_plate_rows(const PowellSabinSpace& space, int face, int mini);
+
+//! Area of each triangulation face in 3D (the straight triangle on its vertices' points), for w_t.
+std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::vector<Vec3>& points);
+
+//! \param initial_control one start value per control point (the fit is linear; it matters only
+//!        for the reported energies of round 0's start)
+//! \param samples scan points with parameters in domain faces (face −1 or outside the domain:
+//!        ignored)
+//! \param face_area_3d per triangulation face (face_areas_3d); faces of zero area take the
+//!        mean chart-to-3D ratio
+//! \param diag the length the errors are relative to (the scan's bounding-box diagonal)
+//! \throw InvalidInput on size mismatches or bad options; SolverError if Ceres fails outright.
+SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3>& initial_control,
+                           std::vector<SplineSample> samples, const std::vector<double>& face_area_3d, double diag,
+                           const SplineFitOptions& options = {});
+
+//! Control points that put every tangent plane on the domain mesh: c_{v,j} = p_v + J_v (Q_{v,j} −
+//! v), J_v the least-squares linear map from v's star in its home chart to the 3D points
+//! (a smooth start, and the reference the hole fill tests use).
+std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points);
+
+}  // namespace msp
