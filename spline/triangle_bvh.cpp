@@ -1,12 +1,12 @@
 #include "spline/triangle_bvh.h"
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
+
+#include "io/errors.h"
+#include "io/stopwatch.h"
 
 namespace msp {
 namespace {
@@ -152,7 +152,8 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const TriangleBvhOptions& opt
     }
     centroid[static_cast<std::size_t>(f)] =
         (mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
-         mesh.points[static_cast<std::size_t>(t[2])]) / 3.0;
+         mesh.points[static_cast<std::size_t>(t[2])]) /
+        3.0;
   }
   face_.resize(static_cast<std::size_t>(n));
   std::iota(face_.begin(), face_.end(), 0);
@@ -162,13 +163,15 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const TriangleBvhOptions& opt
     build(0, 0, n, 1, centroid);
   }
   if (stats_.depth > max_depth)  // cannot happen with median splits below 2^60 faces
-    throw SolverError("TriangleBvh: tree depth " + std::to_string(stats_.depth) + " exceeds " + std::to_string(max_depth));
+    throw SolverError("TriangleBvh: tree depth " + std::to_string(stats_.depth) + " exceeds " +
+                      std::to_string(max_depth));
   corner_.resize(3 * static_cast<std::size_t>(n));
   kind_.resize(static_cast<std::size_t>(n));
   for (int s = 0; s < n; ++s) {
     const Triangle& t = mesh.triangles[static_cast<std::size_t>(face_[static_cast<std::size_t>(s)])];
     for (int k = 0; k < 3; ++k)
-      corner_[3 * static_cast<std::size_t>(s) + static_cast<std::size_t>(k)] = mesh.points[static_cast<std::size_t>(t[k])];
+      corner_[3 * static_cast<std::size_t>(s) + static_cast<std::size_t>(k)] =
+          mesh.points[static_cast<std::size_t>(t[k])];
     const Vec3* c = &corner_[3 * static_cast<std::size_t>(s)];
     const char kind = face_kind(c[0], c[1], c[2]);
     kind_[static_cast<std::size_t>(s)] = kind;
@@ -180,12 +183,14 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const TriangleBvhOptions& opt
     Node& nd = nodes_[i];
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     if (nd.count > 0) {
-      for (std::size_t k = 3 * static_cast<std::size_t>(nd.first); k < 3 * static_cast<std::size_t>(nd.first + nd.count); ++k) {
+      for (std::size_t k = 3 * static_cast<std::size_t>(nd.first);
+           k < 3 * static_cast<std::size_t>(nd.first + nd.count); ++k) {
         lo = lo.cwiseMin(corner_[k]);
         hi = hi.cwiseMax(corner_[k]);
       }
     } else {
-      for (const Node* c : {&nodes_[static_cast<std::size_t>(nd.first)], &nodes_[static_cast<std::size_t>(nd.first) + 1]})
+      for (const Node* c :
+           {&nodes_[static_cast<std::size_t>(nd.first)], &nodes_[static_cast<std::size_t>(nd.first) + 1]})
         for (int k = 0; k < 3; ++k) {
           lo[k] = std::min(lo[k], c->lo[k]);
           hi[k] = std::max(hi[k], c->hi[k]);

@@ -12,28 +12,28 @@
 //!
 //! Not guaranteed: when several faces are equally near (a query point on an edge or vertex), which
 //! of them is returned depends on the traversal order; the distance does not.
-#include "io/triangle_mesh.h"
-
 #include <Eigen/Core>
-
 #include <limits>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <vector>
+
+#include "io/triangle_mesh.h"
 
 namespace msp {
 
-//! A non-owning reference to a callable `bool(int face)`: true keeps the face, false skips it. Cheaper
-//! than std::function (no allocation, one indirect call). The callable must outlive the query.
-//! A default-constructed filter keeps every face.
+//! A non-owning reference to a callable `bool(int face)`: true keeps the face, false skips it.
+//! Cheaper than std::function (no allocation, one indirect call). It refers to the callable, so
+//! pass a lambda straight to the query (a temporary lives until the query returns); do not keep a
+//! FaceFilter made from a temporary. A default-constructed filter keeps every face.
 class FaceFilter {
  public:
   FaceFilter() = default;
   template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, FaceFilter>>>
   FaceFilter(F&& f)  // NOLINT(google-explicit-constructor): meant to convert from lambdas
-      : object_(const_cast<void*>(static_cast<const void*>(&f))),
-        call_([](void* o, int face) { return static_cast<bool>((*static_cast<std::remove_reference_t<F>*>(o))(face)); }) {}
+      : object_(const_cast<void*>(static_cast<const void*>(&f))), call_([](void* o, int face) {
+          return static_cast<bool>((*static_cast<std::remove_reference_t<F>*>(o))(face));
+        }) {}
   bool operator()(int face) const { return call_ == nullptr || call_(object_, face); }
   bool keeps_all() const { return call_ == nullptr; }
 
@@ -44,15 +44,15 @@ class FaceFilter {
 
 //! Result of a closest-point query.
 struct ClosestPoint {
-  int face = -1;                                       //!< −1: none (empty tree, all filtered, too far)
-  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  //!< of the triangle's corners; ≥ 0, sum 1
-  Vec3 point = Vec3::Zero();                           //!< Σ barycentric[k] · corner k
+  int face = -1;                                              //!< −1: none (empty tree, all filtered, too far)
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();      //!< of the triangle's corners; ≥ 0, sum 1
+  Vec3 point = Vec3::Zero();                                  //!< Σ barycentric[k] · corner k
   double distance = std::numeric_limits<double>::infinity();  //!< |query − point|; +inf if none
   bool found() const { return face >= 0; }
 };
 
-//! Closest point to q on triangle (a, b, c): Ericson §5.1.5; for a zero-area triangle the
-//! closest point on its sides. face is set to 0.
+//! Closest point to q on triangle (a, b, c): Ericson §5.1.5; for a zero-area triangle the closest
+//! point on its sides, for a thin one (see triangle_bvh.cpp) the nearer of the two. face is 0.
 ClosestPoint closest_point_on_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
 
 struct TriangleBvhOptions {
@@ -79,7 +79,8 @@ class TriangleBvh {
   ClosestPoint closest_point(const Vec3& q, FaceFilter filter = {}) const {
     return closest_point_within(q, std::numeric_limits<double>::infinity(), filter);
   }
-  //! The same, restricted to faces at distance ≤ max_distance: none when there is no such face.
+  //! The same, restricted to faces at distance ≤ max_distance: none when there is no such face
+  //! (and for a non-finite q or a negative or NaN max_distance).
   ClosestPoint closest_point_within(const Vec3& q, double max_distance, FaceFilter filter = {}) const;
 
   std::size_t n_faces() const { return face_.size(); }
@@ -95,9 +96,9 @@ class TriangleBvh {
   void build(int node, int begin, int end, int depth, const std::vector<Vec3>& centroid);
 
   std::vector<Node> nodes_;
-  std::vector<int> face_;          //!< per slot (leaf order): the mesh face
-  std::vector<Vec3> corner_;       //!< per slot: 3 corners
-  std::vector<char> kind_;         //!< per slot: 0 ordinary, 1 thin, 2 zero area
+  std::vector<int> face_;     //!< per slot (leaf order): the mesh face
+  std::vector<Vec3> corner_;  //!< per slot: 3 corners
+  std::vector<char> kind_;    //!< per slot: 0 ordinary, 1 thin, 2 zero area
   TriangleBvhOptions options_;
   TriangleBvhStats stats_;
 };
