@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<msp::cli::Command> commands{msp::cli::add_inspect_command(app), msp::cli::add_flow_command(app),
                                               msp::cli::add_atlas_command(app), msp::cli::add_signature_command(app),
-                                              msp::cli::add_hyperbolic_command(app), msp::cli::add_teichmuller_command(app)};
+                                              msp::cli::add_hyperbolic_command(app), msp::cli::add_teichmuller_command(app),
+                                              msp::cli::add_fit_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@ set(MSP_SPLINE_SOURCES
   spline_tessellation.cpp
   parameter_correction.cpp
   spline_fit.cpp
+  scan_fit.cpp
   )
 # While issue 6 is being built, sources land one by one.
 set(_msp_spline_present "")

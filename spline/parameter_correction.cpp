@@ -34,11 +34,12 @@ bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& 
     const int h = hs[(corner + 1) % 3], twin = tri.twin(h);
     if (twin < 0 || !space.in_domain(tri.face(twin))) return false;
     const int g = tri.face(twin);
-    const int a = tri.tail(h);
-    const int chart = space.vertex_slot(a) >= 0 ? space.home_chart(a) : space.home_chart(tri.head(h));
-    // The rest of the displacement as a chart vector, then in g's barycentrics.
+    // The rest of the displacement as a vector of the star frame of an end point of the edge
+    // (h and next(twin) leave tail(h); next(h) and twin leave head(h)), then in g's barycentrics.
+    const bool at_tail = space.vertex_slot(tri.tail(h)) >= 0;
     const Eigen::Vector3d rest = (1 - t_exit) * delta;
-    const std::array<Eigen::Vector2d, 3> pf = space.corner_uv(face, chart), pg = space.corner_uv(g, chart);
+    const std::array<Eigen::Vector2d, 3> pf = space.star_corner_uv(at_tail ? h : tri.next(h));
+    const std::array<Eigen::Vector2d, 3> pg = space.star_corner_uv(at_tail ? tri.next(twin) : twin);
     const Eigen::Vector2d d = rest[0] * pf[0] + rest[1] * pf[1] + rest[2] * pf[2];
     const std::array<int, 3> hg = tri.face_halfedges(g);
     const int j = static_cast<int>(std::find(hg.begin(), hg.end(), twin) - hg.begin());

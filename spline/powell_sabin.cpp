@@ -217,7 +217,9 @@ PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const Affi
       const double s = x / l;
       if (!(s > 0 && s < 1))
         throw InvalidInput("PowellSabinSpace: edge " + std::to_string(tri.edge(h)) +
-                           ": the incenters' segment does not cross the edge inside (degenerate triangle)");
+                           ": the incenters' segment does not cross the edge inside (degenerate triangle; s = " +
+                           format_g(s) + ", sides " + format_g(l) + " " + format_g(ac) + " " + format_g(bc) + " | " +
+                           format_g(ad) + " " + format_g(bd) + "; " + std::to_string(tri.n_degenerate_faces()) + " degenerate faces)");
       split_[f][i] = s;
     }
   }
@@ -234,36 +236,123 @@ PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const Affi
         break;
       }
 
-  // Home charts: the star chart centred at v, else the central chart; checked below.
+  // Face frames from the lengths (full relative precision whatever the conformal factor).
+  face_frame_.assign(nf, {});
+  for (int f = 0; f < nf; ++f) {
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    const double l0 = tri.length(tri.edge(hs[0])), l1 = tri.length(tri.edge(hs[1])), l2 = tri.length(tri.edge(hs[2]));
+    face_frame_[f] = {Vec2(0, 0), Vec2(l0, 0), apex(l0, l2, l1, 1)};
+  }
+  develop_stars();
+
+  // Home charts (atlas): the star chart centred at v, else the central chart; checked below.
   home_chart_.assign(nv, -1);
   for (int v : domain_vertex_) home_chart_[v] = 0;
   for (std::size_t c = 0; c < atlas.charts.size(); ++c)
     for (int v : atlas.charts[c].centre_vertices)
       if (vertex_slot_[v] >= 0) home_chart_[v] = static_cast<int>(c);
 
+  star_ps_triangle_.assign(nv, {});
   ps_triangle_.assign(nv, {});
   for (int v : domain_vertex_) {
-    const std::vector<Vec2> pts = ps_points(v);  // throws if the home chart misses a star face
-    ps_triangle_[v] = smallest_equilateral_triangle(pts, options.triangle_orientations, options.triangle_margin);
+    star_ps_triangle_[v] = smallest_equilateral_triangle(ps_points(v), options.triangle_orientations, options.triangle_margin);
+    const Eigen::Matrix3d m = star_to_home_chart(v);  // throws if the home chart misses a star face
+    for (int j = 0; j < 3; ++j) ps_triangle_[v][j] = apply_motion(m, star_ps_triangle_[v][j]);
   }
 
   assembly_chart_.assign(nf, -1);
+  chart_rotation_.assign(nf, Eigen::Matrix2d::Identity());
   bezier_.assign(nf, FaceBezierMap{});
   for (int f = 0; f < nf; ++f) {
     if (!in_domain_[f]) continue;
     assembly_chart_[f] = atlas.face_charts[f].front()[0];
-    bezier_[f] = bezier_map(f, assembly_chart_[f]);
+    const std::array<Vec2, 3> c = corner_uv(f, assembly_chart_[f]);
+    const double angle = std::atan2((c[1] - c[0]).y(), (c[1] - c[0]).x());
+    chart_rotation_[f] << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    std::array<std::array<Vec2, 3>, 3> q;
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    for (int i = 0; i < 3; ++i) {
+      const StarMotion& m = star_motion_[hs[i]];
+      for (int j = 0; j < 3; ++j) q[i][j] = m.rotation.transpose() * (star_ps_triangle_[tri.tail(hs[i])][j] - m.translation);
+    }
+    bezier_[f] = assemble_bezier_map(face_frame_[f], q, incenter_[f], split_[f]);
   }
   seconds = seconds_since(start);
+}
+
+void PowellSabinSpace::develop_stars() {
+  const IntrinsicTriangulation& tri = *tri_;
+  star_motion_.assign(tri.n_halfedges(), StarMotion{});
+  auto usable = [&](int h) { return h >= 0 && in_domain_[tri.face(h)]; };
+  for (int v : domain_vertex_) {
+    int total = 0, h0 = -1;
+    for (int h : out_[v])
+      if (usable(h)) ++total, h0 = h;
+    // Counter-clockwise around v: h → twin(prev(h)); clockwise: h → next(twin(h)).
+    int first = h0;
+    for (int k = 0; k < total; ++k) {
+      const int t = tri.twin(first);
+      if (t < 0 || !usable(tri.next(t)) || tri.next(t) == h0) break;
+      first = tri.next(t);
+    }
+    double phi = 0;
+    int reached = 0;
+    for (int h = first; usable(h) && reached < total;) {
+      const std::array<int, 3> hs = tri.face_halfedges(tri.face(h));
+      const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
+      const std::array<Vec2, 3>& p = face_frame_[tri.face(h)];
+      const Vec2 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
+      const double rot = phi - std::atan2(e1.y(), e1.x());
+      StarMotion& m = star_motion_[h];
+      m.rotation << std::cos(rot), -std::sin(rot), std::sin(rot), std::cos(rot);
+      m.translation = -(m.rotation * p[c]);
+      m.valid = true;
+      ++reached;
+      phi += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));  // corner angle at v
+      const int t = tri.twin(tri.prev(h));
+      if (t < 0 || t == first) break;
+      h = t;
+    }
+    if (reached != total)
+      throw InvalidInput("PowellSabinSpace: vertex " + std::to_string(v) + ": its domain faces form " +
+                         "more than one fan (" + std::to_string(reached) + " of " + std::to_string(total) +
+                         " reached going around it)");
+  }
+}
+
+std::array<Vec2, 3> PowellSabinSpace::star_corner_uv(int h) const {
+  const StarMotion& m = star_motion_[h];
+  const std::array<Vec2, 3>& p = face_frame_[tri_->face(h)];
+  return {m.rotation * p[0] + m.translation, m.rotation * p[1] + m.translation, m.rotation * p[2] + m.translation};
 }
 
 std::vector<Vec2> PowellSabinSpace::ps_points(int v) const {
   const IntrinsicTriangulation& tri = *tri_;
   std::vector<Vec2> pts;
   if (vertex_slot_[v] < 0) return pts;
+  pts.push_back(Vec2::Zero());  // v is the origin of its star frame
+  for (int h : out_[v]) {
+    if (!in_domain_[tri.face(h)]) continue;
+    const int f = tri.face(h);
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    const int i = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
+    const std::array<Vec2, 3> p = star_corner_uv(h);
+    const std::array<Vec2, 7> x = split_points(p, incenter_[f], split_[f]);
+    pts.push_back(0.5 * (p[i] + x[3 + i]));            // toward R_i
+    pts.push_back(0.5 * (p[i] + x[3 + (i + 2) % 3]));  // toward R_{i−1}
+    pts.push_back(0.5 * (p[i] + x[6]));                // toward Z
+  }
+  return pts;
+}
+
+Eigen::Matrix3d PowellSabinSpace::star_to_home_chart(int v) const {
+  const IntrinsicTriangulation& tri = *tri_;
   const int chart = home_chart_[v];
   const AtlasChart& c = atlas_->charts[chart];
   const double tol = 1e-9 * std::max(c.diameter, atlas_->layout_diameter);
+  // 2D Procrustes (rotation + translation) from the star frame to the home chart over the star's
+  // corners; v must have one position there (its star glued around it).
+  std::vector<Vec2> from, to;
   for (int h : out_[v]) {
     if (!in_domain_[tri.face(h)]) continue;
     const int f = tri.face(h);
@@ -273,17 +362,26 @@ std::vector<Vec2> PowellSabinSpace::ps_points(int v) const {
                          std::to_string(chart) + " does not contain face " + std::to_string(f) + " of its star");
     const std::array<int, 3> hs = tri.face_halfedges(f);
     const int i = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-    const std::array<Vec2, 3>& p = c.corner_uv[local];
-    const std::array<Vec2, 7> x = split_points(p, incenter_[f], split_[f]);
-    if (pts.empty()) pts.push_back(p[i]);
-    else if ((p[i] - pts.front()).norm() > tol)
+    const std::array<Vec2, 3>& q = c.corner_uv[local];
+    if (!to.empty() && (q[i] - to.front()).norm() > tol)
       throw InvalidInput("PowellSabinSpace: vertex " + std::to_string(v) + " has two positions in its home chart " +
                          std::to_string(chart) + " (its star is not glued there)");
-    pts.push_back(0.5 * (p[i] + x[3 + i]));            // toward R_i
-    pts.push_back(0.5 * (p[i] + x[3 + (i + 2) % 3]));  // toward R_{i−1}
-    pts.push_back(0.5 * (p[i] + x[6]));                // toward Z
+    const std::array<Vec2, 3> p = star_corner_uv(h);
+    for (int k = 0; k < 3; ++k) from.push_back(p[(i + k) % 3]), to.push_back(q[(i + k) % 3]);
   }
-  return pts;
+  Vec2 cf = Vec2::Zero(), ct = Vec2::Zero();
+  for (std::size_t k = 0; k < from.size(); ++k) cf += from[k], ct += to[k];
+  cf /= static_cast<double>(from.size()), ct /= static_cast<double>(to.size());
+  double dot = 0, cross = 0;
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    const Vec2 a = from[k] - cf, b = to[k] - ct;
+    dot += a.dot(b), cross += a.x() * b.y() - a.y() * b.x();
+  }
+  const double angle = std::atan2(cross, dot);
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  m.topLeftCorner<2, 2>() << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+  m.topRightCorner<2, 1>() = ct - m.topLeftCorner<2, 2>() * cf;
+  return m;
 }
 
 std::array<int, 9> PowellSabinSpace::face_controls(int face) const {
@@ -303,18 +401,15 @@ std::array<Vec2, 3> PowellSabinSpace::corner_uv(int face, int chart) const {
 }
 
 std::array<Vec2, 3> PowellSabinSpace::mini_triangle_uv(int face, int mini, int chart) const {
-  const std::array<Vec2, 7> x = split_points(corner_uv(face, chart), incenter_[face], split_[face]);
+  const std::array<Vec2, 7> x =
+      split_points(chart < 0 ? face_frame_[face] : corner_uv(face, chart), incenter_[face], split_[face]);
   const std::array<int, 3> v = mini_vertices(mini);
   return {x[v[0]], x[v[1]], x[v[2]]};
 }
 
 FaceBezierMap PowellSabinSpace::bezier_map(int face, int chart) const {
-  if (chart < 0) chart = assembly_chart_[face];
+  if (chart < 0) return bezier_[face];
   const std::array<int, 3> hs = tri_->face_halfedges(face);
-  const std::array<Vec2, 3> p = corner_uv(face, chart);
-  const std::array<double, 3>& s = split_[face];
-  const Eigen::Vector3d& z = incenter_[face];
-  const std::array<Vec2, 7> x = split_points(p, z, s);
   // Each corner's PS triangle carried into this chart through the atlas transition.
   std::array<std::array<Vec2, 3>, 3> q;
   for (int i = 0; i < 3; ++i) {
@@ -322,6 +417,12 @@ FaceBezierMap PowellSabinSpace::bezier_map(int face, int chart) const {
     const Eigen::Matrix3d m = atlas_->transition(home_chart_[v], chart, face);
     for (int j = 0; j < 3; ++j) q[i][j] = apply_motion(m, ps_triangle_[v][j]);
   }
+  return assemble_bezier_map(corner_uv(face, chart), q, incenter_[face], split_[face]);
+}
+
+FaceBezierMap assemble_bezier_map(const std::array<Vec2, 3>& p, const std::array<std::array<Vec2, 3>, 3>& q,
+                                  const Eigen::Vector3d& z, const std::array<double, 3>& s) {
+  const std::array<Vec2, 7> x = split_points(p, z, s);
   FaceBezierMap map;
   auto tangent = [&](int ordinate, int corner, const Vec2& point) {
     const Eigen::Vector3d beta = barycentric_in(q[corner], point);
@@ -385,16 +486,56 @@ SplinePoint combine(const std::array<int, 9>& control, const std::array<double, 
 
 }  // namespace
 
+namespace {
+//! Derivatives w.r.t. frame coordinates carried into another frame x' = R x + t: ∂/∂x' = ∂/∂x Rᵀ.
+void rotate_derivatives(const Eigen::Matrix2d& r, std::array<double, 9>& du, std::array<double, 9>& dv) {
+  for (int m = 0; m < 9; ++m) {
+    const double u = du[m], v = dv[m];
+    du[m] = r(0, 0) * u + r(0, 1) * v;
+    dv[m] = r(1, 0) * u + r(1, 1) * v;
+  }
+}
+}  // namespace
+
 SplineBasisValues PowellSabinSpace::basis(int face, const Eigen::Vector3d& barycentric) const {
   SplineBasisValues r;
   r.control = face_controls(face);
-  basis_from_map(bezier_[face], corner_uv(face), incenter_[face], split_[face], barycentric, r.weight, r.du, r.dv);
+  basis_from_map(bezier_[face], face_frame_[face], incenter_[face], split_[face], barycentric, r.weight, r.du, r.dv);
+  rotate_derivatives(chart_rotation_[face], r.du, r.dv);
   return r;
 }
 
 SplinePoint PowellSabinSpace::evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const {
   const SplineBasisValues b = basis(face, barycentric);
   return combine(b.control, b.weight, b.du, b.dv, control);
+}
+
+SplinePoint PowellSabinSpace::evaluate_in_star(const std::vector<Vec3>& control, int halfedge,
+                                               const Eigen::Vector3d& barycentric) const {
+  const int face = tri_->face(halfedge);
+  std::array<double, 9> w{}, du{}, dv{};
+  basis_from_map(bezier_[face], face_frame_[face], incenter_[face], split_[face], barycentric, w, du, dv);
+  rotate_derivatives(star_motion_[halfedge].rotation, du, dv);
+  return combine(face_controls(face), w, du, dv, control);
+}
+
+SplinePoint PowellSabinSpace::evaluate_in_vertex_chart(const std::vector<Vec3>& control, int face,
+                                                       const Eigen::Vector3d& barycentric, int corner) const {
+  const std::array<int, 3> hs = tri_->face_halfedges(face);
+  const StarMotion& to = star_motion_[hs[corner]];
+  std::array<std::array<Vec2, 3>, 3> q;
+  for (int i = 0; i < 3; ++i) {
+    const StarMotion& from = star_motion_[hs[i]];  // star of corner i → face frame → star of `corner`
+    for (int j = 0; j < 3; ++j) {
+      const Vec2 x = from.rotation.transpose() * (star_ps_triangle_[tri_->tail(hs[i])][j] - from.translation);
+      q[i][j] = to.rotation * x + to.translation;
+    }
+  }
+  const std::array<Vec2, 3> p = star_corner_uv(hs[corner]);
+  std::array<double, 9> w{}, du{}, dv{};
+  basis_from_map(assemble_bezier_map(p, q, incenter_[face], split_[face]), p, incenter_[face], split_[face], barycentric,
+                 w, du, dv);
+  return combine(face_controls(face), w, du, dv, control);
 }
 
 SplinePoint PowellSabinSpace::evaluate_in_chart(const std::vector<Vec3>& control, int face,

@@ -105,12 +105,22 @@ class PowellSabinSpace {
   //! Control point j (0..2) of triangulation vertex v: index 3·vertex_slot(v) + j.
   int control_index(int v, int j) const { return 3 * vertex_slot_[v] + j; }
 
-  //! The home chart of triangulation vertex v and its PS triangle there (−1 / empty if v is not
-  //! a domain vertex).
+  //! The home chart (atlas) of triangulation vertex v and its PS triangle there (−1 / empty if v
+  //! is not a domain vertex).
   int home_chart(int v) const { return home_chart_[v]; }
   const std::array<Eigen::Vector2d, 3>& ps_triangle(int v) const { return ps_triangle_[v]; }
-  //! The PS points of v in its home chart (v first), as the triangle was built from.
+  //! v's star frame: its star developed from the flat metric's lengths with v at the origin —
+  //! v's own chart, at full relative precision however small the conformal factor makes it (the
+  //! atlas charts share one frame per chart and lose digits on tiny faces far from its origin).
+  //! The PS triangle is built there and carried into the home chart by a rigid fit.
+  const std::array<Eigen::Vector2d, 3>& star_ps_triangle(int v) const { return star_ps_triangle_[v]; }
+  //! The PS points of v in its star frame (v first), as the triangle was built from.
   std::vector<Eigen::Vector2d> ps_points(int v) const;
+  //! Corners of face(h) in the star frame of tail(h) (h an outgoing halfedge of a domain vertex
+  //! in a domain face).
+  std::array<Eigen::Vector2d, 3> star_corner_uv(int halfedge) const;
+  //! Corners of a face in its own frame (corner 0 at the origin, corner 1 on the +x axis).
+  const std::array<Eigen::Vector2d, 3>& face_frame(int face) const { return face_frame_[face]; }
 
   //! Split data of a face (corner order of AtlasChart::corner_uv): incenter barycentrics and s_i.
   const Eigen::Vector3d& incenter(int face) const { return incenter_[face]; }
@@ -120,8 +130,9 @@ class PowellSabinSpace {
   const IntrinsicTriangulation& triangulation() const { return *tri_; }
   const AffineAtlas& atlas() const { return *atlas_; }
 
-  //! The 19×9 map of a domain face assembled in `chart` (must contain the face; −1: assembly
-  //! chart). Cached for the assembly chart.
+  //! The 19×9 map of a domain face assembled in `chart` (an atlas chart containing the face,
+  //! the PS triangles carried in by the atlas transitions; −1: the cached map, assembled in the
+  //! face's own frame from the star frames).
   FaceBezierMap bezier_map(int face, int chart = -1) const;
   const FaceBezierMap& cached_bezier_map(int face) const { return bezier_[face]; }
   //! Control point indices of a face's nine basis functions (corner order, j = 0..2 each).
@@ -132,7 +143,15 @@ class PowellSabinSpace {
   SplineBasisValues basis(int face, const Eigen::Vector3d& barycentric) const;
   //! s and its derivatives at a point, given all control points.
   SplinePoint evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const;
-  //! The same assembled and differentiated in another chart containing the face.
+  //! The same with derivatives in the star frame of tail(halfedge), halfedge a side of the face
+  //! (the precise frame for comparing two faces of one star).
+  SplinePoint evaluate_in_star(const std::vector<Vec3>& control, int halfedge, const Eigen::Vector3d& barycentric) const;
+  //! The same assembled in the star frame (chart) of the face's corner `corner` — the other
+  //! corners' PS triangles carried in by the rigid transition maps between star frames through
+  //! this face — and differentiated there.
+  SplinePoint evaluate_in_vertex_chart(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric,
+                                       int corner) const;
+  //! The same assembled and differentiated in an atlas chart containing the face.
   SplinePoint evaluate_in_chart(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric,
                                 int chart) const;
 
@@ -152,11 +171,27 @@ class PowellSabinSpace {
   int n_domain_faces_ = 0;
   std::vector<int> domain_vertex_, vertex_slot_, home_chart_, assembly_chart_;
   std::vector<std::vector<int>> out_;  // outgoing halfedges per vertex
+  struct StarMotion {  // face frame → star frame of the halfedge's tail: x ↦ rotation x + translation
+    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
+    bool valid = false;
+  };
+  std::vector<StarMotion> star_motion_;  // per halfedge
+  std::vector<std::array<Eigen::Vector2d, 3>> face_frame_, star_ps_triangle_;
+  std::vector<Eigen::Matrix2d> chart_rotation_;  // face frame → assembly chart (linear part)
+  void develop_stars();
+  Eigen::Matrix3d star_to_home_chart(int v) const;
   std::vector<std::array<Eigen::Vector2d, 3>> ps_triangle_;
   std::vector<Eigen::Vector3d> incenter_;
   std::vector<std::array<double, 3>> split_;
   std::vector<FaceBezierMap> bezier_;
 };
+
+//! The 19×9 ordinate map of a face with corners p (any frame), the corners' PS triangles q[i] in
+//! the same frame, incenter barycentrics z and split parameters s (the rules in the file comment).
+FaceBezierMap assemble_bezier_map(const std::array<Eigen::Vector2d, 3>& p,
+                                  const std::array<std::array<Eigen::Vector2d, 3>, 3>& q, const Eigen::Vector3d& z,
+                                  const std::array<double, 3>& s);
 
 //! The six mini-triangles of the 6-split in barycentric coordinates of the face: mini k = 2i
 //! is (V_i, R_i, Z), k = 2i+1 is (R_i, V_{i+1}, Z). Given a point's face barycentrics, the mini

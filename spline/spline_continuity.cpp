@@ -18,12 +18,13 @@ ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::ve
     if (t < 0) continue;
     const int f = tri.face(h), g = tri.face(t);
     if (!space.in_domain(f) || !space.in_domain(g)) continue;
-    // The home chart of an end point holds both faces glued across e.
-    const int a = tri.tail(h), b = tri.head(h);
-    const int chart = space.vertex_slot(a) >= 0 ? space.home_chart(a) : space.home_chart(b);
-    const std::array<int, 3> hf = tri.face_halfedges(f), hg = tri.face_halfedges(g);
-    const int i = static_cast<int>(std::find(hf.begin(), hf.end(), h) - hf.begin());
-    const int j = static_cast<int>(std::find(hg.begin(), hg.end(), t) - hg.begin());
+    // The star frame of an end point holds both faces glued across e: h and next(twin h) leave a.
+    const int a = tri.tail(h);
+    const bool at_a = space.vertex_slot(a) >= 0;
+    const int hf = at_a ? h : tri.next(h), hg = at_a ? tri.next(t) : t;  // both leave a (or both leave head(h))
+    const std::array<int, 3> sides_f = tri.face_halfedges(f), sides_g = tri.face_halfedges(g);
+    const int i = static_cast<int>(std::find(sides_f.begin(), sides_f.end(), h) - sides_f.begin());
+    const int j = static_cast<int>(std::find(sides_g.begin(), sides_g.end(), t) - sides_g.begin());
     const double s = space.split_parameter(f, i);
     std::vector<double> params;
     for (int k = 1; k <= options.samples_per_edge; ++k) params.push_back(static_cast<double>(k) / (options.samples_per_edge + 1));
@@ -35,8 +36,8 @@ ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::ve
       Eigen::Vector3d bf = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
       bf[i] = 1 - p, bf[(i + 1) % 3] = p;  // (1−p) tail(h) + p head(h)
       bg[j] = p, bg[(j + 1) % 3] = 1 - p;  // tail(t) = head(h)
-      const SplinePoint sf = space.evaluate_in_chart(control, f, bf, chart);
-      const SplinePoint sg = space.evaluate_in_chart(control, g, bg, chart);
+      const SplinePoint sf = space.evaluate_in_star(control, hf, bf);
+      const SplinePoint sg = space.evaluate_in_star(control, hg, bg);
       r.max_position_jump = std::max(r.max_position_jump, (sf.position - sg.position).norm() / diag);
       Eigen::Matrix<double, 3, 2> jf, jg;
       jf << sf.du, sf.dv;

@@ -117,19 +117,18 @@ std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const st
   std::vector<std::vector<int>> out(static_cast<std::size_t>(tri.n_vertices()));
   for (int h = 0; h < tri.n_halfedges(); ++h) out[static_cast<std::size_t>(tri.tail(h))].push_back(h);
   for (int i = 0; i < space.n_domain_vertices(); ++i) {
-    const int v = space.domain_vertex(i), chart = space.home_chart(v);
+    const int v = space.domain_vertex(i);
     const Vec3& pv = points[static_cast<std::size_t>(v)];
     // Least squares J: (uv_w − uv_v) ↦ (p_w − p_v) over the star's corners.
     Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
     Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
-    Eigen::Vector2d uv_v = Eigen::Vector2d::Zero();
+    const Eigen::Vector2d uv_v = Eigen::Vector2d::Zero();  // v is the origin of its star frame
     for (int h : out[static_cast<std::size_t>(v)]) {
       const int f = tri.face(h);
       if (!space.in_domain(f)) continue;
       const std::array<int, 3> hs = tri.face_halfedges(f);
       const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-      const std::array<Eigen::Vector2d, 3> uv = space.corner_uv(f, chart);
-      uv_v = uv[c];
+      const std::array<Eigen::Vector2d, 3> uv = space.star_corner_uv(h);
       for (int k = 1; k < 3; ++k) {
         const Eigen::Vector2d du = uv[(c + k) % 3] - uv[c];
         const Vec3 dp = points[static_cast<std::size_t>(tri.tail(hs[(c + k) % 3]))] - pv;
@@ -140,7 +139,7 @@ std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const st
     const Eigen::Matrix<double, 2, 3> jt = ata.ldlt().solve(atb);  // Jᵀ
     for (int j = 0; j < 3; ++j)
       control[static_cast<std::size_t>(space.control_index(v, j))] =
-          pv + jt.transpose() * (space.ps_triangle(v)[j] - uv_v);
+          pv + jt.transpose() * (space.star_ps_triangle(v)[j] - uv_v);
   }
   return control;
 }

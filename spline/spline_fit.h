@@ -35,10 +35,12 @@ enum class FitDistance {
 };
 
 struct SplineFitOptions {
-  //! λ (dimensionless, see above). The bending term of a smooth closed model is O(10²) (a torus
-  //! of revolution: ~150) while a good fit's data term is O(10⁻⁹): λ = 1e-8 regularises without
-  //! visibly biasing the fit (README, "Fairing", has the measured sweep).
-  double fairing = 1e-8;
+  //! λ (dimensionless, see above). Thin-plate energy in conformal chart coordinates also
+  //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
+  //! quickly: on kitten (2000-vertex domain) rms error 1.02e-4 at λ = 0, 1.03e-4 at 1e-12,
+  //! 1.09e-4 at 1e-11, 1.42e-4 at 1e-10, and 7.2e-3 at 1e-6 (1000-vertex domain). The default
+  //! 1e-11 keeps the normal equations regular where a vertex has no data at a ~7% cost in rms.
+  double fairing = 1e-11;
   FitDistance distance = FitDistance::point;
   double tangent_weight = 0.1;  //!< α of the tangent form
   int rounds = 3;               //!< fits; a parameter correction between consecutive ones
@@ -90,7 +92,7 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
                            const SplineFitOptions& options = {});
 
 //! Control points that put every tangent plane on the domain mesh: c_{v,j} = p_v + J_v (Q_{v,j} −
-//! v), J_v the least-squares linear map from v's star in its home chart to the 3D points
+//! v), J_v the least-squares linear map from v's star frame to the 3D points
 //! (a smooth start, and the reference the hole fill tests use).
 std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points);
 

@@ -4,3 +4,6 @@ foreach(_t IN ITEMS triangle_bvh_test spline_domain_test scan_parameterization_t
     msp_add_test(${_t} ${_t}.cpp LIBS msp_spline)
   endif()
 endforeach()
+msp_add_test(scan_fit_test scan_fit_test.cpp LIBS msp_spline)
+msp_add_test(fit_command_test fit_command_test.cpp)
+add_dependencies(fit_command_test msp)

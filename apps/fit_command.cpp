@@ -1,0 +1,170 @@
+// msp fit SCAN [-o out.glb] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
+// The main job: a manifold Powell–Sabin spline fitted to a scan (spline/scan_fit.h).
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "apps/commands.h"
+#include "apps/exit_codes.h"
+#include "apps/fit_export.h"
+#include "apps/load_mesh.h"
+#include "io/atomic_file.h"
+#include "io/errors.h"
+#include "io/progress.h"
+#include "io/stopwatch.h"
+#include "spline/scan_fit.h"
+
+namespace msp::cli {
+
+namespace {
+
+struct FitCommandOptions {
+  std::string scan, json, output, distance = "point";
+  int domain_vertices = 2000, tessellation = 8, rounds = 3;
+  double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
+  bool checkerboard = false, no_baseline = false, repair = false, quiet = false;
+};
+
+nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, double read_seconds) {
+  nlohmann::json j;
+  j["scan"] = o.scan;
+  j["scheme"] = r.scheme;
+  j["ok"] = r.ok;
+  j["message"] = r.message;
+  j["scan_vertices"] = r.scan_points;
+  j["genus"] = r.atlas.metric.genus;
+  j["boundary_loops"] = r.atlas.metric.boundary_loops;
+  j["bounding_box_diagonal"] = r.diagonal;
+  j["domain_vertices"] = r.space->n_domain_vertices();
+  j["domain_faces"] = r.space->n_domain_faces();
+  j["domain_mesh_vertices"] = r.domain.mesh.n_vertices();
+  j["domain_min_angle_deg"] = r.domain.stats.min_angle_deg;
+  j["singular_vertex"] = r.atlas.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.atlas.singular_vertex) : nlohmann::json();
+  j["atlas_ok"] = r.atlas.ok;
+  j["atlas_message"] = r.atlas.message;
+  j["flips"] = r.atlas.metric.flow.n_flips;
+  j["control_points"] = r.space->n_control_points();
+  j["degrees_of_freedom"] = 3 * r.space->n_control_points();
+  j["fairing"] = o.fairing;
+  j["distance"] = o.distance;
+  j["rms_error"] = r.rms_error;
+  j["max_error"] = r.max_error;
+  j["spline_rms_error"] = r.spline_rms_error;
+  j["spline_max_error"] = r.spline_max_error;
+  j["points_unplaced"] = r.points_unplaced;
+  j["hole_points"] = r.hole_points;
+  j["hole_rms_error"] = r.hole_rms_error;
+  j["hole_max_error"] = r.hole_max_error;
+  j["c1_max_jump"] = r.continuity.max_jacobian_jump;
+  j["c1_max_normal_jump_deg"] = r.continuity.max_normal_jump_deg;
+  j["c0_max_jump"] = r.continuity.max_position_jump;
+  j["c1_edges_measured"] = r.continuity.edges;
+  j["c1_cut_edges_measured"] = r.continuity.cut_edges;
+  const bool hole = !r.hole.empty();
+  j["hole"] = hole;
+  j["hole_gap"] = hole ? nlohmann::json(r.hole_fill.hole_gap) : nlohmann::json();
+  j["hole_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.hole_normal_jump_deg) : nlohmann::json();
+  j["hole_internal_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.internal_normal_jump_deg) : nlohmann::json();
+  j["hole_patches"] = r.hole_fill.n_patches();
+  j["watertight"] = r.watertight;
+  j["output_vertices"] = r.surface.mesh.n_vertices();
+  j["output_triangles"] = r.surface.mesh.n_faces();
+  j["rounds"] = nlohmann::json::array();
+  for (const FitRound& f : r.fit.rounds)
+    j["rounds"].push_back({{"rms_error", f.rms_error},
+                           {"max_error", f.max_error},
+                           {"fairing_energy", f.fairing_energy},
+                           {"moved", f.correction.moved},
+                           {"changed_face", f.correction.changed_face},
+                           {"fit_s", f.fit_seconds},
+                           {"correction_s", f.correction_seconds},
+                           {"solver", f.solver_report}});
+  if (!o.no_baseline)
+    j["baseline"] = {{"scheme", "piecewise-linear"},
+                     {"vertices", r.baseline_vertices},
+                     {"degrees_of_freedom", 3 * r.baseline_vertices},
+                     {"rms_error", r.baseline_rms_error},
+                     {"max_error", r.baseline_max_error},
+                     {"rms_ratio", r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0}};
+  const ScanFitTimings& t = r.timings;
+  j["timings_s"] = {{"read", read_seconds},     {"domain", t.domain},           {"atlas", t.atlas},
+                    {"space", t.space},         {"projection", t.projection},   {"fit", t.fit},
+                    {"hole", t.hole},           {"tessellation", t.tessellation}, {"measure", t.measure},
+                    {"baseline", t.baseline},   {"total", t.total}};
+  return j;
+}
+
+int run_fit(const FitCommandOptions& o) {
+  if (!o.output.empty()) {
+    const std::string ext = o.output.size() >= 4 ? o.output.substr(o.output.size() - 4) : "";
+    if (ext != ".glb" && (o.output.size() < 5 || o.output.substr(o.output.size() - 5) != ".gltf"))
+      throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb or .gltf");
+  }
+  Progress progress = Progress::for_stderr(o.quiet);
+  const auto t0 = Clock::now();
+  const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
+  const double read_seconds = seconds_since(t0);
+  ScanFitOptions so;
+  so.domain_vertices = o.domain_vertices;
+  so.tessellation = o.tessellation;
+  so.fit.fairing = o.fairing;
+  so.fit.rounds = o.rounds;
+  so.fit.distance = o.distance == "tangent" ? FitDistance::tangent : FitDistance::point;
+  so.baseline = !o.no_baseline;
+  so.progress = &progress;
+  const ScanFitResult r = fit_scan(scan, so);
+
+  std::printf("%s: %d scan vertices, genus %d: %d control points on a %d-vertex domain; rms %.3g, max %.3g of the "
+              "diagonal (%d unplaced), C1 jump %.2g, %s, %.1f s\n",
+              o.scan.c_str(), r.scan_points, r.atlas.metric.genus, r.space->n_control_points(),
+              r.space->n_domain_vertices(), r.rms_error, r.max_error, r.points_unplaced,
+              r.continuity.max_jacobian_jump, r.watertight ? "watertight" : "not watertight", r.timings.total);
+  if (!o.no_baseline)
+    std::printf("  piecewise-linear mesh with %d vertices (same degrees of freedom): rms %.3g, max %.3g (spline/linear "
+                "rms %.2f)\n",
+                r.baseline_vertices, r.baseline_rms_error, r.baseline_max_error,
+                r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0);
+  if (!o.output.empty()) {
+    FitExportOptions eo;
+    eo.checkerboard = o.checkerboard;
+    eo.colour_max = o.colour_max;
+    write_gltf(o.output, fit_gltf_scene(r, scan, eo));
+  }
+  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!r.ok) {
+    std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
+    return exit_code::solver_failed;
+  }
+  return exit_code::success;
+}
+
+}  // namespace
+
+Command add_fit_command(CLI::App& app) {
+  auto o = std::make_shared<FitCommandOptions>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit a manifold Powell-Sabin spline surface to a scan (one singular point; "
+                                            "none for tori and open surfaces) and export it as glTF");
+  sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl): one connected, oriented, manifold surface")->required();
+  sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf)");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_option("--domain-vertices", o->domain_vertices, "Vertices of the spline domain (the decimated scan)")
+      ->check(CLI::Range(4, 10000000));
+  sub->add_option("--fairing", o->fairing, "Weight of the thin-plate fairing (dimensionless)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--tessellation", o->tessellation, "Subdivisions per domain edge of the exported surface")
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--rounds", o->rounds, "Least-squares fits (parameter correction between them)")->check(CLI::Range(1, 100));
+  sub->add_option("--distance", o->distance, "Data term: point distance or the tangent (Wang-Pottmann-Liu) form")
+      ->check(CLI::IsMember({"point", "tangent"}));
+  sub->add_flag("--checker", o->checkerboard, "Texture the surface with a checkerboard in the chart coordinates");
+  sub->add_option("--colour-max", o->colour_max, "Deviation (relative to the diagonal) shown as red")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--no-baseline", o->no_baseline, "Skip the piecewise-linear comparison");
+  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->footer("Exit status: 0 fitted; 5 a solver did not converge (the report is still written); 3 file errors; 4 "
+              "unusable mesh or options; 2 bad command line.");
+  return {sub, [o] { return run_fit(*o); }};
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,82 @@
+#include "apps/fit_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "spline/triangle_bvh.h"
+
+namespace msp::cli {
+
+Eigen::Vector3d deviation_colour(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  const std::array<Eigen::Vector3d, 4> stops{Eigen::Vector3d(0.05, 0.15, 0.85), Eigen::Vector3d(0.10, 0.75, 0.25),
+                                             Eigen::Vector3d(0.95, 0.85, 0.05), Eigen::Vector3d(0.85, 0.08, 0.08)};
+  const double s = 3 * x;
+  const int k = std::min(2, static_cast<int>(s));
+  return (1 - (s - k)) * stops[static_cast<std::size_t>(k)] + (s - k) * stops[static_cast<std::size_t>(k + 1)];
+}
+
+GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, const FitExportOptions& options,
+                         double* uv_scale_out) {
+  const SplineTessellation& t = fit.surface;
+  // One checkerboard image (8 squares) per 8 mean domain edges of the central chart.
+  const IntrinsicTriangulation& tri = fit.space->triangulation();
+  double edge_sum = 0;
+  for (int e = 0; e < tri.n_edges(); ++e) edge_sum += tri.length(e);
+  const double uv_scale = 1.0 / (8.0 * edge_sum / std::max(1, tri.n_edges()));
+  if (uv_scale_out) *uv_scale_out = uv_scale;
+
+  const TriangleBvh scan_bvh(scan);
+  GltfScene scene;
+  scene.name = "spline";
+  std::map<std::tuple<int, double, double>, int> vertex_of;
+  std::vector<double> deviation(t.mesh.n_vertices(), -1.0);
+  for (std::size_t k = 0; k < t.mesh.triangles.size(); ++k) {
+    Triangle out{};
+    for (int c = 0; c < 3; ++c) {
+      const int v = t.mesh.triangles[k][static_cast<std::size_t>(c)];
+      const Eigen::Vector2d uv = t.corner_uv[k][static_cast<std::size_t>(c)] * uv_scale;
+      const auto key = std::make_tuple(v, uv.x(), uv.y());
+      auto it = vertex_of.find(key);
+      if (it == vertex_of.end()) {
+        it = vertex_of.emplace(key, static_cast<int>(scene.positions.size())).first;
+        scene.positions.push_back(t.mesh.points[static_cast<std::size_t>(v)]);
+        // A vertex without a normal (a degenerate spot) takes its first triangle's.
+        Vec3 n = t.normals[static_cast<std::size_t>(v)];
+        if (!(n.norm() > 0)) {
+          const Triangle& tr = t.mesh.triangles[k];
+          n = (t.mesh.points[tr[1]] - t.mesh.points[tr[0]]).cross(t.mesh.points[tr[2]] - t.mesh.points[tr[0]]);
+          if (!(n.norm() > 0)) n = Vec3::UnitZ();
+        }
+        scene.normals.push_back(n);
+        scene.texcoord0.push_back(uv);
+        double& d = deviation[static_cast<std::size_t>(v)];
+        if (d < 0) d = scan_bvh.closest_point(t.mesh.points[static_cast<std::size_t>(v)]).distance / fit.diagonal;
+        scene.colours.push_back(deviation_colour(d / options.colour_max));
+      }
+      out[static_cast<std::size_t>(c)] = it->second;
+    }
+    scene.triangles.push_back(out);
+  }
+  if (options.checkerboard) scene.checkerboard = GltfCheckerboard{};
+  if (options.control_net) {
+    GltfLines net;
+    net.name = "control net";
+    net.colour = Eigen::Vector3d(0.1, 0.1, 0.1);
+    const PowellSabinSpace& s = *fit.space;
+    for (int i = 0; i < s.n_domain_vertices(); ++i) {
+      const int v = s.domain_vertex(i);
+      const int base = static_cast<int>(net.positions.size());
+      for (int j = 0; j < 3; ++j) net.positions.push_back(fit.fit.control[static_cast<std::size_t>(s.control_index(v, j))]);
+      net.segments.push_back({base, base + 1});
+      net.segments.push_back({base + 1, base + 2});
+      net.segments.push_back({base + 2, base});
+    }
+    scene.lines.push_back(std::move(net));
+  }
+  return scene;
+}
+
+}  // namespace msp::cli

@@ -1,0 +1,263 @@
+#include "spline/scan_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "atlas/singular_vertex_selection.h"
+#include "io/errors.h"
+#include "io/progress.h"
+#include "io/stopwatch.h"
+#include "io/topology.h"
+#include "spline/scan_parameterization.h"
+#include "spline/triangle_bvh.h"
+
+namespace msp {
+namespace {
+
+//! Area-weighted vertex normals of a mesh (unit; zero for a vertex on no proper face).
+std::vector<Vec3> vertex_normals(const TriangleMesh& m) {
+  std::vector<Vec3> n(m.n_vertices(), Vec3::Zero());
+  for (const Triangle& t : m.triangles) {
+    const Vec3 a = (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
+    for (int v : t) n[v] += a;
+  }
+  for (Vec3& v : n)
+    if (v.norm() > 0) v.normalize();
+  return n;
+}
+
+//! The surface the scan is projected onto: the triangulation's faces on the metric mesh's points
+//! (the domain after the flow's intrinsic flips, straight in 3D), plus for genus 0 the removed
+//! star as triangles (apex, a, b) appended. Faces that are not spline domain are flagged.
+struct ProjectionSurface {
+  TriangleMesh mesh;
+  std::vector<char> excluded;
+};
+ProjectionSurface projection_surface(const PowellSabinSpace& space, const FlatAtlasResult& atlas, const HoleBoundary& hole) {
+  const IntrinsicTriangulation& tri = space.triangulation();
+  ProjectionSurface s;
+  s.mesh.points = atlas.metric.mesh.points;
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    s.mesh.triangles.push_back({tri.tail(hs[0]), tri.tail(hs[1]), tri.tail(hs[2])});
+    s.excluded.push_back(!space.in_domain(f));
+  }
+  if (hole.star_removed && !hole.empty()) {
+    const int apex = static_cast<int>(s.mesh.points.size());
+    s.mesh.points.push_back(hole.apex);
+    for (const HoleEdge& e : hole.edges) {
+      s.mesh.triangles.push_back({apex, e.vertex_a, e.vertex_b});
+      s.excluded.push_back(1);
+    }
+  }
+  return s;
+}
+
+//! The layout is a development of valid triangles (the 1e-9 verification of the atlas may still
+//! miss by rounding: that does not matter to a spline).
+bool usable_layout(const FlatAtlasResult& a) {
+  return a.metric.flow.triangulation.n_degenerate_faces() == 0 && a.layout.flipped_triangles == 0 &&
+         a.layout.max_relative_edge_error < 1e-6;
+}
+
+void phase(Progress* p, const char* name, std::size_t total = 0) {
+  if (p) {
+    p->finish();
+    p->start(name, total);
+  }
+}
+
+}  // namespace
+
+bool ScanFitOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (domain_vertices < 4) return fail("domain_vertices must be >= 4");
+  if (tessellation < 1 || tessellation > 64) return fail("tessellation must be in [1, 64]");
+  if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) return fail("max_normal_angle_deg must be in (0, 180]");
+  std::string w;
+  if (!fit.is_valid(&w)) return fail(w);
+  return true;
+}
+
+ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("fit_scan: " + why);
+  Progress* progress = options.progress;
+  ScanFitResult r;
+  r.diagonal = bounding_box_diagonal(scan);
+  r.scan_points = static_cast<int>(scan.n_vertices());
+
+  auto t = Clock::now();
+  phase(progress, "domain");
+  DomainOptions dopt;
+  dopt.target_vertices = options.domain_vertices;
+  r.domain = decimate_to_domain(scan, dopt);
+  r.timings.domain = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "metric and atlas");
+  FlatAtlasOptions aopt;
+  aopt.metric.flow.progress = progress;
+  r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
+  // A converged metric can still leave a boundary face that violates a triangle inequality (a
+  // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
+  // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
+  if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
+    const SingularVertexChoice choice =
+        choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
+    std::vector<SingularVertexCandidate> ranked = choice.candidates;
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+      return a.predicted_log_area_range < b.predicted_log_area_range;
+    });
+    for (const SingularVertexCandidate& c : ranked) {
+      if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
+      if (++r.singular_vertex_retries > 4) break;
+      aopt.metric.singular_vertex = c.vertex;
+      FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
+      if (retry.metric.converged && usable_layout(retry)) {
+        r.atlas = std::move(retry);
+        break;
+      }
+    }
+  }
+  r.timings.atlas = seconds_since(t);
+  if (r.atlas.metric.converged && !usable_layout(r.atlas))
+    throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
+                      "-vertex domain has no usable layout (" + r.atlas.layout.message + ")");
+  if (!r.atlas.metric.converged)
+    throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
+                      "-vertex domain did not converge: " + r.atlas.metric.message);
+
+  t = Clock::now();
+  phase(progress, "spline space");
+  const IntrinsicTriangulation& tri = r.atlas.metric.flow.triangulation;
+  r.space = std::make_unique<PowellSabinSpace>(tri, r.atlas.atlas);
+  r.hole = find_hole_boundary(r.atlas, r.domain.mesh);
+  r.timings.space = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "projection", scan.n_vertices());
+  const ProjectionSurface surface = projection_surface(*r.space, r.atlas, r.hole);
+  ScanProjectionOptions popt;
+  popt.max_normal_angle_deg = options.max_normal_angle_deg;
+  popt.excluded_face = surface.excluded;
+  const ScanParameterization param = project_scan_onto_domain(scan, surface.mesh, popt);
+  const std::vector<Vec3> normals = vertex_normals(scan);
+  std::vector<SplineSample> samples;
+  std::vector<int> hole_vertices;
+  for (std::size_t v = 0; v < scan.n_vertices(); ++v) {
+    const ScanPoint& p = param.points[v];
+    if (p.face < 0) continue;
+    if (surface.excluded[static_cast<std::size_t>(p.face)]) {
+      hole_vertices.push_back(static_cast<int>(v));
+      continue;
+    }
+    SplineSample s;
+    s.face = p.face;
+    s.barycentric = p.barycentric;
+    s.target = scan.points[v];
+    s.normal = normals[v];
+    samples.push_back(s);
+  }
+  r.points_unplaced = static_cast<int>(param.unplaced);
+  r.hole_points = static_cast<int>(hole_vertices.size());
+  r.timings.projection = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "fit");
+  SplineFitOptions fopt = options.fit;
+  if (progress && !fopt.on_round)
+    fopt.on_round = [progress](int round, double rms, double max) {
+      char line[160];
+      std::snprintf(line, sizeof line, "fit round %d: rms %.3g, max %.3g of the diagonal", round, rms, max);
+      progress->line(line);
+    };
+  const std::vector<Vec3> start_control = tangent_plane_controls(*r.space, r.atlas.metric.mesh.points);
+  r.fit = fit_spline(*r.space, start_control, std::move(samples), face_areas_3d(tri, r.atlas.metric.mesh.points),
+                     r.diagonal, fopt);
+  r.timings.fit = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "hole");
+  if (!r.hole.empty()) r.hole_fill = build_hole_fill(*r.space, r.fit.control, r.hole, options.hole);
+  r.timings.hole = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "tessellation");
+  SplineTessellationOptions topt;
+  topt.subdivisions = options.tessellation;
+  r.surface = tessellate_spline(*r.space, r.fit.control, r.hole.empty() ? nullptr : &r.hole_fill, topt);
+  // Watertight: a closed, consistently oriented manifold for a closed scan; for an open scan the
+  // same with exactly the scan's boundary loops (no crack anywhere else).
+  {
+    const Topology top = compute_topology(r.surface.mesh);
+    r.output_boundary_loops = static_cast<int>(top.components.empty() ? 0 : top.components.front().boundary_loops);
+    r.watertight = top.components.size() == 1 && top.manifold && top.orientable && r.surface.non_manifold_edges == 0 &&
+                   r.surface.misoriented_edges == 0 &&
+                   static_cast<std::size_t>(r.output_boundary_loops) == r.domain.boundary_loops;
+  }
+  r.timings.tessellation = seconds_since(t);
+
+  t = Clock::now();
+  phase(progress, "measure");
+  r.continuity = measure_continuity(*r.space, r.fit.control, r.atlas.cut.is_cut_edge);
+  double spline_sum2 = 0;
+  int spline_n = 0;
+  for (const SplineSample& s : r.fit.samples) {
+    if (s.face < 0) continue;
+    const double d = (r.space->evaluate(r.fit.control, s.face, s.barycentric).position - s.target).norm() / r.diagonal;
+    spline_sum2 += d * d;
+    r.spline_max_error = std::max(r.spline_max_error, d);
+    ++spline_n;
+  }
+  double hole_sum2 = 0;
+  if (!hole_vertices.empty()) {
+    TriangleMesh patches;
+    patches.points = r.surface.mesh.points;
+    for (std::size_t k = 0; k < r.surface.mesh.triangles.size(); ++k)
+      if (r.surface.triangle_patch[k] >= 0) patches.triangles.push_back(r.surface.mesh.triangles[k]);
+    const TriangleBvh bvh(patches);
+    for (int v : hole_vertices) {
+      const double d = bvh.closest_point(scan.points[static_cast<std::size_t>(v)]).distance / r.diagonal;
+      hole_sum2 += d * d;
+      r.hole_max_error = std::max(r.hole_max_error, d);
+    }
+  }
+  r.spline_rms_error = spline_n > 0 ? std::sqrt(spline_sum2 / spline_n) : 0;
+  r.hole_rms_error = r.hole_points > 0 ? std::sqrt(hole_sum2 / r.hole_points) : 0;
+  const int placed = spline_n + r.hole_points;
+  r.rms_error = placed > 0 ? std::sqrt((spline_sum2 + hole_sum2) / placed) : 0;
+  r.max_error = std::max(r.spline_max_error, r.hole_max_error);
+  r.timings.measure = seconds_since(t);
+
+  // The baseline needs fewer vertices than the scan has, else it is the scan itself (error 0).
+  if (options.baseline && static_cast<std::size_t>(r.space->n_control_points()) < scan.n_vertices()) {
+    t = Clock::now();
+    phase(progress, "baseline");
+    DomainOptions bopt;
+    bopt.target_vertices = std::max(r.space->n_control_points(), minimum_domain_vertices(r.domain.euler_characteristic, r.domain.boundary_loops));
+    const SplineDomain pl = decimate_to_domain(scan, bopt);
+    r.baseline_vertices = static_cast<int>(pl.mesh.n_vertices());
+    const TriangleBvh bvh(pl.mesh);
+    double sum2 = 0;
+    for (const Vec3& p : scan.points) {
+      const double d = bvh.closest_point(p).distance / r.diagonal;
+      sum2 += d * d;
+      r.baseline_max_error = std::max(r.baseline_max_error, d);
+    }
+    r.baseline_rms_error = std::sqrt(sum2 / std::max<std::size_t>(1, scan.n_vertices()));
+    r.timings.baseline = seconds_since(t);
+  }
+  if (progress) progress->finish();
+
+  r.ok = r.fit.converged && std::isfinite(r.rms_error) && std::isfinite(r.max_error);
+  if (!r.fit.converged) r.message = r.fit.message;
+  r.timings.total = seconds_since(start);
+  return r;
+}
+
+}  // namespace msp

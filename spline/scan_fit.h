@@ -1,0 +1,89 @@
+#pragma once
+//! The main job (issue 6): a scanned mesh in, a fitted manifold Powell–Sabin spline surface out.
+//! scan → domain (spline/spline_domain.h: quadric decimation keeping the topology) → flat
+//! metric and affine atlas of the domain (atlas/flat_atlas.h) → Powell–Sabin space
+//! (spline/powell_sabin.h) → every scan vertex projected onto the domain (spline/
+//! scan_parameterization.h) → Ceres fit with fairing and parameter correction
+//! (spline/spline_fit.h) → the singular hole closed (spline/hole_fill.h) → tessellation
+//! (spline/spline_tessellation.h) → measurements: distances to the scan, C¹ jumps across the
+//! domain edges (spline/spline_continuity.h), the seam of the hole, watertightness, and the
+//! piecewise-linear baseline with the same number of degrees of freedom.
+//! Gu, He, Jin, Luo, Qin, Yau, "Manifold splines with a single extraordinary point" (2008), §5.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "atlas/flat_atlas.h"
+#include "io/triangle_mesh.h"
+#include "spline/hole_fill.h"
+#include "spline/powell_sabin.h"
+#include "spline/spline_continuity.h"
+#include "spline/spline_domain.h"
+#include "spline/spline_fit.h"
+#include "spline/spline_tessellation.h"
+
+namespace msp {
+
+class Progress;
+
+struct ScanFitOptions {
+  int domain_vertices = 2000;  //!< target of the decimation
+  SplineFitOptions fit;
+  //! The singular hole's patches (spline/hole_fill.h). chart_linear measured best on fitted
+  //! splines at the default domain size (README, "The singular hole"): 0 flipped seam samples on
+  //! eight, skull_low and spot, where tangent_projection flips on spot and skull_low.
+  HoleFillOptions hole{HoleDirection::chart_linear, 16};
+  int tessellation = 8;        //!< subdivisions per domain edge of the output surface
+  //! Compare with the piecewise-linear mesh of equal degrees of freedom (decimate the scan to
+  //! control_points vertices; costs one more decimation).
+  bool baseline = true;
+  double max_normal_angle_deg = 75.0;  //!< of the projection (spline/scan_parameterization.h)
+  Progress* progress = nullptr;
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+struct ScanFitTimings {  //!< seconds
+  double domain = 0, atlas = 0, space = 0, projection = 0, fit = 0, hole = 0, tessellation = 0, measure = 0,
+         baseline = 0, total = 0;
+};
+
+struct ScanFitResult {
+  std::string scheme = "powell-sabin";
+  double diagonal = 0;             //!< of the scan's bounding box: the unit of every relative error
+  SplineDomain domain;
+  FlatAtlasResult atlas;           //!< of domain.mesh
+  std::unique_ptr<PowellSabinSpace> space;
+  SplineFitResult fit;
+  HoleBoundary hole;
+  HoleFill hole_fill;
+  SplineTessellation surface;      //!< the exported surface (spline + hole patches)
+  ContinuityReport continuity;
+
+  int singular_vertex_retries = 0;  //!< other singular vertices tried (a degenerate boundary face)
+  int scan_points = 0;
+  int points_unplaced = 0;         //!< scan vertices the projection could not place
+  int hole_points = 0;             //!< placed in the singular star (fitted by the hole patch, measured)
+  //! |scan vertex − surface| / diagonal over the placed scan vertices: spline points by their
+  //! (corrected) parameter, hole points by the closest point on the tessellated hole patches.
+  double rms_error = 0, max_error = 0;
+  double spline_rms_error = 0, spline_max_error = 0;  //!< spline points only
+  double hole_rms_error = 0, hole_max_error = 0;      //!< hole points only
+  //! Piecewise-linear baseline with (about) the same degrees of freedom: the scan decimated to
+  //! n_control_points vertices (3 coordinates each), distances from the scan vertices to it.
+  //! 0 (not computed) when the scan has no more vertices than the spline has control points.
+  int baseline_vertices = 0;
+  double baseline_rms_error = 0, baseline_max_error = 0;
+  //! The tessellated surface is one closed, oriented manifold (closed scans), or has exactly the
+  //! scan's boundary loops (open scans).
+  bool watertight = false;
+  int output_boundary_loops = 0;
+  bool ok = false;                 //!< metric converged, fit converged, every check measured
+  std::string message;
+  ScanFitTimings timings;
+};
+
+//! \throw InvalidInput for a scan the domain or the metric cannot accept (names the defect);
+//!        SolverError if the flow or a Ceres solve fails.
+ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options = {});
+
+}  // namespace msp

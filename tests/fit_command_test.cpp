@@ -1,0 +1,90 @@
+// Tests of `msp fit`: the report keys of the issue with values that check themselves (C¹ to
+// 1e-9, the hole's seam, watertightness, errors relative to the diagonal), the glTF (read back by
+// the Khronos glTF-Validator), and bad input: a clear error, a non-zero exit code, no output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "tests/test_support.h"
+
+namespace msp {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json fit(const test::ScratchDir& dir, const std::string& mesh, const std::string& extra, fs::path* glb_out = nullptr) {
+  const fs::path json = dir / (mesh + ".json"), glb = dir / (mesh + ".glb");
+  const test::CommandResult r = test::run_msp("fit '" + test::data_path(mesh) + "' -q --json '" + json.string() +
+                                              "' -o '" + glb.string() + "' " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  if (glb_out) *glb_out = glb;
+  return test::load_json(json);
+}
+
+void expect_issue_keys(const nlohmann::json& j) {
+  for (const char* key : {"scheme", "domain_vertices", "control_points", "rms_error", "max_error", "points_unplaced",
+                          "c1_max_jump", "hole_gap", "hole_normal_jump_deg", "watertight", "timings_s", "rounds",
+                          "baseline", "degrees_of_freedom"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["scheme"], "powell-sabin");
+  EXPECT_EQ(j["control_points"].get<int>(), 3 * j["domain_vertices"].get<int>());
+  EXPECT_LT(j["c1_max_jump"].get<double>(), 1e-9);
+  EXPECT_GT(j["c1_cut_edges_measured"].get<int>(), 0);
+  EXPECT_GE(j["rounds"].size(), 1u);
+}
+
+TEST(FitCommand, TorusHasNoHoleAndIsWatertight) {
+  test::ScratchDir dir;
+  fs::path glb;
+  const nlohmann::json j = fit(dir, "torus.obj", "--domain-vertices 300", &glb);
+  expect_issue_keys(j);
+  EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
+  EXPECT_FALSE(j["hole"].get<bool>());
+  EXPECT_TRUE(j["hole_gap"].is_null());
+  EXPECT_TRUE(j["watertight"].get<bool>());
+  EXPECT_EQ(j["points_unplaced"].get<int>(), 0);
+  EXPECT_LT(j["rms_error"].get<double>(), 1e-3);
+  EXPECT_LT(j["max_error"].get<double>(), 1e-2);
+  test::expect_valid_gltf({glb});
+}
+
+TEST(FitCommand, GenusTwoClosesTheSingularHole) {
+  test::ScratchDir dir;
+  fs::path glb;
+  const nlohmann::json j = fit(dir, "eight.off", "--checker", &glb);
+  expect_issue_keys(j);
+  EXPECT_TRUE(j["hole"].get<bool>());
+  EXPECT_GE(j["hole_patches"].get<int>(), 8);  // v*'s star is refined to valence ≥ 4g
+  EXPECT_LT(j["hole_gap"].get<double>(), 1e-12);
+  EXPECT_LT(j["hole_normal_jump_deg"].get<double>(), 1e-6);
+  EXPECT_TRUE(j["watertight"].get<bool>());
+  EXPECT_FALSE(j["singular_vertex"].is_null());
+  test::expect_valid_gltf({glb});
+}
+
+TEST(FitCommand, BadInputLeavesNoOutput) {
+  test::ScratchDir dir;
+  const fs::path glb = dir / "out.glb", json = dir / "out.json";
+  auto run = [&](const std::string& args) {
+    return test::run_msp("fit " + args + " -q -o '" + glb.string() + "' --json '" + json.string() + "'");
+  };
+  test::CommandResult r = run("'" + (dir / "missing.obj").string() + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("missing.obj"), std::string::npos) << r.output;
+  // Two disjoint tetrahedra: not one connected surface.
+  test::write_text(dir / "two.off", "OFF\n8 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n5 0 0\n6 0 0\n5 1 0\n5 0 1\n"
+                                    "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n");
+  r = run("'" + (dir / "two.off").string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  r = test::run_msp("fit '" + test::data_path("torus.obj") + "' -q -o '" + (dir / "out.png").string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("out.png"), std::string::npos) << r.output;
+  r = run("'" + test::data_path("torus.obj") + "' --domain-vertices 2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(glb));
+  EXPECT_FALSE(fs::exists(json));
+}
+
+}  // namespace
+}  // namespace msp

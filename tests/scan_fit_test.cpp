@@ -1,0 +1,73 @@
+// The whole fitting pipeline (spline/scan_fit.h) on the bundled scans and, when present, the
+// shared corpus: issue 6's accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
+// diagonal at the default domain size), C¹ across every domain edge, a G¹ seam around the
+// singular hole, a watertight output, and the comparison with the piecewise-linear mesh of the
+// same number of degrees of freedom.
+#include "spline/scan_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/read_mesh.h"
+#include "io/repair.h"
+#include "test_support.h"
+
+namespace msp {
+namespace {
+
+ScanFitResult fit_path(const std::string& path, bool repair = false) {
+  TriangleMesh scan = read_mesh(path).mesh;
+  if (repair) scan = repair_mesh(scan).mesh;
+  ScanFitResult r = fit_scan(scan, ScanFitOptions{});
+  std::printf("%s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
+              "seam %.1e deg, baseline %d vertices rms %.2e, %.1f s\n",
+              std::filesystem::path(path).filename().c_str(), r.scan_points, r.atlas.metric.genus,
+              r.space->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
+              r.continuity.max_jacobian_jump, r.hole_fill.hole_normal_jump_deg, r.baseline_vertices,
+              r.baseline_rms_error, r.timings.total);
+  return r;
+}
+
+void expect_targets(const ScanFitResult& r) {
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_LE(r.rms_error, 1e-3);
+  EXPECT_LE(r.max_error, 1e-2);
+  EXPECT_EQ(r.points_unplaced, 0);
+  EXPECT_LT(r.continuity.max_jacobian_jump, 1e-9);
+  EXPECT_GT(r.continuity.cut_edges, 0);
+  EXPECT_TRUE(r.watertight);
+  if (!r.hole.empty()) {
+    EXPECT_LT(r.hole_fill.hole_gap, 1e-12);
+    EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 1e-6);
+    EXPECT_EQ(r.hole_fill.flipped, 0);
+  }
+}
+
+TEST(ScanFit, Genus0Spot) { expect_targets(fit_path(test::data_path("spot.obj"))); }
+TEST(ScanFit, Genus1Torus) { expect_targets(fit_path(test::data_path("torus.obj"))); }
+TEST(ScanFit, Genus2Eight) { expect_targets(fit_path(test::data_path("eight.off"))); }
+TEST(ScanFit, Genus2Skull) { expect_targets(fit_path(test::data_path("skull_low_resolution.obj"))); }
+TEST(ScanFit, OpenScanDemosthenes) {
+  const ScanFitResult r = fit_path(test::data_path("demosthenes-low-res.obj"));
+  expect_targets(r);
+  EXPECT_EQ(r.output_boundary_loops, 1);
+}
+TEST(ScanFit, Genus3WhenTheSharedCorpusIsPresent) {
+  const std::string path = (test::shared_mesh_dir() / "3holes.off").string();
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  expect_targets(fit_path(path));
+}
+
+// At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
+// the piecewise-linear mesh on a smooth scan: kitten, 10k vertices, spline/linear rms 0.60 measured.
+TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
+  const ScanFitResult r = fit_path(test::data_path("kitten.nf20k.off"));
+  expect_targets(r);
+  ASSERT_GT(r.baseline_vertices, 0);
+  EXPECT_EQ(r.baseline_vertices, r.space->n_control_points());
+  EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
+}
+
+}  // namespace
+}  // namespace msp
