@@ -23,7 +23,7 @@ struct FitCommandOptions {
   std::string scan, json, output, distance = "point";
   int domain_vertices = 2000, tessellation = 8, rounds = 3;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
-  bool checkerboard = false, no_baseline = false, repair = false, quiet = false;
+  bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
 };
 
 nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, double read_seconds) {
@@ -129,6 +129,7 @@ int run_fit(const FitCommandOptions& o) {
     FitExportOptions eo;
     eo.checkerboard = o.checkerboard;
     eo.colour_max = o.colour_max;
+    eo.control_net = !o.no_control_net;
     write_gltf(o.output, fit_gltf_scene(r, scan, eo));
   }
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
@@ -159,6 +160,7 @@ Command add_fit_command(CLI::App& app) {
   sub->add_flag("--checker", o->checkerboard, "Texture the surface with a checkerboard in the chart coordinates");
   sub->add_option("--colour-max", o->colour_max, "Deviation (relative to the diagonal) shown as red")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--no-control-net", o->no_control_net, "Leave the control net (a LINES mesh) out of the glTF");
   sub->add_flag("--no-baseline", o->no_baseline, "Skip the piecewise-linear comparison");
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");

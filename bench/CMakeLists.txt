@@ -20,3 +20,8 @@ target_include_directories(msp_bench_hyperbolic PRIVATE ${PROJECT_SOURCE_DIR}/te
 target_compile_definitions(msp_bench_hyperbolic PRIVATE
   MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
 target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io msp_options)
+
+# msp_bench_fit: the whole scan fit (msp fit) per phase against the decimation of the same scan.
+add_executable(msp_bench_fit fit_bench.cpp)
+target_compile_definitions(msp_bench_fit PRIVATE MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+target_link_libraries(msp_bench_fit PRIVATE msp_spline msp_atlas msp_io msp_options)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Install what msp needs on Debian 12, and only what is missing (idempotent).
-# Usage: scripts/install-deps.sh        (as root, or with sudo available)
+# Usage: scripts/install-deps.sh [--render]   (as root, or with sudo available)
+#   --render  also f3d, xvfb and xauth: headless PNG renderings of msp's glTF files (the
+#             README's first command and scripts/make-pictures.sh; not needed to build or test)
 set -euo pipefail
 
 packages=(
@@ -12,6 +14,9 @@ packages=(
   # takes over the alternative and makes the flow's factorisations ~1.6x faster (bench/).
   libopenblas0-pthread
 )
+if [ "${1:-}" = "--render" ]; then
+  packages+=(f3d xvfb xauth librsvg2-bin)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

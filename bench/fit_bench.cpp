@@ -1,0 +1,129 @@
+// msp_bench_fit: times the whole scan fit (spline/scan_fit.h, what `msp fit` runs) phase by
+// phase on dense scans: a generated noisy torus of revolution (200k vertices by default — the
+// size issue 7 names for its 60 s target) and, when present, the shared corpus's kitten
+// (40k vertices) and skull (50k). The reference measured in the same run is the decimation
+// (OpenMesh's quadric decimater, a standard library operation on the same scan): every phase is
+// also given as a multiple of it. The accuracy columns are there so that a fast but wrong run
+// cannot look good. Prints a markdown table. Not a test: run it by hand.
+//
+//   msp_bench_fit [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N]
+//
+// Every case runs in its own child process (fork), so "peak RSS" is that case's alone.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_support.h"
+#include "io/read_mesh.h"
+#include "spline/scan_fit.h"
+
+namespace {
+
+using msp::bench::median;
+
+struct Case {
+  std::string name;
+  std::function<msp::TriangleMesh()> build;  // not timed
+};
+
+//! Torus of revolution (R = 3, r = 1) sampled n × m, every point moved along the normal by
+//! uniform noise of ±noise·r (a scanner's), quads split along alternating diagonals.
+msp::TriangleMesh noisy_torus(int n, int m, double noise) {
+  msp::TriangleMesh t;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-noise, noise);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * std::numbers::pi * i / n, b = 2 * std::numbers::pi * j / m;
+      const double rr = 1.0 + u(rng);
+      t.points.emplace_back((3 + rr * std::cos(b)) * std::cos(a), (3 + rr * std::cos(b)) * std::sin(a), rr * std::sin(b));
+    }
+  auto id = [&](int i, int j) { return ((i % n + n) % n) * m + (j % m + m) % m; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2) {
+        t.triangles.push_back({a, b, c});
+        t.triangles.push_back({a, c, d});
+      } else {
+        t.triangles.push_back({a, b, d});
+        t.triangles.push_back({b, c, d});
+      }
+    }
+  return t;
+}
+
+int run_case(const Case& c, int repeat, int domain_vertices) {
+  const msp::TriangleMesh scan = c.build();
+  std::vector<double> domain, atlas, space, projection, fit, hole, tess, measure, total, ratio;
+  msp::ScanFitResult last;
+  for (int r = 0; r < repeat; ++r) {
+    msp::ScanFitOptions o;
+    o.domain_vertices = domain_vertices;
+    o.baseline = false;
+    msp::ScanFitResult R = msp::fit_scan(scan, o);
+    const msp::ScanFitTimings& t = R.timings;
+    domain.push_back(t.domain);
+    atlas.push_back(t.atlas);
+    space.push_back(t.space);
+    projection.push_back(t.projection);
+    fit.push_back(t.fit);
+    hole.push_back(t.hole);
+    tess.push_back(t.tessellation);
+    measure.push_back(t.measure);
+    total.push_back(t.total);
+    ratio.push_back(t.total / t.domain);
+    last = std::move(R);
+  }
+  std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | **%.2f** | %.1f | %.1e | %.1e | "
+              "%.0e | %.0f |\n",
+              c.name.c_str(), scan.n_vertices(), last.space->n_control_points(), median(domain), median(atlas),
+              median(space), median(projection), median(fit), median(hole), median(tess), median(measure),
+              median(total), median(ratio), last.rms_error, last.max_error, last.continuity.max_jacobian_jump,
+              msp::bench::peak_rss_mib());
+  std::fflush(stdout);
+  return last.ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 3, domain_vertices = 2000;
+  std::string filter, dir = MSP_BENCH_MESH_DIR;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--case" && i + 1 < argc) {
+      filter = argv[++i];
+    } else if (a == "--mesh-dir" && i + 1 < argc) {
+      dir = argv[++i];
+    } else if (a == "--domain-vertices" && i + 1 < argc) {
+      domain_vertices = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N]\n", argv[0]);
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
+  }
+  std::vector<Case> cases;
+  cases.push_back({"noisy torus 500x400", [] { return noisy_torus(500, 400, 1e-3); }});
+  for (const char* name : {"kitten.nv40k.off", "skull.obj"}) {
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    if (std::filesystem::exists(path)) cases.push_back({name, [path] { return msp::read_mesh(path).mesh; }});
+  }
+  std::printf("fit_scan with default options but no baseline, domain %d vertices; times in s, median of %d; ×decim = "
+              "total / decimation in the same run (median); rms / max relative to the bounding-box diagonal; C1 = max "
+              "relative Jacobian jump across domain edges; RSS = peak of the case's process.\n\n",
+              domain_vertices, repeat);
+  std::printf("| case | scan vertices | control points | decimate | flow+atlas | space | project | fit | hole | "
+              "tessellate | measure | total | ×decim | rms | max | C1 | peak RSS MiB |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, domain_vertices); });
+}
