@@ -13,6 +13,7 @@ set(MSP_SPLINE_SOURCES
   parameter_correction.cpp
   spline_fit.cpp
   scan_fit.cpp
+  spline_evaluation.cpp
   )
 # While issue 6 is being built, sources land one by one.
 set(_msp_spline_present "")
