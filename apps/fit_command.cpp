@@ -80,7 +80,9 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
                            {"fit_s", f.fit_seconds},
                            {"correction_s", f.correction_seconds},
                            {"solver", f.solver_report}});
-  if (!o.no_baseline)
+  if (!o.no_baseline && r.baseline_vertices == 0)
+    j["baseline"] = {{"scheme", "piecewise-linear"}, {"skipped", "the scan has no more vertices than the spline has control points"}};
+  if (!o.no_baseline && r.baseline_vertices > 0)
     j["baseline"] = {{"scheme", "piecewise-linear"},
                      {"vertices", r.baseline_vertices},
                      {"degrees_of_freedom", 3 * r.baseline_vertices},
@@ -120,7 +122,9 @@ int run_fit(const FitCommandOptions& o) {
               o.scan.c_str(), r.scan_points, r.atlas.metric.genus, r.space->n_control_points(),
               r.space->n_domain_vertices(), r.rms_error, r.max_error, r.points_unplaced,
               r.continuity.max_jacobian_jump, r.watertight ? "watertight" : "not watertight", r.timings.total);
-  if (!o.no_baseline)
+  if (!o.no_baseline && r.baseline_vertices == 0)
+    std::printf("  no piecewise-linear baseline: the scan has no more vertices than the spline has control points\n");
+  if (!o.no_baseline && r.baseline_vertices > 0)
     std::printf("  piecewise-linear mesh with %d vertices (same degrees of freedom): rms %.3g, max %.3g (spline/linear "
                 "rms %.2f)\n",
                 r.baseline_vertices, r.baseline_rms_error, r.baseline_max_error,

@@ -29,4 +29,12 @@ render "$tmp/kitten.glb" "$out/atlas-kitten-torus.png"
 rsvg-convert -w 700 "$tmp/kitten.svg" -o "$out/domain-kitten-torus.png"
 $msp hyperbolic data/eight.off -q --scheme circle-packing --picture "$tmp/eight-tiling.svg" --tiles 2
 rsvg-convert -w 600 "$tmp/eight-tiling.svg" -o "$out/eight-poincare-tiling.png"
+# Fitted Powell–Sabin surfaces (msp fit): deviation from the scan in colour (blue 0 → red at
+# --colour-max of the diagonal), and the checkerboard of the chart coordinates.
+$msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-fit.glb" --no-control-net --colour-max 0.002
+render "$tmp/skull-fit.glb" "$out/fit-skull-genus2.png"
+$msp fit data/kitten.nf20k.off -q -o "$tmp/kitten-fit.glb" --no-control-net --checker --colour-max 0.002
+render "$tmp/kitten-fit.glb" "$out/fit-kitten-torus.png"
+$msp fit data/eight.off -q -o "$tmp/eight-fit.glb" --domain-vertices 300 --colour-max 0.01
+render "$tmp/eight-fit.glb" "$out/fit-eight-control-net.png"
 echo "pictures written to $out"

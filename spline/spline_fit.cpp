@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -197,31 +199,48 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     std::vector<FaceBlocks> fbs(static_cast<std::size_t>(space.n_faces()));
     for (int f = 0; f < space.n_faces(); ++f)
       if (space.in_domain(f)) fbs[static_cast<std::size_t>(f)] = face_blocks(space, f);
-    for (const SplineSample& s : samples) {
-      if (s.face < 0) continue;
-      const FaceBlocks& fb = fbs[static_cast<std::size_t>(s.face)];
-      const SplineBasisValues bv = space.basis(s.face, s.barycentric);
-      std::array<double, 9> w = bv.weight;
-      for (double& x : w) x *= data_scale;
+    // The data rows of each face, compressed to one upper-triangular block by a Householder QR:
+    // ‖A x − b‖² = ‖R x − Qᵀb‖² + (‖b‖² − ‖Qᵀb‖²), exact, so a dense scan costs Ceres one
+    // residual block per face instead of one per point. The constant enters the reported cost.
+    std::vector<std::vector<int>> by_face(static_cast<std::size_t>(space.n_faces()));
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      if (samples[k].face >= 0) by_face[static_cast<std::size_t>(samples[k].face)].push_back(static_cast<int>(k));
+    double dropped_cost = 0;  // ½ Σ (‖b‖² − ‖Qᵀb‖²)
+    for (int f = 0; f < space.n_faces(); ++f) {
+      const std::vector<int>& ks = by_face[static_cast<std::size_t>(f)];
+      if (ks.empty()) continue;
+      const FaceBlocks& fb = fbs[static_cast<std::size_t>(f)];
       const int cols = 9 * static_cast<int>(fb.slots.size());
-      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, cols);
-      Eigen::VectorXd rhs(3);
-      const bool tangent = options.distance == FitDistance::tangent && s.normal.norm() > 0;
-      std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
-      std::array<double, 3> scale{1, 1, 1};
-      if (tangent) {  // (Δ·n)² + α|Δ_tan|²: rows n, √α t1, √α t2
-        const Vec3 nn = s.normal.normalized();
-        const Vec3 t1 = nn.unitOrthogonal(), t2 = nn.cross(t1);
-        dirs = {nn, t1, t2};
-        scale = {1, std::sqrt(options.tangent_weight), std::sqrt(options.tangent_weight)};
+      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(ks.size()), cols);
+      Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(ks.size()));
+      for (std::size_t q = 0; q < ks.size(); ++q) {
+        const SplineSample& sm = samples[static_cast<std::size_t>(ks[q])];
+        const SplineBasisValues bv = space.basis(f, sm.barycentric);
+        std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+        std::array<double, 3> scale{1, 1, 1};
+        if (options.distance == FitDistance::tangent && sm.normal.norm() > 0) {  // rows n, √α t1, √α t2
+          const Vec3 nn = sm.normal.normalized();
+          const Vec3 t1 = nn.unitOrthogonal(), t2 = nn.cross(t1);
+          dirs = {nn, t1, t2};
+          scale = {1, std::sqrt(options.tangent_weight), std::sqrt(options.tangent_weight)};
+        }
+        for (int r = 0; r < 3; ++r) {
+          std::array<double, 9> wr = bv.weight;
+          for (double& x : wr) x *= scale[r] * data_scale;
+          const int row = 3 * static_cast<int>(q) + r;
+          add_combination(a, row, fb, wr.data(), dirs[r]);
+          rhs[row] = scale[r] * data_scale * dirs[r].dot(sm.target);
+        }
       }
-      for (int r = 0; r < 3; ++r) {
-        std::array<double, 9> wr = w;
-        for (double& x : wr) x *= scale[r];
-        add_combination(a, r, fb, wr.data(), dirs[r]);
-        rhs[r] = scale[r] * data_scale * dirs[r].dot(s.target);
+      if (a.rows() > cols) {
+        const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+        const Eigen::VectorXd qtb = qr.householderQ().transpose() * rhs;
+        const Eigen::MatrixXd r = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
+        dropped_cost += 0.5 * (rhs.squaredNorm() - qtb.head(cols).squaredNorm());
+        add(fb, r, qtb.head(cols));
+      } else {
+        add(fb, std::move(a), std::move(rhs));
       }
-      add(fb, std::move(a), std::move(rhs));
     }
     if (options.fairing > 0)
       for (int f = 0; f < space.n_faces(); ++f) {
@@ -271,7 +290,7 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     }
     fr.rms_error = std::sqrt(sum2 / n);
     fr.data_energy = sum2 / n;
-    fr.fairing_energy = 2 * summary.final_cost - fr.data_energy;  // Ceres's cost is ½‖r‖²
+    fr.fairing_energy = 2 * (summary.final_cost + dropped_cost) - fr.data_energy;  // Ceres's cost is ½‖r‖²
     if (round + 1 < options.rounds) {
       fr.correction = correct_parameters(space, result.control, samples, options.correction);
       fr.correction_seconds = fr.correction.seconds;

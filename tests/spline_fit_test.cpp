@@ -115,7 +115,7 @@ TEST(SplineFit, TorusOfRevolutionWithParameterCorrection) {
     std::printf("round %zu: rms %.3e max %.3e fairing %.3e moved %d\n", k, r.rounds[k].rms_error, r.rounds[k].max_error,
                 r.rounds[k].fairing_energy, r.rounds[k].correction.moved);
   // Parameter correction lowers the error (the samples' parameters start off their foot points):
-  // measured rms 4.3e-4 → 2.8e-5 of the diagonal, max 1.3e-3 → 7.4e-5 (32×16 domain, λ = 1e-8).
+  // measured rms 4.0e-4 → 2.3e-5 of the diagonal, max 1.3e-3 → 9.8e-5 (32×16 domain, λ = 1e-11).
   EXPECT_LT(r.rounds.back().rms_error, 0.2 * r.rounds.front().rms_error);
   EXPECT_LT(r.rms_error, 5e-5);
   EXPECT_LT(r.max_error, 2e-4);
@@ -145,7 +145,7 @@ TEST(SplineFit, TangentDistanceFits) {
   const SplineFitResult r = fit_spline(*s.space, s.start, torus_samples(s, 2.0, 0.7, 8), s.area, 6.0, o);
   EXPECT_TRUE(r.converged);
   std::printf("tangent distance: rms %.3e max %.3e\n", r.rms_error, r.max_error);
-  EXPECT_LT(r.rms_error, 2e-4);  // measured 9.4e-5 (24×12 domain, 3 rounds)
+  EXPECT_LT(r.rms_error, 2e-4);  // measured 6.5e-5 (24×12 domain, 3 rounds)
 }
 
 TEST(SplineFit, RejectsBadInput) {
