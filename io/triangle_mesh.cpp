@@ -4,11 +4,13 @@
 
 namespace msp {
 
-double bounding_box_diagonal(const TriangleMesh& mesh) {
+double bounding_box_diagonal(const TriangleMesh& mesh) { return bounding_box_diagonal(mesh.points); }
+
+double bounding_box_diagonal(const std::vector<Vec3>& points) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
   bool any = false;
-  for (const Vec3& p : mesh.points) {
+  for (const Vec3& p : points) {
     if (!p.allFinite()) continue;
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);

@@ -28,5 +28,7 @@ struct TriangleMesh {
 
 //! Length of the diagonal of the axis-aligned bounding box of the finite points (0 if none).
 double bounding_box_diagonal(const TriangleMesh& mesh);
+//! The same for a point set.
+double bounding_box_diagonal(const std::vector<Vec3>& points);
 
 }  // namespace msp

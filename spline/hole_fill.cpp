@@ -39,13 +39,6 @@ Eigen::Vector3d edge_barycentric(int corner, double t) {
   return b;
 }
 
-double bounding_diagonal(const std::vector<Vec3>& points) {
-  if (points.empty()) return 0;
-  Vec3 lo = points.front(), hi = points.front();
-  for (const Vec3& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 }  // namespace
 
 bool HoleFillOptions::is_valid(std::string* why) const {
@@ -288,7 +281,7 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
   fill.apex = hole.apex;
   fill.direction = options.direction;
   if (hole.empty()) return fill;
-  const double diag = std::max(bounding_diagonal(control), std::numeric_limits<double>::min());
+  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
   const AffineAtlas& atlas = space.atlas();
   const int n = static_cast<int>(hole.edges.size());
   for (int i = 0; i < n; ++i) {

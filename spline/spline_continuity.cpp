@@ -10,9 +10,7 @@ ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::ve
                                     const std::vector<char>& is_cut_edge, const ContinuityOptions& options) {
   const IntrinsicTriangulation& tri = space.triangulation();
   ContinuityReport r;
-  Eigen::AlignedBox3d box;
-  for (const Vec3& c : control) box.extend(c);
-  const double diag = control.empty() ? 1.0 : std::max(box.diagonal().norm(), 1e-300);
+  const double diag = control.empty() ? 1.0 : std::max(bounding_box_diagonal(control), 1e-300);
   for (int e = 0; e < tri.n_edges(); ++e) {
     const int h = tri.edge_halfedge(e), t = tri.twin(h);
     if (t < 0) continue;

@@ -56,13 +56,6 @@ void check_edges(SplineTessellation& out) {
   out.watertight = out.boundary_edges == 0 && out.non_manifold_edges == 0;
 }
 
-double bounding_diagonal(const std::vector<Vec3>& points) {
-  if (points.empty()) return 0;
-  Vec3 lo = points.front(), hi = points.front();
-  for (const Vec3& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 }  // namespace
 
 bool SplineTessellationOptions::is_valid(std::string* why) const {
@@ -82,7 +75,7 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
   const IntrinsicTriangulation& tri = space.triangulation();
   const AffineAtlas& atlas = space.atlas();
   const int K = options.subdivisions;
-  const double diag = std::max(bounding_diagonal(control), std::numeric_limits<double>::min());
+  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
   SplineTessellation out;
   out.subdivisions = K;
 

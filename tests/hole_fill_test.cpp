@@ -16,6 +16,7 @@
 #include "atlas/flat_atlas.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
+#include "spline/spline_fit.h"  // tangent_plane_controls
 #include "test_support.h"
 
 namespace msp {
@@ -29,39 +30,6 @@ struct Setup {
   std::unique_ptr<PowellSabinSpace> space;
   std::vector<Vec3> control;
 };
-
-//! Control points on tangent planes of the domain mesh: c_{v,j} = p_v + J_v (Q_{v,j} − q_v), J_v
-//! the least-squares linear map from v's neighbours' home-chart offsets to their 3D offsets. The
-//! spline is then a smooth surface close to the mesh (no fitting involved).
-std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& s, const std::vector<Vec3>& points) {
-  const IntrinsicTriangulation& tri = s.triangulation();
-  std::vector<Eigen::Matrix<double, 3, 2>> pq(static_cast<std::size_t>(tri.n_vertices()),
-                                              Eigen::Matrix<double, 3, 2>::Zero());
-  std::vector<Eigen::Matrix2d> qq(static_cast<std::size_t>(tri.n_vertices()), Eigen::Matrix2d::Zero());
-  std::vector<Vec2> at(static_cast<std::size_t>(tri.n_vertices()), Vec2::Zero());
-  for (int h = 0; h < tri.n_halfedges(); ++h) {
-    const int f = tri.face(h), v = tri.tail(h);
-    if (!s.in_domain(f)) continue;
-    const auto hs = tri.face_halfedges(f);
-    const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-    const auto uv = s.corner_uv(f, s.home_chart(v));
-    at[v] = uv[c];
-    for (int k : {1, 2}) {
-      const int w = tri.tail(hs[(c + k) % 3]);
-      if (w == v) continue;
-      const Vec2 dq = uv[(c + k) % 3] - uv[c];
-      pq[v] += (points[w] - points[v]) * dq.transpose();
-      qq[v] += dq * dq.transpose();
-    }
-  }
-  std::vector<Vec3> control(static_cast<std::size_t>(s.n_control_points()));
-  for (int i = 0; i < s.n_domain_vertices(); ++i) {
-    const int v = s.domain_vertex(i);
-    const Eigen::Matrix<double, 3, 2> j = pq[v] * qq[v].inverse();
-    for (int k = 0; k < 3; ++k) control[s.control_index(v, k)] = points[v] + j * (s.ps_triangle(v)[k] - at[v]);
-  }
-  return control;
-}
 
 std::unique_ptr<Setup> build(TriangleMesh mesh) {
   auto s = std::make_unique<Setup>();
