@@ -50,6 +50,8 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["distance"] = o.distance;
   j["rms_error"] = r.rms_error;
   j["max_error"] = r.max_error;
+  j["surface_rms_error"] = r.surface_rms_error;
+  j["surface_max_error"] = r.surface_max_error;
   j["spline_rms_error"] = r.spline_rms_error;
   j["spline_max_error"] = r.spline_max_error;
   j["points_unplaced"] = r.points_unplaced;
@@ -88,7 +90,8 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
                      {"degrees_of_freedom", 3 * r.baseline_vertices},
                      {"rms_error", r.baseline_rms_error},
                      {"max_error", r.baseline_max_error},
-                     {"rms_ratio", r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0}};
+                     {"rms_ratio", r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0},
+                     {"surface_rms_ratio", r.baseline_rms_error > 0 ? r.surface_rms_error / r.baseline_rms_error : 0.0}};
   const ScanFitTimings& t = r.timings;
   j["timings_s"] = {{"read", read_seconds},     {"domain", t.domain},           {"atlas", t.atlas},
                     {"space", t.space},         {"projection", t.projection},   {"fit", t.fit},

@@ -232,6 +232,17 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   const int placed = spline_n + r.hole_points;
   r.rms_error = placed > 0 ? std::sqrt((spline_sum2 + hole_sum2) / placed) : 0;
   r.max_error = std::max(r.spline_max_error, r.hole_max_error);
+  // The same measure as the linear baseline's: closest points on the output triangle mesh.
+  {
+    const TriangleBvh bvh(r.surface.mesh);
+    double sum2 = 0;
+    for (const Vec3& p : scan.points) {
+      const double d = bvh.closest_point(p).distance / r.diagonal;
+      sum2 += d * d;
+      r.surface_max_error = std::max(r.surface_max_error, d);
+    }
+    r.surface_rms_error = std::sqrt(sum2 / std::max<std::size_t>(1, scan.n_vertices()));
+  }
   r.timings.measure = seconds_since(t);
 
   // The baseline needs fewer vertices than the scan has, else it is the scan itself (error 0).

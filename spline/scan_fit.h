@@ -67,6 +67,9 @@ struct ScanFitResult {
   //! (corrected) parameter, hole points by the closest point on the tessellated hole patches.
   double rms_error = 0, max_error = 0;
   double spline_rms_error = 0, spline_max_error = 0;  //!< spline points only
+  //! Every scan vertex's distance to the tessellated output surface (closest point), the measure
+  //! the linear baseline gets; ≤ the parametric error up to the tessellation's chordal error.
+  double surface_rms_error = 0, surface_max_error = 0;
   double hole_rms_error = 0, hole_max_error = 0;      //!< hole points only
   //! Piecewise-linear baseline with (about) the same degrees of freedom: the scan decimated to
   //! n_control_points vertices (3 coordinates each), distances from the scan vertices to it.
