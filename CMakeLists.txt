@@ -45,6 +45,13 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Optional: STEP export (io/step_writer.cpp). Asking for DataExchange alone fails (toolchain.md).
+find_package(OpenCASCADE QUIET COMPONENTS FoundationClasses ModelingData ModelingAlgorithms Visualization
+             ApplicationFramework DataExchange)
+option(MSP_WITH_OCCT "STEP export through OpenCASCADE (default: ON when it is found)" ${OpenCASCADE_FOUND})
+if(MSP_WITH_OCCT AND NOT OpenCASCADE_FOUND)
+  message(FATAL_ERROR "MSP_WITH_OCCT=ON but OpenCASCADE was not found (scripts/install-deps.sh installs it)")
+endif()
 
 include(GNUInstallDirs)
 add_subdirectory(io)

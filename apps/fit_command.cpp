@@ -1,4 +1,4 @@
-// msp fit SCAN [-o out.glb] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
+// msp fit SCAN [-o out.glb|out.step] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
 // The main job: a manifold Powell–Sabin spline fitted to a scan (spline/scan_fit.h).
 #include <nlohmann/json.hpp>
 
@@ -12,16 +12,18 @@
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/progress.h"
+#include "io/step_writer.h"
 #include "io/stopwatch.h"
 #include "spline/scan_fit.h"
+#include "spline/spline_step_export.h"
 
 namespace msp::cli {
 
 namespace {
 
 struct FitCommandOptions {
-  std::string scan, json, output, distance = "point";
-  int domain_vertices = 2000, tessellation = 8, rounds = 3;
+  std::string scan, json, output, distance = "tangent";
+  int domain_vertices = 2000, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
 };
@@ -100,12 +102,34 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   return j;
 }
 
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+//! The spline and hole patches as Bézier surfaces, sewn, in a STEP file; the report's "step".
+nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
+  const SplineStepPatches p = spline_step_patches(*r.space, r.fit.control, r.hole_fill);
+  const StepWriteReport w = write_step(path, p.patches);
+  return {{"file", path},
+          {"faces", w.faces},
+          {"spline_faces", p.spline_patches},
+          {"hole_faces", p.hole_patches},
+          {"hole_exact", p.hole_exact},
+          {"hole_max_error", p.hole_max_error},
+          {"free_edges", w.free_edges},
+          {"multiple_edges", w.multiple_edges},
+          {"shells", w.shells},
+          {"sewing_tolerance", w.sewing_tolerance},
+          {"bytes", w.bytes},
+          {"timings_s", {{"patches", p.seconds}, {"faces", w.build_seconds}, {"sewing", w.sew_seconds}, {"write", w.write_seconds}}}};
+}
+
 int run_fit(const FitCommandOptions& o) {
-  if (!o.output.empty()) {
-    const std::string ext = o.output.size() >= 4 ? o.output.substr(o.output.size() - 4) : "";
-    if (ext != ".glb" && (o.output.size() < 5 || o.output.substr(o.output.size() - 5) != ".gltf"))
-      throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb or .gltf");
-  }
+  const bool step = ends_with(o.output, ".step") || ends_with(o.output, ".stp");
+  if (!o.output.empty() && !step && !ends_with(o.output, ".glb") && !ends_with(o.output, ".gltf"))
+    throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb, .gltf, .step or .stp");
+  if (step && !step_support_available())
+    throw IOError("msp fit: -o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = Clock::now();
   const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
@@ -132,14 +156,20 @@ int run_fit(const FitCommandOptions& o) {
                 "rms %.2f)\n",
                 r.baseline_vertices, r.baseline_rms_error, r.baseline_max_error,
                 r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0);
-  if (!o.output.empty()) {
+  nlohmann::json step_report;
+  if (step) step_report = export_step(o.output, r);
+  if (!o.output.empty() && !step) {
     FitExportOptions eo;
     eo.checkerboard = o.checkerboard;
     eo.colour_max = o.colour_max;
     eo.control_net = !o.no_control_net;
     write_gltf(o.output, fit_gltf_scene(r, scan, eo));
   }
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!o.json.empty()) {
+    nlohmann::json j = report_json(o, r, read_seconds);
+    if (step) j["step"] = step_report;
+    write_file_atomically(o.json, j.dump(2) + "\n");
+  }
   if (!r.ok) {
     std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
     return exit_code::solver_failed;
@@ -152,9 +182,10 @@ int run_fit(const FitCommandOptions& o) {
 Command add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* sub = app.add_subcommand("fit", "Fit a manifold Powell-Sabin spline surface to a scan (one singular point; "
-                                            "none for tori and open surfaces) and export it as glTF");
+                                            "none for tori and open surfaces) and export it as glTF or STEP");
   sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl): one connected, oriented, manifold surface")->required();
-  sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf)");
+  sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf), or the exact "
+                  "spline as sewn Bezier surfaces (.step, .stp)");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_option("--domain-vertices", o->domain_vertices, "Vertices of the spline domain (the decimated scan)")
       ->check(CLI::Range(4, 10000000));

@@ -12,6 +12,7 @@ add_library(msp_io
   progress.cpp
   read_mesh.cpp
   repair.cpp
+  step_writer.cpp
   svg_picture.cpp
   topology.cpp
   triangle_mesh.cpp
@@ -24,3 +25,10 @@ target_include_directories(msp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
 target_link_libraries(msp_io
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE OpenMeshCore TinyGLTF::TinyGLTF Stb::Stb $<BUILD_INTERFACE:msp_options>)
+if(MSP_WITH_OCCT)
+  # OCCT's targets carry no include directories; SYSTEM keeps its headers out of -Werror.
+  target_compile_definitions(msp_io PRIVATE MSP_HAVE_OCCT)
+  target_include_directories(msp_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(msp_io PRIVATE TKSTEP TKSTEPAttr TKSTEPBase TKSTEP209 TKXSBase TKShHealing TKTopAlgo TKGeomAlgo
+                                       TKBRep TKGeomBase TKG3d TKG2d TKMath TKernel)
+endif()

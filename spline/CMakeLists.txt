@@ -14,6 +14,8 @@ set(MSP_SPLINE_SOURCES
   spline_fit.cpp
   scan_fit.cpp
   spline_evaluation.cpp
+  bezier_conversion.cpp
+  spline_step_export.cpp
   )
 # While issue 6 is being built, sources land one by one.
 set(_msp_spline_present "")

@@ -1,6 +1,7 @@
 #include "spline/spline_fit.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/QR>
 
@@ -205,7 +206,7 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     std::vector<std::vector<int>> by_face(static_cast<std::size_t>(space.n_faces()));
     for (std::size_t k = 0; k < samples.size(); ++k)
       if (samples[k].face >= 0) by_face[static_cast<std::size_t>(samples[k].face)].push_back(static_cast<int>(k));
-    double dropped_cost = 0;  // ½ Σ (‖b‖² − ‖Qᵀb‖²)
+    double dropped_cost = 0;  // ½ Σ (‖b‖² − ‖Qᵀb‖²): Ceres's cost plus this is the data + fairing cost
     for (int f = 0; f < space.n_faces(); ++f) {
       const std::vector<int>& ks = by_face[static_cast<std::size_t>(f)];
       if (ks.empty()) continue;
@@ -270,6 +271,10 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     so.gradient_tolerance = 1e-16;
     so.parameter_tolerance = 1e-14;
     ceres::Solver::Summary summary;
+    // Ceres logs a rejected Levenberg–Marquardt step (a rank-deficient system without fairing)
+    // through glog whatever logging_type says; msp reports convergence itself, so only glog
+    // errors get through.
+    FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
     ceres::Solve(so, &problem, &summary);
     if (summary.termination_type == ceres::FAILURE)
       throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
@@ -290,7 +295,22 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     }
     fr.rms_error = std::sqrt(sum2 / n);
     fr.data_energy = sum2 / n;
-    fr.fairing_energy = 2 * (summary.final_cost + dropped_cost) - fr.data_energy;  // Ceres's cost is ½‖r‖²
+    // λ Σ w_t ∫ |D²s|², evaluated at the solution (the data term Ceres saw is the tangent form's
+    // for FitDistance::tangent, so it cannot be subtracted from Ceres's cost).
+    if (options.fairing > 0)
+      for (int f = 0; f < space.n_faces(); ++f) {
+        if (!space.in_domain(f)) continue;
+        const std::array<int, 9> c = space.face_controls(f);
+        for (int mini = 0; mini < 6; ++mini) {
+          const ThinPlateRows tp = thin_plate_rows(space, f, mini);
+          std::array<Vec3, 3> d2{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+          for (int d = 0; d < 3; ++d)
+            for (int m = 0; m < 9; ++m) d2[d] += tp.coeff(d, m) * result.control[static_cast<std::size_t>(c[m])];
+          fr.fairing_energy += options.fairing * weight[static_cast<std::size_t>(f)] * tp.area *
+                               (d2[0].squaredNorm() + 2 * d2[1].squaredNorm() + d2[2].squaredNorm());
+        }
+      }
+    (void)dropped_cost;
     if (round + 1 < options.rounds) {
       fr.correction = correct_parameters(space, result.control, samples, options.correction);
       fr.correction_seconds = fr.correction.seconds;

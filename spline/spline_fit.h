@@ -37,13 +37,15 @@ enum class FitDistance {
 struct SplineFitOptions {
   //! λ (dimensionless, see above). Thin-plate energy in conformal chart coordinates also
   //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
-  //! quickly: on kitten (2000-vertex domain) rms error 1.02e-4 at λ = 0, 1.03e-4 at 1e-12,
-  //! 1.09e-4 at 1e-11, 1.42e-4 at 1e-10, and 7.2e-3 at 1e-6 (1000-vertex domain). The default
-  //! 1e-11 keeps the normal equations regular where a vertex has no data at a ~7% cost in rms.
-  double fairing = 1e-11;
-  FitDistance distance = FitDistance::point;
+  //! quickly (kitten, 2000-vertex domain, point distance, 3 rounds: rms 1.02e-4 at λ = 0,
+  //! 1.03e-4 at 1e-12, 1.09e-4 at 1e-11, 1.42e-4 at 1e-10); without it the normal equations can
+  //! be singular where a vertex has no data (Ceres then damps). README, "Fairing".
+  double fairing = 1e-12;
+  //! The tangent form converges in fewer rounds (README: spline / linear rms 0.42–0.98 on the
+  //! dense shared scans against 0.70–1.15 with point distances, both 5 rounds).
+  FitDistance distance = FitDistance::tangent;
   double tangent_weight = 0.1;  //!< α of the tangent form
-  int rounds = 3;               //!< fits; a parameter correction between consecutive ones
+  int rounds = 5;               //!< fits; a parameter correction between consecutive ones
   ParameterCorrectionOptions correction;
   int threads = 2;
   //! Called after each round (round number from 0, rms, max relative errors); may be empty.

@@ -1,0 +1,131 @@
+#include "spline/spline_step_export.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "io/errors.h"
+#include "spline/bezier_conversion.h"
+
+namespace msp {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+//! Bernstein–Vandermonde matrix V(i, k) = B^n_k(x_i) at uniform nodes x_i = i / n.
+Eigen::MatrixXd bernstein_vandermonde(int n) {
+  Eigen::MatrixXd v(n + 1, n + 1);
+  for (int i = 0; i <= n; ++i) {
+    const double x = static_cast<double>(i) / n;
+    for (int k = 0; k <= n; ++k) {
+      double b = 1;
+      for (int m = 1; m <= k; ++m) b = b * (n - k + m) / m;  // C(n, k)
+      v(i, k) = b * std::pow(x, k) * std::pow(1 - x, n - k);
+    }
+  }
+  return v;
+}
+}  // namespace
+
+bool SplineStepOptions::is_valid(std::string* why) const {
+  if (approximate_degree_t < 2 || approximate_degree_t > 12) {
+    if (why) *why = "approximate_degree_t must lie in 2..12, got " + std::to_string(approximate_degree_t);
+    return false;
+  }
+  if (error_samples < 1 || error_samples > 100) {
+    if (why) *why = "error_samples must lie in 1..100, got " + std::to_string(error_samples);
+    return false;
+  }
+  return true;
+}
+
+std::array<Eigen::Vector3d, 3> mini_triangle_barycentrics(const PowellSabinSpace& space, int face, int mini) {
+  const int i = mini / 2, n = (i + 1) % 3;
+  const double s = space.split_parameter(face, i);
+  const Eigen::Vector3d vi = Eigen::Vector3d::Unit(i), vn = Eigen::Vector3d::Unit(n);
+  const Eigen::Vector3d r = (1 - s) * vi + s * vn, z = space.incenter(face);
+  if (mini % 2 == 0) return {vi, r, z};
+  return {r, vn, z};
+}
+
+SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                      const HoleFill& fill, const SplineStepOptions& options) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("spline_step_patches: " + why);
+  if (static_cast<int>(control.size()) != space.n_control_points())
+    throw InvalidInput("spline_step_patches: " + std::to_string(control.size()) + " control points for a space of " +
+                       std::to_string(space.n_control_points()));
+  SplineStepPatches out;
+  out.diagonal = bounding_box_diagonal(control);
+
+  for (int f = 0; f < space.n_faces(); ++f) {
+    if (!space.in_domain(f)) continue;
+    const std::array<Vec3, 19> b = space.ordinates(control, f);
+    for (int mini = 0; mini < 6; ++mini) {
+      const std::array<int, 6> net = mini_triangle_net(mini);
+      std::array<Vec3, 6> q;
+      for (int k = 0; k < 6; ++k)
+        q[static_cast<std::size_t>(k)] = b[static_cast<std::size_t>(net[static_cast<std::size_t>(k)])];
+      const TensorBezierPatch t = triangle_to_tensor_bezier(2, quadratic_net_ordinates(q));
+      out.patches.push_back({t.degree_u, t.degree_v, t.points});
+      SplineStepSource src;
+      src.face = f;
+      src.mini = mini;
+      out.source.push_back(src);
+    }
+  }
+  out.spline_patches = static_cast<int>(out.patches.size());
+
+  if (fill.n_patches() > 0) {
+    out.hole_exact = fill.direction == HoleDirection::chart_linear;
+    const int pt = out.hole_exact ? 2 : options.approximate_degree_t, pr = 3;
+    const Eigen::MatrixXd inv_t = bernstein_vandermonde(pt).inverse(), inv_r = bernstein_vandermonde(pr).inverse();
+    const double scale = std::max(out.diagonal, 1e-300);
+    for (int h = 0; h < fill.n_patches(); ++h) {
+      const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
+      for (int piece = 0; piece < 2; ++piece) {
+        const double t0 = piece == 0 ? 0.0 : ts, t1 = piece == 0 ? ts : 1.0;
+        // Values at the nodes, per coordinate: X(i, j) = S(t(w_i), r_j); control = V_t⁻¹ X V_r⁻ᵀ.
+        std::array<Eigen::MatrixXd, 3> x;
+        for (Eigen::MatrixXd& m : x) m.resize(pt + 1, pr + 1);
+        for (int i = 0; i <= pt; ++i)
+          for (int j = 0; j <= pr; ++j) {
+            const Vec3 s = fill.evaluate(h, t0 + (t1 - t0) * i / pt, static_cast<double>(j) / pr);
+            for (int c = 0; c < 3; ++c) x[static_cast<std::size_t>(c)](i, j) = s[c];
+          }
+        TensorBezierPatch p;
+        p.degree_u = pt;
+        p.degree_v = pr;
+        p.points.assign(static_cast<std::size_t>((pt + 1) * (pr + 1)), Vec3::Zero());
+        for (int c = 0; c < 3; ++c) {
+          const Eigen::MatrixXd cp = inv_t * x[static_cast<std::size_t>(c)] * inv_r.transpose();
+          for (int i = 0; i <= pt; ++i)
+            for (int j = 0; j <= pr; ++j) p.at(i, j)[c] = cp(i, j);
+        }
+        for (int i = 0; i <= pt; ++i) p.at(i, pr) = fill.apex;  // r = 1 is the apex, exactly
+        const int ns = options.error_samples;
+        for (int a = 0; a < ns; ++a)
+          for (int bb = 0; bb < ns; ++bb) {
+            const double u = (a + 0.37) / ns, v = (bb + 0.61) / ns;
+            const double e = (p.evaluate(u, v) - fill.evaluate(h, t0 + (t1 - t0) * u, v)).norm() / scale;
+            out.hole_max_error = std::max(out.hole_max_error, e);
+          }
+        out.patches.push_back({p.degree_u, p.degree_v, p.points});
+        SplineStepSource src;
+        src.hole = true;
+        src.hole_patch = h;
+        src.piece = piece;
+        src.t0 = t0;
+        src.t1 = t1;
+        out.source.push_back(src);
+      }
+    }
+  }
+  out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
+  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return out;
+}
+
+}  // namespace msp

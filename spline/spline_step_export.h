@@ -1,0 +1,63 @@
+#pragma once
+//! A fitted spline (and its hole patches) as tensor-product Bézier patches for STEP export
+//! (io/step_writer.h; issue 7, item 3).
+//!
+//! Spline: each domain face gives six patches of degree (2, 2), one per mini-triangle of the
+//! 6-split, by the exact conversion of spline/bezier_conversion.h; patch (u, v) is the point of
+//! the mini-triangle with barycentrics (1−u, u(1−v), uv) in its vertex order (P0 = V_i or R_i,
+//! see locate_in_split), so u = 0 is the collapsed corner P0.
+//!
+//! Hole: each hole patch S(t, r) (spline/hole_fill.h) gives one patch per t-piece [0, t_R],
+//! [t_R, 1], patch (u, v) = S(t0 + u (t1 − t0), v). With HoleDirection::chart_linear the piece
+//! is a polynomial of degree (2 in t, 3 in r): c and m are quadratic, d = J D with J and D
+//! affine, and the Hermite basis is cubic; the degree (2, 3) patch interpolating S at the
+//! 3 × 4 uniform nodes is then S itself (hole_max_error measures it at rounding level). The
+//! other modes normalise the spline normal (not polynomial): their pieces are interpolated at
+//! degree (approximate_degree_t, 3) and marked approximate, with the measured error.
+//! Not guaranteed: that the approximate patches join the spline exactly (their seam is
+//! interpolated, so gaps of hole_max_error size can remain).
+#include <string>
+#include <vector>
+
+#include "io/step_writer.h"
+#include "spline/hole_fill.h"
+#include "spline/powell_sabin.h"
+
+namespace msp {
+
+struct SplineStepOptions {
+  //! t-degree of hole patches whose direction mode is not polynomial (not chart_linear).
+  int approximate_degree_t = 6;
+  //! Per patch, error_samples² points (an offset grid) compare the hole patch with HoleFill.
+  int error_samples = 7;
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+//! Where a patch came from: a mini-triangle of a domain face, or a t-piece of a hole patch.
+struct SplineStepSource {
+  bool hole = false;
+  int face = -1, mini = -1;         //!< spline patches
+  int hole_patch = -1, piece = -1;  //!< hole patches: piece 0 = [0, t_R], 1 = [t_R, 1]
+  double t0 = 0, t1 = 1;            //!< the piece's t-range
+};
+
+struct SplineStepPatches {
+  std::vector<StepPatch> patches;
+  std::vector<SplineStepSource> source;  //!< one per patch
+  int spline_patches = 0, hole_patches = 0;
+  bool hole_exact = true;  //!< chart_linear (or no hole): the hole patches are exact
+  //! max |patch − HoleFill::evaluate| / diagonal over the sample points (0 without a hole).
+  double hole_max_error = 0;
+  double diagonal = 0;  //!< of the control points' bounding box
+  double seconds = 0;
+};
+
+//! \throw InvalidInput if control has the wrong size or the options are invalid.
+SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                      const HoleFill& hole_fill, const SplineStepOptions& options = {});
+
+//! The face barycentrics of the three vertices of mini-triangle `mini` of a face (vertex order
+//! of locate_in_split: (V_i, R_i, Z) for mini 2i, (R_i, V_{i+1}, Z) for 2i+1).
+std::array<Eigen::Vector3d, 3> mini_triangle_barycentrics(const PowellSabinSpace& space, int face, int mini);
+
+}  // namespace msp
