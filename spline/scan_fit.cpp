@@ -60,6 +60,19 @@ bool usable_layout(const FlatAtlasResult& a) {
          a.layout.max_relative_edge_error < 1e-6;
 }
 
+//! rms and max of the points' distances to a triangle mesh (closest points), divided by diag.
+void distance_to_mesh(const std::vector<Vec3>& points, const TriangleMesh& mesh, double diag, double& rms, double& max) {
+  const TriangleBvh bvh(mesh);
+  double sum2 = 0;
+  max = 0;
+  for (const Vec3& p : points) {
+    const double d = bvh.closest_point(p).distance / diag;
+    sum2 += d * d;
+    max = std::max(max, d);
+  }
+  rms = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(1, points.size())));
+}
+
 void phase(Progress* p, const char* name, std::size_t total = 0) {
   if (p) {
     p->finish();
@@ -233,16 +246,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   r.rms_error = placed > 0 ? std::sqrt((spline_sum2 + hole_sum2) / placed) : 0;
   r.max_error = std::max(r.spline_max_error, r.hole_max_error);
   // The same measure as the linear baseline's: closest points on the output triangle mesh.
-  {
-    const TriangleBvh bvh(r.surface.mesh);
-    double sum2 = 0;
-    for (const Vec3& p : scan.points) {
-      const double d = bvh.closest_point(p).distance / r.diagonal;
-      sum2 += d * d;
-      r.surface_max_error = std::max(r.surface_max_error, d);
-    }
-    r.surface_rms_error = std::sqrt(sum2 / std::max<std::size_t>(1, scan.n_vertices()));
-  }
+  distance_to_mesh(scan.points, r.surface.mesh, r.diagonal, r.surface_rms_error, r.surface_max_error);
   r.timings.measure = seconds_since(t);
 
   // The baseline needs fewer vertices than the scan has, else it is the scan itself (error 0).
@@ -253,14 +257,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
     bopt.target_vertices = std::max(r.space->n_control_points(), minimum_domain_vertices(r.domain.euler_characteristic, r.domain.boundary_loops));
     const SplineDomain pl = decimate_to_domain(scan, bopt);
     r.baseline_vertices = static_cast<int>(pl.mesh.n_vertices());
-    const TriangleBvh bvh(pl.mesh);
-    double sum2 = 0;
-    for (const Vec3& p : scan.points) {
-      const double d = bvh.closest_point(p).distance / r.diagonal;
-      sum2 += d * d;
-      r.baseline_max_error = std::max(r.baseline_max_error, d);
-    }
-    r.baseline_rms_error = std::sqrt(sum2 / std::max<std::size_t>(1, scan.n_vertices()));
+    distance_to_mesh(scan.points, pl.mesh, r.diagonal, r.baseline_rms_error, r.baseline_max_error);
     r.timings.baseline = seconds_since(t);
   }
   if (progress) progress->finish();

@@ -16,7 +16,7 @@
 #include "atlas/flat_atlas.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
-#include "spline/spline_fit.h"  // tangent_plane_controls
+#include "spline_fixture.h"
 #include "test_support.h"
 
 namespace msp {
@@ -24,23 +24,8 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-struct Setup {
-  TriangleMesh input;
-  FlatAtlasResult atlas;
-  std::unique_ptr<PowellSabinSpace> space;
-  std::vector<Vec3> control;
-};
-
-std::unique_ptr<Setup> build(TriangleMesh mesh) {
-  auto s = std::make_unique<Setup>();
-  s->input = std::move(mesh);
-  s->atlas = compute_flat_atlas(s->input);
-  EXPECT_TRUE(s->atlas.ok) << s->atlas.message;
-  s->space = std::make_unique<PowellSabinSpace>(s->atlas.metric.flow.triangulation, s->atlas.atlas);
-  EXPECT_EQ(s->atlas.metric.mesh.n_vertices(), static_cast<std::size_t>(s->space->triangulation().n_vertices()));
-  s->control = tangent_plane_controls(*s->space, s->atlas.metric.mesh.points);
-  return s;
-}
+using Setup = test::SplineFixture;
+const auto build = test::build_spline_fixture;
 
 //! min over seam samples of (spline normal · N): below 0 where the spline itself folds.
 double min_seam_normal(const Setup& s, const HoleFill& fill) {
