@@ -2,7 +2,7 @@
 # atlas, fitting with Ceres, hole fill, tessellation (issue 6); triangular B-splines and the
 # OpenSubdiv baseline come with issue 7. OpenMesh appears only inside spline_domain.cpp (the
 # decimater); no OpenMesh, Ceres or tinygltf type is in a header.
-set(MSP_SPLINE_SOURCES
+add_library(msp_spline
   triangle_bvh.cpp
   spline_domain.cpp
   scan_parameterization.cpp
@@ -15,16 +15,7 @@ set(MSP_SPLINE_SOURCES
   scan_fit.cpp
   spline_evaluation.cpp
   bezier_conversion.cpp
-  spline_step_export.cpp
-  )
-# While issue 6 is being built, sources land one by one.
-set(_msp_spline_present "")
-foreach(_s IN LISTS MSP_SPLINE_SOURCES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_s})
-    list(APPEND _msp_spline_present ${_s})
-  endif()
-endforeach()
-add_library(msp_spline ${_msp_spline_present})
+  spline_step_export.cpp)
 add_library(msp::spline ALIAS msp_spline)
 set_target_properties(msp_spline PROPERTIES EXPORT_NAME spline)
 target_link_libraries(msp_spline
