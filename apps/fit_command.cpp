@@ -1,5 +1,5 @@
 // msp fit SCAN [-o out.glb|out.step] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
-// The main job: a manifold Powell–Sabin spline fitted to a scan (spline/scan_fit.h).
+// The main job: a manifold spline (Powell–Sabin, DMS or the Loop baseline) fitted to a scan (spline/scan_fit.h).
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -22,8 +22,8 @@ namespace msp::cli {
 namespace {
 
 struct FitCommandOptions {
-  std::string scan, json, output, distance = "tangent";
-  int domain_vertices = 2000, tessellation = 8, rounds = SplineFitOptions{}.rounds;
+  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin";
+  int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
 };
@@ -32,22 +32,23 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   nlohmann::json j;
   j["scan"] = o.scan;
   j["scheme"] = r.scheme;
+  j["degree"] = r.degree;
   j["ok"] = r.ok;
   j["message"] = r.message;
   j["scan_vertices"] = r.scan_points;
   j["genus"] = r.atlas.metric.genus;
   j["boundary_loops"] = r.atlas.metric.boundary_loops;
   j["bounding_box_diagonal"] = r.diagonal;
-  j["domain_vertices"] = r.space->n_domain_vertices();
-  j["domain_faces"] = r.space->n_domain_faces();
+  j["domain_vertices"] = r.domain_vertices;
+  j["domain_faces"] = r.domain_faces;
   j["domain_mesh_vertices"] = r.domain.mesh.n_vertices();
   j["domain_min_angle_deg"] = r.domain.stats.min_angle_deg;
   j["singular_vertex"] = r.atlas.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.atlas.singular_vertex) : nlohmann::json();
   j["atlas_ok"] = r.atlas.ok;
   j["atlas_message"] = r.atlas.message;
   j["flips"] = r.atlas.metric.flow.n_flips;
-  j["control_points"] = r.space->n_control_points();
-  j["degrees_of_freedom"] = 3 * r.space->n_control_points();
+  j["control_points"] = r.spline->n_control_points();
+  j["degrees_of_freedom"] = 3 * r.spline->n_control_points();
   j["fairing"] = o.fairing;
   j["distance"] = o.distance;
   j["rms_error"] = r.rms_error;
@@ -60,13 +61,16 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["hole_points"] = r.hole_points;
   j["hole_rms_error"] = r.hole_rms_error;
   j["hole_max_error"] = r.hole_max_error;
-  j["c1_max_jump"] = r.continuity.max_jacobian_jump;
+  // Loop's limit surface is G¹ but parameterised per face (ptex): the Jacobian jump across an edge
+  // against the unfolded domain is not a continuity measure there, the normal jump is.
+  j["c1_max_jump"] = r.scheme == "loop" ? nlohmann::json() : nlohmann::json(r.continuity.max_jacobian_jump);
   j["c1_max_normal_jump_deg"] = r.continuity.max_normal_jump_deg;
   j["c0_max_jump"] = r.continuity.max_position_jump;
   j["c1_edges_measured"] = r.continuity.edges;
   j["c1_cut_edges_measured"] = r.continuity.cut_edges;
-  const bool hole = !r.hole.empty();
-  j["hole"] = hole;
+  const bool hole = r.hole_filled;
+  j["hole"] = !r.hole.empty();
+  j["hole_filled"] = r.hole_filled;
   j["hole_gap"] = hole ? nlohmann::json(r.hole_fill.hole_gap) : nlohmann::json();
   j["hole_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.hole_normal_jump_deg) : nlohmann::json();
   j["hole_internal_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.internal_normal_jump_deg) : nlohmann::json();
@@ -108,12 +112,16 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 //! The spline and hole patches as Bézier surfaces, sewn, in a STEP file; the report's "step".
 nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
-  const SplineStepPatches p = spline_step_patches(*r.space, r.fit.control, r.hole_fill);
+  if (r.scheme == "loop")
+    throw InvalidInput("msp fit: -o " + path + ": STEP export is not implemented for the loop baseline");
+  const SplineStepPatches p = spline_step_patches(*r.spline, r.fit.control, r.hole_fill);
   const StepWriteReport w = write_step(path, p.patches);
   return {{"file", path},
           {"faces", w.faces},
           {"spline_faces", p.spline_patches},
           {"hole_faces", p.hole_patches},
+          {"spline_exact", p.spline_exact},
+          {"spline_max_error", p.spline_max_error},
           {"hole_exact", p.hole_exact},
           {"hole_max_error", p.hole_max_error},
           {"free_edges", w.free_edges},
@@ -135,19 +143,24 @@ int run_fit(const FitCommandOptions& o) {
   const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
   const double read_seconds = seconds_since(t0);
   ScanFitOptions so;
+  so.scheme = o.scheme == "dms" ? SplineScheme::dms : o.scheme == "loop" ? SplineScheme::loop : SplineScheme::powell_sabin;
+  so.degree = o.degree;
   so.domain_vertices = o.domain_vertices;
+  so.control_points = o.control_points;
   so.tessellation = o.tessellation;
   so.fit.fairing = o.fairing;
   so.fit.rounds = o.rounds;
   so.fit.distance = o.distance == "tangent" ? FitDistance::tangent : FitDistance::point;
   so.baseline = !o.no_baseline;
   so.progress = &progress;
+  if (step && so.scheme == SplineScheme::loop)
+    throw InvalidInput("msp fit: -o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
+                       "(interpolated), not for the loop baseline");
   const ScanFitResult r = fit_scan(scan, so);
 
-  std::printf("%s: %d scan vertices, genus %d: %d control points on a %d-vertex domain; rms %.3g, max %.3g of the "
-              "diagonal (%d unplaced), C1 jump %.2g, %s, %.1f s\n",
-              o.scan.c_str(), r.scan_points, r.atlas.metric.genus, r.space->n_control_points(),
-              r.space->n_domain_vertices(), r.rms_error, r.max_error, r.points_unplaced,
+  std::printf("%s: %d scan vertices: %s spline of degree %d, %d control points on a %d-vertex domain; rms %.3g, max "
+              "%.3g of the diagonal (%d unplaced), C1 jump %.2g, %s, %.1f s\n",
+              o.scan.c_str(), r.scan_points, r.scheme.c_str(), r.degree, r.spline->n_control_points(), r.domain_vertices, r.rms_error, r.max_error, r.points_unplaced,
               r.continuity.max_jacobian_jump, r.watertight ? "watertight" : "not watertight", r.timings.total);
   if (!o.no_baseline && r.baseline_vertices == 0)
     std::printf("  no piecewise-linear baseline: the scan has no more vertices than the spline has control points\n");
@@ -181,14 +194,21 @@ int run_fit(const FitCommandOptions& o) {
 
 Command add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
-  CLI::App* sub = app.add_subcommand("fit", "Fit a manifold Powell-Sabin spline surface to a scan (one singular point; "
-                                            "none for tori and open surfaces) and export it as glTF or STEP");
+  CLI::App* sub = app.add_subcommand("fit", "Fit a manifold spline surface to a scan (Powell-Sabin, DMS or Loop; one singular "
+                                            "point, none for tori and open surfaces) and export it as glTF or STEP");
   sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl): one connected, oriented, manifold surface")->required();
   sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf), or the exact "
                   "spline as sewn Bezier surfaces (.step, .stp)");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_option("--scheme", o->scheme, "Spline: powell-sabin (C1 quadratic, default), dms (triangular B-splines of "
+                  "--degree, C^(degree-1)) or loop (OpenSubdiv Loop limit surface on the domain mesh: the baseline)")
+      ->check(CLI::IsMember({"powell-sabin", "dms", "loop"}));
+  sub->add_option("--degree", o->degree, "Degree of the dms scheme")->check(CLI::Range(2, 5));
   sub->add_option("--domain-vertices", o->domain_vertices, "Vertices of the spline domain (the decimated scan)")
       ->check(CLI::Range(4, 10000000));
+  sub->add_option("--control-points", o->control_points, "Size the domain for about this many control points "
+                  "(overrides --domain-vertices; compares schemes at equal counts)")
+      ->check(CLI::Range(4, 100000000));
   sub->add_option("--fairing", o->fairing, "Weight of the thin-plate fairing (dimensionless)")->check(CLI::NonNegativeNumber);
   sub->add_option("--tessellation", o->tessellation, "Subdivisions per domain edge of the exported surface")
       ->check(CLI::Range(1, 64));

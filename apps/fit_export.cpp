@@ -5,6 +5,7 @@
 #include <map>
 #include <tuple>
 
+#include "spline/dms_space.h"
 #include "spline/triangle_bvh.h"
 
 namespace msp::cli {
@@ -18,11 +19,34 @@ Eigen::Vector3d deviation_colour(double x) {
   return (1 - (s - k)) * stops[static_cast<std::size_t>(k)] + (s - k) * stops[static_cast<std::size_t>(k + 1)];
 }
 
+namespace {
+//! The control net of each DMS face: the triangular grid of its (n+1)(n+2)/2 control points.
+void append_dms_control_net(const DmsSpace& space, std::vector<std::array<int, 2>>& segments) {
+  const std::vector<std::array<int, 3>>& beta = space.multi_indices();
+  std::map<std::array<int, 3>, int> index_of;
+  for (std::size_t k = 0; k < beta.size(); ++k) index_of[beta[k]] = static_cast<int>(k);
+  for (int f = 0; f < space.n_faces(); ++f) {
+    if (!space.in_domain(f)) continue;
+    for (const std::array<int, 3>& b : beta) {  // β → β − e_0 + e_1, β − e_0 + e_2, β − e_1 + e_2
+      const int here = space.control_index(f, index_of.at(b));
+      const std::array<std::array<int, 2>, 3> moves{{{0, 1}, {0, 2}, {1, 2}}};
+      for (const auto& m : moves) {
+        if (b[static_cast<std::size_t>(m[0])] == 0) continue;
+        std::array<int, 3> c = b;
+        --c[static_cast<std::size_t>(m[0])];
+        ++c[static_cast<std::size_t>(m[1])];
+        segments.push_back({here, space.control_index(f, index_of.at(c))});
+      }
+    }
+  }
+}
+}  // namespace
+
 GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, const FitExportOptions& options,
                          double* uv_scale_out) {
   const SplineTessellation& t = fit.surface;
   // One checkerboard image (8 squares) per 8 mean domain edges of the central chart.
-  const IntrinsicTriangulation& tri = fit.space->triangulation();
+  const IntrinsicTriangulation& tri = fit.spline->triangulation();
   double edge_sum = 0;
   for (int e = 0; e < tri.n_edges(); ++e) edge_sum += tri.length(e);
   const double uv_scale = 1.0 / (8.0 * edge_sum / std::max(1, tri.n_edges()));
@@ -65,16 +89,26 @@ GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, con
     GltfLines net;
     net.name = "control net";
     net.colour = Eigen::Vector3d(0.1, 0.1, 0.1);
-    const PowellSabinSpace& s = *fit.space;
-    for (int i = 0; i < s.n_domain_vertices(); ++i) {
-      const int v = s.domain_vertex(i);
-      const int base = static_cast<int>(net.positions.size());
-      for (int j = 0; j < 3; ++j) net.positions.push_back(fit.fit.control[static_cast<std::size_t>(s.control_index(v, j))]);
-      net.segments.push_back({base, base + 1});
-      net.segments.push_back({base + 1, base + 2});
-      net.segments.push_back({base + 2, base});
+    if (const PowellSabinSpace* s = fit.powell_sabin) {  // the PS triangles of the vertices
+      for (int i = 0; i < s->n_domain_vertices(); ++i) {
+        const int v = s->domain_vertex(i);
+        const int base = static_cast<int>(net.positions.size());
+        for (int j = 0; j < 3; ++j) net.positions.push_back(fit.fit.control[static_cast<std::size_t>(s->control_index(v, j))]);
+        net.segments.push_back({base, base + 1});
+        net.segments.push_back({base + 1, base + 2});
+        net.segments.push_back({base + 2, base});
+      }
+    } else if (fit.scheme == "loop") {  // the control mesh: the domain's edges
+      net.positions = fit.fit.control;
+      for (int e = 0; e < tri.n_edges(); ++e) {
+        const int h = tri.edge_halfedge(e);
+        net.segments.push_back({tri.tail(h), tri.head(h)});
+      }
+    } else if (const DmsSpace* d = dynamic_cast<const DmsSpace*>(fit.spline.get())) {  // per face: its triangular net
+      net.positions = fit.fit.control;
+      append_dms_control_net(*d, net.segments);
     }
-    scene.lines.push_back(std::move(net));
+    if (!net.segments.empty()) scene.lines.push_back(std::move(net));
   }
   return scene;
 }

@@ -83,7 +83,7 @@ int run_case(const Case& c, int repeat, int domain_vertices) {
   }
   std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | **%.2f** | %.1f | %.1e | %.1e | "
               "%.0e | %.0f |\n",
-              c.name.c_str(), scan.n_vertices(), last.space->n_control_points(), median(domain), median(atlas),
+              c.name.c_str(), scan.n_vertices(), last.spline->n_control_points(), median(domain), median(atlas),
               median(space), median(projection), median(fit), median(hole), median(tess), median(measure),
               median(total), median(ratio), last.rms_error, last.max_error, last.continuity.max_jacobian_jump,
               msp::bench::peak_rss_mib());

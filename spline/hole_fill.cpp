@@ -154,9 +154,23 @@ struct SeamFrame {
   Vec3 c;
   Mat32 j, j_t;
 };
-SeamFrame seam_frame(const HolePatch& p, double t) {
-  const double ts = p.split_t;
+//! Edge point (1−t) a + t b of a patch, evaluated on the fill's seam space.
+SplinePoint seam_point(const HoleFill& fill, const HolePatch& p, double t) {
+  return fill.seam_space->evaluate(fill.seam_control, p.edge.face, edge_barycentric(p.edge.corner, t));
+}
+
+SeamFrame seam_frame(const HoleFill& fill, const HolePatch& p, double t) {
   SeamFrame f;
+  if (fill.seam_space) {  // evaluated: J' by central differences inside [0, 1]
+    const SplinePoint sp = seam_point(fill, p, t);
+    f.c = sp.position;
+    f.j = jacobian_of(sp);
+    constexpr double step = 1e-5;
+    const double t0 = std::max(0.0, t - step), t1 = std::min(1.0, t + step);
+    f.j_t = (jacobian_of(seam_point(fill, p, t1)) - jacobian_of(seam_point(fill, p, t0))) / (t1 - t0);
+    return f;
+  }
+  const double ts = p.split_t;
   if (t < ts) {
     const double w = t / ts;
     f.c = (1 - w) * (1 - w) * p.seam[0] + 2 * w * (1 - w) * p.seam[1] + w * w * p.seam[2];
@@ -196,8 +210,9 @@ void cross_direction(const HolePatch& p, HoleDirection mode, double t, const Sea
 Vec3 HoleFill::evaluate(int patch, double t, double r, Vec3* dt, Vec3* dr) const {
   if (patch < 0 || patch >= n_patches())
     throw InvalidInput("HoleFill::evaluate: patch " + str(patch) + " out of range (" + str(n_patches()) + " patches)");
+  if (surface) return surface->evaluate(patch, t, r, dt, dr);
   const HolePatch& p = patches[static_cast<std::size_t>(patch)];
-  const SeamFrame f = seam_frame(p, t);
+  const SeamFrame f = seam_frame(*this, p, t);
   Vec3 d, d_t;
   cross_direction(p, direction, t, f, apex, d, d_t);
   const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - apex_normal * apex_normal.transpose();
@@ -226,7 +241,7 @@ Eigen::Vector2d HoleFill::chart_uv(int patch, double t, double r) const {
   const HolePatch& p = patches[static_cast<std::size_t>(patch)];
   Vec2 dir = (1 - t) * p.direction_a + t * p.direction_b;
   if (direction != HoleDirection::chart_linear) {  // D(t) = J⁺ d(t), J⁺ = (JᵀJ)⁻¹Jᵀ
-    const SeamFrame f = seam_frame(p, t);
+    const SeamFrame f = seam_frame(*this, p, t);
     const Vec3 w = direction == HoleDirection::toward_apex ? Vec3(apex - f.c) : Vec3((1 - t) * p.tangent_a + t * p.tangent_b);
     dir = (f.j.transpose() * f.j).inverse() * (f.j.transpose() * w);
   }
@@ -236,7 +251,7 @@ Eigen::Vector2d HoleFill::chart_uv(int patch, double t, double r) const {
 namespace {
 
 //! Checks one hole edge against the space; message prefix names it.
-void check_edge(const PowellSabinSpace& space, const HoleEdge& e, int i) {
+void check_edge(const SplineSpace& space, const HoleEdge& e, int i) {
   const IntrinsicTriangulation& tri = space.triangulation();
   const std::string name = "build_hole_fill: hole edge " + str(i);
   if (e.face < 0 || e.face >= space.n_faces() || !space.in_domain(e.face))
@@ -251,7 +266,7 @@ void check_edge(const PowellSabinSpace& space, const HoleEdge& e, int i) {
 
 //! θ at hole-loop vertex a = head(h_in): the corner angles of the domain fan from face(h_in)
 //! clockwise to face(h_out), h_out the domain halfedge of the previous hole edge (tail a).
-double domain_angle(const PowellSabinSpace& space, int h_in, int h_out) {
+double domain_angle(const SplineSpace& space, int h_in, int h_out) {
   const IntrinsicTriangulation& tri = space.triangulation();
   double theta = 0;
   int g = tri.next(h_in);
@@ -264,6 +279,31 @@ double domain_angle(const PowellSabinSpace& space, int h_in, int h_out) {
                          str(h_in) + " does not reach halfedge " + str(h_out) + " (not one hole loop)");
     g = tri.next(tw);
   }
+}
+
+//! The rotation from face(h_in)'s uv frame to face(h_out)'s, composed across the shared edges of
+//! the domain fan at a = head(h_in) = tail(h_out) (the walk of domain_angle).
+Eigen::Matrix2d fan_rotation(const SplineSpace& space, int h_in, int h_out) {
+  const IntrinsicTriangulation& tri = space.triangulation();
+  auto slot = [&](int h) {
+    const std::array<int, 3> hs = tri.face_halfedges(tri.face(h));
+    return static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
+  };
+  double angle = 0;
+  int g = tri.next(h_in);
+  for (int guard = 0; g != h_out; ++guard) {
+    const int tw = tri.twin(g);
+    if (tw < 0 || !space.in_domain(tri.face(tw)) || guard > tri.n_halfedges())
+      throw InvalidInput("build_hole_fill: the domain fan at vertex " + str(tri.tail(g)) + " does not reach halfedge " +
+                         str(h_out));
+    const std::array<Vec2, 3> pf = space.uv_corners(tri.face(g)), pg = space.uv_corners(tri.face(tw));
+    const int i = slot(g), j = slot(tw);
+    const Vec2 ef = pf[static_cast<std::size_t>((i + 1) % 3)] - pf[static_cast<std::size_t>(i)];  // tail(g) → head(g)
+    const Vec2 eg = pg[static_cast<std::size_t>(j)] - pg[static_cast<std::size_t>((j + 1) % 3)];  // the same in face(tw)
+    angle += std::atan2(eg.y(), eg.x()) - std::atan2(ef.y(), ef.x());
+    g = tri.next(tw);
+  }
+  return Eigen::Rotation2Dd(angle).toRotationMatrix();
 }
 
 }  // namespace
@@ -355,8 +395,16 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
     throw InvalidInput("build_hole_fill: the spline normals along the seam cancel; no apex normal");
   fill.apex_normal = normal_sum.normalized();
 
-  // Measurements.
-  const int ns = options.samples;
+  measure_hole_fill(fill, space, control, options.samples);
+  fill.seconds = seconds_since(start);
+  return fill;
+}
+
+void measure_hole_fill(HoleFill& fill, const SplineSpace& space, const std::vector<Vec3>& control, int ns) {
+  const int n = fill.n_patches();
+  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
+  fill.hole_gap = fill.hole_normal_jump_deg = fill.internal_gap = fill.internal_normal_jump_deg = 0;
+  fill.flipped = fill.samples_against_apex_normal = 0;
   for (int i = 0; i < n; ++i) {
     const HolePatch& p = fill.patches[static_cast<std::size_t>(i)];
     for (int k = 0; k <= ns; ++k) {
@@ -381,6 +429,85 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
         fill.internal_normal_jump_deg = std::max(fill.internal_normal_jump_deg, angle_deg(na, nb));
     }
   }
+}
+
+HoleFill build_hole_fill(const SplineSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
+                         const HoleFillOptions& options) {
+  if (const auto* ps = dynamic_cast<const PowellSabinSpace*>(&space)) return build_hole_fill(*ps, control, hole, options);
+  const auto start = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("build_hole_fill: " + why);
+  if (static_cast<int>(control.size()) != space.n_control_points())
+    throw InvalidInput("build_hole_fill: " + str(static_cast<int>(control.size())) + " control points for a space of " +
+                       str(space.n_control_points()));
+  if (!hole.apex.allFinite()) throw InvalidInput("build_hole_fill: the apex P* is not finite");
+  HoleFill fill;
+  fill.apex = hole.apex;
+  fill.direction = options.direction;
+  if (hole.empty()) return fill;
+  fill.seam_space = &space;
+  fill.seam_control = control;
+  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
+  const int n = static_cast<int>(hole.edges.size());
+  for (int i = 0; i < n; ++i) {
+    check_edge(space, hole.edges[static_cast<std::size_t>(i)], i);
+    if (hole.edges[static_cast<std::size_t>(i)].vertex_b != hole.edges[static_cast<std::size_t>((i + 1) % n)].vertex_a)
+      throw InvalidInput("build_hole_fill: hole edge " + str(i) + " ends at vertex " +
+                         str(hole.edges[static_cast<std::size_t>(i)].vertex_b) + ", the next one starts elsewhere");
+  }
+  // D_a per loop position, in the uv frame of the outgoing hole edge's face.
+  fill.home_direction.resize(static_cast<std::size_t>(n));
+  fill.home_chart.assign(static_cast<std::size_t>(n), -1);
+  fill.domain_angle.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const HoleEdge& e = hole.edges[static_cast<std::size_t>(i)];
+    const HoleEdge& prev = hole.edges[static_cast<std::size_t>((i + n - 1) % n)];
+    const double theta = domain_angle(space, e.halfedge, prev.halfedge);
+    const std::array<Vec2, 3> uv = space.uv_corners(e.face);
+    const Vec2 edge = uv[static_cast<std::size_t>(e.corner)] - uv[static_cast<std::size_t>((e.corner + 1) % 3)];
+    const SplinePoint sp = space.evaluate(control, e.face, edge_barycentric(e.corner, 0));
+    const Mat32 j = jacobian_of(sp);
+    const double reach = (hole.apex - sp.position).norm();
+    if (!(reach > 1e-12 * diag))
+      throw InvalidInput("build_hole_fill: the apex lies on the seam at vertex " + str(e.vertex_a));
+    const Vec2 delta = Eigen::Rotation2Dd(std::numbers::pi - theta / 2) * edge.normalized();
+    const double along = (j * delta).norm();
+    if (!(along > 1e-12 * reach))
+      throw InvalidInput("build_hole_fill: the spline's Jacobian vanishes toward the hole at vertex " +
+                         str(e.vertex_a));
+    fill.home_direction[static_cast<std::size_t>(i)] = delta * (reach / along);
+    fill.domain_angle[static_cast<std::size_t>(i)] = theta;
+  }
+  Vec3 normal_sum = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const HoleEdge& e = hole.edges[static_cast<std::size_t>(i)];
+    const HoleEdge& next = hole.edges[static_cast<std::size_t>((i + 1) % n)];
+    HolePatch p;
+    p.edge = e;
+    p.chart = -1;
+    p.loop_a = i;
+    p.loop_b = (i + 1) % n;
+    p.split_t = 0.5;  // unused: the seam is evaluated
+    p.seam.fill(Vec3::Zero());
+    const int c = e.corner;
+    const std::array<Vec2, 3> uv = space.uv_corners(e.face);
+    p.uv_a = uv[static_cast<std::size_t>((c + 1) % 3)];
+    p.uv_b = uv[static_cast<std::size_t>(c)];
+    p.jacobian[0] = jacobian_of(space.evaluate(control, e.face, edge_barycentric(c, 0)));
+    p.jacobian[2] = jacobian_of(space.evaluate(control, e.face, edge_barycentric(c, 1)));
+    p.jacobian[1] = 0.5 * (p.jacobian[0] + p.jacobian[2]);
+    p.direction_a = fill.home_direction[static_cast<std::size_t>(p.loop_a)];
+    p.direction_b = fan_rotation(space, next.halfedge, e.halfedge) * fill.home_direction[static_cast<std::size_t>(p.loop_b)];
+    p.tangent_a = p.jacobian[0] * p.direction_a;
+    p.tangent_b = p.jacobian[2] * p.direction_b;
+    for (int k = 0; k <= options.samples; ++k)
+      normal_sum += space.evaluate(control, e.face, edge_barycentric(c, double(k) / options.samples)).normal;
+    fill.patches.push_back(p);
+  }
+  if (!(normal_sum.norm() > 1e-9 * n * (options.samples + 1)))
+    throw InvalidInput("build_hole_fill: the spline normals along the seam cancel; no apex normal");
+  fill.apex_normal = normal_sum.normalized();
+  measure_hole_fill(fill, space, control, options.samples);
   fill.seconds = seconds_since(start);
   return fill;
 }

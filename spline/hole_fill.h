@@ -50,6 +50,7 @@
 //! which follows the chart, does not); samples_against_apex_normal hints at folds inside.
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -111,21 +112,33 @@ struct HoleFillOptions {
   bool is_valid(std::string* why = nullptr) const;
 };
 
-//! The data of one patch, in the assembly chart of its face.
+//! The data of one patch, in the assembly chart of its face (Powell–Sabin) or in the face's
+//! SplineSpace::uv_corners frame (the other schemes).
 struct HolePatch {
   HoleEdge edge;
-  int chart = -1;                                         //!< the face's assembly chart
+  int chart = -1;                                         //!< the face's assembly chart; −1: the face's uv frame
   int loop_a = -1, loop_b = -1;                           //!< hole-loop positions of a and b (indices of D)
   double split_t = 0.5;                                   //!< t of the edge's PS point R
-  std::array<Vec3, 5> seam{};                             //!< Bézier ordinates a, mid(a,R), R, mid(R,b), b
-  std::array<Eigen::Matrix<double, 3, 2>, 3> jacobian{};  //!< J at a, R, b
+  std::array<Vec3, 5> seam{};                             //!< Bézier ordinates a, mid(a,R), R, mid(R,b), b (PS)
+  std::array<Eigen::Matrix<double, 3, 2>, 3> jacobian{};  //!< J at a, R, b (at a, −, b for the other schemes)
   Eigen::Vector2d uv_a = Eigen::Vector2d::Zero(), uv_b = Eigen::Vector2d::Zero();                //!< chart coordinates
   Eigen::Vector2d direction_a = Eigen::Vector2d::Zero(), direction_b = Eigen::Vector2d::Zero();  //!< D_a, D_b
   Vec3 tangent_a = Vec3::Zero(), tangent_b = Vec3::Zero();  //!< d at a and b: J_a D_a, J_b D_b
 };
 
+//! A hole surface other than the Hermite patches (spline/subdivision_hole_fill.h): S(patch, t, r)
+//! in the same (t, r) parameterisation of patch i's triangle (a_i, b_i, P*), with ∂S/∂t, ∂S/∂r.
+class HoleSurface {
+ public:
+  virtual ~HoleSurface() = default;
+  virtual Vec3 evaluate(int patch, double t, double r, Vec3* dt, Vec3* dr) const = 0;
+};
+
 struct HoleFill {
   std::vector<HolePatch> patches;   //!< one per hole edge, loop order
+  //! When set, evaluate() and normal() use this surface instead of the Hermite patches (the
+  //! patches' data still give the chart uvs and D).
+  std::shared_ptr<const HoleSurface> surface;
   Vec3 apex = Vec3::Zero();         //!< P*
   Vec3 apex_normal = Vec3::Zero();  //!< N
   HoleDirection direction = HoleDirection::tangent_projection;
@@ -133,6 +146,11 @@ struct HoleFill {
   std::vector<Eigen::Vector2d> home_direction;
   std::vector<int> home_chart;
   std::vector<double> domain_angle;
+  //! Set for a fill built on a scheme other than Powell–Sabin: c(t) and J(t) are then evaluated
+  //! on that spline (exact), J'(t) by central differences (step 1e-5 in t); the space must
+  //! outlive the fill. Null for Powell–Sabin, whose seam pieces are stored exactly.
+  const SplineSpace* seam_space = nullptr;
+  std::vector<Vec3> seam_control;
 
   // ---- measurements (HoleFillOptions::samples) ----
   double hole_gap = 0;                  //!< max |S(t,0) − s| / bounding-box diagonal of the control points
@@ -165,6 +183,19 @@ struct HoleFill {
 //!        the control points' bounding-box diagonal at a loop vertex), or the seam
 //!        normals cancel (no apex normal).
 HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
+                         const HoleFillOptions& options = {});
+
+//! Fills HoleFill's measurement fields by sampling the fill against the spline
+//! (HoleFillOptions::samples per patch); build_hole_fill calls it, and so does a fill whose
+//! surface was replaced.
+void measure_hole_fill(HoleFill& fill, const SplineSpace& space, const std::vector<Vec3>& control, int samples);
+
+//! The same fill for any scheme on the flat metric's triangulation (DMS): D_a is built in the
+//! frame of the outgoing hole edge's face and carried into the other patch's face by the
+//! rotations that match the shared edges of the domain fan around a (no atlas chart is needed);
+//! the seam is evaluated on the spline (see HoleFill::seam_space). G¹ with the spline as above,
+//! up to the rounding of the evaluation.
+HoleFill build_hole_fill(const SplineSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
                          const HoleFillOptions& options = {});
 
 }  // namespace msp

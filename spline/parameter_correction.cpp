@@ -7,7 +7,7 @@
 
 namespace msp {
 
-bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& b, Eigen::Vector3d delta,
+bool trace_in_domain(const SplineSpace& space, int& face, Eigen::Vector3d& b, Eigen::Vector3d delta,
                      int max_face_steps) {
   const IntrinsicTriangulation& tri = space.triangulation();
   for (int step = 0; step <= max_face_steps; ++step) {
@@ -34,26 +34,30 @@ bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& 
     const int h = hs[(corner + 1) % 3], twin = tri.twin(h);
     if (twin < 0 || !space.in_domain(tri.face(twin))) return false;
     const int g = tri.face(twin);
-    // The rest of the displacement as a vector of the star frame of an end point of the edge
-    // (h and next(twin) leave tail(h); next(h) and twin leave head(h)), then in g's barycentrics.
-    const bool at_tail = space.vertex_slot(tri.tail(h)) >= 0;
+    // The rest of the displacement as a vector of f's frame, rotated into g's frame by the
+    // rotation taking the shared edge tail(h) → head(h) of f's frame onto g's.
     const Eigen::Vector3d rest = (1 - t_exit) * delta;
-    const std::array<Eigen::Vector2d, 3> pf = space.star_corner_uv(at_tail ? h : tri.next(h));
-    const std::array<Eigen::Vector2d, 3> pg = space.star_corner_uv(at_tail ? tri.next(twin) : twin);
+    const std::array<Eigen::Vector2d, 3> pf = space.uv_corners(face);
+    const std::array<Eigen::Vector2d, 3> pg = space.uv_corners(g);
     const Eigen::Vector2d d = rest[0] * pf[0] + rest[1] * pf[1] + rest[2] * pf[2];
     const std::array<int, 3> hg = tri.face_halfedges(g);
     const int j = static_cast<int>(std::find(hg.begin(), hg.end(), twin) - hg.begin());
+    const Eigen::Vector2d ef = pf[(corner + 2) % 3] - pf[(corner + 1) % 3];  // tail(h) → head(h) in f
+    const Eigen::Vector2d eg = pg[j] - pg[(j + 1) % 3];                       // the same edge in g
+    const double angle = std::atan2(eg.y(), eg.x()) - std::atan2(ef.y(), ef.x());
+    const Eigen::Vector2d dg(std::cos(angle) * d.x() - std::sin(angle) * d.y(),
+                             std::sin(angle) * d.x() + std::cos(angle) * d.y());
     Eigen::Vector3d bg = Eigen::Vector3d::Zero();
     bg[j] = b[(corner + 2) % 3];        // tail(twin) = head(h)
     bg[(j + 1) % 3] = b[(corner + 1) % 3];  // head(twin) = tail(h)
     face = g;
     b = bg;
-    delta = barycentric_gradients(pg) * d;
+    delta = barycentric_gradients(pg) * dg;
   }
   return true;
 }
 
-ParameterCorrectionReport correct_parameters(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+ParameterCorrectionReport correct_parameters(const SplineSpace& space, const std::vector<Vec3>& control,
                                              std::vector<SplineSample>& samples,
                                              const ParameterCorrectionOptions& options) {
   const auto start = Clock::now();
@@ -73,7 +77,7 @@ ParameterCorrectionReport correct_parameters(const PowellSabinSpace& space, cons
       const Eigen::Matrix2d jtj = j.transpose() * j;
       if (!(std::abs(jtj.determinant()) > 0)) break;
       const Eigen::Vector2d step = jtj.ldlt().solve(j.transpose() * (s.target - p.position));
-      const Eigen::Vector3d delta = barycentric_gradients(space.corner_uv(s.face)) * step;
+      const Eigen::Vector3d delta = barycentric_gradients(space.uv_corners(s.face)) * step;
       bool improved = false;
       for (double scale = 1; scale > 1.0 / 32; scale /= 2) {
         int f = s.face;

@@ -3,15 +3,16 @@
 //! on the current spline, so that the next least-squares fit measures distances rather than
 //! parametric offsets (Hoschek 1988, "Intrinsic parametrization for approximation"; the
 //! standard point-projection step of Wang–Pottmann–Liu 2006). Gauss–Newton on |s(u) − p|² in
-//! the chart of the current face; a step that leaves the face is traced straight across the
-//! domain: at an edge the rest of the step is carried into the neighbour through the home chart
-//! of an end point of the edge (both faces are glued there, so a straight line stays straight),
-//! and it stops at the boundary of the spline domain. A step is kept only if it brings the
+//! the frame of the current face (SplineSpace::uv_corners); a step that leaves the face is
+//! traced straight across the domain: at an edge the rest of the step is carried into the
+//! neighbour by the rotation that takes the shared edge in one face's frame onto the same edge
+//! in the other's (both frames are isometric copies of the metric, so a straight line of the
+//! unfolded pair stays straight), and it stops at the boundary of the spline domain. A step is kept only if it brings the
 //! spline point closer (halved up to four times otherwise).
 #include <Eigen/Core>
 #include <vector>
 
-#include "spline/powell_sabin.h"
+#include "spline/spline_space.h"
 
 namespace msp {
 
@@ -37,13 +38,13 @@ struct ParameterCorrectionReport {
 };
 
 //! \pre every sample's face is −1 or in the domain; samples with face −1 are left alone.
-ParameterCorrectionReport correct_parameters(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+ParameterCorrectionReport correct_parameters(const SplineSpace& space, const std::vector<Vec3>& control,
                                              std::vector<SplineSample>& samples,
                                              const ParameterCorrectionOptions& options = {});
 
 //! Trace the straight displacement `delta` (barycentric, summing to 0) from (face, barycentric)
 //! across the domain; returns false if it stopped on the domain boundary. Updates both in place.
-bool trace_in_domain(const PowellSabinSpace& space, int& face, Eigen::Vector3d& barycentric, Eigen::Vector3d delta,
+bool trace_in_domain(const SplineSpace& space, int& face, Eigen::Vector3d& barycentric, Eigen::Vector3d delta,
                      int max_face_steps = 32);
 
 }  // namespace msp

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Cholesky>
+
 #include "atlas/rigid_motion.h"
 #include "io/errors.h"
 #include "io/stopwatch.h"
@@ -68,25 +70,6 @@ bool PowellSabinOptions::is_valid(std::string* why) const {
   if (triangle_orientations < 3) return fail("triangle_orientations must be >= 3");
   if (!(triangle_margin >= 0 && triangle_margin < 0.1)) return fail("triangle_margin must be in [0, 0.1)");
   return true;
-}
-
-Eigen::Matrix<double, 3, 2> barycentric_gradients(const std::array<Vec2, 3>& x) {
-  const double area2 = (x[1] - x[0]).x() * (x[2] - x[0]).y() - (x[1] - x[0]).y() * (x[2] - x[0]).x();
-  Eigen::Matrix<double, 3, 2> g;
-  for (int a = 0; a < 3; ++a) {
-    const Vec2 e = x[(a + 2) % 3] - x[(a + 1) % 3];  // the side opposite a
-    g(a, 0) = -e.y() / area2;
-    g(a, 1) = e.x() / area2;
-  }
-  return g;
-}
-
-Eigen::Vector3d barycentric_in(const std::array<Vec2, 3>& t, const Vec2& p) {
-  const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0], d = p - t[0];
-  const double det = e1.x() * e2.y() - e1.y() * e2.x();
-  const double b1 = (d.x() * e2.y() - d.y() * e2.x()) / det;
-  const double b2 = (e1.x() * d.y() - e1.y() * d.x()) / det;
-  return {1 - b1 - b2, b1, b2};
 }
 
 std::array<Vec2, 3> smallest_equilateral_triangle(const std::vector<Vec2>& points, int orientations, double margin) {
@@ -553,6 +536,91 @@ std::array<Vec3, 19> PowellSabinSpace::ordinates(const std::vector<Vec3>& contro
     for (int m = 0; m < 9; ++m) b[k] += bezier_[face].matrix(k, m) * control[static_cast<std::size_t>(c[m])];
   }
   return b;
+}
+
+
+void PowellSabinSpace::basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const {
+  const SplineBasisValues b = basis(face, barycentric);
+  row.clear();
+  for (int m = 0; m < 9; ++m) row.add(b.control[m], b.weight[m], b.du[m], b.dv[m]);
+}
+
+std::vector<FairingNode> PowellSabinSpace::fairing_nodes(int face) const {
+  std::vector<FairingNode> nodes;
+  if (!in_domain(face)) return nodes;
+  const std::array<int, 9> c = face_controls(face);
+  for (int mini = 0; mini < 6; ++mini) {
+    const ThinPlateRows tp = thin_plate_rows(*this, face, mini);
+    FairingNode n;
+    n.control.assign(c.begin(), c.end());
+    for (int m = 0; m < 9; ++m) {
+      n.uu.push_back(tp.coeff(0, m));
+      n.uv.push_back(tp.coeff(1, m));
+      n.vv.push_back(tp.coeff(2, m));
+    }
+    n.weight = tp.area;
+    nodes.push_back(std::move(n));
+  }
+  return nodes;
+}
+
+std::vector<Vec3> PowellSabinSpace::initial_controls(const std::vector<Vec3>& points) const {
+  return tangent_plane_controls(*this, points);
+}
+
+ThinPlateRows thin_plate_rows(const PowellSabinSpace& space, int face, int mini) {
+  const std::array<Eigen::Vector2d, 3> x = space.mini_triangle_uv(face, mini);
+  const Eigen::Matrix<double, 3, 2> g = barycentric_gradients(x);
+  const std::array<int, 6> net = mini_triangle_net(mini);
+  const FaceBezierMap& map = space.cached_bezier_map(face);
+  // f = Σ_ab M_ab λ_a λ_b with M_aa = b_a, M_ab = M_ba = b_ab: Hessian 2 Gᵀ M G.
+  ThinPlateRows r;
+  const std::array<std::array<int, 2>, 6> pair{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {2, 0}}};
+  for (int n = 0; n < 6; ++n) {
+    const int a = pair[n][0], b = pair[n][1];
+    const double k = a == b ? 2.0 : 4.0;  // M_ab and M_ba for a midpoint
+    const double uu = k * g(a, 0) * g(b, 0);
+    const double vv = k * g(a, 1) * g(b, 1);
+    const double uv = a == b ? 2.0 * g(a, 0) * g(a, 1) : 2.0 * (g(a, 0) * g(b, 1) + g(b, 0) * g(a, 1));
+    r.coeff.row(0) += uu * map.matrix.row(net[n]);
+    r.coeff.row(1) += uv * map.matrix.row(net[n]);
+    r.coeff.row(2) += vv * map.matrix.row(net[n]);
+  }
+  r.area = 0.5 * std::abs((x[1] - x[0]).x() * (x[2] - x[0]).y() - (x[1] - x[0]).y() * (x[2] - x[0]).x());
+  return r;
+}
+
+std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points) {
+  const IntrinsicTriangulation& tri = space.triangulation();
+  std::vector<Vec3> control(static_cast<std::size_t>(space.n_control_points()), Vec3::Zero());
+  std::vector<std::vector<int>> out(static_cast<std::size_t>(tri.n_vertices()));
+  for (int h = 0; h < tri.n_halfedges(); ++h) out[static_cast<std::size_t>(tri.tail(h))].push_back(h);
+  for (int i = 0; i < space.n_domain_vertices(); ++i) {
+    const int v = space.domain_vertex(i);
+    const Vec3& pv = points[static_cast<std::size_t>(v)];
+    // Least squares J: (uv_w − uv_v) ↦ (p_w − p_v) over the star's corners.
+    Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
+    Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
+    const Eigen::Vector2d uv_v = Eigen::Vector2d::Zero();  // v is the origin of its star frame
+    for (int h : out[static_cast<std::size_t>(v)]) {
+      const int f = tri.face(h);
+      if (!space.in_domain(f)) continue;
+      const std::array<int, 3> hs = tri.face_halfedges(f);
+      const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
+      const std::array<Eigen::Vector2d, 3> uv = space.star_corner_uv(h);
+      for (int k = 1; k < 3; ++k) {
+        const Eigen::Vector2d du = uv[(c + k) % 3] - uv[c];
+        const Vec3 dp = points[static_cast<std::size_t>(tri.tail(hs[(c + k) % 3]))] - pv;
+        ata += du * du.transpose();
+        atb += du * dp.transpose();
+      }
+    }
+    const Eigen::Matrix<double, 2, 3> jt = ata.ldlt().solve(atb);  // Jᵀ
+    for (int j = 0; j < 3; ++j)
+      control[static_cast<std::size_t>(space.control_index(v, j))] =
+          pv + jt.transpose() * (space.star_ps_triangle(v)[j] - uv_v);
+  }
+  return control;
 }
 
 }  // namespace msp

@@ -50,6 +50,7 @@
 #include "atlas/affine_atlas.h"
 #include "atlas/intrinsic_triangulation.h"
 #include "io/triangle_mesh.h"
+#include "spline/spline_space.h"
 
 namespace msp {
 
@@ -61,14 +62,6 @@ struct PowellSabinOptions {
   //! boundary get barycentric coordinates ≥ 0 despite rounding.
   double triangle_margin = 1e-9;
   bool is_valid(std::string* why = nullptr) const;
-};
-
-//! Values and first derivatives of s at one point. Derivatives are with respect to the chart
-//! coordinates (u, v) of the chart the evaluation used.
-struct SplinePoint {
-  Vec3 position = Vec3::Zero();
-  Vec3 du = Vec3::Zero(), dv = Vec3::Zero();
-  Vec3 normal = Vec3::Zero();  //!< du × dv normalised (zero if du × dv vanishes)
 };
 
 //! The basis functions that do not vanish on one face at one point: weight[m] for control point
@@ -86,7 +79,7 @@ struct FaceBezierMap {
   Eigen::Matrix<double, 19, 9> matrix = Eigen::Matrix<double, 19, 9>::Zero();
 };
 
-class PowellSabinSpace {
+class PowellSabinSpace final : public SplineSpace {
  public:
   //! \param tri the triangulation the atlas was built on (its current metric is the flat one)
   //! \param atlas the affine atlas (rigid model); its excluded faces are not in the domain
@@ -94,11 +87,12 @@ class PowellSabinSpace {
   //!        holding its whole star, or a PS triangle cannot be built (degenerate star).
   PowellSabinSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const PowellSabinOptions& options = {});
 
-  int n_faces() const { return static_cast<int>(in_domain_.size()); }
-  bool in_domain(int face) const { return in_domain_[face] != 0; }
+  std::string scheme() const override { return "powell-sabin"; }
+  int degree() const override { return 2; }
+  bool in_domain(int face) const override { return in_domain_[face] != 0; }
   int n_domain_faces() const { return n_domain_faces_; }
   int n_domain_vertices() const { return static_cast<int>(domain_vertex_.size()); }
-  int n_control_points() const { return 3 * n_domain_vertices(); }
+  int n_control_points() const override { return 3 * n_domain_vertices(); }
   //! Triangulation vertex of domain vertex i / domain index of triangulation vertex v (−1: none).
   int domain_vertex(int i) const { return domain_vertex_[i]; }
   int vertex_slot(int v) const { return vertex_slot_[v]; }
@@ -127,7 +121,7 @@ class PowellSabinSpace {
   double split_parameter(int face, int corner) const { return split_[face][corner]; }
   //! The chart the face's ordinates are assembled in (its first chart: the central chart).
   int assembly_chart(int face) const { return assembly_chart_[face]; }
-  const IntrinsicTriangulation& triangulation() const { return *tri_; }
+  const IntrinsicTriangulation& triangulation() const override { return *tri_; }
   const AffineAtlas& atlas() const { return *atlas_; }
 
   //! The 19×9 map of a domain face assembled in `chart` (an atlas chart containing the face,
@@ -141,8 +135,15 @@ class PowellSabinSpace {
   //! Basis values at a point (barycentric coordinates of the face, summing to 1) in the
   //! assembly chart. \pre in_domain(face).
   SplineBasisValues basis(int face, const Eigen::Vector3d& barycentric) const;
+  //! SplineSpace: the same as a row; uv_corners = corner_uv(face) (the assembly chart).
+  void basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const override;
+  std::array<Eigen::Vector2d, 3> uv_corners(int face) const override { return corner_uv(face); }
+  //! SplineSpace: the exact thin-plate energy, one node per mini-triangle (thin_plate_rows).
+  std::vector<FairingNode> fairing_nodes(int face) const override;
+  //! SplineSpace: tangent_plane_controls.
+  std::vector<Vec3> initial_controls(const std::vector<Vec3>& points) const override;
   //! s and its derivatives at a point, given all control points.
-  SplinePoint evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const;
+  SplinePoint evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const override;
   //! The same with derivatives in the star frame of tail(halfedge), halfedge a side of the face
   //! (the precise frame for comparing two faces of one star).
   SplinePoint evaluate_in_star(const std::vector<Vec3>& control, int halfedge, const Eigen::Vector3d& barycentric) const;
@@ -213,10 +214,18 @@ std::array<int, 6> mini_triangle_net(int mini);
 std::array<Eigen::Vector2d, 3> smallest_equilateral_triangle(const std::vector<Eigen::Vector2d>& points,
                                                              int orientations = 48, double margin = 1e-9);
 
-//! Gradients of the barycentric coordinates of a triangle w.r.t. the plane coordinates (rows ∇λ_a).
-Eigen::Matrix<double, 3, 2> barycentric_gradients(const std::array<Eigen::Vector2d, 3>& corners);
+//! The thin-plate weights of one mini-triangle: s_uu, s_uv, s_vv = Σ_m coeff(·, m) c_{control[m]}
+//! in the face's own frame (face_frame; the energy is invariant under its rotation into a chart),
+//! and the mini-triangle's area. Its second derivatives are constant: the rule is exact.
+struct ThinPlateRows {
+  Eigen::Matrix<double, 3, 9> coeff = Eigen::Matrix<double, 3, 9>::Zero();
+  double area = 0;
+};
+ThinPlateRows thin_plate_rows(const PowellSabinSpace& space, int face, int mini);
 
-//! Barycentric coordinates of p with respect to the triangle (a, b, c).
-Eigen::Vector3d barycentric_in(const std::array<Eigen::Vector2d, 3>& triangle, const Eigen::Vector2d& p);
+//! Control points that put every tangent plane on the domain mesh: c_{v,j} = p_v + J_v (Q_{v,j} −
+//! v), J_v the least-squares linear map from v's star frame to the 3D points
+//! (a smooth start, and the reference the hole fill tests use).
+std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points);
 
 }  // namespace msp

@@ -8,6 +8,8 @@
 #include "io/progress.h"
 #include "io/stopwatch.h"
 #include "io/topology.h"
+#include "spline/dms_space.h"
+#include "spline/loop_space.h"
 #include "spline/scan_parameterization.h"
 #include "spline/triangle_bvh.h"
 
@@ -33,10 +35,10 @@ struct ProjectionSurface {
   TriangleMesh mesh;
   std::vector<char> excluded;
 };
-ProjectionSurface projection_surface(const PowellSabinSpace& space, const FlatAtlasResult& atlas, const HoleBoundary& hole) {
+ProjectionSurface projection_surface(const SplineSpace& space, const std::vector<Vec3>& points, const HoleBoundary& hole) {
   const IntrinsicTriangulation& tri = space.triangulation();
   ProjectionSurface s;
-  s.mesh.points = atlas.metric.mesh.points;
+  s.mesh.points = points;
   for (int f = 0; f < tri.n_faces(); ++f) {
     const std::array<int, 3> hs = tri.face_halfedges(f);
     s.mesh.triangles.push_back({tri.tail(hs[0]), tri.tail(hs[1]), tri.tail(hs[2])});
@@ -82,12 +84,35 @@ void phase(Progress* p, const char* name, std::size_t total = 0) {
 
 }  // namespace
 
+std::string scheme_name(SplineScheme s) {
+  switch (s) {
+    case SplineScheme::powell_sabin: return "powell-sabin";
+    case SplineScheme::dms: return "dms";
+    case SplineScheme::loop: return "loop";
+  }
+  return "?";
+}
+
+int domain_vertices_for(SplineScheme scheme, int degree, int control_points, int euler_characteristic) {
+  switch (scheme) {
+    case SplineScheme::powell_sabin: return std::max(4, control_points / 3);
+    case SplineScheme::loop: return std::max(4, control_points);
+    case SplineScheme::dms: {  // N = F (n+1)(n+2)/2 with F ≈ 2V − 2χ
+      const double per_face = (degree + 1) * (degree + 2) / 2.0;
+      return std::max(4, static_cast<int>(std::lround(control_points / per_face / 2.0 + euler_characteristic)));
+    }
+  }
+  return control_points;
+}
+
 bool ScanFitOptions::is_valid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
   if (domain_vertices < 4) return fail("domain_vertices must be >= 4");
+  if (control_points < 0) return fail("control_points must be >= 0");
+  if (scheme == SplineScheme::dms && (degree < 2 || degree > 5)) return fail("the DMS degree must be in [2, 5]");
   if (tessellation < 1 || tessellation > 64) return fail("tessellation must be in [1, 64]");
   if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) return fail("max_normal_angle_deg must be in (0, 180]");
   std::string w;
@@ -104,57 +129,86 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   r.diagonal = bounding_box_diagonal(scan);
   r.scan_points = static_cast<int>(scan.n_vertices());
 
+  const bool atlas_scheme = options.scheme != SplineScheme::loop;
+  r.scheme = scheme_name(options.scheme);
   auto t = Clock::now();
   phase(progress, "domain");
   DomainOptions dopt;
   dopt.target_vertices = options.domain_vertices;
+  if (options.control_points > 0)  // the domain keeps the scan's topology, hence its χ
+    dopt.target_vertices = domain_vertices_for(options.scheme, options.degree, options.control_points,
+                                               static_cast<int>(compute_topology(scan).euler_characteristic));
   r.domain = decimate_to_domain(scan, dopt);
   r.timings.domain = seconds_since(t);
 
   t = Clock::now();
-  phase(progress, "metric and atlas");
-  FlatAtlasOptions aopt;
-  aopt.metric.flow.progress = progress;
-  r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
-  // A converged metric can still leave a boundary face that violates a triangle inequality (a
-  // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
-  // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
-  if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
-    const SingularVertexChoice choice =
-        choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
-    std::vector<SingularVertexCandidate> ranked = choice.candidates;
-    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
-      return a.predicted_log_area_range < b.predicted_log_area_range;
-    });
-    for (const SingularVertexCandidate& c : ranked) {
-      if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
-      if (++r.singular_vertex_retries > 4) break;
-      aopt.metric.singular_vertex = c.vertex;
-      FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
-      if (retry.metric.converged && usable_layout(retry)) {
-        r.atlas = std::move(retry);
-        break;
+  if (atlas_scheme) {
+    phase(progress, "metric and atlas");
+    FlatAtlasOptions aopt;
+    aopt.metric.flow.progress = progress;
+    r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
+    // A converged metric can still leave a boundary face that violates a triangle inequality (a
+    // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
+    // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
+    if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
+      const SingularVertexChoice choice =
+          choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
+      std::vector<SingularVertexCandidate> ranked = choice.candidates;
+      std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+        return x.predicted_log_area_range < y.predicted_log_area_range;
+      });
+      for (const SingularVertexCandidate& c : ranked) {
+        if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
+        if (++r.singular_vertex_retries > 4) break;
+        aopt.metric.singular_vertex = c.vertex;
+        FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
+        if (retry.metric.converged && usable_layout(retry)) {
+          r.atlas = std::move(retry);
+          break;
+        }
       }
     }
+    if (r.atlas.metric.converged && !usable_layout(r.atlas))
+      throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
+                        "-vertex domain has no usable layout (" + r.atlas.layout.message + ")");
+    if (!r.atlas.metric.converged)
+      throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
+                        "-vertex domain did not converge: " + r.atlas.metric.message);
   }
   r.timings.atlas = seconds_since(t);
-  if (r.atlas.metric.converged && !usable_layout(r.atlas))
-    throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
-                      "-vertex domain has no usable layout (" + r.atlas.layout.message + ")");
-  if (!r.atlas.metric.converged)
-    throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
-                      "-vertex domain did not converge: " + r.atlas.metric.message);
 
   t = Clock::now();
   phase(progress, "spline space");
-  const IntrinsicTriangulation& tri = r.atlas.metric.flow.triangulation;
-  r.space = std::make_unique<PowellSabinSpace>(tri, r.atlas.atlas);
-  r.hole = find_hole_boundary(r.atlas, r.domain.mesh);
+  if (options.scheme == SplineScheme::powell_sabin) {
+    auto ps = std::make_unique<PowellSabinSpace>(r.atlas.metric.flow.triangulation, r.atlas.atlas);
+    r.powell_sabin = ps.get();
+    r.spline = std::move(ps);
+  } else if (options.scheme == SplineScheme::dms) {
+    DmsOptions o;
+    o.degree = options.degree;
+    r.spline = std::make_unique<DmsSpace>(r.atlas.metric.flow.triangulation, r.atlas.atlas, o);
+  } else {
+    r.spline = std::make_unique<LoopSpace>(r.domain.mesh);
+  }
+  const SplineSpace& space = *r.spline;
+  r.degree = space.degree();
+  {
+    std::vector<char> used(static_cast<std::size_t>(space.triangulation().n_vertices()), 0);
+    for (int f = 0; f < space.n_faces(); ++f) {
+      if (!space.in_domain(f)) continue;
+      ++r.domain_faces;
+      for (int h : space.triangulation().face_halfedges(f)) used[static_cast<std::size_t>(space.triangulation().tail(h))] = 1;
+    }
+    r.domain_vertices = static_cast<int>(std::count(used.begin(), used.end(), 1));
+  }
+  if (atlas_scheme) r.hole = find_hole_boundary(r.atlas, r.domain.mesh);
+  // The domain's 3D points, one per triangulation vertex.
+  const std::vector<Vec3>& points = atlas_scheme ? r.atlas.metric.mesh.points : r.domain.mesh.points;
   r.timings.space = seconds_since(t);
 
   t = Clock::now();
   phase(progress, "projection", scan.n_vertices());
-  const ProjectionSurface surface = projection_surface(*r.space, r.atlas, r.hole);
+  const ProjectionSurface surface = projection_surface(space, points, r.hole);
   ScanProjectionOptions popt;
   popt.max_normal_angle_deg = options.max_normal_angle_deg;
   popt.excluded_face = surface.excluded;
@@ -189,23 +243,26 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
       std::snprintf(line, sizeof line, "fit round %d: rms %.3g, max %.3g of the diagonal", round, rms, max);
       progress->line(line);
     };
-  const std::vector<Vec3> start_control = tangent_plane_controls(*r.space, r.atlas.metric.mesh.points);
-  r.fit = fit_spline(*r.space, start_control, std::move(samples), face_areas_3d(tri, r.atlas.metric.mesh.points),
-                     r.diagonal, fopt);
+  r.fit = fit_spline(space, space.initial_controls(points), std::move(samples),
+                     face_areas_3d(space.triangulation(), points), r.diagonal, fopt);
   r.timings.fit = seconds_since(t);
 
   t = Clock::now();
   phase(progress, "hole");
-  if (!r.hole.empty()) r.hole_fill = build_hole_fill(*r.space, r.fit.control, r.hole, options.hole);
+  if (!r.hole.empty()) {  // the Powell–Sabin fill, or the evaluated one for DMS
+    r.hole_fill = build_hole_fill(space, r.fit.control, r.hole, options.hole);
+    r.hole_filled = true;
+  }
   r.timings.hole = seconds_since(t);
 
   t = Clock::now();
   phase(progress, "tessellation");
   SplineTessellationOptions topt;
   topt.subdivisions = options.tessellation;
-  r.surface = tessellate_spline(*r.space, r.fit.control, r.hole.empty() ? nullptr : &r.hole_fill, topt);
+  r.surface = tessellate_spline(space, r.fit.control, r.hole_filled ? &r.hole_fill : nullptr,
+                                atlas_scheme ? &r.atlas.atlas : nullptr, topt);
   // Watertight: a closed, consistently oriented manifold for a closed scan; for an open scan the
-  // same with exactly the scan's boundary loops (no crack anywhere else).
+  // same with exactly the scan's boundary loops (no crack anywhere else). A hole left open fails.
   {
     const Topology top = compute_topology(r.surface.mesh);
     r.output_boundary_loops = static_cast<int>(top.components.empty() ? 0 : top.components.front().boundary_loops);
@@ -217,22 +274,26 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
 
   t = Clock::now();
   phase(progress, "measure");
-  r.continuity = measure_continuity(*r.space, r.fit.control, r.atlas.cut.is_cut_edge);
+  const std::vector<char> no_cut;
+  const std::vector<char>& cut = atlas_scheme ? r.atlas.cut.is_cut_edge : no_cut;
+  r.continuity = r.powell_sabin ? measure_continuity(*r.powell_sabin, r.fit.control, cut)
+                                : measure_continuity(space, r.fit.control, cut);
   double spline_sum2 = 0;
   int spline_n = 0;
   for (const SplineSample& s : r.fit.samples) {
     if (s.face < 0) continue;
-    const double d = (r.space->evaluate(r.fit.control, s.face, s.barycentric).position - s.target).norm() / r.diagonal;
+    const double d = (space.evaluate(r.fit.control, s.face, s.barycentric).position - s.target).norm() / r.diagonal;
     spline_sum2 += d * d;
     r.spline_max_error = std::max(r.spline_max_error, d);
     ++spline_n;
   }
   double hole_sum2 = 0;
   if (!hole_vertices.empty()) {
+    // Distances to the hole patches; with the hole left open, to the whole output surface.
     TriangleMesh patches;
     patches.points = r.surface.mesh.points;
     for (std::size_t k = 0; k < r.surface.mesh.triangles.size(); ++k)
-      if (r.surface.triangle_patch[k] >= 0) patches.triangles.push_back(r.surface.mesh.triangles[k]);
+      if (!r.hole_filled || r.surface.triangle_patch[k] >= 0) patches.triangles.push_back(r.surface.mesh.triangles[k]);
     const TriangleBvh bvh(patches);
     for (int v : hole_vertices) {
       const double d = bvh.closest_point(scan.points[static_cast<std::size_t>(v)]).distance / r.diagonal;
@@ -250,11 +311,11 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   r.timings.measure = seconds_since(t);
 
   // The baseline needs fewer vertices than the scan has, else it is the scan itself (error 0).
-  if (options.baseline && static_cast<std::size_t>(r.space->n_control_points()) < scan.n_vertices()) {
+  if (options.baseline && static_cast<std::size_t>(space.n_control_points()) < scan.n_vertices()) {
     t = Clock::now();
     phase(progress, "baseline");
     DomainOptions bopt;
-    bopt.target_vertices = std::max(r.space->n_control_points(), minimum_domain_vertices(r.domain.euler_characteristic, r.domain.boundary_loops));
+    bopt.target_vertices = std::max(space.n_control_points(), minimum_domain_vertices(r.domain.euler_characteristic, r.domain.boundary_loops));
     const SplineDomain pl = decimate_to_domain(scan, bopt);
     r.baseline_vertices = static_cast<int>(pl.mesh.n_vertices());
     distance_to_mesh(scan.points, pl.mesh, r.diagonal, r.baseline_rms_error, r.baseline_max_error);

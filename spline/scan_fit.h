@@ -1,5 +1,6 @@
 #pragma once
-//! The main job (issue 6): a scanned mesh in, a fitted manifold Powell–Sabin spline surface out.
+//! The main job (issue 6): a scanned mesh in, a fitted manifold spline surface out (Powell–Sabin by
+//! default; DMS triangular B-splines and the Loop baseline of issue 7 through the same driver).
 //! scan → domain (spline/spline_domain.h: quadric decimation keeping the topology) → flat
 //! metric and affine atlas of the domain (atlas/flat_atlas.h) → Powell–Sabin space
 //! (spline/powell_sabin.h) → every scan vertex projected onto the domain (spline/
@@ -21,13 +22,31 @@
 #include "spline/spline_domain.h"
 #include "spline/spline_fit.h"
 #include "spline/spline_tessellation.h"
+#include "spline/spline_space.h"
 
 namespace msp {
 
 class Progress;
 
+//! The spline scheme of the fit (issue 7). Powell–Sabin and DMS live on the flat metric's affine
+//! atlas of the domain (the singular star excluded, then filled); Loop is the OpenSubdiv baseline
+//! on the domain mesh itself (its control vertices; no atlas, no hole).
+enum class SplineScheme { powell_sabin, dms, loop };
+std::string scheme_name(SplineScheme s);  //!< "powell-sabin", "dms", "loop"
+
+//! Domain vertices giving about `control_points` control points for a scheme on a closed or open
+//! surface of Euler characteristic chi: Powell–Sabin 3 per vertex, DMS (n+1)(n+2)/2 per face
+//! (F ≈ 2V − 2χ), Loop 1 per vertex.
+int domain_vertices_for(SplineScheme scheme, int degree, int control_points, int euler_characteristic);
+
 struct ScanFitOptions {
+  SplineScheme scheme = SplineScheme::powell_sabin;
+  int degree = 3;              //!< of the DMS scheme (2..5); Powell–Sabin is 2, Loop 4
   int domain_vertices = 2000;  //!< target of the decimation
+  //! If > 0, the domain is sized for about this many control points (domain_vertices_for, after
+  //! a first decimation has told the Euler characteristic) and domain_vertices is ignored: the
+  //! schemes' comparison at equal control-point counts.
+  int control_points = 0;
   SplineFitOptions fit;
   //! The singular hole's patches (spline/hole_fill.h). chart_linear measured best on fitted
   //! splines at the default domain size (README, "The singular hole"): 0 flipped seam samples on
@@ -52,10 +71,15 @@ struct ScanFitResult {
   double diagonal = 0;             //!< of the scan's bounding box: the unit of every relative error
   SplineDomain domain;
   FlatAtlasResult atlas;           //!< of domain.mesh
-  std::unique_ptr<PowellSabinSpace> space;
+  std::unique_ptr<SplineSpace> spline;          //!< the scheme's space
+  const PowellSabinSpace* powell_sabin = nullptr;  //!< spline as Powell–Sabin (null for the other schemes)
+  int degree = 2;
+  int domain_faces = 0;            //!< faces of the spline domain (the singular star excluded)
+  int domain_vertices = 0;         //!< vertices of those faces
   SplineFitResult fit;
   HoleBoundary hole;
-  HoleFill hole_fill;
+  HoleFill hole_fill;              //!< the singular hole's patches (atlas schemes)
+  bool hole_filled = false;
   SplineTessellation surface;      //!< the exported surface (spline + hole patches)
   ContinuityReport continuity;
 

@@ -1,5 +1,5 @@
 #pragma once
-//! Measured continuity of a Powell–Sabin spline across the edges of its domain (issue 6,
+//! Measured continuity of a spline (Powell–Sabin, DMS, Loop) across the edges of its domain (issue 6,
 //! `c1_max_jump`): at sample points along every edge with a domain face on each side — cut
 //! edges included — the spline is evaluated from both faces in one chart holding both (the home
 //! chart of an end point, where the edge is glued), and the jumps of the position, of the
@@ -28,6 +28,13 @@ struct ContinuityReport {
 
 //! \param is_cut_edge per triangulation edge (the cut graph's), for the cut_edges count; may be empty
 ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                    const std::vector<char>& is_cut_edge = {}, const ContinuityOptions& options = {});
+
+//! Any scheme (spline/spline_space.h): the two sides are evaluated in their faces' own frames
+//! (uv_corners) and g's Jacobian is carried into f's frame by the rotation that matches the
+//! shared edge. The Powell–Sabin overload above uses the vertex star frames instead, which keep
+//! full relative precision on tiny faces.
+ContinuityReport measure_continuity(const SplineSpace& space, const std::vector<Vec3>& control,
                                     const std::vector<char>& is_cut_edge = {}, const ContinuityOptions& options = {});
 
 }  // namespace msp

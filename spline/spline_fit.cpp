@@ -7,7 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <unordered_map>
 
 #include "io/errors.h"
 #include "io/stopwatch.h"
@@ -15,25 +15,24 @@
 namespace msp {
 namespace {
 
-//! A residual block r = A x − b over distinct vertex blocks of nine parameters each (a face whose
-//! vertices repeat, after intrinsic flips, has its columns summed into one block).
+//! A residual block r = A x − b over distinct control points (Ceres parameter blocks of three).
 class LinearResidual final : public ceres::CostFunction {
  public:
   LinearResidual(Eigen::MatrixXd a, Eigen::VectorXd b, int blocks) : a_(std::move(a)), b_(std::move(b)) {
     set_num_residuals(static_cast<int>(b_.size()));
-    for (int k = 0; k < blocks; ++k) mutable_parameter_block_sizes()->push_back(9);
+    for (int k = 0; k < blocks; ++k) mutable_parameter_block_sizes()->push_back(3);
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int blocks = static_cast<int>(parameter_block_sizes().size());
-    Eigen::VectorXd x(9 * blocks);
+    Eigen::VectorXd x(3 * blocks);
     for (int k = 0; k < blocks; ++k)
-      for (int i = 0; i < 9; ++i) x[9 * k + i] = parameters[k][i];
+      for (int i = 0; i < 3; ++i) x[3 * k + i] = parameters[k][i];
     Eigen::Map<Eigen::VectorXd>(residuals, b_.size()) = a_ * x - b_;
     if (jacobians)
       for (int k = 0; k < blocks; ++k)
         if (jacobians[k])
-          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>(jacobians[k], b_.size(), 9) =
-              a_.middleCols(9 * k, 9);
+          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[k], b_.size(), 3) =
+              a_.middleCols(3 * k, 3);
     return true;
   }
 
@@ -42,28 +41,41 @@ class LinearResidual final : public ceres::CostFunction {
   Eigen::VectorXd b_;
 };
 
-//! The distinct vertex slots of a face's nine controls and, per control m, (block, j).
-struct FaceBlocks {
-  std::vector<int> slots;
-  std::array<int, 9> block{}, component{};
-};
-FaceBlocks face_blocks(const PowellSabinSpace& space, int face) {
-  FaceBlocks fb;
-  const std::array<int, 9> c = space.face_controls(face);
-  for (int m = 0; m < 9; ++m) {
-    const int slot = c[m] / 3;
-    auto it = std::find(fb.slots.begin(), fb.slots.end(), slot);
-    if (it == fb.slots.end()) it = fb.slots.insert(fb.slots.end(), slot);
-    fb.block[m] = static_cast<int>(it - fb.slots.begin());
-    fb.component[m] = c[m] % 3;
-  }
-  return fb;
+//! The distinct control points of a set of rows (sorted): the columns of their residual block.
+std::vector<int> distinct_controls(const std::vector<int>& controls) {
+  std::vector<int> c = controls;
+  std::sort(c.begin(), c.end());
+  c.erase(std::unique(c.begin(), c.end()), c.end());
+  return c;
 }
 
-//! Row r of A for coordinate xyz of control combination w (nine weights) into A's columns.
-void add_combination(Eigen::MatrixXd& a, int row, const FaceBlocks& fb, const double* w, const Vec3& direction) {
-  for (int m = 0; m < 9; ++m)
-    for (int xyz = 0; xyz < 3; ++xyz) a(row, 9 * fb.block[m] + 3 * fb.component[m] + xyz) += w[m] * direction[xyz];
+int column_of(const std::vector<int>& distinct, int control) {
+  return static_cast<int>(std::lower_bound(distinct.begin(), distinct.end(), control) - distinct.begin());
+}
+
+struct VectorHash {
+  std::size_t operator()(const std::vector<int>& v) const {
+    std::size_t h = v.size();
+    for (int x : v) h ^= static_cast<std::size_t>(x) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  }
+};
+
+//! The fairing rows of one face: √(λ w_t weight) (s_uu, √2 s_uv, s_vv), three coordinates each.
+void fairing_block(const std::vector<FairingNode>& nodes, double scale, const std::vector<int>& distinct, Eigen::MatrixXd& a) {
+  a = Eigen::MatrixXd::Zero(9 * static_cast<Eigen::Index>(nodes.size()), 3 * static_cast<Eigen::Index>(distinct.size()));
+  for (std::size_t q = 0; q < nodes.size(); ++q) {
+    const FairingNode& n = nodes[q];
+    const double sw = std::sqrt(scale * n.weight);
+    const std::array<const std::vector<double>*, 3> d{&n.uu, &n.uv, &n.vv};
+    const std::array<double, 3> factor{sw, sw * std::sqrt(2.0), sw};
+    for (std::size_t m = 0; m < n.control.size(); ++m) {
+      const int col = 3 * column_of(distinct, n.control[m]);
+      for (int k = 0; k < 3; ++k)
+        for (int xyz = 0; xyz < 3; ++xyz)
+          a(static_cast<Eigen::Index>(9 * q + 3 * static_cast<std::size_t>(k)) + xyz, col + xyz) += factor[k] * (*d[k])[m];
+    }
+  }
 }
 
 }  // namespace
@@ -80,28 +92,6 @@ bool SplineFitOptions::is_valid(std::string* why) const {
   return true;
 }
 
-ThinPlateRows thin_plate_rows(const PowellSabinSpace& space, int face, int mini) {
-  const std::array<Eigen::Vector2d, 3> x = space.mini_triangle_uv(face, mini);
-  const Eigen::Matrix<double, 3, 2> g = barycentric_gradients(x);
-  const std::array<int, 6> net = mini_triangle_net(mini);
-  const FaceBezierMap& map = space.cached_bezier_map(face);
-  // f = Σ_ab M_ab λ_a λ_b with M_aa = b_a, M_ab = M_ba = b_ab: Hessian 2 Gᵀ M G.
-  ThinPlateRows r;
-  const std::array<std::array<int, 2>, 6> pair{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {2, 0}}};
-  for (int n = 0; n < 6; ++n) {
-    const int a = pair[n][0], b = pair[n][1];
-    const double k = a == b ? 2.0 : 4.0;  // M_ab and M_ba for a midpoint
-    const double uu = k * g(a, 0) * g(b, 0);
-    const double vv = k * g(a, 1) * g(b, 1);
-    const double uv = a == b ? 2.0 * g(a, 0) * g(a, 1) : 2.0 * (g(a, 0) * g(b, 1) + g(b, 0) * g(a, 1));
-    r.coeff.row(0) += uu * map.matrix.row(net[n]);
-    r.coeff.row(1) += uv * map.matrix.row(net[n]);
-    r.coeff.row(2) += vv * map.matrix.row(net[n]);
-  }
-  r.area = 0.5 * std::abs((x[1] - x[0]).x() * (x[2] - x[0]).y() - (x[1] - x[0]).y() * (x[2] - x[0]).x());
-  return r;
-}
-
 std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::vector<Vec3>& points) {
   std::vector<double> area(static_cast<std::size_t>(tri.n_faces()), 0.0);
   for (int f = 0; f < tri.n_faces(); ++f) {
@@ -114,47 +104,14 @@ std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::
   return area;
 }
 
-std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points) {
-  const IntrinsicTriangulation& tri = space.triangulation();
-  std::vector<Vec3> control(static_cast<std::size_t>(space.n_control_points()), Vec3::Zero());
-  std::vector<std::vector<int>> out(static_cast<std::size_t>(tri.n_vertices()));
-  for (int h = 0; h < tri.n_halfedges(); ++h) out[static_cast<std::size_t>(tri.tail(h))].push_back(h);
-  for (int i = 0; i < space.n_domain_vertices(); ++i) {
-    const int v = space.domain_vertex(i);
-    const Vec3& pv = points[static_cast<std::size_t>(v)];
-    // Least squares J: (uv_w − uv_v) ↦ (p_w − p_v) over the star's corners.
-    Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
-    Eigen::Matrix<double, 2, 3> atb = Eigen::Matrix<double, 2, 3>::Zero();
-    const Eigen::Vector2d uv_v = Eigen::Vector2d::Zero();  // v is the origin of its star frame
-    for (int h : out[static_cast<std::size_t>(v)]) {
-      const int f = tri.face(h);
-      if (!space.in_domain(f)) continue;
-      const std::array<int, 3> hs = tri.face_halfedges(f);
-      const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-      const std::array<Eigen::Vector2d, 3> uv = space.star_corner_uv(h);
-      for (int k = 1; k < 3; ++k) {
-        const Eigen::Vector2d du = uv[(c + k) % 3] - uv[c];
-        const Vec3 dp = points[static_cast<std::size_t>(tri.tail(hs[(c + k) % 3]))] - pv;
-        ata += du * du.transpose();
-        atb += du * dp.transpose();
-      }
-    }
-    const Eigen::Matrix<double, 2, 3> jt = ata.ldlt().solve(atb);  // Jᵀ
-    for (int j = 0; j < 3; ++j)
-      control[static_cast<std::size_t>(space.control_index(v, j))] =
-          pv + jt.transpose() * (space.star_ps_triangle(v)[j] - uv_v);
-  }
-  return control;
-}
-
-SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3>& initial_control,
+SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& initial_control,
                            std::vector<SplineSample> samples, const std::vector<double>& face_area_3d, double diag,
                            const SplineFitOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("fit_spline: " + why);
   if (static_cast<int>(initial_control.size()) != space.n_control_points())
-    throw InvalidInput("fit_spline: " + std::to_string(initial_control.size()) + " initial control points, the space has " +
-                       std::to_string(space.n_control_points()));
+    throw InvalidInput("fit_spline: " + std::to_string(initial_control.size()) + " initial control points, the " +
+                       space.scheme() + " space has " + std::to_string(space.n_control_points()));
   if (static_cast<int>(face_area_3d.size()) != space.n_faces())
     throw InvalidInput("fit_spline: face_area_3d has the wrong size");
   if (!(diag > 0) || !std::isfinite(diag)) throw InvalidInput("fit_spline: diag must be positive and finite");
@@ -163,60 +120,59 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
   const int n = static_cast<int>(std::count_if(samples.begin(), samples.end(), [](const SplineSample& s) { return s.face >= 0; }));
   if (n == 0) throw InvalidInput("fit_spline: no sample lies in the spline domain");
 
-  // w_t = chart area / 3D area; the mean ratio stands in for faces of zero 3D area.
-  std::vector<double> weight(static_cast<std::size_t>(space.n_faces()), 0.0);
+  // Fairing nodes per face and w_t = chart area / 3D area; the mean ratio stands in for faces of
+  // zero 3D area.
+  const int nf = space.n_faces();
+  std::vector<std::vector<FairingNode>> nodes(static_cast<std::size_t>(nf));
+  std::vector<double> weight(static_cast<std::size_t>(nf), 0.0);
   double chart_total = 0, area_total = 0;
-  for (int f = 0; f < space.n_faces(); ++f) {
+  for (int f = 0; f < nf; ++f) {
     if (!space.in_domain(f)) continue;
+    if (options.fairing > 0) nodes[static_cast<std::size_t>(f)] = space.fairing_nodes(f);
     double a = 0;
-    for (int mini = 0; mini < 6; ++mini) a += thin_plate_rows(space, f, mini).area;
+    for (const FairingNode& node : nodes[static_cast<std::size_t>(f)]) a += node.weight;
     weight[static_cast<std::size_t>(f)] = a;
     chart_total += a;
     area_total += face_area_3d[static_cast<std::size_t>(f)];
   }
-  const double mean_ratio = chart_total / area_total;
-  for (int f = 0; f < space.n_faces(); ++f) {
+  const double mean_ratio = area_total > 0 ? chart_total / area_total : 1.0;
+  for (int f = 0; f < nf; ++f) {
     const double a3 = face_area_3d[static_cast<std::size_t>(f)];
-    weight[static_cast<std::size_t>(f)] = a3 > 1e-12 * area_total / space.n_faces() ? weight[static_cast<std::size_t>(f)] / a3 : mean_ratio;
+    weight[static_cast<std::size_t>(f)] = a3 > 1e-12 * area_total / nf ? weight[static_cast<std::size_t>(f)] / a3 : mean_ratio;
   }
 
   SplineFitResult result;
   result.control = initial_control;
-  std::vector<std::array<double, 9>> blocks(static_cast<std::size_t>(space.n_domain_vertices()));
   result.converged = true;
   const double data_scale = 1.0 / (std::sqrt(static_cast<double>(n)) * diag);
+  BasisRow row;
   for (int round = 0; round < options.rounds; ++round) {
     const auto t0 = Clock::now();
-    for (int i = 0; i < space.n_domain_vertices(); ++i)
-      for (int j = 0; j < 3; ++j)
-        for (int xyz = 0; xyz < 3; ++xyz) blocks[static_cast<std::size_t>(i)][3 * j + xyz] = result.control[static_cast<std::size_t>(3 * i + j)][xyz];
+    std::vector<std::array<double, 3>> blocks(result.control.size());
+    for (std::size_t i = 0; i < blocks.size(); ++i)
+      for (int xyz = 0; xyz < 3; ++xyz) blocks[i][static_cast<std::size_t>(xyz)] = result.control[i][xyz];
     ceres::Problem problem;
-    for (auto& b : blocks) problem.AddParameterBlock(b.data(), 9);
-    auto add = [&](const FaceBlocks& fb, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
+    for (auto& b : blocks) problem.AddParameterBlock(b.data(), 3);
+    auto add = [&](const std::vector<int>& distinct, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
       std::vector<double*> params;
-      for (int slot : fb.slots) params.push_back(blocks[static_cast<std::size_t>(slot)].data());
-      problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(fb.slots.size())), nullptr, params);
+      for (int c : distinct) params.push_back(blocks[static_cast<std::size_t>(c)].data());
+      problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
+                               nullptr, params);
     };
-    std::vector<FaceBlocks> fbs(static_cast<std::size_t>(space.n_faces()));
-    for (int f = 0; f < space.n_faces(); ++f)
-      if (space.in_domain(f)) fbs[static_cast<std::size_t>(f)] = face_blocks(space, f);
-    // The data rows of each face, compressed to one upper-triangular block by a Householder QR:
-    // ‖A x − b‖² = ‖R x − Qᵀb‖² + (‖b‖² − ‖Qᵀb‖²), exact, so a dense scan costs Ceres one
-    // residual block per face instead of one per point. The constant enters the reported cost.
-    std::vector<std::vector<int>> by_face(static_cast<std::size_t>(space.n_faces()));
-    for (std::size_t k = 0; k < samples.size(); ++k)
-      if (samples[k].face >= 0) by_face[static_cast<std::size_t>(samples[k].face)].push_back(static_cast<int>(k));
-    double dropped_cost = 0;  // ½ Σ (‖b‖² − ‖Qᵀb‖²): Ceres's cost plus this is the data + fairing cost
-    for (int f = 0; f < space.n_faces(); ++f) {
-      const std::vector<int>& ks = by_face[static_cast<std::size_t>(f)];
-      if (ks.empty()) continue;
-      const FaceBlocks& fb = fbs[static_cast<std::size_t>(f)];
-      const int cols = 9 * static_cast<int>(fb.slots.size());
+    // Samples grouped by the control points their basis rows involve.
+    std::unordered_map<std::vector<int>, std::vector<int>, VectorHash> groups;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      if (samples[k].face < 0) continue;
+      space.basis(samples[k].face, samples[k].barycentric, row);
+      groups[distinct_controls(row.control)].push_back(static_cast<int>(k));
+    }
+    for (const auto& [distinct, ks] : groups) {
+      const Eigen::Index cols = 3 * static_cast<Eigen::Index>(distinct.size());
       Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(ks.size()), cols);
       Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(ks.size()));
       for (std::size_t q = 0; q < ks.size(); ++q) {
         const SplineSample& sm = samples[static_cast<std::size_t>(ks[q])];
-        const SplineBasisValues bv = space.basis(f, sm.barycentric);
+        space.basis(sm.face, sm.barycentric, row);
         std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
         std::array<double, 3> scale{1, 1, 1};
         if (options.distance == FitDistance::tangent && sm.normal.norm() > 0) {  // rows n, √α t1, √α t2
@@ -226,40 +182,41 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
           scale = {1, std::sqrt(options.tangent_weight), std::sqrt(options.tangent_weight)};
         }
         for (int r = 0; r < 3; ++r) {
-          std::array<double, 9> wr = bv.weight;
-          for (double& x : wr) x *= scale[r] * data_scale;
-          const int row = 3 * static_cast<int>(q) + r;
-          add_combination(a, row, fb, wr.data(), dirs[r]);
-          rhs[row] = scale[r] * data_scale * dirs[r].dot(sm.target);
+          const Eigen::Index rr = 3 * static_cast<Eigen::Index>(q) + r;
+          const double w = scale[static_cast<std::size_t>(r)] * data_scale;
+          for (std::size_t m = 0; m < row.size(); ++m) {
+            const int col = 3 * column_of(distinct, row.control[m]);
+            for (int xyz = 0; xyz < 3; ++xyz) a(rr, col + xyz) += w * row.value[m] * dirs[static_cast<std::size_t>(r)][xyz];
+          }
+          rhs[rr] = w * dirs[static_cast<std::size_t>(r)].dot(sm.target);
         }
       }
       if (a.rows() > cols) {
         const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
         const Eigen::VectorXd qtb = qr.householderQ().transpose() * rhs;
         const Eigen::MatrixXd r = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
-        dropped_cost += 0.5 * (rhs.squaredNorm() - qtb.head(cols).squaredNorm());
-        add(fb, r, qtb.head(cols));
+        add(distinct, r, qtb.head(cols));
       } else {
-        add(fb, std::move(a), std::move(rhs));
+        add(distinct, std::move(a), std::move(rhs));
       }
     }
     if (options.fairing > 0)
-      for (int f = 0; f < space.n_faces(); ++f) {
-        if (!space.in_domain(f)) continue;
-        const FaceBlocks& fb = fbs[static_cast<std::size_t>(f)];
-        const int cols = 9 * static_cast<int>(fb.slots.size());
-        Eigen::MatrixXd a = Eigen::MatrixXd::Zero(54, cols);
-        for (int mini = 0; mini < 6; ++mini) {
-          const ThinPlateRows tp = thin_plate_rows(space, f, mini);
-          const double sw = std::sqrt(options.fairing * weight[static_cast<std::size_t>(f)] * tp.area);
-          const std::array<double, 3> factor{sw, sw * std::sqrt(2.0), sw};
-          for (int d = 0; d < 3; ++d) {
-            std::array<double, 9> w{};
-            for (int m = 0; m < 9; ++m) w[m] = factor[d] * tp.coeff(d, m);
-            for (int xyz = 0; xyz < 3; ++xyz) add_combination(a, 9 * mini + 3 * d + xyz, fb, w.data(), Vec3::Unit(xyz));
-          }
+      for (int f = 0; f < nf; ++f) {
+        const std::vector<FairingNode>& fn = nodes[static_cast<std::size_t>(f)];
+        if (fn.empty()) continue;
+        std::vector<int> all;
+        for (const FairingNode& node : fn) all.insert(all.end(), node.control.begin(), node.control.end());
+        const std::vector<int> distinct = distinct_controls(all);
+        Eigen::MatrixXd a;
+        fairing_block(fn, options.fairing * weight[static_cast<std::size_t>(f)], distinct, a);
+        const Eigen::Index cols = a.cols();
+        if (a.rows() > cols) {  // exact compression, right-hand side 0
+          const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+          add(distinct, qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>(), Eigen::VectorXd::Zero(cols));
+        } else {
+          const Eigen::Index rows = a.rows();
+          add(distinct, std::move(a), Eigen::VectorXd::Zero(rows));
         }
-        add(fb, std::move(a), Eigen::VectorXd::Zero(54));
       }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -279,9 +236,8 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     if (summary.termination_type == ceres::FAILURE)
       throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
     if (summary.termination_type != ceres::CONVERGENCE) result.converged = false;
-    for (int i = 0; i < space.n_domain_vertices(); ++i)
-      for (int j = 0; j < 3; ++j)
-        for (int xyz = 0; xyz < 3; ++xyz) result.control[static_cast<std::size_t>(3 * i + j)][xyz] = blocks[static_cast<std::size_t>(i)][3 * j + xyz];
+    for (std::size_t i = 0; i < blocks.size(); ++i)
+      result.control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
 
     FitRound fr;
     fr.solver_report = summary.BriefReport();
@@ -297,20 +253,18 @@ SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3
     fr.data_energy = sum2 / n;
     // λ Σ w_t ∫ |D²s|², evaluated at the solution (the data term Ceres saw is the tangent form's
     // for FitDistance::tangent, so it cannot be subtracted from Ceres's cost).
-    if (options.fairing > 0)
-      for (int f = 0; f < space.n_faces(); ++f) {
-        if (!space.in_domain(f)) continue;
-        const std::array<int, 9> c = space.face_controls(f);
-        for (int mini = 0; mini < 6; ++mini) {
-          const ThinPlateRows tp = thin_plate_rows(space, f, mini);
-          std::array<Vec3, 3> d2{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-          for (int d = 0; d < 3; ++d)
-            for (int m = 0; m < 9; ++m) d2[d] += tp.coeff(d, m) * result.control[static_cast<std::size_t>(c[m])];
-          fr.fairing_energy += options.fairing * weight[static_cast<std::size_t>(f)] * tp.area *
-                               (d2[0].squaredNorm() + 2 * d2[1].squaredNorm() + d2[2].squaredNorm());
+    for (int f = 0; f < nf; ++f)
+      for (const FairingNode& node : nodes[static_cast<std::size_t>(f)]) {
+        Vec3 uu = Vec3::Zero(), uv = Vec3::Zero(), vv = Vec3::Zero();
+        for (std::size_t m = 0; m < node.control.size(); ++m) {
+          const Vec3& c = result.control[static_cast<std::size_t>(node.control[m])];
+          uu += node.uu[m] * c;
+          uv += node.uv[m] * c;
+          vv += node.vv[m] * c;
         }
+        fr.fairing_energy += options.fairing * weight[static_cast<std::size_t>(f)] * node.weight *
+                             (uu.squaredNorm() + 2 * uv.squaredNorm() + vv.squaredNorm());
       }
-    (void)dropped_cost;
     if (round + 1 < options.rounds) {
       fr.correction = correct_parameters(space, result.control, samples, options.correction);
       fr.correction_seconds = fr.correction.seconds;

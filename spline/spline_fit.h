@@ -1,12 +1,13 @@
 #pragma once
-//! Least-squares fitting of a Powell–Sabin spline to scan points with Ceres (issue 6, item 4).
+//! Least-squares fitting of a spline (any SplineSpace: Powell–Sabin, DMS, Loop) to scan points
+//! with Ceres (issue 6, item 4; issue 7 shares it between the schemes).
 //!
-//! Unknowns: the control points (nine numbers per domain vertex, one Ceres parameter block).
+//! Unknowns: the control points (one Ceres parameter block of three numbers each).
 //! Energy, dimensionless (diag = the scan's bounding-box diagonal):
 //!   E = (1/N) Σ_k ρ_k² / diag²  +  λ Σ_t w_t Σ_{mini μ ⊂ t} ∫_μ (|s_uu|² + 2|s_uv|² + |s_vv|²) du dv,
-//! with ρ_k the data residual of sample k and the thin-plate energy of every quadratic piece
-//! integrated exactly in chart coordinates (its second derivatives are constant on a
-//! mini-triangle). The paper (Gu et al. 2008, Eq. 16) states its fairing as a constraint; msp
+//! with ρ_k the data residual of sample k and the thin-plate energy integrated by the space's
+//! fairing nodes (SplineSpace::fairing_nodes: exact for Powell–Sabin, whose second derivatives
+//! are constant on a mini-triangle; a quadrature rule for DMS and Loop). The paper (Gu et al. 2008, Eq. 16) states its fairing as a constraint; msp
 //! uses this energy form, which Ceres minimises together with the data term. w_t = A_chart(t) /
 //! A_3D(t) converts chart area to the domain mesh's area, so the term measures bending in the
 //! scan's own units (∫|D²s|² dA is scale invariant) and λ is scale free: the same λ means the
@@ -25,7 +26,7 @@
 #include <vector>
 
 #include "spline/parameter_correction.h"
-#include "spline/powell_sabin.h"
+#include "spline/spline_space.h"
 
 namespace msp {
 
@@ -70,17 +71,12 @@ struct SplineFitResult {
   std::string message;
 };
 
-//! The thin-plate weights of one mini-triangle: s_uu, s_uv, s_vv = Σ_m coeff(·, m) c_{control[m]}
-//! in the face's assembly chart, and the mini-triangle's chart area.
-struct ThinPlateRows {
-  Eigen::Matrix<double, 3, 9> coeff = Eigen::Matrix<double, 3, 9>::Zero();
-  double area = 0;
-};
-ThinPlateRows thin_plate_rows(const PowellSabinSpace& space, int face, int mini);
-
 //! Area of each triangulation face in 3D (the straight triangle on its vertices' points), for w_t.
 std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::vector<Vec3>& points);
 
+//! The data rows are grouped by the set of control points they involve (for Powell–Sabin: one
+//! group per face) and each group is compressed by a Householder QR, exact, so a dense scan
+//! costs Ceres one residual block per group rather than one per point.
 //! \param initial_control one start value per control point (the fit is linear; it matters only
 //!        for the reported energies of round 0's start)
 //! \param samples scan points with parameters in domain faces (face −1 or outside the domain:
@@ -89,13 +85,8 @@ std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::
 //!        mean chart-to-3D ratio
 //! \param diag the length the errors are relative to (the scan's bounding-box diagonal)
 //! \throw InvalidInput on size mismatches or bad options; SolverError if Ceres fails outright.
-SplineFitResult fit_spline(const PowellSabinSpace& space, const std::vector<Vec3>& initial_control,
+SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& initial_control,
                            std::vector<SplineSample> samples, const std::vector<double>& face_area_3d, double diag,
                            const SplineFitOptions& options = {});
-
-//! Control points that put every tangent plane on the domain mesh: c_{v,j} = p_v + J_v (Q_{v,j} −
-//! v), J_v the least-squares linear map from v's star frame to the 3D points
-//! (a smooth start, and the reference the hole fill tests use).
-std::vector<Vec3> tangent_plane_controls(const PowellSabinSpace& space, const std::vector<Vec3>& points);
 
 }  // namespace msp

@@ -26,11 +26,63 @@ Eigen::MatrixXd bernstein_vandermonde(int n) {
   }
   return v;
 }
+//! The hole patches as tensor patches (exact for chart_linear Hermite patches on Powell–Sabin).
+void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options, SplineStepPatches& out) {
+  if (fill.n_patches() > 0) {
+    out.hole_exact = fill.direction == HoleDirection::chart_linear && !fill.seam_space && !fill.surface;
+    const int pt = out.hole_exact ? 2 : options.approximate_degree_t, pr = 3;
+    const Eigen::MatrixXd inv_t = bernstein_vandermonde(pt).inverse(), inv_r = bernstein_vandermonde(pr).inverse();
+    const double scale = std::max(out.diagonal, 1e-300);
+    for (int h = 0; h < fill.n_patches(); ++h) {
+      const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
+      for (int piece = 0; piece < 2; ++piece) {
+        const double t0 = piece == 0 ? 0.0 : ts, t1 = piece == 0 ? ts : 1.0;
+        // Values at the nodes, per coordinate: X(i, j) = S(t(w_i), r_j); control = V_t⁻¹ X V_r⁻ᵀ.
+        std::array<Eigen::MatrixXd, 3> x;
+        for (Eigen::MatrixXd& m : x) m.resize(pt + 1, pr + 1);
+        for (int i = 0; i <= pt; ++i)
+          for (int j = 0; j <= pr; ++j) {
+            const Vec3 s = fill.evaluate(h, t0 + (t1 - t0) * i / pt, static_cast<double>(j) / pr);
+            for (int c = 0; c < 3; ++c) x[static_cast<std::size_t>(c)](i, j) = s[c];
+          }
+        TensorBezierPatch p;
+        p.degree_u = pt;
+        p.degree_v = pr;
+        p.points.assign(static_cast<std::size_t>((pt + 1) * (pr + 1)), Vec3::Zero());
+        for (int c = 0; c < 3; ++c) {
+          const Eigen::MatrixXd cp = inv_t * x[static_cast<std::size_t>(c)] * inv_r.transpose();
+          for (int i = 0; i <= pt; ++i)
+            for (int j = 0; j <= pr; ++j) p.at(i, j)[c] = cp(i, j);
+        }
+        for (int i = 0; i <= pt; ++i) p.at(i, pr) = fill.apex;  // r = 1 is the apex, exactly
+        const int ns = options.error_samples;
+        for (int a = 0; a < ns; ++a)
+          for (int bb = 0; bb < ns; ++bb) {
+            const double u = (a + 0.37) / ns, v = (bb + 0.61) / ns;
+            const double e = (p.evaluate(u, v) - fill.evaluate(h, t0 + (t1 - t0) * u, v)).norm() / scale;
+            out.hole_max_error = std::max(out.hole_max_error, e);
+          }
+        out.patches.push_back({p.degree_u, p.degree_v, p.points});
+        SplineStepSource src;
+        src.hole = true;
+        src.hole_patch = h;
+        src.piece = piece;
+        src.t0 = t0;
+        src.t1 = t1;
+        out.source.push_back(src);
+      }
+    }
+  }
+}
 }  // namespace
 
 bool SplineStepOptions::is_valid(std::string* why) const {
   if (approximate_degree_t < 2 || approximate_degree_t > 12) {
     if (why) *why = "approximate_degree_t must lie in 2..12, got " + std::to_string(approximate_degree_t);
+    return false;
+  }
+  if (approximate_degree_face < 1 || approximate_degree_face > 12) {
+    if (why) *why = "approximate_degree_face must lie in 1..12, got " + std::to_string(approximate_degree_face);
     return false;
   }
   if (error_samples < 1 || error_samples > 100) {
@@ -78,51 +130,63 @@ SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::
   }
   out.spline_patches = static_cast<int>(out.patches.size());
 
-  if (fill.n_patches() > 0) {
-    out.hole_exact = fill.direction == HoleDirection::chart_linear;
-    const int pt = out.hole_exact ? 2 : options.approximate_degree_t, pr = 3;
-    const Eigen::MatrixXd inv_t = bernstein_vandermonde(pt).inverse(), inv_r = bernstein_vandermonde(pr).inverse();
-    const double scale = std::max(out.diagonal, 1e-300);
-    for (int h = 0; h < fill.n_patches(); ++h) {
-      const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
-      for (int piece = 0; piece < 2; ++piece) {
-        const double t0 = piece == 0 ? 0.0 : ts, t1 = piece == 0 ? ts : 1.0;
-        // Values at the nodes, per coordinate: X(i, j) = S(t(w_i), r_j); control = V_t⁻¹ X V_r⁻ᵀ.
-        std::array<Eigen::MatrixXd, 3> x;
-        for (Eigen::MatrixXd& m : x) m.resize(pt + 1, pr + 1);
-        for (int i = 0; i <= pt; ++i)
-          for (int j = 0; j <= pr; ++j) {
-            const Vec3 s = fill.evaluate(h, t0 + (t1 - t0) * i / pt, static_cast<double>(j) / pr);
-            for (int c = 0; c < 3; ++c) x[static_cast<std::size_t>(c)](i, j) = s[c];
-          }
-        TensorBezierPatch p;
-        p.degree_u = pt;
-        p.degree_v = pr;
-        p.points.assign(static_cast<std::size_t>((pt + 1) * (pr + 1)), Vec3::Zero());
-        for (int c = 0; c < 3; ++c) {
-          const Eigen::MatrixXd cp = inv_t * x[static_cast<std::size_t>(c)] * inv_r.transpose();
-          for (int i = 0; i <= pt; ++i)
-            for (int j = 0; j <= pr; ++j) p.at(i, j)[c] = cp(i, j);
-        }
-        for (int i = 0; i <= pt; ++i) p.at(i, pr) = fill.apex;  // r = 1 is the apex, exactly
-        const int ns = options.error_samples;
-        for (int a = 0; a < ns; ++a)
-          for (int bb = 0; bb < ns; ++bb) {
-            const double u = (a + 0.37) / ns, v = (bb + 0.61) / ns;
-            const double e = (p.evaluate(u, v) - fill.evaluate(h, t0 + (t1 - t0) * u, v)).norm() / scale;
-            out.hole_max_error = std::max(out.hole_max_error, e);
-          }
-        out.patches.push_back({p.degree_u, p.degree_v, p.points});
-        SplineStepSource src;
-        src.hole = true;
-        src.hole_patch = h;
-        src.piece = piece;
-        src.t0 = t0;
-        src.t1 = t1;
-        out.source.push_back(src);
-      }
+  append_hole_patches(fill, options, out);
+  out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
+  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return out;
+}
+
+SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vector<Vec3>& control,
+                                      const HoleFill& fill, const SplineStepOptions& options) {
+  if (const auto* ps = dynamic_cast<const PowellSabinSpace*>(&space)) return spline_step_patches(*ps, control, fill, options);
+  const auto start = Clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("spline_step_patches: " + why);
+  if (static_cast<int>(control.size()) != space.n_control_points())
+    throw InvalidInput("spline_step_patches: " + std::to_string(control.size()) + " control points for a space of " +
+                       std::to_string(space.n_control_points()));
+  SplineStepPatches out;
+  out.diagonal = bounding_box_diagonal(control);
+  out.spline_exact = false;
+  const double scale = std::max(out.diagonal, 1e-300);
+  // Triangle Bernstein–Vandermonde matrix at the uniform nodes (i, j, k) / d, inverted once.
+  const int d = options.approximate_degree_face, m = (d + 1) * (d + 2) / 2;
+  std::vector<Eigen::Vector3d> nodes(static_cast<std::size_t>(m));
+  for (int jk = 0; jk <= d; ++jk)
+    for (int k = 0; k <= jk; ++k) {
+      const int j = jk - k, i = d - jk;
+      nodes[static_cast<std::size_t>(triangle_ordinate_index(d, i, j, k))] = Eigen::Vector3d(i, j, k) / d;
     }
+  Eigen::MatrixXd v(m, m);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < m; ++c) {
+      std::vector<Vec3> unit(static_cast<std::size_t>(m), Vec3::Zero());
+      unit[static_cast<std::size_t>(c)] = Vec3::UnitX();
+      v(r, c) = evaluate_triangle_bezier(d, unit, nodes[static_cast<std::size_t>(r)]).x();
+    }
+  const Eigen::MatrixXd v_inv = v.inverse();
+  for (int f = 0; f < space.n_faces(); ++f) {
+    if (!space.in_domain(f)) continue;
+    Eigen::MatrixXd values(m, 3);
+    for (int r = 0; r < m; ++r) values.row(r) = space.evaluate(control, f, nodes[static_cast<std::size_t>(r)]).position.transpose();
+    const Eigen::MatrixXd ord = v_inv * values;
+    std::vector<Vec3> ordinates(static_cast<std::size_t>(m));
+    for (int r = 0; r < m; ++r) ordinates[static_cast<std::size_t>(r)] = ord.row(r).transpose();
+    for (int a = 0; a < options.error_samples; ++a)  // offset grid of the triangle
+      for (int b = 0; a + b < options.error_samples; ++b) {
+        const double x = (a + 0.31) / (options.error_samples + 1), y = (b + 0.29) / (options.error_samples + 1);
+        const Eigen::Vector3d bary(1 - x - y, x, y);
+        const double e = (evaluate_triangle_bezier(d, ordinates, bary) - space.evaluate(control, f, bary).position).norm() / scale;
+        out.spline_max_error = std::max(out.spline_max_error, e);
+      }
+    const TensorBezierPatch t = triangle_to_tensor_bezier(d, ordinates);
+    out.patches.push_back({t.degree_u, t.degree_v, t.points});
+    SplineStepSource src;
+    src.face = f;
+    out.source.push_back(src);
   }
+  out.spline_patches = static_cast<int>(out.patches.size());
+  append_hole_patches(fill, options, out);
   out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
   out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return out;

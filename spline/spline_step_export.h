@@ -1,6 +1,7 @@
 #pragma once
 //! A fitted spline (and its hole patches) as tensor-product Bézier patches for STEP export
-//! (io/step_writer.h; issue 7, item 3).
+//! (io/step_writer.h; issue 7, item 3): exact for Powell–Sabin, an interpolation with its
+//! measured error for DMS.
 //!
 //! Spline: each domain face gives six patches of degree (2, 2), one per mini-triangle of the
 //! 6-split, by the exact conversion of spline/bezier_conversion.h; patch (u, v) is the point of
@@ -30,6 +31,9 @@ struct SplineStepOptions {
   int approximate_degree_t = 6;
   //! Per patch, error_samples² points (an offset grid) compare the hole patch with HoleFill.
   int error_samples = 7;
+  //! Degree of the triangular Bézier patch that interpolates each domain face of a scheme whose
+  //! pieces are not polynomial on the faces (DMS: polynomial on the cells of its knot lines).
+  int approximate_degree_face = 6;
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -45,6 +49,11 @@ struct SplineStepPatches {
   std::vector<StepPatch> patches;
   std::vector<SplineStepSource> source;  //!< one per patch
   int spline_patches = 0, hole_patches = 0;
+  //! Powell–Sabin: every piece converted exactly. Otherwise (DMS) each face is interpolated at the
+  //! (d+1)(d+2)/2 uniform nodes of degree d = approximate_degree_face — adjacent faces share
+  //! their edge nodes, so the patches still meet exactly — and spline_max_error measures it.
+  bool spline_exact = true;
+  double spline_max_error = 0;  //!< max |patch − spline| / diagonal over an offset grid per face
   bool hole_exact = true;  //!< chart_linear (or no hole): the hole patches are exact
   //! max |patch − HoleFill::evaluate| / diagonal over the sample points (0 without a hole).
   double hole_max_error = 0;
@@ -54,6 +63,12 @@ struct SplineStepPatches {
 
 //! \throw InvalidInput if control has the wrong size or the options are invalid.
 SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::vector<Vec3>& control,
+                                      const HoleFill& hole_fill, const SplineStepOptions& options = {});
+
+//! Any other scheme (DMS): the approximate face patches described at spline_exact; a hole fill
+//! built on such a spline evaluates its seam (HoleFill::seam_space), so its pieces are
+//! interpolated and marked approximate too.
+SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vector<Vec3>& control,
                                       const HoleFill& hole_fill, const SplineStepOptions& options = {});
 
 //! The face barycentrics of the three vertices of mini-triangle `mini` of a face (vertex order

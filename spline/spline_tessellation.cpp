@@ -1,5 +1,7 @@
 #include "spline/spline_tessellation.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <limits>
 #include <tuple>
@@ -66,6 +68,11 @@ bool SplineTessellationOptions::is_valid(std::string* why) const {
 
 SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::vector<Vec3>& control,
                                      const HoleFill* hole, const SplineTessellationOptions& options) {
+  return tessellate_spline(static_cast<const SplineSpace&>(space), control, hole, &space.atlas(), options);
+}
+
+SplineTessellation tessellate_spline(const SplineSpace& space, const std::vector<Vec3>& control, const HoleFill* hole,
+                                     const AffineAtlas* uv_atlas, const SplineTessellationOptions& options) {
   const auto start = Clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("tessellate_spline: " + why);
@@ -73,7 +80,8 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
     throw InvalidInput("tessellate_spline: " + str(static_cast<int>(control.size())) +
                        " control points for a space of " + str(space.n_control_points()));
   const IntrinsicTriangulation& tri = space.triangulation();
-  const AffineAtlas& atlas = space.atlas();
+  if (hole && hole->n_patches() > 0 && !uv_atlas)
+    throw InvalidInput("tessellate_spline: a hole fill needs the atlas its patches live in");
   const int K = options.subdivisions;
   const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
   SplineTessellation out;
@@ -109,10 +117,13 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
   // ---- spline faces ----
   for (int f = 0; f < space.n_faces(); ++f) {
     if (!space.in_domain(f)) continue;
-    if (atlas.local_face(0, f) < 0)
-      throw InvalidInput("tessellate_spline: domain face " + str(f) + " is not in chart 0");
+    std::array<Vec2, 3> uv0 = space.uv_corners(f);
+    if (uv_atlas) {
+      const int local = uv_atlas->local_face(0, f);
+      if (local < 0) throw InvalidInput("tessellate_spline: domain face " + str(f) + " is not in chart 0");
+      uv0 = uv_atlas->charts[0].corner_uv[static_cast<std::size_t>(local)];
+    }
     const std::array<int, 3> hs = tri.face_halfedges(f);
-    const std::array<Vec2, 3> uv0 = space.corner_uv(f, 0);
     for (int k = 0; k <= K; ++k)
       for (int j = 0; j + k <= K; ++j) {
         const int i = K - j - k;
@@ -161,7 +172,19 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
       if (patch.edge.face < 0 || patch.edge.face >= space.n_faces() || !space.in_domain(patch.edge.face) || h < 0 ||
           h >= tri.n_halfedges() || tri.face(h) != patch.edge.face)
         throw InvalidInput("tessellate_spline: hole patch " + str(p) + " does not lie on a domain face's halfedge");
-      const Eigen::Matrix3d to_central = atlas.transition(patch.chart, 0, patch.edge.face);
+      Eigen::Matrix3d to_central = Eigen::Matrix3d::Identity();
+      if (patch.chart >= 0) {
+        to_central = uv_atlas->transition(patch.chart, 0, patch.edge.face);
+      } else {  // the face's uv frame → chart 0: the rigid motion matching the face's first edge
+        const int local = uv_atlas->local_face(0, patch.edge.face);
+        if (local < 0) throw InvalidInput("tessellate_spline: hole patch " + str(p) + "'s face is not in chart 0");
+        const std::array<Vec2, 3> from = space.uv_corners(patch.edge.face);
+        const std::array<Vec2, 3>& to = uv_atlas->charts[0].corner_uv[static_cast<std::size_t>(local)];
+        const Vec2 ef = from[1] - from[0], et = to[1] - to[0];
+        const Eigen::Matrix2d rot = Eigen::Rotation2Dd(std::atan2(et.y(), et.x()) - std::atan2(ef.y(), ef.x())).toRotationMatrix();
+        to_central.topLeftCorner<2, 2>() = rot;
+        to_central.topRightCorner<2, 1>() = to[0] - rot * from[0];
+      }
       for (int k = 0; k <= K; ++k)
         for (int j = 0; j + k <= K; ++j) {
           const int i = K - j - k;

@@ -1,5 +1,5 @@
 #pragma once
-//! Uniform tessellation of a Powell–Sabin spline (spline/powell_sabin.h), with the hole fill of
+//! Uniform tessellation of a spline (spline/spline_space.h: Powell–Sabin, DMS, Loop), with the hole fill of
 //! spline/hole_fill.h when one is given, into one triangle mesh with exact normals (issue 6:
 //! the surface written to glTF and compared with the scan).
 //!
@@ -76,5 +76,11 @@ struct SplineTessellation {
 //!        not in chart 0.
 SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::vector<Vec3>& control,
                                      const HoleFill* hole = nullptr, const SplineTessellationOptions& options = {});
+
+//! Any scheme (spline/spline_space.h). UVs come from chart 0 of uv_atlas when given (the atlas
+//! schemes), else from each face's uv_corners (per-face frames: the Loop baseline has no atlas).
+//! \throw InvalidInput as above, or if a hole is given without its atlas.
+SplineTessellation tessellate_spline(const SplineSpace& space, const std::vector<Vec3>& control, const HoleFill* hole,
+                                     const AffineAtlas* uv_atlas, const SplineTessellationOptions& options = {});
 
 }  // namespace msp

@@ -23,7 +23,7 @@ ScanFitResult fit_path(const std::string& path, bool repair = false) {
   std::printf("%s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
               "seam %.1e deg, baseline %d vertices rms %.2e, %.1f s\n",
               std::filesystem::path(path).filename().c_str(), r.scan_points, r.atlas.metric.genus,
-              r.space->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
+              r.spline->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
               r.continuity.max_jacobian_jump, r.hole_fill.hole_normal_jump_deg, r.baseline_vertices,
               r.baseline_rms_error, r.timings.total);
   return r;
@@ -65,7 +65,7 @@ TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   const ScanFitResult r = fit_path(test::data_path("kitten.nf20k.off"));
   expect_targets(r);
   ASSERT_GT(r.baseline_vertices, 0);
-  EXPECT_EQ(r.baseline_vertices, r.space->n_control_points());
+  EXPECT_EQ(r.baseline_vertices, r.spline->n_control_points());
   EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
 }
 

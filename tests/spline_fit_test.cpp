@@ -1,6 +1,7 @@
 // Fitting Powell–Sabin splines with Ceres: exact reproduction of a quadratic surface, accuracy on
 // a torus of revolution with parameter correction, and the fairing trade-off.
 #include "spline/spline_fit.h"
+#include "spline/powell_sabin.h"
 
 #include <gtest/gtest.h>
 

@@ -39,8 +39,8 @@ Vec3 centroid(const std::vector<Vec3>& p) {
 
 //! Writes, reads back and compares.
 void round_trip(const std::string& name, const ScanFitResult& r, const test::ScratchDir& dir) {
-  const SplineStepPatches sp = spline_step_patches(*r.space, r.fit.control, r.hole_fill);
-  EXPECT_EQ(sp.spline_patches, 6 * r.space->n_domain_faces());
+  const SplineStepPatches sp = spline_step_patches(*r.powell_sabin, r.fit.control, r.hole_fill);
+  EXPECT_EQ(sp.spline_patches, 6 * r.powell_sabin->n_domain_faces());
   EXPECT_EQ(sp.hole_patches, 2 * r.hole_fill.n_patches());
   const fs::path path = dir / (name + ".step");
   const StepWriteReport w = write_step(path, sp.patches);
@@ -89,9 +89,9 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
         const Vec3 own = r.hole_fill.evaluate(src.hole_patch, src.t0 + u * (src.t1 - src.t0), v);
         hole_error = std::max(hole_error, (occt - own).norm() / diag);
       } else {
-        const std::array<Eigen::Vector3d, 3> mb = mini_triangle_barycentrics(*r.space, src.face, src.mini);
+        const std::array<Eigen::Vector3d, 3> mb = mini_triangle_barycentrics(*r.powell_sabin, src.face, src.mini);
         const Eigen::Vector3d bary = (1 - u) * mb[0] + u * (1 - v) * mb[1] + u * v * mb[2];
-        const Vec3 own = r.space->evaluate(r.fit.control, src.face, bary).position;
+        const Vec3 own = r.powell_sabin->evaluate(r.fit.control, src.face, bary).position;
         spline_error = std::max(spline_error, (occt - own).norm() / diag);
       }
     }
@@ -121,8 +121,8 @@ TEST(StepExport, Genus2EightRoundTrip) {
   round_trip("eight", r, dir);
 
   // The other direction modes are not polynomial: exported approximately, error measured.
-  const HoleFill tp = build_hole_fill(*r.space, r.fit.control, r.hole, {HoleDirection::tangent_projection, 16});
-  const SplineStepPatches approx = spline_step_patches(*r.space, r.fit.control, tp);
+  const HoleFill tp = build_hole_fill(*r.powell_sabin, r.fit.control, r.hole, {HoleDirection::tangent_projection, 16});
+  const SplineStepPatches approx = spline_step_patches(*r.powell_sabin, r.fit.control, tp);
   EXPECT_FALSE(approx.hole_exact);
   EXPECT_GT(approx.hole_max_error, 0);
   std::printf("eight, tangent_projection hole at degree (6, 3): max error %.2e of the diagonal\n",
@@ -137,7 +137,7 @@ TEST(StepExport, TorusRoundTrip) {
   round_trip("torus", r, dir);
 
   // The free-edge count is real: without one mini-triangle its three edges are free.
-  SplineStepPatches sp = spline_step_patches(*r.space, r.fit.control, r.hole_fill);
+  SplineStepPatches sp = spline_step_patches(*r.powell_sabin, r.fit.control, r.hole_fill);
   sp.patches.erase(sp.patches.begin() + 100);
   EXPECT_EQ(write_step(dir / "torus-open.step", sp.patches).free_edges, 3);
 }

@@ -1,0 +1,163 @@
+#pragma once
+//! Manifold triangular B-splines (issue 7): the DMS spline space of Dahmen, Micchelli, Seidel,
+//! "Blossoming begets B-spline bases built better by B-patches", Math. Comp. 59 (1992), on the
+//! flat metric's triangulation, evaluated as in Fong & Seidel, "An implementation of triangular
+//! B-spline surfaces over arbitrary triangulations", CAGD 10 (1993), and made manifold as in
+//! Gu, He, Jin, Luo, Qin, Yau, "Manifold splines with a single extraordinary point" (2008), §5.
+//!
+//! Knot clouds. Every domain vertex i carries n + 1 knots t_{i,0} = i, t_{i,1..n} (n the degree),
+//! stored in i's star frame (its star developed from the flat metric's lengths, i at the
+//! origin, its first outgoing halfedge along +x, as PowellSabinSpace's star frames):
+//!   t_{i,k} = ρ_i (cos θ_{i,k}, sin θ_{i,k}),  θ_{i,k} = θ_i + 2π k φ,  φ = 0.6180339887…,
+//! θ_i = 2π φ i (golden-angle steps: no two directions equal or antipodal), ρ_i =
+//! DmsOptions::cloud_fraction × the smallest inradius of the faces of i's star.
+//!
+//! Basis (DMS 1992, Thm. 4.1). For a domain triangle I = (i, j, k) (counter-clockwise, corner
+//! order of IntrinsicTriangulation::face_halfedges) and β = (β0, β1, β2), |β| = n:
+//!   V_β^I = {t_{i,0..β0}, t_{j,0..β1}, t_{k,0..β2}}   (n + 3 knots),
+//!   d_β^I = det[t_{j,β1} − t_{i,β0}, t_{k,β2} − t_{i,β0}] > 0,
+//!   N_β^I(x) = d_β^I M(x|V_β^I)   (M: spline/simplex_spline.h, ∫M = n!/(n+2)!).
+//! The DMS condition — every triangle (t_{i,a}, t_{j,b}, t_{k,c}), 0 ≤ a, b, c ≤ n, of every
+//! domain face positively oriented — is checked at construction (ρ is halved at the face's
+//! vertices until it holds; min_knot_determinant_ratio() reports min det/(2·area)). Then the
+//! N_β^I are non-negative, sum to one, and reproduce the polynomials of degree n through the
+//! blossom f of F: F = Σ_I Σ_β f(t_{i,0..β0−1}, t_{j,0..β1−1}, t_{k,0..β2−1}) N_β^I (DMS 1992,
+//! Thm. 4.2); they are C^{n−1} where the knots are in general position. The pieces are
+//! polynomial only between the knot lines, not on a whole face.
+//!
+//! Evaluation. supp N_β^I ⊂ conv(V_β^I) ⊂ I grown by ρ, so at a point of face F only the
+//! triangles of the stars of F's corners contribute. Each face F keeps its lifts: those
+//! triangles G unfolded into F's own frame (corner 0 at the origin, corner 1 on +x) by the
+//! rigid motions of the star development (star frame of a corner of F ← G's frame), keyed by
+//! (face, motion) — never by vertex ids, since after intrinsic flips a face may repeat a vertex
+//! and a vertex pair may bound several edges; a triangle reached twice with different motions
+//! (a short loop) gives two lifts whose functions add up. A lift's knot clouds are carried from
+//! the star frames by the same rigid motions, so the values do not depend on the face the point
+//! is given in (chart independence: tests/dms_space_test.cpp). The simplex splines of the
+//! (n+1)(n+2)/2 β of one lift share one memo (SimplexSplineMemo with the DMS choice of W, the
+//! last knot of each cloud, so the subsets are the nested V_{β'}); a lift whose knot bounding
+//! box misses the point is skipped.
+//!
+//! Domain boundary. Faces outside the domain (atlas.excluded_face: the singular vertex's star;
+//! the mesh boundary) carry no basis functions, so the partition of unity holds exactly on
+//! every face whose corners are interior domain vertices, and may fail within a band of width
+//! ≈ max ρ (the cloud radius) along the domain boundary, where the missing triangles' functions
+//! would contribute (measured in tests/dms_space_test.cpp: |Σ N − 1| up to 0.6 on the disk's
+//! boundary faces, ~1e-14 on its interior faces and on a torus; up to 2.6e-10 at a few points
+//! of small faces of eight.off, cause not pinned down).
+//!
+//! Controls: (n+1)(n+2)/2 per domain face, index offset(face) + index(β) (multi_indices()
+//! order). initial_controls: the paper's uniform subdivision c_β^I = (β0 p_i + β1 p_j + β2 p_k)/n.
+//! Fairing: midpoint quadrature on a k × k split of each face (k = fairing_grid); not exact,
+//! since the DMS pieces are not polynomial on a face.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "atlas/affine_atlas.h"
+#include "atlas/intrinsic_triangulation.h"
+#include "spline/simplex_spline.h"
+#include "spline/spline_space.h"
+
+namespace msp {
+
+struct DmsOptions {
+  int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
+  double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
+  int fairing_grid = 4;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64
+  bool is_valid(std::string* why = nullptr) const;
+};
+
+//! A triangle G unfolded into a face's frame: x_face = rotation · x_G + translation.
+struct DmsLift {
+  int face = -1;
+  Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d translation = Eigen::Vector2d::Zero();
+  Eigen::Vector2d box_min = Eigen::Vector2d::Zero(), box_max = Eigen::Vector2d::Zero();  //!< of its knots
+};
+
+//! One basis function at a point with derivatives up to second order (face frame).
+struct DmsBasisValue {
+  int control = -1;
+  int lift = -1;  //!< index into lifts(face)
+  int beta = -1;  //!< index into multi_indices()
+  SimplexSplineValue n;  //!< N_β^I and its derivatives
+};
+
+class DmsSpace final : public SplineSpace {
+ public:
+  //! \throw InvalidInput for invalid options, a projective atlas or one of another
+  //!        triangulation, a vertex whose domain faces form several fans, or a face where the
+  //!        DMS condition cannot be met (named).
+  DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const DmsOptions& options = {});
+
+  std::string scheme() const override { return "dms"; }
+  int degree() const override { return n_; }
+  const IntrinsicTriangulation& triangulation() const override { return *tri_; }
+  bool in_domain(int face) const override { return in_domain_[face] != 0; }
+  int n_control_points() const override { return n_domain_faces_ * n_beta(); }
+  //! The face's own frame: corner 0 at the origin, corner 1 on +x, corner 2 above.
+  std::array<Eigen::Vector2d, 3> uv_corners(int face) const override { return face_frame_[face]; }
+  void basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const override;
+  std::vector<FairingNode> fairing_nodes(int face) const override;
+  std::vector<Vec3> initial_controls(const std::vector<Vec3>& points) const override;
+
+  //! The basis functions not vanishing at a point with derivatives up to `derivatives` (0..2);
+  //! barycentric coordinates of the face (slightly outside the face is allowed). \pre in_domain.
+  void basis_values(int face, const Eigen::Vector3d& barycentric, int derivatives, std::vector<DmsBasisValue>& out) const;
+
+  int n_beta() const { return static_cast<int>(beta_.size()); }
+  //! The multi-indices β, |β| = n, in control order.
+  const std::vector<std::array<int, 3>>& multi_indices() const { return beta_; }
+  //! Control index of (face, β index); −1 outside the domain.
+  int control_index(int face, int beta) const { return offset_[face] < 0 ? -1 : offset_[face] + beta; }
+  int n_domain_faces() const { return n_domain_faces_; }
+  //! Knot cloud of vertex v in its star frame (empty if v is not a domain vertex) and ρ_v.
+  const std::vector<Eigen::Vector2d>& knot_cloud(int v) const { return cloud_[v]; }
+  double cloud_radius(int v) const { return radius_[v]; }
+  //! Whether v is a domain vertex on the domain boundary (its domain faces do not close up).
+  bool is_boundary_vertex(int v) const { return boundary_vertex_[v] != 0; }
+  //! The 3(n+1) knots of a domain face in its own frame, cloud-major: t_{corner c, r} at
+  //! c(n+1) + r.
+  const std::vector<Eigen::Vector2d>& face_knots(int face) const { return face_knots_[face]; }
+  //! The triangles that may contribute on a face, unfolded into its frame (lifts(face)[0] is the
+  //! face itself, identity motion).
+  const std::vector<DmsLift>& lifts(int face) const { return lifts_[face]; }
+  //! Knots of lift l of a face in the face's frame (as face_knots).
+  std::vector<Eigen::Vector2d> lift_knots(int face, int lift) const;
+  //! d_β^I of a domain face and β index.
+  double knot_determinant(int face, int beta) const { return det_[face][beta]; }
+  //! min over domain faces and knot triples of det(t_{i,a}, t_{j,b}, t_{k,c}) / (2 area(I)).
+  double min_knot_determinant_ratio() const { return min_ratio_; }
+  double max_cloud_radius() const;
+  double seconds = 0;  //!< construction time
+
+ private:
+  const IntrinsicTriangulation* tri_;
+  int n_ = 3, grid_ = 4;
+  std::vector<char> in_domain_, boundary_vertex_;
+  int n_domain_faces_ = 0;
+  std::vector<int> offset_;
+  std::vector<std::array<int, 3>> beta_;
+  std::vector<std::uint32_t> beta_mask_;
+  std::vector<std::array<int, 3>> beta_w_;
+  std::vector<std::vector<int>> out_;
+  struct StarMotion {  // face frame → star frame of the halfedge's tail: x ↦ rotation x + translation
+    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
+    bool valid = false;
+  };
+  std::vector<StarMotion> star_motion_;
+  std::vector<std::array<Eigen::Vector2d, 3>> face_frame_;
+  std::vector<std::vector<Eigen::Vector2d>> cloud_, face_knots_;
+  std::vector<double> radius_;
+  std::vector<std::vector<double>> det_;
+  std::vector<std::vector<DmsLift>> lifts_;
+  double min_ratio_ = 0;
+  void develop_stars();
+  void build_clouds(const DmsOptions& options);
+  void build_lifts();
+};
+
+}  // namespace msp
