@@ -22,7 +22,7 @@ namespace msp::cli {
 namespace {
 
 struct FitCommandOptions {
-  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin";
+  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
@@ -71,6 +71,7 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   const bool hole = r.hole_filled;
   j["hole"] = !r.hole.empty();
   j["hole_filled"] = r.hole_filled;
+  j["hole_fill"] = r.hole_filled ? nlohmann::json(r.hole_fill.surface ? "subdivision" : "hermite") : nlohmann::json();
   j["hole_gap"] = hole ? nlohmann::json(r.hole_fill.hole_gap) : nlohmann::json();
   j["hole_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.hole_normal_jump_deg) : nlohmann::json();
   j["hole_internal_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.internal_normal_jump_deg) : nlohmann::json();
@@ -147,6 +148,7 @@ int run_fit(const FitCommandOptions& o) {
   so.degree = o.degree;
   so.domain_vertices = o.domain_vertices;
   so.control_points = o.control_points;
+  so.subdivision_hole_fill = o.hole_fill == "subdivision";
   so.tessellation = o.tessellation;
   so.fit.fairing = o.fairing;
   so.fit.rounds = o.rounds;
@@ -204,6 +206,9 @@ Command add_fit_command(CLI::App& app) {
                   "--degree, C^(degree-1)) or loop (OpenSubdiv Loop limit surface on the domain mesh: the baseline)")
       ->check(CLI::IsMember({"powell-sabin", "dms", "loop"}));
   sub->add_option("--degree", o->degree, "Degree of the dms scheme")->check(CLI::Range(2, 5));
+  sub->add_option("--hole-fill", o->hole_fill, "The singular hole: hermite (cubic Hermite patches, G1 seam; default) or "
+                  "subdivision (a fitted Loop limit surface: smooth inside, approximate seam)")
+      ->check(CLI::IsMember({"hermite", "subdivision"}));
   sub->add_option("--domain-vertices", o->domain_vertices, "Vertices of the spline domain (the decimated scan)")
       ->check(CLI::Range(4, 10000000));
   sub->add_option("--control-points", o->control_points, "Size the domain for about this many control points "

@@ -29,7 +29,7 @@ echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|"
 for mesh in "$@"; do
   for scheme in powell-sabin dms loop; do
     json="$work/report.json"
-    if ! "$msp" fit "$mesh" --scheme "$scheme" --control-points "$n" --quiet --json "$json" >"$work/log" 2>&1; then
+    if ! "$msp" fit "$mesh" --scheme "$scheme" --control-points "$n" --repair --quiet --json "$json" >"$work/log" 2>&1; then
       echo "| $(basename "$mesh") | $scheme | failed: $(tail -1 "$work/log" | tr '|' '/') ||||||||||"
       continue
     fi

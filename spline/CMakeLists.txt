@@ -10,6 +10,7 @@ add_library(msp_spline
   powell_sabin.cpp
   spline_continuity.cpp
   hole_fill.cpp
+  subdivision_hole_fill.cpp
   spline_tessellation.cpp
   parameter_correction.cpp
   spline_fit.cpp

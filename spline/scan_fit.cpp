@@ -11,6 +11,7 @@
 #include "spline/dms_space.h"
 #include "spline/loop_space.h"
 #include "spline/scan_parameterization.h"
+#include "spline/subdivision_hole_fill.h"
 #include "spline/triangle_bvh.h"
 
 namespace msp {
@@ -249,8 +250,9 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
 
   t = Clock::now();
   phase(progress, "hole");
-  if (!r.hole.empty()) {  // the Powell–Sabin fill, or the evaluated one for DMS
-    r.hole_fill = build_hole_fill(space, r.fit.control, r.hole, options.hole);
+  if (!r.hole.empty()) {  // the Hermite fill (exact seam pieces for Powell–Sabin, evaluated for DMS)
+    r.hole_fill = options.subdivision_hole_fill ? build_subdivision_hole_fill(space, r.fit.control, r.hole, points)
+                                                : build_hole_fill(space, r.fit.control, r.hole, options.hole);
     r.hole_filled = true;
   }
   r.timings.hole = seconds_since(t);

@@ -52,6 +52,11 @@ struct ScanFitOptions {
   //! splines at the default domain size (README, "The singular hole"): 0 flipped seam samples on
   //! eight, skull_low and spot, where tangent_projection flips on spot and skull_low.
   HoleFillOptions hole{HoleDirection::chart_linear, 16};
+  //! The alternative fill of issue 7: the Loop limit surface of a refined control mesh around the
+  //! hole fitted to the spline (spline/subdivision_hole_fill.h). Off by default: its seam is only
+  //! approximately C⁰/G¹ (hole_gap 3.8e-4, 4.7° on eight.off) where the Hermite fill's is exact,
+  //! though it is smooth inside (README, "The singular hole").
+  bool subdivision_hole_fill = false;
   int tessellation = 8;        //!< subdivisions per domain edge of the output surface
   //! Compare with the piecewise-linear mesh of equal degrees of freedom (decimate the scan to
   //! control_points vertices; costs one more decimation).

@@ -30,13 +30,16 @@ Eigen::MatrixXd bernstein_vandermonde(int n) {
 void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options, SplineStepPatches& out) {
   if (fill.n_patches() > 0) {
     out.hole_exact = fill.direction == HoleDirection::chart_linear && !fill.seam_space && !fill.surface;
-    const int pt = out.hole_exact ? 2 : options.approximate_degree_t, pr = 3;
+    // A seam evaluated on a non-PS spline: one piece of the face patches' degree, interpolated at
+    // the same uniform nodes along the edge, so its seam row is the face patch's edge curve.
+    const bool one_piece = fill.seam_space != nullptr;
+    const int pt = out.hole_exact ? 2 : one_piece ? options.approximate_degree_face : options.approximate_degree_t, pr = 3;
     const Eigen::MatrixXd inv_t = bernstein_vandermonde(pt).inverse(), inv_r = bernstein_vandermonde(pr).inverse();
     const double scale = std::max(out.diagonal, 1e-300);
     for (int h = 0; h < fill.n_patches(); ++h) {
       const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
-      for (int piece = 0; piece < 2; ++piece) {
-        const double t0 = piece == 0 ? 0.0 : ts, t1 = piece == 0 ? ts : 1.0;
+      for (int piece = 0; piece < (one_piece ? 1 : 2); ++piece) {
+        const double t0 = one_piece || piece == 0 ? 0.0 : ts, t1 = one_piece || piece == 1 ? 1.0 : ts;
         // Values at the nodes, per coordinate: X(i, j) = S(t(w_i), r_j); control = V_t⁻¹ X V_r⁻ᵀ.
         std::array<Eigen::MatrixXd, 3> x;
         for (Eigen::MatrixXd& m : x) m.resize(pt + 1, pr + 1);

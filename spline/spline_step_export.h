@@ -66,8 +66,9 @@ SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::
                                       const HoleFill& hole_fill, const SplineStepOptions& options = {});
 
 //! Any other scheme (DMS): the approximate face patches described at spline_exact; a hole fill
-//! built on such a spline evaluates its seam (HoleFill::seam_space), so its pieces are
-//! interpolated and marked approximate too.
+//! built on such a spline evaluates its seam (HoleFill::seam_space), so each hole patch becomes
+//! one piece of degree (approximate_degree_face, 3), interpolated at the face patches' edge nodes
+//! (so it shares their edge curve exactly) and marked approximate.
 SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vector<Vec3>& control,
                                       const HoleFill& hole_fill, const SplineStepOptions& options = {});
 

@@ -63,6 +63,33 @@ TEST(FitCommand, GenusTwoClosesTheSingularHole) {
   test::expect_valid_gltf({glb});
 }
 
+// The other schemes through the same command and report (issue 7).
+TEST(FitCommand, DmsAndLoopSchemes) {
+  test::ScratchDir dir;
+  fs::path glb;
+  nlohmann::json j = fit(dir, "skull_low_resolution.obj", "--scheme dms --degree 3 --control-points 3000 --no-baseline", &glb);
+  EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
+  EXPECT_EQ(j["scheme"], "dms");
+  EXPECT_EQ(j["degree"].get<int>(), 3);
+  EXPECT_EQ(j["control_points"].get<int>(), 10 * j["domain_faces"].get<int>());
+  EXPECT_LT(j["c1_max_jump"].get<double>(), 1e-8);
+  EXPECT_TRUE(j["hole_filled"].get<bool>());
+  EXPECT_LT(j["hole_normal_jump_deg"].get<double>(), 1e-6);
+  EXPECT_TRUE(j["watertight"].get<bool>());
+  EXPECT_LT(j["max_error"].get<double>(), 1e-2);
+  test::expect_valid_gltf({glb});
+  j = fit(dir, "skull_low_resolution.obj", "--scheme loop --control-points 2000 --no-baseline", &glb);
+  EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
+  EXPECT_EQ(j["scheme"], "loop");
+  EXPECT_EQ(j["degree"].get<int>(), 4);
+  EXPECT_EQ(j["control_points"].get<int>(), j["domain_vertices"].get<int>());
+  EXPECT_TRUE(j["c1_max_jump"].is_null());  // per-face parameterisation: the normal jump is the measure
+  EXPECT_LT(j["c1_max_normal_jump_deg"].get<double>(), 1e-6);
+  EXPECT_FALSE(j["hole_filled"].get<bool>());
+  EXPECT_TRUE(j["watertight"].get<bool>());
+  test::expect_valid_gltf({glb});
+}
+
 TEST(FitCommand, BadInputLeavesNoOutput) {
   test::ScratchDir dir;
   const fs::path glb = dir / "out.glb", json = dir / "out.json";
@@ -82,6 +109,14 @@ TEST(FitCommand, BadInputLeavesNoOutput) {
   EXPECT_NE(r.output.find("out.png"), std::string::npos) << r.output;
   r = run("'" + test::data_path("torus.obj") + "' --domain-vertices 2");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run("'" + test::data_path("torus.obj") + "' --scheme dms --degree 6");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run("'" + test::data_path("torus.obj") + "' --scheme bezier");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = test::run_msp("fit '" + test::data_path("torus.obj") + "' -q --scheme loop -o '" + (dir / "x.step").string() + "'");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("loop"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.step"));
   EXPECT_FALSE(fs::exists(glb));
   EXPECT_FALSE(fs::exists(json));
 }

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 
+#include "io/errors.h"
 #include "io/read_mesh.h"
 #include "io/repair.h"
 #include "test_support.h"
@@ -16,13 +17,13 @@
 namespace msp {
 namespace {
 
-ScanFitResult fit_path(const std::string& path, bool repair = false) {
+ScanFitResult fit_path(const std::string& path, bool repair = false, const ScanFitOptions& options = {}) {
   TriangleMesh scan = read_mesh(path).mesh;
   if (repair) scan = repair_mesh(scan).mesh;
-  ScanFitResult r = fit_scan(scan, ScanFitOptions{});
-  std::printf("%s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
+  ScanFitResult r = fit_scan(scan, options);
+  std::printf("%s, %s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
               "seam %.1e deg, baseline %d vertices rms %.2e, %.1f s\n",
-              std::filesystem::path(path).filename().c_str(), r.scan_points, r.atlas.metric.genus,
+              std::filesystem::path(path).filename().c_str(), r.scheme.c_str(), r.scan_points, r.atlas.metric.genus,
               r.spline->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
               r.continuity.max_jacobian_jump, r.hole_fill.hole_normal_jump_deg, r.baseline_vertices,
               r.baseline_rms_error, r.timings.total);
@@ -67,6 +68,93 @@ TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   ASSERT_GT(r.baseline_vertices, 0);
   EXPECT_EQ(r.baseline_vertices, r.spline->n_control_points());
   EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
+}
+
+// ---- the other schemes of issue 7, through the same pipeline ----
+
+ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
+  ScanFitOptions o;
+  o.scheme = scheme;
+  o.control_points = control_points;
+  return o;
+}
+
+//! DMS (degree 3, C²): the accuracy targets at a domain sized for 3000 control points, C¹ (in
+//! fact C²) across every domain edge to the rounding of the simplex-spline recurrence, and the
+//! evaluated hole fill G¹ along the seam.
+void expect_dms_targets(const ScanFitResult& r) {
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.scheme, "dms");
+  EXPECT_EQ(r.degree, 3);
+  EXPECT_EQ(r.spline->n_control_points(), 10 * r.domain_faces);
+  EXPECT_LE(r.rms_error, 1e-3);
+  EXPECT_LE(r.max_error, 1e-2);
+  EXPECT_EQ(r.points_unplaced, 0);
+  EXPECT_LT(r.continuity.max_jacobian_jump, 1e-8);
+  EXPECT_TRUE(r.watertight);
+  if (!r.hole.empty()) {
+    EXPECT_TRUE(r.hole_filled);
+    EXPECT_LT(r.hole_fill.hole_gap, 1e-12);
+    EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 1e-6);
+    EXPECT_EQ(r.hole_fill.flipped, 0);
+  }
+}
+
+TEST(ScanFitDms, Genus1Torus) { expect_dms_targets(fit_path(test::data_path("torus.obj"), false, scheme_options(SplineScheme::dms, 3000))); }
+TEST(ScanFitDms, Genus2Skull) {
+  expect_dms_targets(fit_path(test::data_path("skull_low_resolution.obj"), false, scheme_options(SplineScheme::dms, 3000)));
+}
+TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, scheme_options(SplineScheme::dms, 3000))); }
+
+TEST(ScanFitDms, RefusesABadDegree) {
+  ScanFitOptions o = scheme_options(SplineScheme::dms, 3000);
+  o.degree = 6;
+  EXPECT_THROW(fit_scan(read_mesh(test::data_path("torus.obj")).mesh, o), InvalidInput);
+}
+
+//! Loop (OpenSubdiv): the limit surface on the domain mesh, one control point per domain vertex,
+//! no hole, G¹ everywhere (its per-face parameterisation is not C¹ against the unfolded domain,
+//! so the normal jump is the measure).
+TEST(ScanFitLoop, Genus2SkullAndGenus0Spot) {
+  for (const char* mesh : {"skull_low_resolution.obj", "spot.obj"}) {
+    const ScanFitResult r = fit_path(test::data_path(mesh), false, scheme_options(SplineScheme::loop, 2000));
+    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_EQ(r.scheme, "loop");
+    EXPECT_EQ(r.spline->n_control_points(), r.domain_vertices);
+    EXPECT_NEAR(r.domain_vertices, 2000, 20);
+    EXPECT_LE(r.rms_error, 1e-3);
+    EXPECT_LE(r.max_error, 1e-2);
+    EXPECT_FALSE(r.hole_filled);
+    EXPECT_EQ(r.hole_points, 0);
+    EXPECT_LT(r.continuity.max_normal_jump_deg, 1e-6);
+    EXPECT_TRUE(r.watertight);
+  }
+}
+
+// The subdivision hole fill through the pipeline: one smooth surface inside the hole (no creases
+// between patches), an approximate seam; the Hermite fill stays the default for its exact seam.
+TEST(ScanFit, SubdivisionHoleFillOnEight) {
+  ScanFitOptions o;
+  o.subdivision_hole_fill = true;
+  const ScanFitResult r = fit_path(test::data_path("eight.off"), false, o);
+  EXPECT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.hole_filled);
+  ASSERT_NE(r.hole_fill.surface, nullptr);
+  EXPECT_TRUE(r.watertight);
+  EXPECT_LT(r.hole_fill.hole_gap, 1e-3);
+  EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 10.0);
+  EXPECT_LT(r.hole_fill.internal_normal_jump_deg, 1e-6);
+  EXPECT_LE(r.max_error, 1e-2);
+  std::printf("eight, subdivision fill: seam gap %.2e, seam normal jump %.2f deg, between patches %.1e deg, hole max %.2e\n",
+              r.hole_fill.hole_gap, r.hole_fill.hole_normal_jump_deg, r.hole_fill.internal_normal_jump_deg, r.hole_max_error);
+}
+
+TEST(ScanFit, DomainSizedForAControlPointCount) {
+  EXPECT_EQ(domain_vertices_for(SplineScheme::powell_sabin, 2, 6000, 2), 2000);
+  EXPECT_EQ(domain_vertices_for(SplineScheme::loop, 4, 6000, 2), 6000);
+  // DMS cubic: 10 per face, F = 2V − 2χ: V = 6000 / 20 + χ.
+  EXPECT_EQ(domain_vertices_for(SplineScheme::dms, 3, 6000, -2), 298);
+  EXPECT_EQ(domain_vertices_for(SplineScheme::dms, 2, 6000, 0), 500);
 }
 
 }  // namespace

@@ -162,6 +162,36 @@ TEST(StepExport, CommandWritesStep) {
     EXPECT_EQ(e.path().filename().string().find(".msp-tmp-"), std::string::npos) << "temporary left: " << e.path();
 }
 
+// DMS pieces are polynomial on the cells of their knot segments, not on the faces: each face is
+// interpolated (degree 6) and marked approximate with its measured error; the patches still share
+// their edge nodes, so the shell sews with no free edge, and the file reads back without failures.
+TEST(StepExport, DmsIsInterpolatedAndMeasured) {
+  if (!step_support_available()) GTEST_SKIP() << "built without OpenCASCADE";
+  ScanFitOptions o;
+  o.baseline = false;
+  o.scheme = SplineScheme::dms;
+  o.control_points = 1500;
+  const ScanFitResult r = fit_scan(read_mesh(test::data_path("eight.off")).mesh, o);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.hole_filled);
+  const SplineStepPatches sp = spline_step_patches(*r.spline, r.fit.control, r.hole_fill);
+  EXPECT_FALSE(sp.spline_exact);
+  EXPECT_FALSE(sp.hole_exact);
+  EXPECT_EQ(sp.spline_patches, r.domain_faces);
+  EXPECT_EQ(sp.hole_patches, r.hole_fill.n_patches());  // one piece each, sharing the face patches' edge nodes
+  EXPECT_GT(sp.spline_max_error, 0);
+  EXPECT_LT(sp.spline_max_error, 1e-3);
+  test::ScratchDir dir;
+  const StepWriteReport w = write_step(dir / "dms.step", sp.patches);
+  EXPECT_EQ(w.free_edges, 0);
+  EXPECT_EQ(w.shells, 1);
+  const StepModel m = read_step_surfaces(dir / "dms.step");
+  EXPECT_EQ(m.fails, 0);
+  EXPECT_EQ(m.n_faces(), static_cast<int>(sp.patches.size()));
+  std::printf("eight, dms: %d faces, spline interpolation error %.2e, hole %.2e of the diagonal, %d free edges\n",
+              w.faces, sp.spline_max_error, sp.hole_max_error, w.free_edges);
+}
+
 TEST(StepExport, RejectsBadPatches) {
   test::ScratchDir dir;
   EXPECT_THROW(write_step(dir / "a.step", {}), InvalidInput);
