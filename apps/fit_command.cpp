@@ -76,6 +76,7 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["hole_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.hole_normal_jump_deg) : nlohmann::json();
   j["hole_internal_normal_jump_deg"] = hole ? nlohmann::json(r.hole_fill.internal_normal_jump_deg) : nlohmann::json();
   j["hole_patches"] = r.hole_fill.n_patches();
+  j["hole_degenerate_seam_samples"] = r.hole_fill.degenerate_seam_samples;
   j["watertight"] = r.watertight;
   j["output_vertices"] = r.surface.mesh.n_vertices();
   j["output_triangles"] = r.surface.mesh.n_faces();

@@ -25,3 +25,9 @@ target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io msp_options)
 add_executable(msp_bench_fit fit_bench.cpp)
 target_compile_definitions(msp_bench_fit PRIVATE MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
 target_link_libraries(msp_bench_fit PRIVATE msp_spline msp_atlas msp_io msp_options)
+
+# msp_bench_spline_eval: the cost of a basis row and of a surface point per scheme (Powell–Sabin,
+# DMS of degree 2..5, Loop) on the repository's eight.off and torus.obj; DMS as a multiple of PS.
+add_executable(msp_bench_spline_eval spline_eval_bench.cpp)
+target_compile_definitions(msp_bench_spline_eval PRIVATE MSP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(msp_bench_spline_eval PRIVATE msp_spline msp_atlas msp_io msp_options)

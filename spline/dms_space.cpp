@@ -15,7 +15,6 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 
 constexpr int kMaxDegree = 5;
-constexpr int kMaxKnots = 3 * (kMaxDegree + 1);
 constexpr double kGolden = 0.6180339887498949;  // φ = (√5 − 1)/2
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -87,6 +86,7 @@ DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, 
   develop_stars();
   build_clouds(options);
   build_lifts();
+  build_tables();
   seconds = seconds_since(start);
 }
 
@@ -286,41 +286,252 @@ std::vector<Eigen::Vector2d> DmsSpace::lift_knots(int face, int lift) const {
   return k;
 }
 
-void DmsSpace::basis_values(int face, const Eigen::Vector3d& barycentric, int derivatives,
-                            std::vector<DmsBasisValue>& out) const {
-  out.clear();
+void DmsSpace::build_tables() {
+  const int nf = tri_->n_faces(), g = n_ + 1, nb = n_beta();
+  for (int c = 0; c < 3; ++c) {
+    prefix_mask_[c][0] = 0;
+    for (int r = 1; r <= g; ++r) prefix_mask_[c][r] = prefix_mask_[c][r - 1] | (1u << (c * g + r - 1));
+  }
+  flat_knots_.assign(static_cast<std::size_t>(nf) * 3 * g, Vec2::Zero());
+  flat_det_.assign(static_cast<std::size_t>(nf) * nb, 0.0);
+  lift_begin_.assign(static_cast<std::size_t>(nf) + 1, 0);
+  lift_box_.clear();
+  lift_motion_.clear();
+  lift_face_.clear();
+  for (int f = 0; f < nf; ++f) {
+    lift_begin_[f] = static_cast<int>(lift_face_.size());
+    if (!in_domain_[f]) continue;
+    std::copy(face_knots_[f].begin(), face_knots_[f].end(), flat_knots_.begin() + static_cast<std::ptrdiff_t>(f) * 3 * g);
+    std::copy(det_[f].begin(), det_[f].end(), flat_det_.begin() + static_cast<std::ptrdiff_t>(f) * nb);
+    for (const DmsLift& l : lifts_[f]) {
+      lift_box_.insert(lift_box_.end(), {l.box_min.x(), l.box_min.y(), l.box_max.x(), l.box_max.y()});
+      lift_motion_.insert(lift_motion_.end(), {l.rotation(0, 0), l.rotation(1, 0), l.rotation(0, 1), l.rotation(1, 1),
+                                               l.translation.x(), l.translation.y()});
+      lift_face_.push_back(l.face);
+    }
+  }
+  lift_begin_[nf] = static_cast<int>(lift_face_.size());
+}
+
+namespace {
+
+//! Per-thread scratch of the evaluator: M on the DMS sets of one lift, the barycentric
+//! coordinates' gradients of the sets' W, and the memo for the sets that lost a cloud.
+struct DmsScratch {
+  static constexpr int kSide = kMaxDegree + 2;  // prefix lengths 0..n+1
+  static constexpr int kSets = kSide * kSide * kSide;
+  std::array<double, kSets> value{};
+  std::array<char, kSets> live{};
+  std::array<std::array<Vec2, 3>, kSets> grad{};
+  SimplexSplineMemo memo;
+};
+
+}  // namespace
+
+// The evaluator. For a lift (face G seen from F), M(·|V) is evaluated in G's own frame at
+// y = R⁻¹(x − t) (barycentric coordinates, hence the recurrence, are invariant under the rigid
+// motion; gradients are rotated back by R, Hessians to R H Rᵀ). The DMS sets of G are
+// V(a, b, c) = {t_{i,0..a−1}, t_{j,0..b−1}, t_{k,0..c−1}} (V_β = V(β + 1)); with W the last knot
+// of each cloud (the choice of SimplexSplineMemo with groups) the recurrence maps V(a, b, c) to
+// V(a − 1, b, c), V(a, b − 1, c), V(a, b, c − 1), so all sets with a, b, c ≥ 1 live in a dense
+// table filled bottom-up. A set whose prefix boxes miss y is zero (y is outside its hull). A
+// set with an emptied cloud (a = 0, say) has no such structure: SimplexSplineMemo evaluates it
+// (greedy W, bitmask memo), as before, unless its knots lie strictly on one side of the line
+// through y parallel to the edge they hug (the axis boxes are loose along a slanted edge).
+template <class Sink>
+void DmsSpace::visit_basis(int face, const Eigen::Vector3d& barycentric, int derivatives, Sink&& sink) const {
   const std::array<Vec2, 3>& p = face_frame_[face];
   const Vec2 x = barycentric[0] * p[0] + barycentric[1] * p[1] + barycentric[2] * p[2];
-  thread_local SimplexSplineMemo memo;
-  std::array<Vec2, kMaxKnots> knots;
-  const int count = 3 * (n_ + 1);
-  const std::vector<DmsLift>& lifts = lifts_[face];
-  for (int li = 0; li < static_cast<int>(lifts.size()); ++li) {
-    const DmsLift& l = lifts[li];
-    if (x.x() < l.box_min.x() || x.y() < l.box_min.y() || x.x() > l.box_max.x() || x.y() > l.box_max.y()) continue;
-    const std::vector<Vec2>& k = face_knots_[l.face];
-    if (li == 0)
-      std::copy(k.begin(), k.end(), knots.begin());
-    else
-      for (int i = 0; i < count; ++i) knots[i] = l.rotation * k[i] + l.translation;
-    memo.reset(knots.data(), count, x, n_ + 1);
-    const std::vector<double>& det = det_[l.face];
-    for (int b = 0; b < n_beta(); ++b) {
-      SimplexSplineValue v = memo.evaluate(beta_mask_[b], derivatives, beta_w_[b]);
+  thread_local DmsScratch scratch;
+  const int n = n_, g = n + 1, count = 3 * g, nb = n_beta();
+  constexpr int S = DmsScratch::kSide;
+  auto at = [](int a, int b, int c) { return (a * S + b) * S + c; };
+  double* value = scratch.value.data();
+  char* live = scratch.live.data();
+  // The derivatives need every child of the sets they differentiate, also those with λ = 0.
+  const int full_from = n + 3 - (derivatives >= 2 ? 1 : 0);
+  for (int li = lift_begin_[face], lend = lift_begin_[face + 1]; li < lend; ++li) {
+    const double* lb = &lift_box_[4 * static_cast<std::size_t>(li)];
+    // The box tests are shortcuts only (the recurrence is exact for any set), so they keep a
+    // rounding margin: a point within rounding of a knot (a domain vertex seen through another
+    // face's motion) must reach the half-open rule of simplex_spline_base, which decides it as
+    // the knot itself; a strict test dropped such sets and lost up to 0.9 of the partition of
+    // unity at vertices.
+    const double margin = 1e-12 * (std::abs(x.x()) + std::abs(x.y()) + lb[2] - lb[0] + lb[3] - lb[1]);
+    if ((x.x() < lb[0] - margin) | (x.y() < lb[1] - margin) | (x.x() > lb[2] + margin) | (x.y() > lb[3] + margin)) continue;
+    const int G = lift_face_[li];
+    const double* mo = &lift_motion_[6 * static_cast<std::size_t>(li)];
+    const bool identity = li == lift_begin_[face];
+    Eigen::Matrix2d rot;
+    rot << mo[0], mo[2], mo[1], mo[3];
+    Vec2 y = identity ? x : Vec2(rot.transpose() * (x - Vec2(mo[4], mo[5])));
+    const Vec2* k = &flat_knots_[static_cast<std::size_t>(G) * count];
+    // A domain vertex seen through the lift's motion lands within rounding of G's own vertex knot,
+    // not on it: the half-open decisions on the many knot lines through that knot then describe
+    // no single point (measured: up to 0.9 of the partition of unity lost at vertices). Within
+    // 1e-10 of G's size, y is that knot.
+    {
+      const double size = (k[g] - k[0]).cwiseAbs().sum() + (k[2 * g] - k[0]).cwiseAbs().sum();
+      for (int c = 0; c < 3; ++c)
+        if ((y - k[c * g]).cwiseAbs().sum() <= 1e-10 * size) y = k[c * g];
+    }
+    // Boxes of the cloud prefixes t_{c,0..r}.
+    std::array<Vec2, 3 * (kMaxDegree + 1)> lo, hi;
+    for (int c = 0; c < 3; ++c) {
+      lo[c * g] = hi[c * g] = k[c * g];
+      for (int r = 1; r < g; ++r) {
+        lo[c * g + r] = lo[c * g + r - 1].cwiseMin(k[c * g + r]);
+        hi[c * g + r] = hi[c * g + r - 1].cwiseMax(k[c * g + r]);
+      }
+    }
+    const double box_margin = 1e-12 * (std::abs(y.x()) + std::abs(y.y()) + std::abs(k[0].x()) + std::abs(k[0].y()) +
+                                       std::abs(k[g].x()) + std::abs(k[2 * g].y()));
+    auto outside = [&](int a, int b, int c) {  // all knots of V(a, b, c) on one side of y, beyond rounding
+      const Vec2 l = lo[a - 1].cwiseMin(lo[g + b - 1]).cwiseMin(lo[2 * g + c - 1]);
+      const Vec2 h = hi[a - 1].cwiseMax(hi[g + b - 1]).cwiseMax(hi[2 * g + c - 1]);
+      return l.x() > y.x() + box_margin || l.y() > y.y() + box_margin || h.x() < y.x() - box_margin ||
+             h.y() < y.y() - box_margin;
+    };
+    scratch.memo.reset(k, count, y, g);
+    // Slabs along the edge opposite corner l, computed when a set without cloud l first needs
+    // them: unit normal ν_l, ranges of ν_l · t over the prefixes of the other two clouds.
+    std::array<bool, 3> slab_ready{false, false, false};
+    std::array<std::array<double, 2 * 3 * (kMaxDegree + 1)>, 3> slab;
+    std::array<double, 3> slab_y{};
+    // The edge's two vertex knots lie on the line: within rounding of it y is left to the
+    // recurrence (the half-open rule decides a degree-0 set there, alike from every chart).
+    const double slab_tolerance =
+        1e-11 * (std::abs(y.x()) + std::abs(y.y()) + std::abs(k[g].x()) + std::abs(k[2 * g].x()) + std::abs(k[2 * g].y()));
+    auto general = [&](int a, int b, int c) {  // a set with an emptied cloud, into the table
+      const int l = a == 0 ? 0 : b == 0 ? 1 : 2;
+      if (!slab_ready[l]) {
+        slab_ready[l] = true;
+        const Vec2 e = k[((l + 2) % 3) * g] - k[((l + 1) % 3) * g];
+        const Vec2 nu = Vec2(-e.y(), e.x()).normalized();
+        slab_y[l] = nu.dot(y);
+        for (int m = 1; m <= 2; ++m) {
+          const int cl = (l + m) % 3;
+          double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+          for (int r = 0; r < g; ++r) {
+            const double t = nu.dot(k[cl * g + r]);
+            mn = std::min(mn, t), mx = std::max(mx, t);
+            slab[l][2 * (cl * g + r)] = mn;
+            slab[l][2 * (cl * g + r) + 1] = mx;
+          }
+        }
+      }
+      const int len[3] = {a, b, c};
+      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+      for (int m = 0; m < 3; ++m)
+        if (len[m] > 0) {
+          mn = std::min(mn, slab[l][2 * (m * g + len[m] - 1)]);
+          mx = std::max(mx, slab[l][2 * (m * g + len[m] - 1) + 1]);
+        }
+      double v = 0;
+      if (mn <= slab_y[l] + slab_tolerance && mx >= slab_y[l] - slab_tolerance)
+        v = scratch.memo.value(prefix_mask_[0][a] | prefix_mask_[1][b] | prefix_mask_[2][c]);
+      value[at(a, b, c)] = v;
+      return v;
+    };
+    // Size 3: the face's own triangle (degree 0; no box test, as SimplexSplineMemo).
+    value[at(1, 1, 1)] = simplex_spline_base(k[0], k[g], k[2 * g], y);
+    live[at(1, 1, 1)] = 1;
+    bool any = false;
+    for (int s = 4; s <= n + 3; ++s)
+      for (int a = std::max(1, s - 2 * g); a <= std::min(g, s - 2); ++a)
+        for (int b = std::max(1, s - a - g); b <= std::min(g, s - a - 1); ++b) {
+          const int c = s - a - b, e = at(a, b, c);
+          if (outside(a, b, c)) {
+            value[e] = 0;
+            live[e] = 0;
+            continue;
+          }
+          live[e] = 1;
+          any = true;
+          // W = (t_{i,a−1}, t_{j,b−1}, t_{k,c−1}): barycentric coordinates of y, gradients.
+          const Vec2& p0 = k[a - 1];
+          const Vec2 e1 = k[g + b - 1] - p0, e2 = k[2 * g + c - 1] - p0, r = y - p0;
+          const double iv = 1.0 / (e1.x() * e2.y() - e1.y() * e2.x());
+          const Vec2 g1(e2.y() * iv, -e2.x() * iv), g2(-e1.y() * iv, e1.x() * iv), g0 = -(g1 + g2);
+          const double l1 = g1.dot(r), l2 = g2.dot(r), l0 = 1 - l1 - l2;
+          if (s >= n + 2) scratch.grad[e] = {g0, g1, g2};  // for the derivatives
+          const bool full = s >= full_from;
+          double sum = 0;
+          if (l0 != 0 || full) sum += l0 * (a == 1 ? general(0, b, c) : value[at(a - 1, b, c)]);
+          if (l1 != 0 || full) sum += l1 * (b == 1 ? general(a, 0, c) : value[at(a, b - 1, c)]);
+          if (l2 != 0 || full) sum += l2 * (c == 1 ? general(a, b, 0) : value[at(a, b, c - 1)]);
+          value[e] = sum;
+        }
+    if (!any) continue;  // every V_β is zero near y
+    // Gradient of a set from its children (table sets: the stored W; others: the memo).
+    auto child_gradient = [&](int a, int b, int c) -> Vec2 {
+      if (a == 0 || b == 0 || c == 0)
+        return scratch.memo.evaluate(prefix_mask_[0][a] | prefix_mask_[1][b] | prefix_mask_[2][c], 1).gradient;
+      const int d = a + b + c - 3, e = at(a, b, c);
+      if (d <= 0 || !live[e]) return Vec2::Zero();
+      const std::array<Vec2, 3>& gr = scratch.grad[e];
+      return d * (value[at(a - 1, b, c)] * gr[0] + value[at(a, b - 1, c)] * gr[1] + value[at(a, b, c - 1)] * gr[2]);
+    };
+    const double* det = &flat_det_[static_cast<std::size_t>(G) * nb];
+    for (int bi = 0; bi < nb; ++bi) {
+      const std::array<int, 3>& beta = beta_[bi];
+      const int a = beta[0] + 1, b = beta[1] + 1, c = beta[2] + 1, e = at(a, b, c);
+      if (!live[e]) continue;  // zero near y: value and derivatives vanish
+      SimplexSplineValue v;
+      v.value = value[e];
+      if (derivatives >= 1) {
+        const std::array<Vec2, 3>& gr = scratch.grad[e];
+        const double v0 = value[at(a - 1, b, c)], v1 = value[at(a, b - 1, c)], v2 = value[at(a, b, c - 1)];
+        v.gradient = n * v0 * gr[0];
+        v.gradient += n * v1 * gr[1];
+        v.gradient += n * v2 * gr[2];
+        if (derivatives >= 2 && n >= 2) {
+          v.hessian += n * gr[0] * child_gradient(a - 1, b, c).transpose();
+          v.hessian += n * gr[1] * child_gradient(a, b - 1, c).transpose();
+          v.hessian += n * gr[2] * child_gradient(a, b, c - 1).transpose();
+          v.hessian = 0.5 * (v.hessian + v.hessian.transpose()).eval();
+        }
+      }
       if (v.value == 0 && v.gradient.isZero(0) && v.hessian.isZero(0)) continue;
-      v.value *= det[b];
-      v.gradient *= det[b];
-      v.hessian *= det[b];
-      out.push_back({offset_[l.face] + b, li, b, v});
+      v.value *= det[bi];
+      if (identity) {
+        v.gradient *= det[bi];
+        v.hessian *= det[bi];
+      } else {
+        v.gradient = det[bi] * (rot * v.gradient);
+        v.hessian = det[bi] * (rot * v.hessian * rot.transpose());
+      }
+      sink(offset_[G] + bi, li - lift_begin_[face], bi, v);
     }
   }
 }
 
+void DmsSpace::basis_values(int face, const Eigen::Vector3d& barycentric, int derivatives,
+                            std::vector<DmsBasisValue>& out) const {
+  out.clear();
+  visit_basis(face, barycentric, derivatives, [&](int control, int lift, int beta, const SimplexSplineValue& v) {
+    out.push_back({control, lift, beta, v});
+  });
+}
+
 void DmsSpace::basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const {
-  thread_local std::vector<DmsBasisValue> values;
-  basis_values(face, barycentric, 1, values);
   row.clear();
-  for (const DmsBasisValue& v : values) row.add(v.control, v.n.value, v.n.gradient.x(), v.n.gradient.y());
+  visit_basis(face, barycentric, 1, [&](int control, int, int, const SimplexSplineValue& v) {
+    row.add(control, v.value, v.gradient.x(), v.gradient.y());
+  });
+}
+
+SplinePoint DmsSpace::evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const {
+  SplinePoint p;
+  visit_basis(face, barycentric, 1, [&](int m, int, int, const SimplexSplineValue& v) {
+    const Vec3& c = control[static_cast<std::size_t>(m)];
+    p.position += v.value * c;
+    p.du += v.gradient.x() * c;
+    p.dv += v.gradient.y() * c;
+  });
+  const Vec3 nrm = p.du.cross(p.dv);
+  if (nrm.norm() > 0) p.normal = nrm.normalized();
+  return p;
 }
 
 std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {

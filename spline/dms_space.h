@@ -33,18 +33,32 @@
 //! and a vertex pair may bound several edges; a triangle reached twice with different motions
 //! (a short loop) gives two lifts whose functions add up. A lift's knot clouds are carried from
 //! the star frames by the same rigid motions, so the values do not depend on the face the point
-//! is given in (chart independence: tests/dms_space_test.cpp). The simplex splines of the
-//! (n+1)(n+2)/2 β of one lift share one memo (SimplexSplineMemo with the DMS choice of W, the
-//! last knot of each cloud, so the subsets are the nested V_{β'}); a lift whose knot bounding
-//! box misses the point is skipped.
+//! is given in (chart independence: tests/dms_space_test.cpp).
+//!
+//! Evaluation cost. A lift is evaluated in its own face's frame (the point moved there by the
+//! inverse motion; gradients rotated back), where its knots, d_β and the box of every cloud
+//! prefix are stored once per face. The DMS sets V(a, b, c) = {t_{i,0..a−1}, t_{j,0..b−1},
+//! t_{k,0..c−1}} (V_β = V(β + 1)) with W = the last knot of each cloud (DMS 1992, §4) recur to
+//! V(a−1, b, c), V(a, b−1, c), V(a, b, c−1): all sets with a, b, c ≥ 1 are filled bottom-up in a
+//! dense table (C(n+3, 3) entries), values and first derivatives together (∇M(V) = n Σ ∇λ_w
+//! M(V∖w) reuses the children), no hashing, no allocation. A set whose prefix boxes miss the
+//! point is zero. Sets that have lost a whole cloud hug an edge; they are skipped when their
+//! knots lie strictly (beyond a rounding margin) on one side of the line through the point
+//! parallel to that edge, else SimplexSplineMemo evaluates them (greedy W, bitmask memo). A
+//! lift whose knot box misses the point is skipped. Measured by bench/spline_eval_bench.cpp
+//! (msp_bench_spline_eval): n = 3 costs ≈ 1.5–2 µs per point, 5–9× Powell–Sabin's basis row,
+//! ~11 functions per point.
 //!
 //! Domain boundary. Faces outside the domain (atlas.excluded_face: the singular vertex's star;
 //! the mesh boundary) carry no basis functions, so the partition of unity holds exactly on
 //! every face whose corners are interior domain vertices, and may fail within a band of width
 //! ≈ max ρ (the cloud radius) along the domain boundary, where the missing triangles' functions
 //! would contribute (measured in tests/dms_space_test.cpp: |Σ N − 1| up to 0.6 on the disk's
-//! boundary faces, ~1e-14 on its interior faces and on a torus; up to 2.6e-10 at a few points
-//! of small faces of eight.off, cause not pinned down).
+//! boundary faces, ~1e-14 on its interior faces and on a torus). The band reaches further than
+//! the boundary vertices' own faces: on eight.off small faces next to a boundary-adjacent face
+//! are within reach of the boundary vertices' clouds and show |Σ N − 1| up to 2.6e-10 (the
+//! excluded faces' missing functions, not rounding: other W choices give the same sums); faces
+//! none of whose lifts touches a boundary vertex are at ~5e-13.
 //!
 //! Controls: (n+1)(n+2)/2 per domain face, index offset(face) + index(β) (multi_indices()
 //! order). initial_controls: the paper's uniform subdivision c_β^I = (β0 p_i + β1 p_j + β2 p_k)/n.
@@ -52,6 +66,7 @@
 //! since the DMS pieces are not polynomial on a face.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -65,7 +80,7 @@ namespace msp {
 struct DmsOptions {
   int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
   double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
-  int fairing_grid = 4;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64
+  int fairing_grid = 8;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (4 left modes that oscillate between the nodes unfaired: controls of 1000 diagonals on an underdetermined torus fit; 8: 4)
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -100,6 +115,8 @@ class DmsSpace final : public SplineSpace {
   //! The face's own frame: corner 0 at the origin, corner 1 on +x, corner 2 above.
   std::array<Eigen::Vector2d, 3> uv_corners(int face) const override { return face_frame_[face]; }
   void basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const override;
+  //! Sums the basis functions directly (no BasisRow): the same sums as the default.
+  SplinePoint evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const override;
   std::vector<FairingNode> fairing_nodes(int face) const override;
   std::vector<Vec3> initial_controls(const std::vector<Vec3>& points) const override;
 
@@ -155,9 +172,20 @@ class DmsSpace final : public SplineSpace {
   std::vector<std::vector<double>> det_;
   std::vector<std::vector<DmsLift>> lifts_;
   double min_ratio_ = 0;
+  // The evaluator's copies, flat (one random face costs few cache lines): the knots of every
+  // face G in G's frame at 3(n+1)G (as face_knots), d_β^G at n_beta()·G, and the lifts of every
+  // face F from lift_begin_[F]: their knot boxes (min x, min y, max x, max y), motions
+  // (rotation column-major, translation) and faces.
+  std::vector<Eigen::Vector2d> flat_knots_;
+  std::vector<double> flat_det_, lift_box_, lift_motion_;
+  std::vector<int> lift_begin_, lift_face_;
+  std::array<std::array<std::uint32_t, 8>, 3> prefix_mask_{};  //!< knots t_{c,0..r−1} as bits
   void develop_stars();
   void build_clouds(const DmsOptions& options);
   void build_lifts();
+  void build_tables();
+  template <class Sink>
+  void visit_basis(int face, const Eigen::Vector3d& barycentric, int derivatives, Sink&& sink) const;
 };
 
 }  // namespace msp

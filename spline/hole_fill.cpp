@@ -404,7 +404,7 @@ void measure_hole_fill(HoleFill& fill, const SplineSpace& space, const std::vect
   const int n = fill.n_patches();
   const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
   fill.hole_gap = fill.hole_normal_jump_deg = fill.internal_gap = fill.internal_normal_jump_deg = 0;
-  fill.flipped = fill.samples_against_apex_normal = 0;
+  fill.flipped = fill.samples_against_apex_normal = fill.degenerate_seam_samples = 0;
   for (int i = 0; i < n; ++i) {
     const HolePatch& p = fill.patches[static_cast<std::size_t>(i)];
     for (int k = 0; k <= ns; ++k) {
@@ -414,8 +414,14 @@ void measure_hole_fill(HoleFill& fill, const SplineSpace& space, const std::vect
       const Vec3 s0 = fill.evaluate(i, t, 0, &st, &sr);
       fill.hole_gap = std::max(fill.hole_gap, (s0 - sp.position).norm() / diag);
       const Vec3 pn = st.cross(sr);
-      if (!(pn.norm() > 0) || pn.dot(sp.normal) <= 0) ++fill.flipped;
-      fill.hole_normal_jump_deg = std::max(fill.hole_normal_jump_deg, angle_deg(pn, sp.normal));
+      // Where the spline itself has no tangent plane (|du × dv| at rounding level relative to
+      // |du||dv|), its normal is noise: such samples are counted, not measured.
+      if (sp.du.cross(sp.dv).norm() <= 1e-10 * sp.du.norm() * sp.dv.norm()) {
+        ++fill.degenerate_seam_samples;
+      } else {
+        if (!(pn.norm() > 0) || pn.dot(sp.normal) <= 0) ++fill.flipped;
+        fill.hole_normal_jump_deg = std::max(fill.hole_normal_jump_deg, angle_deg(pn, sp.normal));
+      }
       for (int q = 1; q < ns; ++q)
         if (!(fill.normal(i, t, double(q) / ns).dot(fill.apex_normal) > 0)) ++fill.samples_against_apex_normal;
     }

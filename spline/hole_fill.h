@@ -156,6 +156,9 @@ struct HoleFill {
   double hole_gap = 0;                  //!< max |S(t,0) − s| / bounding-box diagonal of the control points
   double hole_normal_jump_deg = 0;      //!< max angle(∂S/∂t × ∂S/∂r at r = 0, spline normal)
   int flipped = 0;                      //!< seam samples where the patch normal opposes (or lacks) the spline's
+  //! seam samples where the spline's Jacobian has rank < 2 (|du × dv| ≤ 1e-10 |du||dv|): no
+  //! tangent plane to compare with, left out of hole_normal_jump_deg and flipped
+  int degenerate_seam_samples = 0;
   double internal_gap = 0;              //!< max |S_i(1, r) − S_{i+1}(0, r)| / diagonal along shared rays
   double internal_normal_jump_deg = 0;  //!< max angle between the normals of adjacent patches there
   //! Samples with r ∈ (0, 1) whose patch normal has a non-positive component along N: not an

@@ -113,6 +113,7 @@ bool ScanFitOptions::is_valid(std::string* why) const {
   };
   if (domain_vertices < 4) return fail("domain_vertices must be >= 4");
   if (control_points < 0) return fail("control_points must be >= 0");
+  if (!(dms_control_ridge >= 0) || !std::isfinite(dms_control_ridge)) return fail("dms_control_ridge must be >= 0 and finite");
   if (scheme == SplineScheme::dms && (degree < 2 || degree > 5)) return fail("the DMS degree must be in [2, 5]");
   if (tessellation < 1 || tessellation > 64) return fail("tessellation must be in [1, 64]");
   if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) return fail("max_normal_angle_deg must be in (0, 180]");
@@ -185,7 +186,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
     r.powell_sabin = ps.get();
     r.spline = std::move(ps);
   } else if (options.scheme == SplineScheme::dms) {
-    DmsOptions o;
+    DmsOptions o = options.dms;
     o.degree = options.degree;
     r.spline = std::make_unique<DmsSpace>(r.atlas.metric.flow.triangulation, r.atlas.atlas, o);
   } else {
@@ -238,6 +239,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   t = Clock::now();
   phase(progress, "fit");
   SplineFitOptions fopt = options.fit;
+  if (options.scheme == SplineScheme::dms) fopt.control_ridge = options.dms_control_ridge;
   if (progress && !fopt.on_round)
     fopt.on_round = [progress](int round, double rms, double max) {
       char line[160];

@@ -16,6 +16,7 @@
 
 #include "atlas/flat_atlas.h"
 #include "io/triangle_mesh.h"
+#include "spline/dms_space.h"
 #include "spline/hole_fill.h"
 #include "spline/powell_sabin.h"
 #include "spline/spline_continuity.h"
@@ -42,6 +43,11 @@ int domain_vertices_for(SplineScheme scheme, int degree, int control_points, int
 struct ScanFitOptions {
   SplineScheme scheme = SplineScheme::powell_sabin;
   int degree = 3;              //!< of the DMS scheme (2..5); Powell–Sabin is 2, Loop 4
+  DmsOptions dms;              //!< the DMS space's other options (its degree is `degree`)
+  //! SplineFitOptions::control_ridge for the DMS scheme (fit.control_ridge for the others): 1e-8
+  //! keeps the controls within a few diagonals next to the hole (skull_low: 2.4 instead of 1000)
+  //! and changes the rms on kitten and the torus by < 1 %.
+  double dms_control_ridge = 1e-8;
   int domain_vertices = 2000;  //!< target of the decimation
   //! If > 0, the domain is sized for about this many control points (domain_vertices_for, after
   //! a first decimation has told the Euler characteristic) and domain_vertices is ignored: the

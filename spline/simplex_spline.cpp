@@ -33,6 +33,13 @@ Barycentric barycentric(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Ve
   return out;
 }
 
+//! Number of knots of a subset (SWAR: std::popcount is a library call without -mpopcnt).
+int count_bits(std::uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  return static_cast<int>((((v + (v >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24);
+}
+
 bool lexicographic_less(const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); }
 
 }  // namespace
@@ -55,10 +62,7 @@ void SimplexSplineMemo::reset(const Eigen::Vector2d* knots, int count, const Eig
 
 // Half-open triangle rule (file comment): each side's orientation test is computed with the
 // side's knots in lexicographic order, so neighbours decide a point on a shared side alike.
-double SimplexSplineMemo::base(std::uint32_t subset) const {
-  int idx[3], n = 0;
-  for (std::uint32_t m = subset; m != 0; m &= m - 1) idx[n++] = std::countr_zero(m);
-  const Vec2 &a = knots_[idx[0]], &b = knots_[idx[1]], &c = knots_[idx[2]];
+double simplex_spline_base(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& x) {
   const double det = cross(b - a, c - a);
   if (det == 0) return 0;
   const Vec2 d = half_open_direction();
@@ -68,7 +72,7 @@ double SimplexSplineMemo::base(std::uint32_t subset) const {
     const Vec2* q = v[(k + 2) % 3];
     if (lexicographic_less(*q, *p)) std::swap(p, q);
     const Vec2 e = *q - *p;
-    const Vec2 r = x_ - *p;
+    const Vec2 r = x - *p;
     const double sigma = cross(e, *v[k] - *p);  // the side of the opposite knot
     double s = cross(e, r);
     // A point within rounding of the side's line is on it: the direction rule then decides as
@@ -82,6 +86,12 @@ double SimplexSplineMemo::base(std::uint32_t subset) const {
     return 0;
   }
   return 1.0 / std::abs(det);
+}
+
+double SimplexSplineMemo::base(std::uint32_t subset) const {
+  int idx[3], n = 0;
+  for (std::uint32_t m = subset; m != 0; m &= m - 1) idx[n++] = std::countr_zero(m);
+  return simplex_spline_base(knots_[idx[0]], knots_[idx[1]], knots_[idx[2]], x_);
 }
 
 bool SimplexSplineMemo::choose_w(std::uint32_t subset, std::array<int, 3>& w) const {
@@ -128,16 +138,20 @@ bool SimplexSplineMemo::choose_w(std::uint32_t subset, std::array<int, 3>& w) co
 
 double SimplexSplineMemo::compute(std::uint32_t subset) {
   ++evaluated_;
-  if (std::popcount(subset) == 3) return base(subset);
-  // Bounding box: M vanishes outside conv(subset).
+  if (count_bits(subset) == 3) return base(subset);
+  // Bounding box: M vanishes outside conv(subset). A shortcut only, so with a rounding margin:
+  // a point within rounding of a knot must reach the half-open rule of the base case.
   double x0 = x_.x(), y0 = x_.y();
+  double margin = std::abs(x0) + std::abs(y0);
+  for (std::uint32_t m = subset; m != 0; m &= m - 1) margin += std::abs(knots_[std::countr_zero(m)].x()) + std::abs(knots_[std::countr_zero(m)].y());
+  margin *= 1e-12;
   bool below_x = true, above_x = true, below_y = true, above_y = true;
   for (std::uint32_t m = subset; m != 0; m &= m - 1) {
     const Vec2& k = knots_[std::countr_zero(m)];
-    below_x = below_x && k.x() > x0;
-    above_x = above_x && k.x() < x0;
-    below_y = below_y && k.y() > y0;
-    above_y = above_y && k.y() < y0;
+    below_x = below_x && k.x() > x0 + margin;
+    above_x = above_x && k.x() < x0 - margin;
+    below_y = below_y && k.y() > y0 + margin;
+    above_y = above_y && k.y() < y0 - margin;
   }
   if (below_x || above_x || below_y || above_y) return 0;
   std::array<int, 3> w;
@@ -170,7 +184,7 @@ double SimplexSplineMemo::value(std::uint32_t subset) {
 }
 
 Eigen::Vector2d SimplexSplineMemo::gradient(std::uint32_t subset) {
-  const int n = std::popcount(subset) - 3;
+  const int n = count_bits(subset) - 3;
   std::array<int, 3> w;
   if (n <= 0 || !choose_w(subset, w)) return Vec2::Zero();
   const Barycentric b = barycentric(knots_[w[0]], knots_[w[1]], knots_[w[2]], x_);
@@ -181,7 +195,7 @@ Eigen::Vector2d SimplexSplineMemo::gradient(std::uint32_t subset) {
 
 SimplexSplineValue SimplexSplineMemo::evaluate(std::uint32_t subset, int derivatives) {
   std::array<int, 3> w;
-  if (std::popcount(subset) == 3) {
+  if (count_bits(subset) == 3) {
     SimplexSplineValue r;
     r.value = value(subset);
     return r;
@@ -192,7 +206,7 @@ SimplexSplineValue SimplexSplineMemo::evaluate(std::uint32_t subset, int derivat
 
 SimplexSplineValue SimplexSplineMemo::evaluate(std::uint32_t subset, int derivatives, const std::array<int, 3>& w) {
   SimplexSplineValue r;
-  const int n = std::popcount(subset) - 3;
+  const int n = count_bits(subset) - 3;
   if (n == 0) {
     r.value = value(subset);
     return r;

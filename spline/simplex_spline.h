@@ -44,6 +44,12 @@ struct SimplexSplineValue {
 //! The direction d = (1, 10⁻³π) of the half-open rule (any fixed generic direction would do).
 Eigen::Vector2d half_open_direction();
 
+//! M(x|{a, b, c}): 1/|det[b−a, c−a]| on the half-open triangle (a, b, c), else 0 (a point within
+//! rounding of a side's line is on it; the rule above then decides). The base case of the
+//! recurrence, shared with DmsSpace's evaluator.
+double simplex_spline_base(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                           const Eigen::Vector2d& x);
+
 //! M(x|knots) with derivatives up to `derivatives` (0: value, 1: + gradient, 2: + Hessian).
 //! The subsets' W are chosen greedily (last knot, the knot farthest from it, the knot of largest
 //! |det| with both); w, if given, is the top-level W (indices into knots, affinely independent).

@@ -88,6 +88,7 @@ bool SplineFitOptions::is_valid(std::string* why) const {
   if (!(fairing >= 0) || !std::isfinite(fairing)) return fail("fairing must be >= 0 and finite");
   if (!(tangent_weight > 0 && tangent_weight <= 1)) return fail("tangent_weight must be in (0, 1]");
   if (rounds < 1 || rounds > 100) return fail("rounds must be in [1, 100]");
+  if (!(control_ridge >= 0) || !std::isfinite(control_ridge)) return fail("control_ridge must be >= 0 and finite");
   if (threads < 1) return fail("threads must be >= 1");
   return true;
 }
@@ -218,6 +219,11 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
           add(distinct, std::move(a), Eigen::VectorXd::Zero(rows));
         }
       }
+    if (options.control_ridge > 0) {  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
+      const double w = std::sqrt(options.control_ridge / static_cast<double>(blocks.size())) / diag;
+      for (std::size_t m = 0; m < blocks.size(); ++m)
+        add({static_cast<int>(m)}, w * Eigen::MatrixXd::Identity(3, 3), w * initial_control[m]);
+    }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.initial_trust_region_radius = 1e16;

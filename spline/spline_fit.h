@@ -47,6 +47,12 @@ struct SplineFitOptions {
   FitDistance distance = FitDistance::tangent;
   double tangent_weight = 0.1;  //!< α of the tangent form
   int rounds = 5;               //!< fits; a parameter correction between consecutive ones
+  //! μ of a ridge term μ (1/M) Σ_m |c_m − c⁰_m|² / diag² toward the initial controls (the form of
+  //! the paper's own fairing objective, Gu et al. 2008, Eq. 16), M the number of control points.
+  //! 0 for Powell–Sabin; the DMS scheme needs it where its basis is not a partition of unity
+  //! (next to the hole and open boundaries), where the least squares otherwise grows controls to
+  //! 1000 diagonals (README, "Schemes").
+  double control_ridge = 0;
   ParameterCorrectionOptions correction;
   int threads = 2;
   //! Called after each round (round number from 0, rms, max relative errors); may be empty.

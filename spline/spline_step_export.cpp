@@ -30,16 +30,19 @@ Eigen::MatrixXd bernstein_vandermonde(int n) {
 void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options, SplineStepPatches& out) {
   if (fill.n_patches() > 0) {
     out.hole_exact = fill.direction == HoleDirection::chart_linear && !fill.seam_space && !fill.surface;
-    // A seam evaluated on a non-PS spline: one piece of the face patches' degree, interpolated at
-    // the same uniform nodes along the edge, so its seam row is the face patch's edge curve.
+    // A seam evaluated on a non-PS spline: approximate_subdivision pieces of the face patches'
+    // degree, interpolated at the same uniform nodes along each sub-edge, so each seam row is the
+    // face patch's edge curve.
     const bool one_piece = fill.seam_space != nullptr;
     const int pt = out.hole_exact ? 2 : one_piece ? options.approximate_degree_face : options.approximate_degree_t, pr = 3;
     const Eigen::MatrixXd inv_t = bernstein_vandermonde(pt).inverse(), inv_r = bernstein_vandermonde(pr).inverse();
     const double scale = std::max(out.diagonal, 1e-300);
     for (int h = 0; h < fill.n_patches(); ++h) {
       const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
-      for (int piece = 0; piece < (one_piece ? 1 : 2); ++piece) {
-        const double t0 = one_piece || piece == 0 ? 0.0 : ts, t1 = one_piece || piece == 1 ? 1.0 : ts;
+      const int pieces = one_piece ? options.approximate_subdivision : 2;
+      for (int piece = 0; piece < pieces; ++piece) {
+        const double t0 = one_piece ? double(piece) / pieces : piece == 0 ? 0.0 : ts;
+        const double t1 = one_piece ? double(piece + 1) / pieces : piece == 0 ? ts : 1.0;
         // Values at the nodes, per coordinate: X(i, j) = S(t(w_i), r_j); control = V_t⁻¹ X V_r⁻ᵀ.
         std::array<Eigen::MatrixXd, 3> x;
         for (Eigen::MatrixXd& m : x) m.resize(pt + 1, pr + 1);
@@ -86,6 +89,10 @@ bool SplineStepOptions::is_valid(std::string* why) const {
   }
   if (approximate_degree_face < 1 || approximate_degree_face > 12) {
     if (why) *why = "approximate_degree_face must lie in 1..12, got " + std::to_string(approximate_degree_face);
+    return false;
+  }
+  if (approximate_subdivision < 1 || approximate_subdivision > 16) {
+    if (why) *why = "approximate_subdivision must lie in 1..16, got " + std::to_string(approximate_subdivision);
     return false;
   }
   if (error_samples < 1 || error_samples > 100) {
@@ -168,25 +175,38 @@ SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vecto
       v(r, c) = evaluate_triangle_bezier(d, unit, nodes[static_cast<std::size_t>(r)]).x();
     }
   const Eigen::MatrixXd v_inv = v.inverse();
+  // Sub-triangles of the uniform split: corners in face barycentrics, up (i, j) and down ones.
+  const int ks = options.approximate_subdivision;
+  std::vector<std::array<Eigen::Vector3d, 3>> subs;
+  auto grid = [&](int i, int j) -> Eigen::Vector3d { return Eigen::Vector3d(ks - i - j, i, j) / ks; };
+  for (int i = 0; i < ks; ++i)
+    for (int j = 0; i + j < ks; ++j) {
+      subs.push_back({grid(i, j), grid(i + 1, j), grid(i, j + 1)});
+      if (i + j + 1 < ks) subs.push_back({grid(i + 1, j), grid(i + 1, j + 1), grid(i, j + 1)});
+    }
   for (int f = 0; f < space.n_faces(); ++f) {
     if (!space.in_domain(f)) continue;
-    Eigen::MatrixXd values(m, 3);
-    for (int r = 0; r < m; ++r) values.row(r) = space.evaluate(control, f, nodes[static_cast<std::size_t>(r)]).position.transpose();
-    const Eigen::MatrixXd ord = v_inv * values;
-    std::vector<Vec3> ordinates(static_cast<std::size_t>(m));
-    for (int r = 0; r < m; ++r) ordinates[static_cast<std::size_t>(r)] = ord.row(r).transpose();
-    for (int a = 0; a < options.error_samples; ++a)  // offset grid of the triangle
-      for (int b = 0; a + b < options.error_samples; ++b) {
-        const double x = (a + 0.31) / (options.error_samples + 1), y = (b + 0.29) / (options.error_samples + 1);
-        const Eigen::Vector3d bary(1 - x - y, x, y);
-        const double e = (evaluate_triangle_bezier(d, ordinates, bary) - space.evaluate(control, f, bary).position).norm() / scale;
-        out.spline_max_error = std::max(out.spline_max_error, e);
-      }
-    const TensorBezierPatch t = triangle_to_tensor_bezier(d, ordinates);
-    out.patches.push_back({t.degree_u, t.degree_v, t.points});
-    SplineStepSource src;
-    src.face = f;
-    out.source.push_back(src);
+    for (const std::array<Eigen::Vector3d, 3>& sub : subs) {
+      auto to_face = [&](const Eigen::Vector3d& l) -> Eigen::Vector3d { return Eigen::Vector3d(l[0] * sub[0] + l[1] * sub[1] + l[2] * sub[2]); };
+      Eigen::MatrixXd values(m, 3);
+      for (int r = 0; r < m; ++r)
+        values.row(r) = space.evaluate(control, f, to_face(nodes[static_cast<std::size_t>(r)])).position.transpose();
+      const Eigen::MatrixXd ord = v_inv * values;
+      std::vector<Vec3> ordinates(static_cast<std::size_t>(m));
+      for (int r = 0; r < m; ++r) ordinates[static_cast<std::size_t>(r)] = ord.row(r).transpose();
+      for (int a = 0; a < options.error_samples; ++a)  // offset grid of the sub-triangle
+        for (int b = 0; a + b < options.error_samples; ++b) {
+          const double x = (a + 0.31) / (options.error_samples + 1), y = (b + 0.29) / (options.error_samples + 1);
+          const Eigen::Vector3d bary(1 - x - y, x, y);
+          const double e = (evaluate_triangle_bezier(d, ordinates, bary) - space.evaluate(control, f, to_face(bary)).position).norm() / scale;
+          out.spline_max_error = std::max(out.spline_max_error, e);
+        }
+      const TensorBezierPatch t = triangle_to_tensor_bezier(d, ordinates);
+      out.patches.push_back({t.degree_u, t.degree_v, t.points});
+      SplineStepSource src;
+      src.face = f;
+      out.source.push_back(src);
+    }
   }
   out.spline_patches = static_cast<int>(out.patches.size());
   append_hole_patches(fill, options, out);

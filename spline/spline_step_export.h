@@ -34,6 +34,11 @@ struct SplineStepOptions {
   //! Degree of the triangular Bézier patch that interpolates each domain face of a scheme whose
   //! pieces are not polynomial on the faces (DMS: polynomial on the cells of its knot lines).
   int approximate_degree_face = 6;
+  //! Each such face is first split uniformly into k² sub-triangles (k = approximate_subdivision),
+  //! one patch each. Kitten, 300-vertex DMS domain: max error 1.2e-2 of the diagonal at k = 1 and
+  //! 1.8e-2 at k = 4 (16× the faces, 90 s of sewing), so the error is not the interpolation's:
+  //! isolated evaluation points of the DMS spline are off (README, "Schemes", limits).
+  int approximate_subdivision = 1;
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -49,9 +54,10 @@ struct SplineStepPatches {
   std::vector<StepPatch> patches;
   std::vector<SplineStepSource> source;  //!< one per patch
   int spline_patches = 0, hole_patches = 0;
-  //! Powell–Sabin: every piece converted exactly. Otherwise (DMS) each face is interpolated at the
-  //! (d+1)(d+2)/2 uniform nodes of degree d = approximate_degree_face — adjacent faces share
-  //! their edge nodes, so the patches still meet exactly — and spline_max_error measures it.
+  //! Powell–Sabin: every piece converted exactly. Otherwise (DMS) each of the k² sub-triangles of a
+  //! face is interpolated at the (d+1)(d+2)/2 uniform nodes of degree d = approximate_degree_face —
+  //! adjacent patches share their edge nodes, so they still meet exactly — and spline_max_error
+  //! measures it.
   bool spline_exact = true;
   double spline_max_error = 0;  //!< max |patch − spline| / diagonal over an offset grid per face
   bool hole_exact = true;  //!< chart_linear (or no hole): the hole patches are exact
@@ -67,7 +73,7 @@ SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::
 
 //! Any other scheme (DMS): the approximate face patches described at spline_exact; a hole fill
 //! built on such a spline evaluates its seam (HoleFill::seam_space), so each hole patch becomes
-//! one piece of degree (approximate_degree_face, 3), interpolated at the face patches' edge nodes
+//! k pieces in t of degree (approximate_degree_face, 3), interpolated at the face patches' edge nodes
 //! (so it shares their edge curve exactly) and marked approximate.
 SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vector<Vec3>& control,
                                       const HoleFill& hole_fill, const SplineStepOptions& options = {});

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -43,12 +42,17 @@ Eigen::Vector3d random_barycentric(std::mt19937& rng) {
   return {1 - a - b, a, b};
 }
 
-//! A face all of whose corners are interior domain vertices (no boundary band there).
+//! A face none of whose lifts (the triangles that may contribute on it) has a corner on the
+//! domain boundary: outside the boundary band. (Checking the face's own corners only is not
+//! enough: a small face next to a boundary-adjacent one is within reach of the boundary
+//! vertices' clouds, where the excluded faces' missing functions leave |Σ N − 1| up to 2.6e-10
+//! on eight.off — measured; that was the "unexplained" defect.)
 bool interior_face(const DmsSpace& s, int f) {
   if (!s.in_domain(f)) return false;
   const IntrinsicTriangulation& tri = s.triangulation();
-  for (int h : tri.face_halfedges(f))
-    if (s.is_boundary_vertex(tri.tail(h))) return false;
+  for (const DmsLift& l : s.lifts(f))
+    for (int h : tri.face_halfedges(l.face))
+      if (s.is_boundary_vertex(tri.tail(h))) return false;
   return true;
 }
 
@@ -300,7 +304,7 @@ TEST(DmsSpace, ChartIndependenceAndUnityOnATorus) {
               worst[0], worst[1], count, st.worst_interior, st.points, st.most_negative);
   EXPECT_GT(count, 50);
   EXPECT_LT(worst[0], 1e-12);
-  EXPECT_LT(worst[1], 1e-11);
+  EXPECT_LT(worst[1], 1e-13);
   EXPECT_EQ(st.worst_band, 0.0);  // a torus has no domain boundary
   EXPECT_LT(st.worst_interior, 1e-12);
   EXPECT_GE(st.most_negative, -1e-14);
@@ -318,11 +322,86 @@ TEST(DmsSpace, ChartIndependenceOnGenusTwo) {
               worst[0], worst[1], count, st.worst_interior, st.worst_band);
   EXPECT_GT(count, 50);
   EXPECT_LT(worst[0], 1e-12);
-  EXPECT_LT(worst[1], 1e-11);
-  // Measured 2.6e-10 at a few points of small faces (area ~4e-4 of a unit-size mesh): not a
-  // missing lift (a second ring of lifts changes nothing); rounding in near-degenerate knot
-  // configurations, not pinned down — the bound states what is achieved, not the 1e-12 goal.
-  EXPECT_LT(st.worst_interior, 1e-9);
+  EXPECT_LT(worst[1], 1e-13);
+  // Outside the boundary band (interior_face) the partition of unity holds to rounding.
+  EXPECT_LT(st.worst_interior, 1e-12);
+}
+
+// On the face boundary — where the tessellation, the hole fill's seam, the continuity
+// measurement and the STEP interpolation nodes evaluate — the partition of unity holds as in
+// the interior. A domain vertex seen through a neighbour's motion lands within rounding of that
+// neighbour's vertex knot; before the evaluator snapped it there, up to 0.9 of the sum was lost.
+TEST(DmsSpace, UnityAtVerticesAndOnEdges) {
+  for (const char* mesh : {"torus.obj", "eight.off"}) {
+    const auto fx = build(read_mesh(test::data_path(mesh)).mesh);
+    const DmsSpace& s = *fx->space;
+    const std::vector<Vec3> one(static_cast<std::size_t>(s.n_control_points()), Vec3(1, 0, 0));
+    double at_vertex = 0, on_edge = 0;
+    int faces = 0;
+    for (int f = 0; f < s.n_faces(); ++f) {
+      if (!s.in_domain(f) || !interior_face(s, f)) continue;
+      ++faces;
+      for (int c = 0; c < 3; ++c) {
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        b[c] = 1;
+        at_vertex = std::max(at_vertex, std::abs(s.evaluate(one, f, b).position.x() - 1));
+        b[c] = 0.3, b[(c + 1) % 3] = 0.7;
+        on_edge = std::max(on_edge, std::abs(s.evaluate(one, f, b).position.x() - 1));
+      }
+    }
+    std::printf("%s: unity error %.2e at vertices, %.2e on edges (%d faces)\n", mesh, at_vertex, on_edge, faces);
+    EXPECT_GT(faces, 100);
+    EXPECT_LT(at_vertex, 1e-10);
+    EXPECT_LT(on_edge, 1e-10);
+  }
+}
+
+// The evaluator (dense table of the DMS sets in the lift's own frame, pruned by boxes and edge
+// slabs) against the plain simplex-spline recurrence on the lift's knots in the face frame
+// (spline/simplex_spline.h, the same top-level W): values, gradients and Hessians agree to
+// rounding, and nothing the evaluator skips is non-zero.
+TEST(DmsSpace, EvaluatorMatchesTheSimplexSplineRecurrence) {
+  for (int n : {2, 3, 5}) {
+    DmsOptions o;
+    o.degree = n;
+    const auto fx = build(test::make_torus(12, 6), o);
+    const DmsSpace& s = *fx->space;
+    std::mt19937 rng(21 + n);
+    std::vector<DmsBasisValue> values;
+    double worst = 0;
+    int compared = 0;
+    for (int f = 0; f < s.n_faces(); f += 3) {
+      const Eigen::Vector3d b = random_barycentric(rng);
+      const auto p = s.uv_corners(f);
+      const Vec2 x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
+      s.basis_values(f, b, 2, values);
+      std::map<std::pair<int, int>, SimplexSplineValue> got;
+      for (const DmsBasisValue& v : values) got[{v.lift, v.beta}] = v.n;
+      for (int li = 0; li < static_cast<int>(s.lifts(f).size()); ++li) {
+        const std::vector<Vec2> k = s.lift_knots(f, li);
+        for (int bi = 0; bi < s.n_beta(); ++bi) {
+          const std::array<int, 3>& beta = s.multi_indices()[bi];
+          std::vector<Vec2> v;
+          std::array<int, 3> w{};
+          for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r <= beta[c]; ++r) v.push_back(k[c * (n + 1) + r]);
+            w[c] = static_cast<int>(v.size()) - 1;
+          }
+          SimplexSplineValue e = simplex_spline(v, x, 2, w);
+          const double d = s.knot_determinant(s.lifts(f)[li].face, bi);
+          const auto it = got.find({li, bi});
+          const SimplexSplineValue a = it == got.end() ? SimplexSplineValue{} : it->second;
+          const double scale = 1 + std::abs(d * e.value) + std::abs(d) * e.gradient.norm() + std::abs(d) * e.hessian.norm();
+          worst = std::max({worst, std::abs(a.value - d * e.value) / scale, (a.gradient - d * e.gradient).norm() / scale,
+                            (a.hessian - d * e.hessian).norm() / scale});
+          ++compared;
+        }
+      }
+    }
+    std::printf("n=%d: evaluator vs recurrence, worst relative difference %.2e (%d functions)\n", n, worst, compared);
+    EXPECT_GT(compared, 100);
+    EXPECT_LT(worst, 1e-11) << "n = " << n;
+  }
 }
 
 TEST(DmsSpace, FairingNodesAndInitialControls) {
@@ -332,7 +411,7 @@ TEST(DmsSpace, FairingNodesAndInitialControls) {
   const IntrinsicTriangulation& tri = s.triangulation();
   for (int f = 0; f < s.n_faces(); ++f) {
     const std::vector<FairingNode> nodes = s.fairing_nodes(f);
-    ASSERT_EQ(nodes.size(), 16u);
+    ASSERT_EQ(nodes.size(), static_cast<std::size_t>(DmsOptions{}.fairing_grid * DmsOptions{}.fairing_grid));
     double w = 0;
     for (const FairingNode& n : nodes) {
       w += n.weight;
@@ -363,26 +442,6 @@ TEST(DmsSpace, RejectsInvalidOptions) {
     EXPECT_THROW(DmsSpace(tri, a.atlas, o), InvalidInput);
   }
   EXPECT_TRUE(DmsOptions{}.is_valid());
-}
-
-TEST(DmsSpace, EvaluationCost) {
-  const auto fx = build(test::make_torus(24, 12));
-  const DmsSpace& s = *fx->space;
-  std::mt19937 rng(1);
-  std::vector<std::pair<int, Eigen::Vector3d>> pts;
-  for (int k = 0; k < 20000; ++k) pts.emplace_back(static_cast<int>(rng() % s.n_faces()), random_barycentric(rng));
-  BasisRow row;
-  double sink = 0;
-  std::size_t entries = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& [f, b] : pts) {
-    s.basis(f, b, row);
-    sink += row.value[0];
-    entries += row.size();
-  }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / pts.size();
-  std::printf("n=3 basis: %.2f us per point, %.1f functions per point (sink %g)\n", us, double(entries) / pts.size(), sink);
-  RecordProperty("dms_basis_us", std::to_string(us));
 }
 
 }  // namespace

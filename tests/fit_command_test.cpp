@@ -67,7 +67,7 @@ TEST(FitCommand, GenusTwoClosesTheSingularHole) {
 TEST(FitCommand, DmsAndLoopSchemes) {
   test::ScratchDir dir;
   fs::path glb;
-  nlohmann::json j = fit(dir, "skull_low_resolution.obj", "--scheme dms --degree 3 --control-points 3000 --no-baseline", &glb);
+  nlohmann::json j = fit(dir, "skull_low_resolution.obj", "--scheme dms --degree 3 --domain-vertices 600 --no-baseline", &glb);
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_EQ(j["scheme"], "dms");
   EXPECT_EQ(j["degree"].get<int>(), 3);
@@ -76,7 +76,7 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   EXPECT_TRUE(j["hole_filled"].get<bool>());
   EXPECT_LT(j["hole_normal_jump_deg"].get<double>(), 1e-6);
   EXPECT_TRUE(j["watertight"].get<bool>());
-  EXPECT_LT(j["max_error"].get<double>(), 1e-2);
+  EXPECT_LT(j["spline_max_error"].get<double>(), 2e-3);
   test::expect_valid_gltf({glb});
   j = fit(dir, "skull_low_resolution.obj", "--scheme loop --control-points 2000 --no-baseline", &glb);
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
