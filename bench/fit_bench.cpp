@@ -6,7 +6,7 @@
 // also given as a multiple of it. The accuracy columns are there so that a fast but wrong run
 // cannot look good. Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_fit [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N]
+//   msp_bench_fit [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme S]
 //
 // Every case runs in its own child process (fork), so "peak RSS" is that case's alone.
 #include <cmath>
@@ -59,13 +59,14 @@ msp::TriangleMesh noisy_torus(int n, int m, double noise) {
   return t;
 }
 
-int run_case(const Case& c, int repeat, int domain_vertices) {
+int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme scheme) {
   const msp::TriangleMesh scan = c.build();
   std::vector<double> domain, atlas, space, projection, fit, hole, tess, measure, total, ratio;
   msp::ScanFitResult last;
   for (int r = 0; r < repeat; ++r) {
     msp::ScanFitOptions o;
     o.domain_vertices = domain_vertices;
+    o.scheme = scheme;
     o.baseline = false;
     msp::ScanFitResult R = msp::fit_scan(scan, o);
     const msp::ScanFitTimings& t = R.timings;
@@ -81,9 +82,9 @@ int run_case(const Case& c, int repeat, int domain_vertices) {
     ratio.push_back(t.total / t.domain);
     last = std::move(R);
   }
-  std::printf("| %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | **%.2f** | %.1f | %.1e | %.1e | "
+  std::printf("| %s | %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | **%.2f** | %.1f | %.1e | %.1e | "
               "%.0e | %.0f |\n",
-              c.name.c_str(), scan.n_vertices(), last.spline->n_control_points(), median(domain), median(atlas),
+              c.name.c_str(), last.scheme.c_str(), scan.n_vertices(), last.spline->n_control_points(), median(domain), median(atlas),
               median(space), median(projection), median(fit), median(hole), median(tess), median(measure),
               median(total), median(ratio), last.rms_error, last.max_error, last.continuity.max_jacobian_jump,
               msp::bench::peak_rss_mib());
@@ -96,6 +97,7 @@ int run_case(const Case& c, int repeat, int domain_vertices) {
 int main(int argc, char** argv) {
   int repeat = 3, domain_vertices = 2000;
   std::string filter, dir = MSP_BENCH_MESH_DIR;
+  msp::SplineScheme scheme = msp::SplineScheme::powell_sabin;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
@@ -106,8 +108,15 @@ int main(int argc, char** argv) {
       dir = argv[++i];
     } else if (a == "--domain-vertices" && i + 1 < argc) {
       domain_vertices = std::atoi(argv[++i]);
+    } else if (a == "--scheme" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (v != "powell-sabin" && v != "dms" && v != "loop") {
+        std::fprintf(stderr, "--scheme: powell-sabin, dms or loop, not %s\n", v.c_str());
+        return 2;
+      }
+      scheme = v == "dms" ? msp::SplineScheme::dms : v == "loop" ? msp::SplineScheme::loop : msp::SplineScheme::powell_sabin;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme powell-sabin|dms|loop]\n", argv[0]);
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -121,9 +130,9 @@ int main(int argc, char** argv) {
               "total / decimation in the same run (median); rms / max relative to the bounding-box diagonal; C1 = max "
               "relative Jacobian jump across domain edges; RSS = peak of the case's process.\n\n",
               domain_vertices, repeat);
-  std::printf("| case | scan vertices | control points | decimate | flow+atlas | space | project | fit | hole | "
+  std::printf("| case | scheme | scan vertices | control points | decimate | flow+atlas | space | project | fit | hole | "
               "tessellate | measure | total | ×decim | rms | max | C1 | peak RSS MiB |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, domain_vertices); });
+  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, domain_vertices, scheme); });
 }

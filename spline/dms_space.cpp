@@ -229,9 +229,7 @@ void DmsSpace::build_lifts() {
     if (!in_domain_[f]) continue;
     std::vector<DmsLift>& lifts = lifts_[f];
     const double scale = std::max({face_frame_[f][1].norm(), face_frame_[f][2].norm(), (face_frame_[f][2] - face_frame_[f][1]).norm()});
-    Vec2 lo = face_frame_[f][0], hi = lo;
-    for (const Vec2& p : face_frame_[f]) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    auto add = [&](int face, const Eigen::Matrix2d& r, const Vec2& t, bool only_if_near) {
+    auto add = [&](int face, const Eigen::Matrix2d& r, const Vec2& t) {
       for (const DmsLift& l : lifts)
         if (l.face == face && (l.rotation - r).norm() < 1e-9 && (l.translation - t).norm() < 1e-9 * scale) return;
       DmsLift l;
@@ -245,35 +243,24 @@ void DmsSpace::build_lifts() {
         l.box_min = l.box_min.cwiseMin(p);
         l.box_max = l.box_max.cwiseMax(p);
       }
-      if (only_if_near && (l.box_min.x() > hi.x() || l.box_min.y() > hi.y() || l.box_max.x() < lo.x() || l.box_max.y() < lo.y()))
-        return;
       lifts.push_back(l);
     };
-    add(f, Eigen::Matrix2d::Identity(), Vec2::Zero(), false);
+    add(f, Eigen::Matrix2d::Identity(), Vec2::Zero());
     for (int h : tri.face_halfedges(f)) {
       const StarMotion& sh = star_motion_[h];
       for (int gh : out_[tri.tail(h)]) {
         if (!in_domain_[tri.face(gh)]) continue;
         const StarMotion& sg = star_motion_[gh];
-        add(tri.face(gh), sh.rotation.transpose() * sg.rotation, sh.rotation.transpose() * (sg.translation - sh.translation),
-            false);
+        add(tri.face(gh), sh.rotation.transpose() * sg.rotation, sh.rotation.transpose() * (sg.translation - sh.translation));
       }
     }
-    // Second ring: the stars of the first ring's corners, kept where their knots' box meets F
-    // (a large neighbour's clouds can reach across a small face).
-    const std::size_t first_ring = lifts.size();
-    for (std::size_t li = 1; li < first_ring; ++li) {
-      const DmsLift l = lifts[li];
-      for (int h : tri.face_halfedges(l.face)) {
-        const StarMotion& sh = star_motion_[h];
-        for (int gh : out_[tri.tail(h)]) {
-          if (!in_domain_[tri.face(gh)]) continue;
-          const StarMotion& sg = star_motion_[gh];
-          add(tri.face(gh), l.rotation * sh.rotation.transpose() * sg.rotation,
-              l.rotation * sh.rotation.transpose() * (sg.translation - sh.translation) + l.translation, true);
-        }
-      }
-    }
+    // No second ring: with ρ_v below the inradius of every face of v's star, conv(V_β^I) lies in
+    // the union of the stars of I's vertices (the disk of radius ρ_v around v lies in v's star,
+    // and the hull's bulge along an edge is narrower than the faces' heights), so only faces
+    // sharing a vertex with F can be non-zero on F. A second ring, kept by a box test, added
+    // faces unfolded around the hole (whose cone angle is 2π(2g−1)) that overlap F in the
+    // development but not on the surface: their functions appeared on one side of an edge
+    // only, a C¹ jump of 0.8 at edges from hole-loop vertices on eight.off.
   }
 }
 
