@@ -84,6 +84,16 @@ DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, 
     face_frame_[f] = {Vec2(0, 0), Vec2(l0, 0), apex(l0, l2, l1)};
   }
   develop_stars();
+  boundary_mask_.assign(static_cast<std::size_t>(tri.n_faces()), 0);
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    if (!in_domain_[f]) continue;
+    const std::array<int, 3> hs = tri.face_halfedges(f);
+    for (int c = 0; c < 3; ++c) {
+      const int side = hs[(c + 1) % 3], twin = tri.twin(side);  // the side opposite corner c
+      if (twin < 0 || !in_domain_[tri.face(twin)]) boundary_mask_[f] |= 1u << c;
+      if (boundary_vertex_[tri.tail(hs[c])]) boundary_mask_[f] |= 1u << (3 + c);
+    }
+  }
   build_clouds(options);
   build_lifts();
   build_tables();
@@ -97,6 +107,7 @@ void DmsSpace::develop_stars() {
   const int nv = tri.n_vertices();
   star_motion_.assign(tri.n_halfedges(), StarMotion{});
   boundary_vertex_.assign(nv, 0);
+  fan_angle_.assign(nv, 0);
   auto usable = [&](int h) { return h >= 0 && in_domain_[tri.face(h)]; };
   for (int v = 0; v < nv; ++v) {
     int total = 0, h0 = -1;
@@ -132,6 +143,7 @@ void DmsSpace::develop_stars() {
       throw InvalidInput("DmsSpace: vertex " + std::to_string(v) + ": its domain faces form more than one fan (" +
                          std::to_string(reached) + " of " + std::to_string(total) + " reached going around it)");
     boundary_vertex_[v] = closed ? 0 : 1;
+    fan_angle_[v] = phi;
   }
 }
 
@@ -152,10 +164,25 @@ void DmsSpace::build_clouds(const DmsOptions& options) {
   }
   cloud_.assign(nv, {});
   face_knots_.assign(nf, {});
+  // A boundary vertex whose domain angle is at least π (the hole loop of genus ≥ 2 seen from the
+  // domain) has its cloud on its two boundary edges (the star frame's rays at 0 and at the fan
+  // angle), alternately, at distinct distances in (ρ/2, ρ]. The functions of the faces beyond
+  // the boundary — which the domain lacks — then have hulls in the convex sector outside and
+  // vanish in the domain, so the partition of unity holds up to the boundary (skull_low, DMS on
+  // a 600-vertex domain: hole max error 2.9 % → 0.81 %). The price: many knots on the boundary
+  // line, where the splines lose smoothness — on the boundary only, where the surface ends. At
+  // a convex corner (domain angle < π: open scans, the removed star of genus 0) the outer
+  // sector is not convex and the same rule made the fit worse (demosthenes: max 23 %), so those
+  // keep their circular clouds.
   auto make_cloud = [&](int v) {
     cloud_[v].assign(static_cast<std::size_t>(g), Vec2::Zero());
     const double theta = 2 * std::numbers::pi * kGolden * v;
     for (int k = 1; k <= n_; ++k) {
+      if (boundary_vertex_[v] && fan_angle_[v] >= std::numbers::pi) {
+        const double a = k % 2 ? 0.0 : fan_angle_[v];
+        cloud_[v][k] = radius_[v] * (n_ + k) / (2.0 * n_) * Vec2(std::cos(a), std::sin(a));
+        continue;
+      }
       const double a = theta + 2 * std::numbers::pi * kGolden * k;
       cloud_[v][k] = radius_[v] * Vec2(std::cos(a), std::sin(a));
     }
@@ -315,6 +342,16 @@ struct DmsScratch {
 
 }  // namespace
 
+bool DmsSpace::on_boundary(int face, const Eigen::Vector3d& b) const {
+  const unsigned mask = boundary_mask_[face];
+  if (mask == 0) return false;
+  for (int c = 0; c < 3; ++c) {
+    if ((mask >> c) & 1u && b[c] <= 1e-12) return true;                     // on the boundary edge opposite c
+    if ((mask >> (3 + c)) & 1u && b[c] >= 1 - 1e-12) return true;           // at a boundary vertex
+  }
+  return false;
+}
+
 // The evaluator. For a lift (face G seen from F), M(·|V) is evaluated in G's own frame at
 // y = R⁻¹(x − t) (barycentric coordinates, hence the recurrence, are invariant under the rigid
 // motion; gradients are rotated back by R, Hessians to R H Rᵀ). The DMS sets of G are
@@ -326,8 +363,13 @@ struct DmsScratch {
 // (greedy W, bitmask memo), as before, unless its knots lie strictly on one side of the line
 // through y parallel to the edge they hug (the axis boxes are loose along a slanted edge).
 template <class Sink>
-void DmsSpace::visit_basis(int face, const Eigen::Vector3d& barycentric, int derivatives, Sink&& sink) const {
+void DmsSpace::visit_basis(int face, const Eigen::Vector3d& barycentric_in, int derivatives, Sink&& sink) const {
   const std::array<Vec2, 3>& p = face_frame_[face];
+  // On the domain boundary the knots of boundary vertices are collinear (build_clouds) and the
+  // splines are not smooth there: a point on a boundary edge or at a boundary vertex is moved
+  // 1e-9 of the way to the centroid, so its value and derivatives are the limits from inside.
+  Eigen::Vector3d barycentric = barycentric_in;
+  if (on_boundary(face, barycentric)) barycentric = (1 - 1e-9) * barycentric + Eigen::Vector3d::Constant(1e-9 / 3);
   const Vec2 x = barycentric[0] * p[0] + barycentric[1] * p[1] + barycentric[2] * p[2];
   thread_local DmsScratch scratch;
   const int n = n_, g = n + 1, count = 3 * g, nb = n_beta();

@@ -169,6 +169,9 @@ class DmsSpace final : public SplineSpace {
   std::vector<std::array<Eigen::Vector2d, 3>> face_frame_;
   std::vector<std::vector<Eigen::Vector2d>> cloud_, face_knots_;
   std::vector<double> radius_;
+  std::vector<double> fan_angle_;
+  std::vector<unsigned char> boundary_mask_;  // per face: bit c = side opposite c on the boundary, bit 3+c = corner c a boundary vertex
+  bool on_boundary(int face, const Eigen::Vector3d& barycentric) const;  // a boundary vertex's domain angle (its star frame's last boundary ray)
   std::vector<std::vector<double>> det_;
   std::vector<std::vector<DmsLift>> lifts_;
   double min_ratio_ = 0;
