@@ -81,12 +81,12 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 
 //! DMS (degree 3, C²) on a 600-vertex domain (about 12k control points): the spline part meets
 //! the accuracy targets, C¹ (in fact C²) holds across every domain edge to the rounding of the
-//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. Not asserted:
-//! issue 6's rms/max over the hole points, which DMS misses on genus ≠ 1 (skull: hole max 2.9 %
-//! against Powell–Sabin's 0.5 % at the same domain) — the DMS basis loses its partition of unity
-//! in a band of width ≈ ρ along the hole (spline/dms_space.h), where the seam data the Hermite
-//! patches start from come from (README, "Schemes").
-void expect_dms_targets(const ScanFitResult& r) {
+//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. Issue 6's rms/max
+//! over all points (hole points included) are asserted where DMS meets them — the torus and
+//! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
+//! not on spot, whose removed star leaves convex corners where the basis is not a partition of
+//! unity (hole max 1.6 %; README, "Schemes").
+void expect_dms_targets(const ScanFitResult& r, bool whole_targets) {
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.scheme, "dms");
   EXPECT_EQ(r.degree, 3);
@@ -104,7 +104,8 @@ void expect_dms_targets(const ScanFitResult& r) {
     EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 1e-6);
     EXPECT_LE(r.hole_fill.degenerate_seam_samples, 2);
     EXPECT_EQ(r.hole_fill.flipped, 0);
-  } else {
+  }
+  if (whole_targets) {
     EXPECT_LE(r.rms_error, 1e-3);
     EXPECT_LE(r.max_error, 1e-2);
   }
@@ -117,9 +118,11 @@ ScanFitOptions dms_options() {
   return o;
 }
 
-TEST(ScanFitDms, Genus1Torus) { expect_dms_targets(fit_path(test::data_path("torus.obj"), false, dms_options())); }
-TEST(ScanFitDms, Genus2Skull) { expect_dms_targets(fit_path(test::data_path("skull_low_resolution.obj"), false, dms_options())); }
-TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, dms_options())); }
+TEST(ScanFitDms, Genus1Torus) { expect_dms_targets(fit_path(test::data_path("torus.obj"), false, dms_options()), true); }
+TEST(ScanFitDms, Genus2Skull) {
+  expect_dms_targets(fit_path(test::data_path("skull_low_resolution.obj"), false, dms_options()), true);
+}
+TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, dms_options()), false); }
 
 TEST(ScanFitDms, RefusesABadDegree) {
   ScanFitOptions o = scheme_options(SplineScheme::dms, 3000);
