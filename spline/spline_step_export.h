@@ -36,8 +36,8 @@ struct SplineStepOptions {
   int approximate_degree_face = 6;
   //! Each such face is first split uniformly into k² sub-triangles (k = approximate_subdivision),
   //! one patch each. Kitten, 300-vertex DMS domain: max error 1.2e-2 of the diagonal at k = 1 and
-  //! 1.8e-2 at k = 4 (16× the faces, 90 s of sewing), so the error is not the interpolation's:
-  //! isolated evaluation points of the DMS spline are off (README, "Schemes", limits).
+  //! 1.8e-2 at k = 4 (16× the faces, 90 s of sewing): the fitted DMS surface bends within the
+  //! knot clouds' radius around each vertex, a scale neither resolves (README, "Schemes").
   int approximate_subdivision = 1;
   bool is_valid(std::string* why = nullptr) const;
 };

@@ -165,9 +165,9 @@ TEST(StepExport, CommandWritesStep) {
 // DMS pieces are polynomial on the cells of their knot segments, not on the faces: each face is
 // interpolated (degree 6) and marked approximate with its measured error; the patches share their
 // edge nodes, so the shell sews with no free edge, and the file reads back without failures. The
-// error is measured and printed, not bounded: 1.2e-2 of the diagonal on the kitten, from
-// isolated evaluation points of the DMS spline (spline/spline_step_export.h), 0.2 on the skull
-// next to the hole, where the DMS basis is not a partition of unity (README, "Schemes").
+// error is measured and printed, not bounded: 1.2e-2 of the diagonal on the kitten, where the
+// fitted surface bends within the knot clouds' radius around each vertex, a scale a degree-6
+// patch per face does not resolve (spline/spline_step_export.h, README "Schemes").
 TEST(StepExport, DmsIsInterpolatedAndMeasured) {
   if (!step_support_available()) GTEST_SKIP() << "built without OpenCASCADE";
   for (const char* mesh : {"kitten.nf20k.off", "skull_low_resolution.obj"}) {
