@@ -55,6 +55,8 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["max_error"] = r.max_error;
   j["surface_rms_error"] = r.surface_rms_error;
   j["surface_max_error"] = r.surface_max_error;
+  j["output_rms_deviation"] = r.output_rms_deviation;
+  j["output_max_deviation"] = r.output_max_deviation;
   j["spline_rms_error"] = r.spline_rms_error;
   j["spline_max_error"] = r.spline_max_error;
   j["points_unplaced"] = r.points_unplaced;

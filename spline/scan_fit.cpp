@@ -312,6 +312,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   r.max_error = std::max(r.spline_max_error, r.hole_max_error);
   // The same measure as the linear baseline's: closest points on the output triangle mesh.
   distance_to_mesh(scan.points, r.surface.mesh, r.diagonal, r.surface_rms_error, r.surface_max_error);
+  distance_to_mesh(r.surface.mesh.points, scan, r.diagonal, r.output_rms_deviation, r.output_max_deviation);
   r.timings.measure = seconds_since(t);
 
   // The baseline needs fewer vertices than the scan has, else it is the scan itself (error 0).

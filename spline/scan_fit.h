@@ -106,6 +106,10 @@ struct ScanFitResult {
   //! the linear baseline gets; ≤ the parametric error up to the tessellation's chordal error.
   double surface_rms_error = 0, surface_max_error = 0;
   double hole_rms_error = 0, hole_max_error = 0;      //!< hole points only
+  //! The other direction: every vertex of the tessellated output surface's distance to the scan
+  //! (closest point), relative to the diagonal. Catches what the scan-to-surface errors cannot:
+  //! parts of the surface away from every scan point (overshoots, folds of a hole patch).
+  double output_rms_deviation = 0, output_max_deviation = 0;
   //! Piecewise-linear baseline with (about) the same degrees of freedom: the scan decimated to
   //! n_control_points vertices (3 coordinates each), distances from the scan vertices to it.
   //! 0 (not computed) when the scan has no more vertices than the spline has control points.
