@@ -306,11 +306,10 @@ Eigen::Matrix2d fan_rotation(const SplineSpace& space, int h_in, int h_out) {
   return Eigen::Rotation2Dd(angle).toRotationMatrix();
 }
 
-}  // namespace
-
-HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
-                         const HoleFillOptions& options) {
-  const auto start = Clock::now();
+//! The checks both builds share, and the fill they start from (apex and direction set; empty
+//! when the hole is).
+HoleFill start_fill(const SplineSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
+                    const HoleFillOptions& options) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("build_hole_fill: " + why);
   if (static_cast<int>(control.size()) != space.n_control_points())
@@ -320,9 +319,6 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
   HoleFill fill;
   fill.apex = hole.apex;
   fill.direction = options.direction;
-  if (hole.empty()) return fill;
-  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
-  const AffineAtlas& atlas = space.atlas();
   const int n = static_cast<int>(hole.edges.size());
   for (int i = 0; i < n; ++i) {
     check_edge(space, hole.edges[static_cast<std::size_t>(i)], i);
@@ -330,6 +326,32 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
       throw InvalidInput("build_hole_fill: hole edge " + str(i) + " ends at vertex " +
                          str(hole.edges[static_cast<std::size_t>(i)].vertex_b) + ", the next one starts elsewhere");
   }
+  return fill;
+}
+
+//! D_a at hole-loop vertex a: the outgoing hole edge's direction `edge` (a chart or frame
+//! holding the face) rotated by π − θ/2 into the hole, scaled so that |J_a D_a| = |P* − c(a)|
+//! (sp: the spline at a, differentiated in the same chart).
+Vec2 hole_direction(const Vec2& edge, double theta, const SplinePoint& sp, const Vec3& apex, double diag, int vertex) {
+  const double reach = (apex - sp.position).norm();
+  if (!(reach > 1e-12 * diag)) throw InvalidInput("build_hole_fill: the apex lies on the seam at vertex " + str(vertex));
+  const Vec2 delta = Eigen::Rotation2Dd(std::numbers::pi - theta / 2) * edge.normalized();
+  const double along = (jacobian_of(sp) * delta).norm();
+  if (!(along > 1e-12 * reach))
+    throw InvalidInput("build_hole_fill: the spline's Jacobian vanishes toward the hole at vertex " + str(vertex));
+  return delta * (reach / along);
+}
+
+}  // namespace
+
+HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
+                         const HoleFillOptions& options) {
+  const auto start = Clock::now();
+  HoleFill fill = start_fill(space, control, hole, options);
+  if (hole.empty()) return fill;
+  const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
+  const AffineAtlas& atlas = space.atlas();
+  const int n = static_cast<int>(hole.edges.size());
 
   // D_a per loop position, in a's home chart.
   fill.home_direction.resize(static_cast<std::size_t>(n));
@@ -343,16 +365,7 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
     const std::array<Vec2, 3> uv = space.corner_uv(e.face, home);
     const Vec2 edge = uv[static_cast<std::size_t>(e.corner)] - uv[static_cast<std::size_t>((e.corner + 1) % 3)];
     const SplinePoint sp = space.evaluate_in_chart(control, e.face, edge_barycentric(e.corner, 0), home);
-    const Mat32 j = jacobian_of(sp);
-    const double reach = (hole.apex - sp.position).norm();
-    if (!(reach > 1e-12 * diag))
-      throw InvalidInput("build_hole_fill: the apex lies on the seam at vertex " + str(e.vertex_a));
-    const Vec2 delta = Eigen::Rotation2Dd(std::numbers::pi - theta / 2) * edge.normalized();
-    const double along = (j * delta).norm();
-    if (!(along > 1e-12 * reach))
-      throw InvalidInput("build_hole_fill: the spline's Jacobian vanishes toward the hole at vertex " +
-                         str(e.vertex_a));
-    fill.home_direction[static_cast<std::size_t>(i)] = delta * (reach / along);
+    fill.home_direction[static_cast<std::size_t>(i)] = hole_direction(edge, theta, sp, hole.apex, diag, e.vertex_a);
     fill.home_chart[static_cast<std::size_t>(i)] = home;
     fill.domain_angle[static_cast<std::size_t>(i)] = theta;
   }
@@ -441,26 +454,12 @@ HoleFill build_hole_fill(const SplineSpace& space, const std::vector<Vec3>& cont
                          const HoleFillOptions& options) {
   if (const auto* ps = dynamic_cast<const PowellSabinSpace*>(&space)) return build_hole_fill(*ps, control, hole, options);
   const auto start = Clock::now();
-  std::string why;
-  if (!options.is_valid(&why)) throw InvalidInput("build_hole_fill: " + why);
-  if (static_cast<int>(control.size()) != space.n_control_points())
-    throw InvalidInput("build_hole_fill: " + str(static_cast<int>(control.size())) + " control points for a space of " +
-                       str(space.n_control_points()));
-  if (!hole.apex.allFinite()) throw InvalidInput("build_hole_fill: the apex P* is not finite");
-  HoleFill fill;
-  fill.apex = hole.apex;
-  fill.direction = options.direction;
+  HoleFill fill = start_fill(space, control, hole, options);
   if (hole.empty()) return fill;
   fill.seam_space = &space;
   fill.seam_control = control;
   const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
   const int n = static_cast<int>(hole.edges.size());
-  for (int i = 0; i < n; ++i) {
-    check_edge(space, hole.edges[static_cast<std::size_t>(i)], i);
-    if (hole.edges[static_cast<std::size_t>(i)].vertex_b != hole.edges[static_cast<std::size_t>((i + 1) % n)].vertex_a)
-      throw InvalidInput("build_hole_fill: hole edge " + str(i) + " ends at vertex " +
-                         str(hole.edges[static_cast<std::size_t>(i)].vertex_b) + ", the next one starts elsewhere");
-  }
   // D_a per loop position, in the uv frame of the outgoing hole edge's face.
   fill.home_direction.resize(static_cast<std::size_t>(n));
   fill.home_chart.assign(static_cast<std::size_t>(n), -1);
@@ -472,16 +471,7 @@ HoleFill build_hole_fill(const SplineSpace& space, const std::vector<Vec3>& cont
     const std::array<Vec2, 3> uv = space.uv_corners(e.face);
     const Vec2 edge = uv[static_cast<std::size_t>(e.corner)] - uv[static_cast<std::size_t>((e.corner + 1) % 3)];
     const SplinePoint sp = space.evaluate(control, e.face, edge_barycentric(e.corner, 0));
-    const Mat32 j = jacobian_of(sp);
-    const double reach = (hole.apex - sp.position).norm();
-    if (!(reach > 1e-12 * diag))
-      throw InvalidInput("build_hole_fill: the apex lies on the seam at vertex " + str(e.vertex_a));
-    const Vec2 delta = Eigen::Rotation2Dd(std::numbers::pi - theta / 2) * edge.normalized();
-    const double along = (j * delta).norm();
-    if (!(along > 1e-12 * reach))
-      throw InvalidInput("build_hole_fill: the spline's Jacobian vanishes toward the hole at vertex " +
-                         str(e.vertex_a));
-    fill.home_direction[static_cast<std::size_t>(i)] = delta * (reach / along);
+    fill.home_direction[static_cast<std::size_t>(i)] = hole_direction(edge, theta, sp, hole.apex, diag, e.vertex_a);
     fill.domain_angle[static_cast<std::size_t>(i)] = theta;
   }
   Vec3 normal_sum = Vec3::Zero();

@@ -80,6 +80,18 @@ void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options,
     }
   }
 }
+//! The checks both conversions share, and the result they fill (its diagonal set).
+SplineStepPatches start_patches(const SplineSpace& space, const std::vector<Vec3>& control, const SplineStepOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("spline_step_patches: " + why);
+  if (static_cast<int>(control.size()) != space.n_control_points())
+    throw InvalidInput("spline_step_patches: " + std::to_string(control.size()) + " control points for a space of " +
+                       std::to_string(space.n_control_points()));
+  SplineStepPatches out;
+  out.diagonal = bounding_box_diagonal(control);
+  return out;
+}
+
 }  // namespace
 
 bool SplineStepOptions::is_valid(std::string* why) const {
@@ -114,13 +126,7 @@ std::array<Eigen::Vector3d, 3> mini_triangle_barycentrics(const PowellSabinSpace
 SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::vector<Vec3>& control,
                                       const HoleFill& fill, const SplineStepOptions& options) {
   const auto start = Clock::now();
-  std::string why;
-  if (!options.is_valid(&why)) throw InvalidInput("spline_step_patches: " + why);
-  if (static_cast<int>(control.size()) != space.n_control_points())
-    throw InvalidInput("spline_step_patches: " + std::to_string(control.size()) + " control points for a space of " +
-                       std::to_string(space.n_control_points()));
-  SplineStepPatches out;
-  out.diagonal = bounding_box_diagonal(control);
+  SplineStepPatches out = start_patches(space, control, options);
 
   for (int f = 0; f < space.n_faces(); ++f) {
     if (!space.in_domain(f)) continue;
@@ -150,13 +156,7 @@ SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vecto
                                       const HoleFill& fill, const SplineStepOptions& options) {
   if (const auto* ps = dynamic_cast<const PowellSabinSpace*>(&space)) return spline_step_patches(*ps, control, fill, options);
   const auto start = Clock::now();
-  std::string why;
-  if (!options.is_valid(&why)) throw InvalidInput("spline_step_patches: " + why);
-  if (static_cast<int>(control.size()) != space.n_control_points())
-    throw InvalidInput("spline_step_patches: " + std::to_string(control.size()) + " control points for a space of " +
-                       std::to_string(space.n_control_points()));
-  SplineStepPatches out;
-  out.diagonal = bounding_box_diagonal(control);
+  SplineStepPatches out = start_patches(space, control, options);
   out.spline_exact = false;
   const double scale = std::max(out.diagonal, 1e-300);
   // Triangle Bernstein–Vandermonde matrix at the uniform nodes (i, j, k) / d, inverted once.
