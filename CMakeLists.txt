@@ -42,6 +42,7 @@ find_package(OpenSubdiv 3.5 REQUIRED)        # cmake/FindOpenSubdiv.cmake (Debia
 find_package(TinyGLTF REQUIRED)
 find_package(Stb REQUIRED)                   # cmake/FindStb.cmake (libstb-dev: PNG encoding)
 find_package(Ceres 2.1 REQUIRED)
+include(cmake/CeresBlas.cmake)           # CHOLMOD on libblas.so.3, not Ceres's ATLAS
 find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -82,7 +83,7 @@ endif()
 install(TARGETS msp_io msp_atlas msp_spline EXPORT mspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY io atlas spline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/msp FILES_MATCHING PATTERN "*.h")
-install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/FindStb.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/FindStb.cmake cmake/CeresBlas.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 install(EXPORT mspTargets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/mspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/parallel_slices.h"
 #include "io/stopwatch.h"
 
 namespace msp {
@@ -57,52 +58,82 @@ bool trace_in_domain(const SplineSpace& space, int& face, Eigen::Vector3d& b, Ei
   return true;
 }
 
+namespace {
+
+//! Gauss–Newton on |s(u) − p|² from the sample's parameter, each step traced across faces and
+//! halved until it decreases the distance (at most 5 halvings); returns the final distance and
+//! sets `before` to the first.
+double foot_point(const SplineSpace& space, const std::vector<Vec3>& control, const ParameterCorrectionOptions& options,
+                  SplineSample& s, bool& boundary, double& before) {
+  SplinePoint p = space.evaluate(control, s.face, s.barycentric);
+  double dist = (p.position - s.target).norm();
+  before = dist;
+  for (int it = 0; it < options.iterations; ++it) {
+    Eigen::Matrix<double, 3, 2> j;
+    j << p.du, p.dv;
+    const Eigen::Matrix2d jtj = j.transpose() * j;
+    if (!(std::abs(jtj.determinant()) > 0)) break;
+    const Eigen::Vector2d step = jtj.ldlt().solve(j.transpose() * (s.target - p.position));
+    const Eigen::Vector3d delta = barycentric_gradients(space.uv_corners(s.face)) * step;
+    bool improved = false;
+    for (double scale = 1; scale > 1.0 / 32; scale /= 2) {
+      int f = s.face;
+      Eigen::Vector3d b = s.barycentric;
+      const bool inside = trace_in_domain(space, f, b, scale * delta, options.max_face_steps);
+      const SplinePoint q = space.evaluate(control, f, b);
+      const double d = (q.position - s.target).norm();
+      if (d < dist) {
+        s.face = f, s.barycentric = b, p = q, dist = d;
+        boundary = !inside;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+  return dist;
+}
+
+}  // namespace
+
 ParameterCorrectionReport correct_parameters(const SplineSpace& space, const std::vector<Vec3>& control,
                                              std::vector<SplineSample>& samples,
                                              const ParameterCorrectionOptions& options) {
   const auto start = Clock::now();
-  ParameterCorrectionReport r;
-  int counted = 0;
-  for (SplineSample& s : samples) {
-    if (s.face < 0) continue;
-    const int face0 = s.face;
-    const Eigen::Vector3d b0 = s.barycentric;
-    SplinePoint p = space.evaluate(control, s.face, s.barycentric);
-    double dist = (p.position - s.target).norm();
-    r.mean_distance_before += dist;
-    bool boundary = false;
-    for (int it = 0; it < options.iterations; ++it) {
-      Eigen::Matrix<double, 3, 2> j;
-      j << p.du, p.dv;
-      const Eigen::Matrix2d jtj = j.transpose() * j;
-      if (!(std::abs(jtj.determinant()) > 0)) break;
-      const Eigen::Vector2d step = jtj.ldlt().solve(j.transpose() * (s.target - p.position));
-      const Eigen::Vector3d delta = barycentric_gradients(space.uv_corners(s.face)) * step;
-      bool improved = false;
-      for (double scale = 1; scale > 1.0 / 32; scale /= 2) {
-        int f = s.face;
-        Eigen::Vector3d b = s.barycentric;
-        const bool inside = trace_in_domain(space, f, b, scale * delta, options.max_face_steps);
-        const SplinePoint q = space.evaluate(control, f, b);
-        const double d = (q.position - s.target).norm();
-        if (d < dist) {
-          s.face = f, s.barycentric = b, p = q, dist = d;
-          boundary = !inside;
-          improved = true;
-          break;
-        }
-      }
-      if (!improved) break;
+  // Every sample on its own, so slices of them in parallel; the reports summed in slice order.
+  std::vector<ParameterCorrectionReport> part(static_cast<std::size_t>(slice_count(samples.size(), options.threads, 2048)));
+  std::vector<int> counted(part.size(), 0);
+  parallel_slices(samples.size(), options.threads, 2048, [&](int slice, std::size_t begin, std::size_t end) {
+    ParameterCorrectionReport& r = part[static_cast<std::size_t>(slice)];
+    for (std::size_t k = begin; k < end; ++k) {
+      SplineSample& s = samples[k];
+      if (s.face < 0) continue;
+      const int face0 = s.face;
+      const Eigen::Vector3d b0 = s.barycentric;
+      bool boundary = false;
+      double before = 0;
+      const double after = foot_point(space, control, options, s, boundary, before);
+      r.mean_distance_before += before;
+      r.mean_distance_after += after;
+      ++counted[static_cast<std::size_t>(slice)];
+      if (s.face != face0 || (s.barycentric - b0).norm() > 0) ++r.moved;
+      if (s.face != face0) ++r.changed_face;
+      if (boundary) ++r.stopped_at_boundary;
     }
-    r.mean_distance_after += dist;
-    ++counted;
-    if (s.face != face0 || (s.barycentric - b0).norm() > 0) ++r.moved;
-    if (s.face != face0) ++r.changed_face;
-    if (boundary) ++r.stopped_at_boundary;
+  });
+  ParameterCorrectionReport r;
+  int total = 0;
+  for (std::size_t t = 0; t < part.size(); ++t) {
+    r.moved += part[t].moved;
+    r.changed_face += part[t].changed_face;
+    r.stopped_at_boundary += part[t].stopped_at_boundary;
+    r.mean_distance_before += part[t].mean_distance_before;
+    r.mean_distance_after += part[t].mean_distance_after;
+    total += counted[t];
   }
-  if (counted > 0) {
-    r.mean_distance_before /= counted;
-    r.mean_distance_after /= counted;
+  if (total > 0) {
+    r.mean_distance_before /= total;
+    r.mean_distance_after /= total;
   }
   r.seconds = seconds_since(start);
   return r;

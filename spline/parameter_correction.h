@@ -27,6 +27,7 @@ struct SplineSample {
 struct ParameterCorrectionOptions {
   int iterations = 4;       //!< Gauss–Newton steps per sample
   int max_face_steps = 32;  //!< edges a single step may cross
+  int threads = 1;          //!< samples are corrected independently, in this many slices
 };
 
 struct ParameterCorrectionReport {

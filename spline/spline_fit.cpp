@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "io/errors.h"
+#include "io/parallel_slices.h"
 #include "io/stopwatch.h"
 
 namespace msp {
@@ -61,20 +62,94 @@ struct VectorHash {
   }
 };
 
-//! The fairing rows of one face: √(λ w_t weight) (s_uu, √2 s_uv, s_vv), three coordinates each.
-void fairing_block(const std::vector<FairingNode>& nodes, double scale, const std::vector<int>& distinct, Eigen::MatrixXd& a) {
-  a = Eigen::MatrixXd::Zero(9 * static_cast<Eigen::Index>(nodes.size()), 3 * static_cast<Eigen::Index>(distinct.size()));
+//! The fairing residual of one face, compressed: the thin-plate rows √(λ w_t weight) (s_uu, √2 s_uv,
+//! s_vv) act on each coordinate alike, so the block is A ⊗ I₃ (columns interleaved xyz) and its
+//! exact QR compression is R ⊗ I₃ with R from the scalar A: a ninth of the rows and a third of
+//! the columns of the full block (27× fewer flops), the same normal equations.
+struct FairingBlock {
+  std::vector<int> distinct;
+  Eigen::MatrixXd a;  //!< rows × 3|distinct|, right-hand side 0
+};
+
+FairingBlock fairing_block(const std::vector<FairingNode>& nodes, double scale) {
+  FairingBlock block;
+  std::vector<int> all;
+  for (const FairingNode& node : nodes) all.insert(all.end(), node.control.begin(), node.control.end());
+  block.distinct = distinct_controls(all);
+  const Eigen::Index cols = static_cast<Eigen::Index>(block.distinct.size());
+  Eigen::MatrixXd scalar = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(nodes.size()), cols);
   for (std::size_t q = 0; q < nodes.size(); ++q) {
     const FairingNode& n = nodes[q];
     const double sw = std::sqrt(scale * n.weight);
     const std::array<const std::vector<double>*, 3> d{&n.uu, &n.uv, &n.vv};
     const std::array<double, 3> factor{sw, sw * std::sqrt(2.0), sw};
     for (std::size_t m = 0; m < n.control.size(); ++m) {
-      const int col = 3 * column_of(distinct, n.control[m]);
-      for (int k = 0; k < 3; ++k)
-        for (int xyz = 0; xyz < 3; ++xyz)
-          a(static_cast<Eigen::Index>(9 * q + 3 * static_cast<std::size_t>(k)) + xyz, col + xyz) += factor[k] * (*d[k])[m];
+      const Eigen::Index col = column_of(block.distinct, n.control[m]);
+      for (int k = 0; k < 3; ++k) scalar(static_cast<Eigen::Index>(3 * q) + k, col) += factor[static_cast<std::size_t>(k)] * (*d[static_cast<std::size_t>(k)])[m];
     }
+  }
+  if (scalar.rows() > cols) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(scalar);
+    scalar = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
+  }
+  block.a = Eigen::MatrixXd::Zero(3 * scalar.rows(), 3 * cols);
+  for (Eigen::Index i = 0; i < scalar.rows(); ++i)
+    for (Eigen::Index j = 0; j < cols; ++j)
+      if (scalar(i, j) != 0)
+        for (int xyz = 0; xyz < 3; ++xyz) block.a(3 * i + xyz, 3 * j + xyz) = scalar(i, j);
+  return block;
+}
+
+//! One sample's basis row, values only.
+struct DataRow {
+  std::vector<int> control;
+  std::vector<double> value;
+};
+
+//! Samples whose rows involve the same control points, and their compressed residual block.
+struct DataGroup {
+  std::vector<int> distinct;
+  std::vector<int> samples;
+  Eigen::MatrixXd a;
+  Eigen::VectorXd rhs;
+};
+
+//! The data rows of a group: per sample the point distance's three coordinates, or the tangent
+//! form's rows n, √α t₁, √α t₂ (spline/spline_fit.h), weighted by data_scale; more rows than
+//! columns are compressed by an exact QR (Rᵀ R = Aᵀ A, Rᵀ Qᵀ b = Aᵀ b).
+void build_data_block(const std::vector<SplineSample>& samples, const std::vector<DataRow>& rows,
+                      const SplineFitOptions& options, double data_scale, DataGroup& g) {
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(g.distinct.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(g.samples.size()), cols);
+  Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(g.samples.size()));
+  for (std::size_t q = 0; q < g.samples.size(); ++q) {
+    const SplineSample& sm = samples[static_cast<std::size_t>(g.samples[q])];
+    const DataRow& row = rows[static_cast<std::size_t>(g.samples[q])];
+    std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+    std::array<double, 3> scale{1, 1, 1};
+    if (options.distance == FitDistance::tangent && sm.normal.norm() > 0) {
+      const Vec3 nn = sm.normal.normalized();
+      const Vec3 t1 = nn.unitOrthogonal(), t2 = nn.cross(t1);
+      dirs = {nn, t1, t2};
+      scale = {1, std::sqrt(options.tangent_weight), std::sqrt(options.tangent_weight)};
+    }
+    for (int r = 0; r < 3; ++r) {
+      const Eigen::Index rr = 3 * static_cast<Eigen::Index>(q) + r;
+      const double w = scale[static_cast<std::size_t>(r)] * data_scale;
+      for (std::size_t m = 0; m < row.control.size(); ++m) {
+        const int col = 3 * column_of(g.distinct, row.control[m]);
+        for (int xyz = 0; xyz < 3; ++xyz) a(rr, col + xyz) += w * row.value[m] * dirs[static_cast<std::size_t>(r)][xyz];
+      }
+      rhs[rr] = w * dirs[static_cast<std::size_t>(r)].dot(sm.target);
+    }
+  }
+  if (a.rows() > cols) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+    g.rhs = (qr.householderQ().transpose() * rhs).head(cols);
+    g.a = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
+  } else {
+    g.a = std::move(a);
+    g.rhs = std::move(rhs);
   }
 }
 
@@ -142,11 +217,17 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
     weight[static_cast<std::size_t>(f)] = a3 > 1e-12 * area_total / nf ? weight[static_cast<std::size_t>(f)] / a3 : mean_ratio;
   }
 
+  // The fairing blocks do not change between rounds.
+  std::vector<FairingBlock> fairing;
+  if (options.fairing > 0)
+    for (int f = 0; f < nf; ++f)
+      if (!nodes[static_cast<std::size_t>(f)].empty())
+        fairing.push_back(fairing_block(nodes[static_cast<std::size_t>(f)], options.fairing * weight[static_cast<std::size_t>(f)]));
+
   SplineFitResult result;
   result.control = initial_control;
   result.converged = true;
   const double data_scale = 1.0 / (std::sqrt(static_cast<double>(n)) * diag);
-  BasisRow row;
   for (int round = 0; round < options.rounds; ++round) {
     const auto t0 = Clock::now();
     std::vector<std::array<double, 3>> blocks(result.control.size());
@@ -160,65 +241,32 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
       problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
                                nullptr, params);
     };
-    // Samples grouped by the control points their basis rows involve.
-    std::unordered_map<std::vector<int>, std::vector<int>, VectorHash> groups;
+    // Samples grouped by the control points their basis rows involve (in insertion order), each
+    // group's block built and compressed on its own (in parallel), then handed to Ceres.
+    std::vector<DataRow> rows(samples.size());
+    parallel_slices(samples.size(), options.threads, 2048, [&](int, std::size_t begin, std::size_t end) {
+      BasisRow row;
+      for (std::size_t k = begin; k < end; ++k) {
+        if (samples[k].face < 0) continue;
+        space.basis(samples[k].face, samples[k].barycentric, row);
+        rows[k].control = row.control;
+        rows[k].value = row.value;
+      }
+    });
+    std::unordered_map<std::vector<int>, std::size_t, VectorHash> group_of;
+    std::vector<DataGroup> groups;
     for (std::size_t k = 0; k < samples.size(); ++k) {
       if (samples[k].face < 0) continue;
-      space.basis(samples[k].face, samples[k].barycentric, row);
-      groups[distinct_controls(row.control)].push_back(static_cast<int>(k));
+      const auto [it, inserted] = group_of.try_emplace(distinct_controls(rows[k].control), groups.size());
+      if (inserted) groups.push_back({it->first, {}, {}, {}});
+      groups[it->second].samples.push_back(static_cast<int>(k));
     }
-    for (const auto& [distinct, ks] : groups) {
-      const Eigen::Index cols = 3 * static_cast<Eigen::Index>(distinct.size());
-      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(ks.size()), cols);
-      Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(ks.size()));
-      for (std::size_t q = 0; q < ks.size(); ++q) {
-        const SplineSample& sm = samples[static_cast<std::size_t>(ks[q])];
-        space.basis(sm.face, sm.barycentric, row);
-        std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
-        std::array<double, 3> scale{1, 1, 1};
-        if (options.distance == FitDistance::tangent && sm.normal.norm() > 0) {  // rows n, √α t1, √α t2
-          const Vec3 nn = sm.normal.normalized();
-          const Vec3 t1 = nn.unitOrthogonal(), t2 = nn.cross(t1);
-          dirs = {nn, t1, t2};
-          scale = {1, std::sqrt(options.tangent_weight), std::sqrt(options.tangent_weight)};
-        }
-        for (int r = 0; r < 3; ++r) {
-          const Eigen::Index rr = 3 * static_cast<Eigen::Index>(q) + r;
-          const double w = scale[static_cast<std::size_t>(r)] * data_scale;
-          for (std::size_t m = 0; m < row.size(); ++m) {
-            const int col = 3 * column_of(distinct, row.control[m]);
-            for (int xyz = 0; xyz < 3; ++xyz) a(rr, col + xyz) += w * row.value[m] * dirs[static_cast<std::size_t>(r)][xyz];
-          }
-          rhs[rr] = w * dirs[static_cast<std::size_t>(r)].dot(sm.target);
-        }
-      }
-      if (a.rows() > cols) {
-        const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-        const Eigen::VectorXd qtb = qr.householderQ().transpose() * rhs;
-        const Eigen::MatrixXd r = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
-        add(distinct, r, qtb.head(cols));
-      } else {
-        add(distinct, std::move(a), std::move(rhs));
-      }
-    }
-    if (options.fairing > 0)
-      for (int f = 0; f < nf; ++f) {
-        const std::vector<FairingNode>& fn = nodes[static_cast<std::size_t>(f)];
-        if (fn.empty()) continue;
-        std::vector<int> all;
-        for (const FairingNode& node : fn) all.insert(all.end(), node.control.begin(), node.control.end());
-        const std::vector<int> distinct = distinct_controls(all);
-        Eigen::MatrixXd a;
-        fairing_block(fn, options.fairing * weight[static_cast<std::size_t>(f)], distinct, a);
-        const Eigen::Index cols = a.cols();
-        if (a.rows() > cols) {  // exact compression, right-hand side 0
-          const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-          add(distinct, qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>(), Eigen::VectorXd::Zero(cols));
-        } else {
-          const Eigen::Index rows = a.rows();
-          add(distinct, std::move(a), Eigen::VectorXd::Zero(rows));
-        }
-      }
+    parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t g = begin; g < end; ++g) build_data_block(samples, rows, options, data_scale, groups[g]);
+    });
+    rows = {};
+    for (DataGroup& g : groups) add(g.distinct, std::move(g.a), std::move(g.rhs));
+    for (const FairingBlock& fb : fairing) add(fb.distinct, fb.a, Eigen::VectorXd::Zero(fb.a.rows()));
     if (options.control_ridge > 0) {  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
       const double w = std::sqrt(options.control_ridge / static_cast<double>(blocks.size())) / diag;
       for (std::size_t m = 0; m < blocks.size(); ++m)
@@ -248,13 +296,18 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
     FitRound fr;
     fr.solver_report = summary.BriefReport();
     fr.fit_seconds = seconds_since(t0);
+    std::vector<double> slice_sum2(static_cast<std::size_t>(options.threads), 0.0), slice_max(slice_sum2);
+    parallel_slices(samples.size(), options.threads, 2048, [&](int slice, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const SplineSample& s = samples[k];
+        if (s.face < 0) continue;
+        const double d = (space.evaluate(result.control, s.face, s.barycentric).position - s.target).norm() / diag;
+        slice_sum2[static_cast<std::size_t>(slice)] += d * d;
+        slice_max[static_cast<std::size_t>(slice)] = std::max(slice_max[static_cast<std::size_t>(slice)], d);
+      }
+    });
     double sum2 = 0;
-    for (const SplineSample& s : samples) {
-      if (s.face < 0) continue;
-      const double d = (space.evaluate(result.control, s.face, s.barycentric).position - s.target).norm() / diag;
-      sum2 += d * d;
-      fr.max_error = std::max(fr.max_error, d);
-    }
+    for (std::size_t t = 0; t < slice_sum2.size(); ++t) sum2 += slice_sum2[t], fr.max_error = std::max(fr.max_error, slice_max[t]);
     fr.rms_error = std::sqrt(sum2 / n);
     fr.data_energy = sum2 / n;
     // λ Σ w_t ∫ |D²s|², evaluated at the solution (the data term Ceres saw is the tangent form's
@@ -272,7 +325,9 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
                              (uu.squaredNorm() + 2 * uv.squaredNorm() + vv.squaredNorm());
       }
     if (round + 1 < options.rounds) {
-      fr.correction = correct_parameters(space, result.control, samples, options.correction);
+      ParameterCorrectionOptions correction = options.correction;
+      correction.threads = options.threads;
+      fr.correction = correct_parameters(space, result.control, samples, correction);
       fr.correction_seconds = fr.correction.seconds;
     }
     result.rounds.push_back(fr);

@@ -54,6 +54,8 @@ struct SplineFitOptions {
   //! 1000 diagonals (README, "Schemes").
   double control_ridge = 0;
   ParameterCorrectionOptions correction;
+  //! Ceres's, and the slices of the data blocks' assembly, the error evaluation and the parameter
+  //! correction (which takes this, not correction.threads).
   int threads = 2;
   //! Called after each round (round number from 0, rms, max relative errors); may be empty.
   std::function<void(int, double, double)> on_round;
