@@ -4,21 +4,25 @@
 # per mesh and scheme with the errors (relative to the bounding-box diagonal), the continuity
 # measure, watertightness and the time. The README's comparison table is this script's output.
 #
-#   scripts/compare-schemes.sh [-n CONTROL_POINTS] [-b BUILD_DIR] MESH...
+#   scripts/compare-schemes.sh [-n CONTROL_POINTS] [-b BUILD_DIR] [-s SCHEMES] MESH...
+#
+# SCHEMES: comma-separated, default powell-sabin,dms,loop.
 #
 # Needs python3 (for reading the JSON reports).
 set -euo pipefail
 n=3000
 build=build
-while getopts "n:b:" opt; do
+schemes=powell-sabin,dms,loop
+while getopts "n:b:s:" opt; do
   case $opt in
     n) n=$OPTARG ;;
     b) build=$OPTARG ;;
-    *) echo "usage: $0 [-n CONTROL_POINTS] [-b BUILD_DIR] MESH..." >&2; exit 2 ;;
+    s) schemes=$OPTARG ;;
+    *) echo "usage: $0 [-n CONTROL_POINTS] [-b BUILD_DIR] [-s SCHEMES] MESH..." >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
-[ $# -gt 0 ] || { echo "usage: $0 [-n CONTROL_POINTS] [-b BUILD_DIR] MESH..." >&2; exit 2; }
+[ $# -gt 0 ] || { echo "usage: $0 [-n CONTROL_POINTS] [-b BUILD_DIR] [-s SCHEMES] MESH..." >&2; exit 2; }
 msp="$build/apps/msp"
 [ -x "$msp" ] || { echo "$0: $msp not found (build first, or pass -b)" >&2; exit 2; }
 work=$(mktemp -d)
@@ -27,7 +31,7 @@ trap 'rm -rf "$work"' EXIT
 echo "| mesh | scheme | control points | domain vertices | rms | max | surface rms | rms / PL | normal jump (deg) | C1 jump | watertight | time (s) |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|"
 for mesh in "$@"; do
-  for scheme in powell-sabin dms loop; do
+  for scheme in ${schemes//,/ }; do
     json="$work/report.json"
     if ! "$msp" fit "$mesh" --scheme "$scheme" --control-points "$n" --repair --quiet --json "$json" >"$work/log" 2>&1; then
       echo "| $(basename "$mesh") | $scheme | failed: $(tail -1 "$work/log" | tr '|' '/') ||||||||||"

@@ -58,6 +58,7 @@ DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, 
     throw InvalidInput("DmsSpace: the atlas was not built on this triangulation");
   n_ = options.degree;
   grid_ = options.fairing_grid;
+  graded_ = options.graded_fairing;
 
   in_domain_.assign(nf, 0);
   offset_.assign(nf, -1);
@@ -164,22 +165,23 @@ void DmsSpace::build_clouds(const DmsOptions& options) {
   }
   cloud_.assign(nv, {});
   face_knots_.assign(nf, {});
-  // A boundary vertex whose domain angle is at least π (the hole loop of genus ≥ 2 seen from the
-  // domain) has its cloud on its two boundary edges (the star frame's rays at 0 and at the fan
-  // angle), alternately, at distinct distances in (ρ/2, ρ]. The functions of the faces beyond
-  // the boundary — which the domain lacks — then have hulls in the convex sector outside and
-  // vanish in the domain, so the partition of unity holds up to the boundary (skull_low, DMS on
-  // a 600-vertex domain: hole max error 2.9 % → 0.81 %). The price: many knots on the boundary
-  // line, where the splines lose smoothness — on the boundary only, where the surface ends. At
-  // a convex corner (domain angle < π: open scans, the removed star of genus 0) the outer
-  // sector is not convex and the same rule made the fit worse (demosthenes: max 23 %), so those
-  // keep their circular clouds.
+  // Boundary vertices: the placement of dms_space.h, "Domain boundary" — on the two boundary rays
+  // at a reflex corner (θ_v ≥ π), on the exterior bisector at a convex one (θ_v < π), at
+  // distinct distances in (ρ/2, ρ]. Measured on skull_low (DMS, 600-vertex domain): the rays at
+  // the hole loop took the hole points' max error from 2.9 % to 0.81 %; the bisector took
+  // demosthenes (open) from 12 % to 0.10 %. The splines lose smoothness only on knot lines that
+  // meet the domain at v itself.
   auto make_cloud = [&](int v) {
     cloud_[v].assign(static_cast<std::size_t>(g), Vec2::Zero());
     const double theta = 2 * std::numbers::pi * kGolden * v;
     for (int k = 1; k <= n_; ++k) {
       if (boundary_vertex_[v] && fan_angle_[v] >= std::numbers::pi) {
         const double a = k % 2 ? 0.0 : fan_angle_[v];
+        cloud_[v][k] = radius_[v] * (n_ + k) / (2.0 * n_) * Vec2(std::cos(a), std::sin(a));
+        continue;
+      }
+      if (boundary_vertex_[v]) {  // a convex corner: on the exterior bisector
+        const double a = std::numbers::pi + 0.5 * fan_angle_[v];
         cloud_[v][k] = radius_[v] * (n_ + k) / (2.0 * n_) * Vec2(std::cos(a), std::sin(a));
         continue;
       }
@@ -567,12 +569,13 @@ std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {
   std::vector<FairingNode> nodes;
   if (!in_domain_[face]) return nodes;
   const int k = grid_;
-  const double weight = tri_->face_area(face) / (k * k);
+  const double area = tri_->face_area(face);
   std::vector<DmsBasisValue> values;
-  auto node = [&](double a, double b) {  // barycentric weights of corners 1 and 2
-    basis_values(face, Eigen::Vector3d(1 - a - b, a, b), 2, values);
+  using Bary = Eigen::Vector2d;  // barycentric weights of corners 1 and 2
+  auto node = [&](const Bary& x, double fraction) {  // a midpoint node for `fraction` of the face's area
+    basis_values(face, Eigen::Vector3d(1 - x.x() - x.y(), x.x(), x.y()), 2, values);
     FairingNode n;
-    n.weight = weight;
+    n.weight = fraction * area;
     for (const DmsBasisValue& v : values) {
       n.control.push_back(v.control);
       n.uu.push_back(v.n.hessian(0, 0));
@@ -581,10 +584,36 @@ std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {
     }
     nodes.push_back(std::move(n));
   };
+  // The functions bend on the scale of the knot clouds' radius ρ_v near each vertex v (the
+  // N_β with β concentrated at v have all of v's cloud among their knots), far below the grid's
+  // cell. With graded_fairing the three corner cells are split 1-to-4 towards their corner until
+  // the cell at the corner is at most ρ_v / 2 across (k ≥ 2), the other three children of each
+  // split being nodes (the price: DmsOptions::graded_fairing).
+  const std::array<int, 3> hs = tri_->face_halfedges(face);
+  auto graded = [&](int c, const Bary& p0, const Bary& p1, const Bary& p2, double fraction) {
+    const std::array<Eigen::Vector2d, 3>& uv = face_frame_[face];
+    auto at = [&](const Bary& x) { return (1 - x.x() - x.y()) * uv[0] + x.x() * uv[1] + x.y() * uv[2]; };
+    const double rho = radius_[tri_->tail(hs[c])];
+    Bary a = p0, b = p1, d = p2;
+    for (int level = 0; graded_ && level < 12 && std::max((at(b) - at(a)).norm(), (at(d) - at(a)).norm()) > 0.5 * rho; ++level) {
+      const Bary ab = 0.5 * (a + b), ad = 0.5 * (a + d), bd = 0.5 * (b + d);
+      fraction /= 4;
+      node((ab + b + bd) / 3, fraction);
+      node((ad + bd + d) / 3, fraction);
+      node((ab + bd + ad) / 3, fraction);
+      b = ab, d = ad;
+    }
+    node((a + b + d) / 3, fraction);
+  };
+  const double cell = 1.0 / (k * k);
   for (int i = 0; i < k; ++i)
     for (int j = 0; i + j < k; ++j) {
-      node((3 * i + 1) / (3.0 * k), (3 * j + 1) / (3.0 * k));                          // upward subtriangle
-      if (i + j < k - 1) node((3 * i + 2) / (3.0 * k), (3 * j + 2) / (3.0 * k));      // downward one
+      const Bary o(static_cast<double>(i) / k, static_cast<double>(j) / k), e1(1.0 / k, 0), e2(0, 1.0 / k);
+      if (i == 0 && j == 0) graded(0, o, o + e1, o + e2, cell);
+      else if (i == k - 1 && j == 0) graded(1, o + e1, o + e2, o, cell);
+      else if (i == 0 && j == k - 1) graded(2, o + e2, o, o + e1, cell);
+      else node(o + (e1 + e2) / 3, cell);                                        // upward cell
+      if (i + j < k - 1) node(o + 2.0 * (e1 + e2) / 3, cell);                 // downward one
     }
   return nodes;
 }

@@ -50,20 +50,33 @@
 //! ~11 functions per point.
 //!
 //! Domain boundary. Faces outside the domain (atlas.excluded_face: the singular vertex's star;
-//! the mesh boundary) carry no basis functions, so the partition of unity holds exactly on
-//! every face whose corners are interior domain vertices, and may fail within a band of width
-//! ≈ max ρ (the cloud radius) along the domain boundary, where the missing triangles' functions
-//! would contribute (measured in tests/dms_space_test.cpp: |Σ N − 1| up to 0.6 on the disk's
-//! boundary faces, ~1e-14 on its interior faces and on a torus). The band reaches further than
-//! the boundary vertices' own faces: on eight.off small faces next to a boundary-adjacent face
-//! are within reach of the boundary vertices' clouds and show |Σ N − 1| up to 2.6e-10 (the
-//! excluded faces' missing functions, not rounding: other W choices give the same sums); faces
-//! none of whose lifts touches a boundary vertex are at ~5e-13.
+//! the mesh boundary) carry no basis functions. The domain's functions still sum to one up to
+//! the boundary when the boundary vertices' clouds are placed so that some completion of the
+//! triangulation beyond the boundary has functions vanishing on the domain — then the DMS
+//! identities of the completed triangulation hold on the domain with the domain's functions
+//! alone. A boundary vertex v with domain angle θ_v (its star frame's fan from the ray at 0 to
+//! the ray at θ_v):
+//!   θ_v ≥ π (a reflex corner: the hole loop of genus ≥ 2, holes in open scans): t_{v,1..n} on
+//!     the two boundary rays, alternately, at distances ρ_v (n+k)/(2n). The exterior sector is
+//!     convex; every triangle of a completion beyond v has its knots in it.
+//!   θ_v < π (a convex corner: an open scan's outer boundary, the removed star of genus 0):
+//!     t_{v,1..n} on the exterior bisector, at angle π + θ_v/2, at the same distances. A ghost
+//!     triangle across a boundary edge vw then has all its knots in the closed outer half-plane
+//!     of the line vw, and a fan of ghost triangles filling v's exterior (each spanning less
+//!     than π, one ghost vertex on the bisector) has its knots in cones of v that miss the
+//!     domain sector.
+//! Measured (tests/dms_space_test.cpp): |Σ N − 1| ≤ 3e-14 on every face of a disk (circular
+//! clouds: up to 0.63 on its boundary faces) and ≤ 5e-13 on a jittered annulus with both kinds
+//! of corner, where ℓ₁ⁿ + 0.7 ℓ₂ⁿ is reproduced to 2e-13 on every face, n = 2..5. The splines
+//! lose smoothness on the knot lines through the collinear knots, which meet the domain only at
+//! v. On eight.off faces near the excluded star show |Σ N − 1| up to 2.6e-10 (faces none of
+//! whose lifts touches a boundary vertex: ~5e-13).
 //!
 //! Controls: (n+1)(n+2)/2 per domain face, index offset(face) + index(β) (multi_indices()
 //! order). initial_controls: the paper's uniform subdivision c_β^I = (β0 p_i + β1 p_j + β2 p_k)/n.
-//! Fairing: midpoint quadrature on a k × k split of each face (k = fairing_grid); not exact,
-//! since the DMS pieces are not polynomial on a face.
+//! Fairing: midpoint quadrature on a k × k split of each face (k = fairing_grid), optionally graded
+//! towards the corners (graded_fairing); not exact, since the DMS pieces are not polynomial on a
+//! face.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -81,6 +94,13 @@ struct DmsOptions {
   int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
   double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
   int fairing_grid = 8;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (4 left modes that oscillate between the nodes unfaired: controls of 1000 diagonals on an underdetermined torus fit; 8: 4)
+  //! Grade the grid's corner cells towards the corners down to ρ_v / 2 (DmsSpace::fairing_nodes).
+  //! It holds down the bends within the knot clouds that overshoot where control points
+  //! outnumber the scan's points (skull_low, 600-vertex domain: output surface 25 % → 1.4 % of
+  //! the diagonal off the scan), but a node within ρ_v of v sees the functions of all of v's star,
+  //! so every star becomes one dense block of the normal equations: kitten.nv40k at 40,000
+  //! control points took 188 s and 5.8 GB instead of 28 s and 1 GB. Off by default.
+  bool graded_fairing = false;
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -153,6 +173,7 @@ class DmsSpace final : public SplineSpace {
  private:
   const IntrinsicTriangulation* tri_;
   int n_ = 3, grid_ = 4;
+  bool graded_ = false;
   std::vector<char> in_domain_, boundary_vertex_;
   int n_domain_faces_ = 0;
   std::vector<int> offset_;

@@ -90,6 +90,54 @@ UnityStats measure_unity(const DmsSpace& s, int per_face, unsigned seed) {
   return st;
 }
 
+//! Reproduction of F = ℓ1^n + 0.7 ℓ2^n on every domain face, in its frame: the coefficient of
+//! N_β^I is the blossom at the knots of V_β^I less the three last ones, Π ℓ(t) (DMS 1992,
+//! Thm. 4.2). Returns the worst value and gradient errors (relative to max(1, |coefficients|)).
+std::pair<double, double> reproduction_error(const DmsSpace& s, unsigned seed) {
+  const int n = s.degree();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  double worst = 0, worst_d = 0;
+  std::vector<DmsBasisValue> values;
+  for (int f = 0; f < s.n_faces(); ++f) {
+    if (!s.in_domain(f)) continue;
+    std::array<Eigen::Vector3d, 2> l;
+    for (auto& a : l) a = Eigen::Vector3d(g(rng), g(rng), g(rng));  // ℓ(x) = a0 + a1 x + a2 y
+    const double weight[2] = {1.0, 0.7};
+    auto ell = [&](int i, const Vec2& x) { return l[i][0] + l[i][1] * x.x() + l[i][2] * x.y(); };
+    std::vector<std::vector<Vec2>> knots;
+    for (int li = 0; li < static_cast<int>(s.lifts(f).size()); ++li) knots.push_back(s.lift_knots(f, li));
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d b = random_barycentric(rng);
+      const auto p = s.uv_corners(f);
+      const Vec2 x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
+      s.basis_values(f, b, 1, values);
+      double value = 0, exact = 0, scale = 0;
+      Vec2 grad = Vec2::Zero(), exact_grad = Vec2::Zero();
+      for (int i = 0; i < 2; ++i) {
+        exact += weight[i] * std::pow(ell(i, x), n);
+        exact_grad += weight[i] * n * std::pow(ell(i, x), n - 1) * Vec2(l[i][1], l[i][2]);
+      }
+      for (const DmsBasisValue& v : values) {
+        const std::array<int, 3>& beta = s.multi_indices()[v.beta];
+        double c = 0;
+        for (int i = 0; i < 2; ++i) {
+          double blossom = weight[i];
+          for (int corner = 0; corner < 3; ++corner)
+            for (int r = 0; r < beta[corner]; ++r) blossom *= ell(i, knots[v.lift][corner * (n + 1) + r]);
+          c += blossom;
+        }
+        value += c * v.n.value;
+        grad += c * v.n.gradient;
+        scale = std::max(scale, std::abs(c));
+      }
+      worst = std::max(worst, std::abs(value - exact) / std::max(1.0, scale));
+      worst_d = std::max(worst_d, (grad - exact_grad).norm() / std::max(1.0, exact_grad.norm() + scale));
+    }
+  }
+  return {worst, worst_d};
+}
+
 TEST(DmsSpace, PlanarDiskUnityPositivityAndPolynomialReproduction) {
   const TriangleMesh disk = test::make_disk(4, 12, 1.0);
   for (int n = 2; n <= 5; ++n) {
@@ -110,50 +158,41 @@ TEST(DmsSpace, PlanarDiskUnityPositivityAndPolynomialReproduction) {
     EXPECT_LT(st.worst_interior, 1e-12) << "n = " << n;
     EXPECT_LT(st.worst_gradient, 1e-11) << "n = " << n;
     EXPECT_GE(st.most_negative, -1e-14) << "n = " << n;
+    // Up to the boundary: every boundary vertex of this disk is a convex corner (150°), whose
+    // cloud lies on the exterior bisector (dms_space.h, "Domain boundary"; circular clouds gave
+    // 0.13–0.63 here).
+    EXPECT_LT(st.worst_band, 1e-12) << "n = " << n;
 
-    // Reproduction of F = ℓ1^n + 0.7 ℓ2^n in each interior face's frame: coefficient of N_β^I
-    // = the blossom at the knots of V_β^I less the three last ones, Π ℓ(t) (DMS 1992, Thm. 4.2).
-    std::mt19937 rng(100 + n);
-    std::normal_distribution<double> g(0, 1);
-    double worst = 0, worst_d = 0;
-    std::vector<DmsBasisValue> values;
-    for (int f = 0; f < s.n_faces(); ++f) {
-      if (!interior_face(s, f)) continue;
-      std::array<Eigen::Vector3d, 2> l;
-      for (auto& a : l) a = Eigen::Vector3d(g(rng), g(rng), g(rng));  // ℓ(x) = a0 + a1 x + a2 y
-      const double weight[2] = {1.0, 0.7};
-      auto ell = [&](int i, const Vec2& x) { return l[i][0] + l[i][1] * x.x() + l[i][2] * x.y(); };
-      std::vector<std::vector<Vec2>> knots;
-      for (int li = 0; li < static_cast<int>(s.lifts(f).size()); ++li) knots.push_back(s.lift_knots(f, li));
-      for (int k = 0; k < 4; ++k) {
-        const Eigen::Vector3d b = random_barycentric(rng);
-        const auto p = s.uv_corners(f);
-        const Vec2 x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
-        s.basis_values(f, b, 1, values);
-        double value = 0, exact = 0, scale = 0;
-        Vec2 grad = Vec2::Zero(), exact_grad = Vec2::Zero();
-        for (int i = 0; i < 2; ++i) {
-          exact += weight[i] * std::pow(ell(i, x), n);
-          exact_grad += weight[i] * n * std::pow(ell(i, x), n - 1) * Vec2(l[i][1], l[i][2]);
-        }
-        for (const DmsBasisValue& v : values) {
-          const std::array<int, 3>& beta = s.multi_indices()[v.beta];
-          double c = 0;
-          for (int i = 0; i < 2; ++i) {
-            double blossom = weight[i];
-            for (int corner = 0; corner < 3; ++corner)
-              for (int r = 0; r < beta[corner]; ++r) blossom *= ell(i, knots[v.lift][corner * (n + 1) + r]);
-            c += blossom;
-          }
-          value += c * v.n.value;
-          grad += c * v.n.gradient;
-          scale = std::max(scale, std::abs(c));
-        }
-        worst = std::max(worst, std::abs(value - exact) / std::max(1.0, scale));
-        worst_d = std::max(worst_d, (grad - exact_grad).norm() / std::max(1.0, exact_grad.norm() + scale));
-      }
-    }
+    const auto [worst, worst_d] = reproduction_error(s, 100 + n);
     std::printf("n=%d: reproduction error %.2e (value), %.2e (gradient)\n", n, worst, worst_d);
+    EXPECT_LT(worst, 1e-10) << "n = " << n;
+    EXPECT_LT(worst_d, 1e-9) << "n = " << n;
+  }
+}
+
+// A jittered planar annulus: its outer loop has convex corners (exterior-bisector clouds), its
+// inner loop reflex ones (clouds on the two boundary edges). Unity and reproduction hold on every
+// face, up to both loops, for every degree.
+TEST(DmsSpace, PlanarAnnulusUnityAndReproductionUpToBothBoundaries) {
+  const TriangleMesh annulus = test::make_planar_annulus(0.4, 1.0, 24, 5, 0.2, 7);
+  for (int n = 2; n <= 5; ++n) {
+    DmsOptions o;
+    o.degree = n;
+    const auto fx = build(annulus, o);
+    const DmsSpace& s = *fx->space;
+    int convex = 0, reflex = 0;  // a reflex corner has t_{v,1} on its first boundary edge (the +x ray)
+    for (int v = 0; v < s.triangulation().n_vertices(); ++v)
+      if (s.is_boundary_vertex(v)) ++(s.knot_cloud(v)[1].norm() > 0 && std::abs(s.knot_cloud(v)[1].y()) < 1e-15 ? reflex : convex);
+    const UnityStats st = measure_unity(s, n <= 3 ? 6 : 2, 31 + n);
+    const auto [worst, worst_d] = reproduction_error(s, 200 + n);
+    std::printf("annulus n=%d: %d convex / %d reflex boundary corners, unity error %.2e interior, %.2e band, min N %.2e, "
+                "reproduction %.2e (value) %.2e (gradient)\n",
+                n, convex, reflex, st.worst_interior, st.worst_band, st.most_negative, worst, worst_d);
+    EXPECT_GT(convex, 0);
+    EXPECT_GT(reflex, 0);
+    EXPECT_LT(st.worst_interior, 1e-12) << "n = " << n;
+    EXPECT_LT(st.worst_band, 1e-12) << "n = " << n;
+    EXPECT_GE(st.most_negative, -1e-14) << "n = " << n;
     EXPECT_LT(worst, 1e-10) << "n = " << n;
     EXPECT_LT(worst_d, 1e-9) << "n = " << n;
   }
@@ -409,19 +448,37 @@ TEST(DmsSpace, FairingNodesAndInitialControls) {
   const auto fx = build(disk);
   const DmsSpace& s = *fx->space;
   const IntrinsicTriangulation& tri = s.triangulation();
-  for (int f = 0; f < s.n_faces(); ++f) {
-    const std::vector<FairingNode> nodes = s.fairing_nodes(f);
-    ASSERT_EQ(nodes.size(), static_cast<std::size_t>(DmsOptions{}.fairing_grid * DmsOptions{}.fairing_grid));
-    double w = 0;
-    for (const FairingNode& n : nodes) {
-      w += n.weight;
-      if (interior_face(s, f)) {  // Σ N = 1 ⇒ Σ of the second derivatives vanishes
-        double uu = 0, uv = 0, vv = 0, scale = 1;
-        for (std::size_t m = 0; m < n.control.size(); ++m) uu += n.uu[m], uv += n.uv[m], vv += n.vv[m], scale = std::max(scale, std::abs(n.uu[m]));
-        EXPECT_LT((std::abs(uu) + std::abs(uv) + std::abs(vv)) / scale, 1e-10);
+  DmsOptions graded_options;
+  graded_options.graded_fairing = true;
+  const auto graded_fx = build(disk, graded_options);
+  const int k = DmsOptions{}.fairing_grid;
+  for (const DmsSpace* space : {&s, static_cast<const DmsSpace*>(graded_fx->space.get())}) {
+    const bool graded = space != &s;
+    for (int f = 0; f < space->n_faces(); ++f) {
+      const std::vector<FairingNode> nodes = space->fairing_nodes(f);
+      // The k × k grid; graded, with its corner cells split towards the corners down to ρ / 2.
+      if (graded) {
+        ASSERT_GT(nodes.size(), static_cast<std::size_t>(k * k));
+      } else {
+        ASSERT_EQ(nodes.size(), static_cast<std::size_t>(k * k));
+      }
+      double w = 0, smallest = tri.face_area(f);
+      for (const FairingNode& n : nodes) {
+        w += n.weight;
+        smallest = std::min(smallest, n.weight);
+        if (interior_face(*space, f)) {  // Σ N = 1 ⇒ Σ of the second derivatives vanishes
+          double uu = 0, uv = 0, vv = 0, scale = 1;
+          for (std::size_t m = 0; m < n.control.size(); ++m) uu += n.uu[m], uv += n.uv[m], vv += n.vv[m], scale = std::max(scale, std::abs(n.uu[m]));
+          EXPECT_LT((std::abs(uu) + std::abs(uv) + std::abs(vv)) / scale, 1e-10);
+        }
+      }
+      EXPECT_NEAR(w, tri.face_area(f), 1e-12 * tri.face_area(f));
+      double rho = 0;
+      for (int h : tri.face_halfedges(f)) rho = std::max(rho, space->cloud_radius(tri.tail(h)));
+      if (graded) {
+        EXPECT_LT(smallest, rho * rho) << "face " << f;  // a cell at most ρ/2 across has area < ρ²/8
       }
     }
-    EXPECT_NEAR(w, tri.face_area(f), 1e-12 * tri.face_area(f));
   }
   std::vector<Vec3> points(static_cast<std::size_t>(tri.n_vertices()), Vec3(1, 2, 3));
   const std::vector<Vec3> c = s.initial_controls(points);

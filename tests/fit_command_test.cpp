@@ -117,6 +117,9 @@ TEST(FitCommand, BadInputLeavesNoOutput) {
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_NE(r.output.find("loop"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.step"));
+  r = run("'" + test::data_path("torus.obj") + "' --graded-fairing");  // a DMS option, the default scheme is powell-sabin
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("--graded-fairing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(glb));
   EXPECT_FALSE(fs::exists(json));
 }

@@ -84,8 +84,8 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 //! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. Issue 6's rms/max
 //! over all points (hole points included) are asserted where DMS meets them — the torus and
 //! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
-//! not on spot, whose removed star leaves convex corners where the basis is not a partition of
-//! unity (hole max 1.6 %; README, "Schemes").
+//! not on spot, where the Hermite fill of the large removed star misses 1 % (hole max 1.02 % on
+//! 13 hole points; its spline part meets the targets; README, "Schemes").
 void expect_dms_targets(const ScanFitResult& r, bool whole_targets) {
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.scheme, "dms");
@@ -123,6 +123,41 @@ TEST(ScanFitDms, Genus2Skull) {
   expect_dms_targets(fit_path(test::data_path("skull_low_resolution.obj"), false, dms_options()), true);
 }
 TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, dms_options()), false); }
+
+// Open scans: every boundary corner of a convex domain angle has its cloud on the exterior
+// bisector, so the basis is a partition of unity up to the boundary and DMS meets issue 6's
+// targets there too (demosthenes: max 12 % with circular clouds; plane_holes, 27 loops: C¹ jump
+// 1e-3 in the boundary band).
+TEST(ScanFitDms, OpenScans) {
+  for (const char* mesh : {"demosthenes-low-res.obj", "plane_holes.obj"}) {
+    SCOPED_TRACE(mesh);
+    const ScanFitResult r = fit_path(test::data_path(mesh), false, dms_options());
+    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_GT(r.atlas.metric.boundary_loops, 0);
+    EXPECT_EQ(r.points_unplaced, 0);
+    EXPECT_LE(r.rms_error, 1e-3);  // issue 6's targets (measured 1.4e-4 / 5.3e-5)
+    EXPECT_LE(r.max_error, 1e-2);  // (measured 1.0e-3 / 9.7e-4)
+    // C² in theory; the recurrence's rounding near the collinear bisector knots (measured 3.2e-8
+    // on plane_holes, ≤ 1e-8 on closed meshes).
+    EXPECT_LT(r.continuity.max_jacobian_jump, 1e-7);
+    EXPECT_TRUE(r.watertight);
+  }
+}
+
+// Where control points outnumber the scan's points (skull_low at a 600-vertex domain: 12,040 for
+// 5,154), the DMS fit bends within the knot clouds between the points unless the fairing sees
+// there: with DmsOptions::graded_fairing the output surface stays within 2 % of the diagonal of
+// the scan everywhere (25 % with the plain grid; README, "Schemes").
+TEST(ScanFitDms, GradedFairingHoldsDownTheOvershoot) {
+  ScanFitOptions o = dms_options();
+  o.dms.graded_fairing = true;
+  const ScanFitResult r = fit_path(test::data_path("skull_low_resolution.obj"), false, o);
+  expect_dms_targets(r, true);
+  EXPECT_GT(r.spline->n_control_points(), r.scan_points);
+  EXPECT_LT(r.output_max_deviation, 2e-2);
+  std::printf("skull_low, DMS graded fairing: output surface to scan max %.3g, rms %.3g; data rms %.3g, max %.3g\n",
+              r.output_max_deviation, r.output_rms_deviation, r.rms_error, r.max_error);
+}
 
 TEST(ScanFitDms, RefusesABadDegree) {
   ScanFitOptions o = scheme_options(SplineScheme::dms, 3000);
