@@ -26,7 +26,7 @@ struct FitCommandOptions {
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
-  bool graded_fairing = false;
+  bool grid_fairing = false;
 };
 
 nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, double read_seconds) {
@@ -51,7 +51,7 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["control_points"] = r.spline->n_control_points();
   j["degrees_of_freedom"] = 3 * r.spline->n_control_points();
   j["fairing"] = o.fairing;
-  j["graded_fairing"] = o.graded_fairing;
+  j["graded_fairing"] = r.scheme == "dms" ? nlohmann::json(!o.grid_fairing) : nlohmann::json(nullptr);
   j["distance"] = o.distance;
   j["rms_error"] = r.rms_error;
   j["max_error"] = r.max_error;
@@ -154,9 +154,9 @@ int run_fit(const FitCommandOptions& o) {
   so.domain_vertices = o.domain_vertices;
   so.control_points = o.control_points;
   so.subdivision_hole_fill = o.hole_fill == "subdivision";
-  if (o.graded_fairing && so.scheme != SplineScheme::dms)
-    throw InvalidInput("msp fit: --graded-fairing applies to --scheme dms only");
-  so.dms.graded_fairing = o.graded_fairing;
+  if (o.grid_fairing && so.scheme != SplineScheme::dms)
+    throw InvalidInput("msp fit: --grid-fairing applies to --scheme dms only");
+  so.dms.graded_fairing = !o.grid_fairing;
   so.tessellation = o.tessellation;
   so.fit.fairing = o.fairing;
   so.fit.rounds = o.rounds;
@@ -214,8 +214,8 @@ Command add_fit_command(CLI::App& app) {
                   "--degree, C^(degree-1)) or loop (OpenSubdiv Loop limit surface on the domain mesh: the baseline)")
       ->check(CLI::IsMember({"powell-sabin", "dms", "loop"}));
   sub->add_option("--degree", o->degree, "Degree of the dms scheme")->check(CLI::Range(2, 5));
-  sub->add_flag("--graded-fairing", o->graded_fairing, "dms: fairing nodes graded towards the domain vertices (no "
-                "overshoot where control points outnumber the scan's points; much slower on large domains)");
+  sub->add_flag("--grid-fairing", o->grid_fairing, "dms: fairing nodes on the plain grid only, not graded towards the "
+                "domain vertices (several times faster on large domains; the surface may overshoot between scan points)");
   sub->add_option("--hole-fill", o->hole_fill, "The singular hole: hermite (cubic Hermite patches, G1 seam; default) or "
                   "subdivision (a fitted Loop limit surface: smooth inside, approximate seam)")
       ->check(CLI::IsMember({"hermite", "subdivision"}));

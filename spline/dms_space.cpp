@@ -588,14 +588,18 @@ std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {
   // N_β with β concentrated at v have all of v's cloud among their knots), far below the grid's
   // cell. With graded_fairing the three corner cells are split 1-to-4 towards their corner until
   // the cell at the corner is at most ρ_v / 2 across (k ≥ 2), the other three children of each
-  // split being nodes (the price: DmsOptions::graded_fairing).
+  // split being nodes, at most three times (corner cells 1/(8k) of the face across, 1/64 at
+  // k = 8): where the DMS condition has shrunk a cloud far below that, deeper nodes weigh
+  // second derivatives of order 1/ρ² and the normal equations lose their accuracy (fertility at
+  // 6000 control points with twelve levels: a Ceres solve that did not converge). The price of
+  // the grading: DmsOptions::graded_fairing.
   const std::array<int, 3> hs = tri_->face_halfedges(face);
   auto graded = [&](int c, const Bary& p0, const Bary& p1, const Bary& p2, double fraction) {
     const std::array<Eigen::Vector2d, 3>& uv = face_frame_[face];
     auto at = [&](const Bary& x) { return (1 - x.x() - x.y()) * uv[0] + x.x() * uv[1] + x.y() * uv[2]; };
     const double rho = radius_[tri_->tail(hs[c])];
     Bary a = p0, b = p1, d = p2;
-    for (int level = 0; graded_ && level < 12 && std::max((at(b) - at(a)).norm(), (at(d) - at(a)).norm()) > 0.5 * rho; ++level) {
+    for (int level = 0; graded_ && level < 3 && std::max((at(b) - at(a)).norm(), (at(d) - at(a)).norm()) > 0.5 * rho; ++level) {
       const Bary ab = 0.5 * (a + b), ad = 0.5 * (a + d), bd = 0.5 * (b + d);
       fraction /= 4;
       node((ab + b + bd) / 3, fraction);

@@ -94,13 +94,15 @@ struct DmsOptions {
   int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
   double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
   int fairing_grid = 8;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (4 left modes that oscillate between the nodes unfaired: controls of 1000 diagonals on an underdetermined torus fit; 8: 4)
-  //! Grade the grid's corner cells towards the corners down to ρ_v / 2 (DmsSpace::fairing_nodes).
-  //! It holds down the bends within the knot clouds that overshoot where control points
-  //! outnumber the scan's points (skull_low, 600-vertex domain: output surface 25 % → 1.4 % of
-  //! the diagonal off the scan), but a node within ρ_v of v sees the functions of all of v's star,
-  //! so every star becomes one dense block of the normal equations: kitten.nv40k at 40,000
-  //! control points took 188 s and 5.8 GB instead of 28 s and 1 GB. Off by default.
-  bool graded_fairing = false;
+  //! Grade the grid's corner cells towards the corners down to ρ_v / 2, at most three 1-to-4
+  //! splits (DmsSpace::fairing_nodes).
+  //! It holds down the bends within the knot clouds, where the plain grid has no node and a scan
+  //! rarely a point (output surface to scan at 6000 control points, README: up to 85 % of the
+  //! diagonal with the grid, ≤ 1.9 % graded outside holes; skull_low at a 600-vertex domain: 25 %
+  //! → 1.4 %). The price: a node within ρ_v of v sees the functions of all of v's star, so every
+  //! star becomes one dense block of the normal equations (kitten.nv40k at 40,000 control
+  //! points: 188 s and 5.8 GB against 28 s and 1 GB).
+  bool graded_fairing = true;
   bool is_valid(std::string* why = nullptr) const;
 };
 

@@ -70,6 +70,8 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   nlohmann::json j = fit(dir, "skull_low_resolution.obj", "--scheme dms --degree 3 --domain-vertices 600 --no-baseline", &glb);
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_EQ(j["scheme"], "dms");
+  EXPECT_TRUE(j["graded_fairing"].get<bool>());  // the default
+  EXPECT_LT(j["output_max_deviation"].get<double>(), 2e-2);
   EXPECT_EQ(j["degree"].get<int>(), 3);
   EXPECT_EQ(j["control_points"].get<int>(), 10 * j["domain_faces"].get<int>());
   EXPECT_LT(j["c1_max_jump"].get<double>(), 1e-8);
@@ -81,6 +83,7 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   j = fit(dir, "skull_low_resolution.obj", "--scheme loop --control-points 2000 --no-baseline", &glb);
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_EQ(j["scheme"], "loop");
+  EXPECT_TRUE(j["graded_fairing"].is_null());
   EXPECT_EQ(j["degree"].get<int>(), 4);
   EXPECT_EQ(j["control_points"].get<int>(), j["domain_vertices"].get<int>());
   EXPECT_TRUE(j["c1_max_jump"].is_null());  // per-face parameterisation: the normal jump is the measure
@@ -117,9 +120,9 @@ TEST(FitCommand, BadInputLeavesNoOutput) {
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_NE(r.output.find("loop"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.step"));
-  r = run("'" + test::data_path("torus.obj") + "' --graded-fairing");  // a DMS option, the default scheme is powell-sabin
+  r = run("'" + test::data_path("torus.obj") + "' --grid-fairing");  // a DMS option, the default scheme is powell-sabin
   EXPECT_EQ(r.exit_code, 4) << r.output;
-  EXPECT_NE(r.output.find("--graded-fairing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--grid-fairing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(glb));
   EXPECT_FALSE(fs::exists(json));
 }

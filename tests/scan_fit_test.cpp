@@ -111,10 +111,14 @@ void expect_dms_targets(const ScanFitResult& r, bool whole_targets) {
   }
 }
 
+//! The plain fairing grid (DmsOptions::graded_fairing off): the targets at the scan's points do
+//! not depend on the grading, which costs 5–7× the fit time here; the default is tested by
+//! ScanFitDms.GradedFairingHoldsDownTheOvershoot.
 ScanFitOptions dms_options() {
   ScanFitOptions o;
   o.scheme = SplineScheme::dms;
   o.domain_vertices = 600;
+  o.dms.graded_fairing = false;
   return o;
 }
 
@@ -146,11 +150,12 @@ TEST(ScanFitDms, OpenScans) {
 
 // Where control points outnumber the scan's points (skull_low at a 600-vertex domain: 12,040 for
 // 5,154), the DMS fit bends within the knot clouds between the points unless the fairing sees
-// there: with DmsOptions::graded_fairing the output surface stays within 2 % of the diagonal of
+// there: with the default graded fairing the output surface stays within 2 % of the diagonal of
 // the scan everywhere (25 % with the plain grid; README, "Schemes").
 TEST(ScanFitDms, GradedFairingHoldsDownTheOvershoot) {
   ScanFitOptions o = dms_options();
-  o.dms.graded_fairing = true;
+  o.dms.graded_fairing = DmsOptions{}.graded_fairing;
+  EXPECT_TRUE(o.dms.graded_fairing);
   const ScanFitResult r = fit_path(test::data_path("skull_low_resolution.obj"), false, o);
   expect_dms_targets(r, true);
   EXPECT_GT(r.spline->n_control_points(), r.scan_points);
