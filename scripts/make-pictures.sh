@@ -40,9 +40,9 @@ render "$tmp/eight-fit.glb" "$out/fit-eight-control-net.png"
 # The other schemes of issue 7: DMS triangular B-splines and the Loop (OpenSubdiv) baseline.
 $msp fit data/kitten.nf20k.off -q -o "$tmp/kitten-dms.glb" --scheme dms --control-points 6000 --no-control-net --colour-max 0.002
 render "$tmp/kitten-dms.glb" "$out/fit-kitten-dms.png"
-$msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-dms.glb" --scheme dms --domain-vertices 600 --no-control-net --colour-max 0.002
+$msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-dms.glb" --scheme dms --domain-vertices 600 --grid-fairing --no-control-net --colour-max 0.002
 render "$tmp/skull-dms.glb" "$out/fit-skull-dms.png"
-$msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-dms-graded.glb" --scheme dms --domain-vertices 600 --graded-fairing --no-control-net --colour-max 0.002
+$msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-dms-graded.glb" --scheme dms --domain-vertices 600 --no-control-net --colour-max 0.002
 render "$tmp/skull-dms-graded.glb" "$out/fit-skull-dms-graded.png"
 $msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-loop.glb" --scheme loop --control-points 2000 --colour-max 0.002
 render "$tmp/skull-loop.glb" "$out/fit-skull-loop-control-net.png"
