@@ -445,12 +445,13 @@ TEST(DmsSpace, EvaluatorMatchesTheSimplexSplineRecurrence) {
 
 TEST(DmsSpace, FairingNodesAndInitialControls) {
   const TriangleMesh disk = test::make_disk(3, 10, 1.0);
-  const auto fx = build(disk);
+  DmsOptions grid_options;
+  grid_options.graded_fairing = false;
+  const auto fx = build(disk, grid_options);
   const DmsSpace& s = *fx->space;
   const IntrinsicTriangulation& tri = s.triangulation();
-  DmsOptions graded_options;
-  graded_options.graded_fairing = true;
-  const auto graded_fx = build(disk, graded_options);
+  const auto graded_fx = build(disk);  // the default grades
+  ASSERT_TRUE(DmsOptions{}.graded_fairing);
   const int k = DmsOptions{}.fairing_grid;
   for (const DmsSpace* space : {&s, static_cast<const DmsSpace*>(graded_fx->space.get())}) {
     const bool graded = space != &s;
