@@ -145,6 +145,16 @@ void DmsSpace::develop_stars() {
                          std::to_string(reached) + " of " + std::to_string(total) + " reached going around it)");
     boundary_vertex_[v] = closed ? 0 : 1;
     fan_angle_[v] = phi;
+    // A boundary vertex's fan of 2π or more overlaps itself in its star frame, where the knot
+    // clouds and the lifts live: no completion beyond the boundary exists in the plane, and the
+    // lifts of the far side of the fan fall onto the near side (eight.hole.off at a 297-vertex
+    // domain: six boundary vertices at 5.9–7.2 rad, C¹ jump 0.07, output 92 % off the scan).
+    // The open boundary of a surface of genus ≥ 1 carries curvature 2πχ; spread over few
+    // vertices it gives such angles.
+    if (!closed && phi >= 2 * std::numbers::pi)
+      throw InvalidInput("DmsSpace: boundary vertex " + std::to_string(v) + " has a domain angle of " +
+                         format_g(phi) + " rad, at least 2π: its star overlaps itself in the plane (a larger domain "
+                         "spreads the boundary's curvature over more vertices)");
   }
 }
 

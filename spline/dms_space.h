@@ -125,8 +125,9 @@ struct DmsBasisValue {
 class DmsSpace final : public SplineSpace {
  public:
   //! \throw InvalidInput for invalid options, a projective atlas or one of another
-  //!        triangulation, a vertex whose domain faces form several fans, or a face where the
-  //!        DMS condition cannot be met (named).
+  //!        triangulation, a vertex whose domain faces form several fans, a boundary vertex
+  //!        whose domain angle is 2π or more, or a face where the DMS condition cannot be met
+  //!        (named).
   DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const DmsOptions& options = {});
 
   std::string scheme() const override { return "dms"; }

@@ -488,6 +488,24 @@ TEST(DmsSpace, FairingNodesAndInitialControls) {
   EXPECT_THROW(s.initial_controls({}), InvalidInput);
 }
 
+// eight.hole.off (genus 2, one boundary loop): the open boundary carries curvature 2πχ = −6π, and
+// the free-boundary metric leaves boundary vertices with domain angles above 2π. Their stars
+// overlap themselves in the plane, where the clouds live: refused, naming the vertex, rather
+// than a broken basis (C¹ jumps of 0.07–0.7 when it was built).
+TEST(DmsSpace, RefusesABoundaryVertexOfAngleTwoPiOrMore) {
+  const TriangleMesh mesh = read_mesh(test::data_path("eight.hole.off")).mesh;
+  const FlatAtlasResult atlas = compute_flat_atlas(mesh);
+  ASSERT_TRUE(atlas.ok) << atlas.message;
+  try {
+    DmsSpace s(atlas.metric.flow.triangulation, atlas.atlas);
+    FAIL() << "built";
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("boundary vertex"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 2π"), std::string::npos) << m;
+  }
+}
+
 TEST(DmsSpace, RejectsInvalidOptions) {
   const FlatAtlasResult a = compute_flat_atlas(test::make_disk(2, 8, 1.0));
   const IntrinsicTriangulation& tri = a.metric.flow.triangulation;
