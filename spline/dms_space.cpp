@@ -185,13 +185,8 @@ void DmsSpace::build_clouds(const DmsOptions& options) {
     cloud_[v].assign(static_cast<std::size_t>(g), Vec2::Zero());
     const double theta = 2 * std::numbers::pi * kGolden * v;
     for (int k = 1; k <= n_; ++k) {
-      if (boundary_vertex_[v] && fan_angle_[v] >= std::numbers::pi) {
-        const double a = k % 2 ? 0.0 : fan_angle_[v];
-        cloud_[v][k] = radius_[v] * (n_ + k) / (2.0 * n_) * Vec2(std::cos(a), std::sin(a));
-        continue;
-      }
-      if (boundary_vertex_[v]) {  // a convex corner: on the exterior bisector
-        const double a = std::numbers::pi + 0.5 * fan_angle_[v];
+      if (boundary_vertex_[v]) {  // reflex: the two boundary rays, alternately; convex: the exterior bisector
+        const double a = fan_angle_[v] >= std::numbers::pi ? (k % 2 ? 0.0 : fan_angle_[v]) : std::numbers::pi + 0.5 * fan_angle_[v];
         cloud_[v][k] = radius_[v] * (n_ + k) / (2.0 * n_) * Vec2(std::cos(a), std::sin(a));
         continue;
       }

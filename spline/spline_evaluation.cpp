@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "io/errors.h"
+#include "io/parallel_slices.h"
 
 namespace msp {
 
@@ -17,15 +17,9 @@ std::vector<SplinePoint> evaluate_batch(const PowellSabinSpace& space, const std
                          ", which is not in the spline domain");
   }
   std::vector<SplinePoint> out(parameters.size());
-  const std::size_t n = parameters.size();
-  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), 1, std::max<std::size_t>(1, n / 1024));
-  auto work = [&](std::size_t begin, std::size_t end) {
+  parallel_slices(parameters.size(), threads, 1024, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) out[i] = space.evaluate(control, parameters[i].face, parameters[i].barycentric);
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, n * w / workers, n * (w + 1) / workers);
-  work(0, n / workers);
-  for (std::thread& t : pool) t.join();
+  });
   return out;
 }
 
