@@ -22,7 +22,7 @@ namespace msp::cli {
 namespace {
 
 struct FitCommandOptions {
-  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite";
+  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
@@ -53,6 +53,8 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["fairing"] = o.fairing;
   j["graded_fairing"] = r.scheme == "dms" ? nlohmann::json(!o.grid_fairing) : nlohmann::json(nullptr);
   j["distance"] = o.distance;
+  // The least-squares solver that ran: "split" (spline/split_least_squares.h) or "ceres".
+  j["solver"] = r.fit.solver;
   j["rms_error"] = r.rms_error;
   j["max_error"] = r.max_error;
   j["surface_rms_error"] = r.surface_rms_error;
@@ -161,6 +163,7 @@ int run_fit(const FitCommandOptions& o) {
   so.fit.fairing = o.fairing;
   so.fit.rounds = o.rounds;
   so.fit.distance = o.distance == "tangent" ? FitDistance::tangent : FitDistance::point;
+  so.fit.solver = o.solver == "ceres" ? FitSolver::ceres : o.solver == "split" ? FitSolver::split : FitSolver::automatic;
   so.baseline = !o.no_baseline;
   so.progress = &progress;
   if (step && so.scheme == SplineScheme::loop)
@@ -230,6 +233,9 @@ Command add_fit_command(CLI::App& app) {
   sub->add_option("--rounds", o->rounds, "Least-squares fits (parameter correction between them)")->check(CLI::Range(1, 100));
   sub->add_option("--distance", o->distance, "Data term: point distance or the tangent (Wang-Pottmann-Liu) form")
       ->check(CLI::IsMember({"point", "tangent"}));
+  sub->add_option("--solver", o->solver, "Least squares: automatic (split for dms, Ceres otherwise), ceres (sparse "
+                  "normal Cholesky on 3-vectors) or split (CHOLMOD per coordinate + conjugate gradients)")
+      ->check(CLI::IsMember({"automatic", "ceres", "split"}));
   sub->add_flag("--checker", o->checkerboard, "Texture the surface with a checkerboard in the chart coordinates");
   sub->add_option("--colour-max", o->colour_max, "Deviation (relative to the diagonal) shown as red")
       ->check(CLI::PositiveNumber);

@@ -7,6 +7,7 @@
 // cannot look good. Prints a markdown table. Not a test: run it by hand.
 //
 //   msp_bench_fit [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme S] [--grid-fairing]
+//                 [--solver automatic|ceres|split]
 //
 // Every case runs in its own child process (fork), so "peak RSS" is that case's alone.
 #include <cmath>
@@ -59,7 +60,7 @@ msp::TriangleMesh noisy_torus(int n, int m, double noise) {
   return t;
 }
 
-int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme scheme, bool grid_fairing) {
+int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme scheme, bool grid_fairing, msp::FitSolver solver) {
   const msp::TriangleMesh scan = c.build();
   std::vector<double> domain, atlas, space, projection, fit, hole, tess, measure, total, ratio;
   msp::ScanFitResult last;
@@ -68,6 +69,7 @@ int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme s
     o.domain_vertices = domain_vertices;
     o.scheme = scheme;
     o.dms.graded_fairing = !grid_fairing;
+    o.fit.solver = solver;
     o.baseline = false;
     msp::ScanFitResult R = msp::fit_scan(scan, o);
     const msp::ScanFitTimings& t = R.timings;
@@ -100,6 +102,8 @@ int main(int argc, char** argv) {
   std::string filter, dir = MSP_BENCH_MESH_DIR;
   msp::SplineScheme scheme = msp::SplineScheme::powell_sabin;
   bool grid_fairing = false;
+  msp::FitSolver solver = msp::FitSolver::automatic;
+  std::string solver_name = "automatic";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
@@ -112,6 +116,13 @@ int main(int argc, char** argv) {
       domain_vertices = std::atoi(argv[++i]);
     } else if (a == "--grid-fairing") {
       grid_fairing = true;
+    } else if (a == "--solver" && i + 1 < argc) {
+      solver_name = argv[++i];
+      if (solver_name != "automatic" && solver_name != "ceres" && solver_name != "split") {
+        std::fprintf(stderr, "--solver: automatic, ceres or split, not %s\n", solver_name.c_str());
+        return 2;
+      }
+      solver = solver_name == "ceres" ? msp::FitSolver::ceres : solver_name == "split" ? msp::FitSolver::split : msp::FitSolver::automatic;
     } else if (a == "--scheme" && i + 1 < argc) {
       const std::string v = argv[++i];
       if (v != "powell-sabin" && v != "dms" && v != "loop") {
@@ -120,7 +131,7 @@ int main(int argc, char** argv) {
       }
       scheme = v == "dms" ? msp::SplineScheme::dms : v == "loop" ? msp::SplineScheme::loop : msp::SplineScheme::powell_sabin;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme powell-sabin|dms|loop] [--grid-fairing]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme powell-sabin|dms|loop] [--grid-fairing] [--solver automatic|ceres|split]\n", argv[0]);
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -130,13 +141,13 @@ int main(int argc, char** argv) {
     const std::string path = (std::filesystem::path(dir) / name).string();
     if (std::filesystem::exists(path)) cases.push_back({name, [path] { return msp::read_mesh(path).mesh; }});
   }
-  std::printf("fit_scan with default options but no baseline%s, domain %d vertices; times in s, median of %d; ×decim = "
+  std::printf("fit_scan with default options but no baseline%s, solver %s, domain %d vertices; times in s, median of %d; ×decim = "
               "total / decimation in the same run (median); rms / max relative to the bounding-box diagonal; C1 = max "
               "relative Jacobian jump across domain edges; RSS = peak of the case's process.\n\n",
-              grid_fairing ? " (DMS: grid fairing)" : "", domain_vertices, repeat);
+              grid_fairing ? " (DMS: grid fairing)" : "", solver_name.c_str(), domain_vertices, repeat);
   std::printf("| case | scheme | scan vertices | control points | decimate | flow+atlas | space | project | fit | hole | "
               "tessellate | measure | total | ×decim | rms | max | C1 | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, domain_vertices, scheme, grid_fairing); });
+  return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, domain_vertices, scheme, grid_fairing, solver); });
 }

@@ -13,6 +13,7 @@ add_library(msp_spline
   subdivision_hole_fill.cpp
   spline_tessellation.cpp
   parameter_correction.cpp
+  split_least_squares.cpp
   spline_fit.cpp
   scan_fit.cpp
   spline_evaluation.cpp

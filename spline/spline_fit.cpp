@@ -12,6 +12,7 @@
 #include "io/errors.h"
 #include "io/parallel_slices.h"
 #include "io/stopwatch.h"
+#include "spline/split_least_squares.h"
 
 namespace msp {
 namespace {
@@ -68,8 +69,27 @@ struct VectorHash {
 //! the columns of the full block (27× fewer flops), the same normal equations.
 struct FairingBlock {
   std::vector<int> distinct;
-  Eigen::MatrixXd a;  //!< rows × 3|distinct|, right-hand side 0
+  Eigen::MatrixXd scalar;  //!< R: rows × |distinct|, right-hand side 0
+  //! R ⊗ I₃, for Ceres's parameter blocks of three.
+  Eigen::MatrixXd expanded() const {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * scalar.rows(), 3 * scalar.cols());
+    for (Eigen::Index i = 0; i < scalar.rows(); ++i)
+      for (Eigen::Index j = 0; j < scalar.cols(); ++j)
+        if (scalar(i, j) != 0)
+          for (int xyz = 0; xyz < 3; ++xyz) a(3 * i + xyz, 3 * j + xyz) = scalar(i, j);
+    return a;
+  }
 };
+
+//! Replaces a (rows × cols) and its right-hand sides by the exact QR compression R, Qᵀ b when it
+//! has more rows than columns (Rᵀ R = Aᵀ A, Rᵀ Qᵀ b = Aᵀ b: the same normal equations).
+template <class Rhs>
+void compress(Eigen::MatrixXd& a, Rhs& rhs) {
+  if (a.rows() <= a.cols()) return;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  rhs = (qr.householderQ().transpose() * rhs).topRows(a.cols());
+  a = qr.matrixQR().topRows(a.cols()).template triangularView<Eigen::Upper>();
+}
 
 FairingBlock fairing_block(const std::vector<FairingNode>& nodes, double scale) {
   FairingBlock block;
@@ -77,7 +97,7 @@ FairingBlock fairing_block(const std::vector<FairingNode>& nodes, double scale) 
   for (const FairingNode& node : nodes) all.insert(all.end(), node.control.begin(), node.control.end());
   block.distinct = distinct_controls(all);
   const Eigen::Index cols = static_cast<Eigen::Index>(block.distinct.size());
-  Eigen::MatrixXd scalar = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(nodes.size()), cols);
+  block.scalar = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(nodes.size()), cols);
   for (std::size_t q = 0; q < nodes.size(); ++q) {
     const FairingNode& n = nodes[q];
     const double sw = std::sqrt(scale * n.weight);
@@ -85,18 +105,11 @@ FairingBlock fairing_block(const std::vector<FairingNode>& nodes, double scale) 
     const std::array<double, 3> factor{sw, sw * std::sqrt(2.0), sw};
     for (std::size_t m = 0; m < n.control.size(); ++m) {
       const Eigen::Index col = column_of(block.distinct, n.control[m]);
-      for (int k = 0; k < 3; ++k) scalar(static_cast<Eigen::Index>(3 * q) + k, col) += factor[static_cast<std::size_t>(k)] * (*d[static_cast<std::size_t>(k)])[m];
+      for (int k = 0; k < 3; ++k) block.scalar(static_cast<Eigen::Index>(3 * q) + k, col) += factor[static_cast<std::size_t>(k)] * (*d[static_cast<std::size_t>(k)])[m];
     }
   }
-  if (scalar.rows() > cols) {
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(scalar);
-    scalar = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
-  }
-  block.a = Eigen::MatrixXd::Zero(3 * scalar.rows(), 3 * cols);
-  for (Eigen::Index i = 0; i < scalar.rows(); ++i)
-    for (Eigen::Index j = 0; j < cols; ++j)
-      if (scalar(i, j) != 0)
-        for (int xyz = 0; xyz < 3; ++xyz) block.a(3 * i + xyz, 3 * j + xyz) = scalar(i, j);
+  Eigen::MatrixXd none(block.scalar.rows(), 0);
+  compress(block.scalar, none);
   return block;
 }
 
@@ -143,14 +156,44 @@ void build_data_block(const std::vector<SplineSample>& samples, const std::vecto
       rhs[rr] = w * dirs[static_cast<std::size_t>(r)].dot(sm.target);
     }
   }
-  if (a.rows() > cols) {
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
-    g.rhs = (qr.householderQ().transpose() * rhs).head(cols);
-    g.a = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
-  } else {
-    g.a = std::move(a);
-    g.rhs = std::move(rhs);
+  compress(a, rhs);
+  g.a = std::move(a);
+  g.rhs = std::move(rhs);
+}
+
+//! The same rows for spline/split_least_squares.h: the tangent form (Δ·n)² + α |Δ_tan|² written
+//! as α |Δ|² + (1 − α)(Δ·n)², its first part acting on each coordinate alike (a scalar block with
+//! three right-hand sides), the second one row bᵀ ⊗ nᵀ per sample (a coupled block). A sample
+//! without a normal, or the point distance, has the scalar part only, weight 1.
+void build_split_data_block(const std::vector<SplineSample>& samples, const std::vector<DataRow>& rows,
+                            const SplineFitOptions& options, double data_scale, const DataGroup& g, ScalarBlock& sb,
+                            CoupledBlock& cb) {
+  const Eigen::Index cols = static_cast<Eigen::Index>(g.distinct.size());
+  const Eigen::Index n = static_cast<Eigen::Index>(g.samples.size());
+  const bool tangent = options.distance == FitDistance::tangent;
+  sb.points = cb.points = g.distinct;
+  sb.a = Eigen::MatrixXd::Zero(n, cols);
+  sb.rhs.resize(n, 3);
+  cb.a = Eigen::MatrixXd::Zero(tangent ? n : 0, 3 * cols);
+  cb.rhs.resize(tangent ? n : 0);
+  for (Eigen::Index q = 0; q < n; ++q) {
+    const SplineSample& sm = samples[static_cast<std::size_t>(g.samples[static_cast<std::size_t>(q)])];
+    const DataRow& row = rows[static_cast<std::size_t>(g.samples[static_cast<std::size_t>(q)])];
+    const bool has_normal = tangent && sm.normal.norm() > 0;
+    const double w = data_scale * (has_normal ? std::sqrt(options.tangent_weight) : 1.0);
+    const double wn = has_normal ? data_scale * std::sqrt(1 - options.tangent_weight) : 0.0;
+    const Vec3 nn = has_normal ? Vec3(sm.normal.normalized()) : Vec3::Zero();
+    for (std::size_t m = 0; m < row.control.size(); ++m) {
+      const Eigen::Index col = column_of(g.distinct, row.control[m]);
+      sb.a(q, col) += w * row.value[m];
+      if (tangent)
+        for (int xyz = 0; xyz < 3; ++xyz) cb.a(q, 3 * col + xyz) += wn * row.value[m] * nn[xyz];
+    }
+    sb.rhs.row(q) = w * sm.target.transpose();
+    if (tangent) cb.rhs[q] = wn * nn.dot(sm.target);
   }
+  compress(sb.a, sb.rhs);
+  compress(cb.a, cb.rhs);
 }
 
 }  // namespace
@@ -223,26 +266,23 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
     for (int f = 0; f < nf; ++f)
       if (!nodes[static_cast<std::size_t>(f)].empty())
         fairing.push_back(fairing_block(nodes[static_cast<std::size_t>(f)], options.fairing * weight[static_cast<std::size_t>(f)]));
+  const bool split = options.solver == FitSolver::split || (options.solver == FitSolver::automatic && space.scheme() == "dms");
+  std::vector<ScalarBlock> fairing_scalar;
+  if (split)
+    for (FairingBlock& fb : fairing) {
+      const Eigen::Index r = fb.scalar.rows();
+      fairing_scalar.push_back({fb.distinct, std::move(fb.scalar), Eigen::MatrixXd::Zero(r, 3)});
+    }
 
   SplineFitResult result;
   result.control = initial_control;
   result.converged = true;
+  result.solver = split ? "split" : "ceres";
   const double data_scale = 1.0 / (std::sqrt(static_cast<double>(n)) * diag);
   for (int round = 0; round < options.rounds; ++round) {
     const auto t0 = Clock::now();
-    std::vector<std::array<double, 3>> blocks(result.control.size());
-    for (std::size_t i = 0; i < blocks.size(); ++i)
-      for (int xyz = 0; xyz < 3; ++xyz) blocks[i][static_cast<std::size_t>(xyz)] = result.control[i][xyz];
-    ceres::Problem problem;
-    for (auto& b : blocks) problem.AddParameterBlock(b.data(), 3);
-    auto add = [&](const std::vector<int>& distinct, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
-      std::vector<double*> params;
-      for (int c : distinct) params.push_back(blocks[static_cast<std::size_t>(c)].data());
-      problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
-                               nullptr, params);
-    };
     // Samples grouped by the control points their basis rows involve (in insertion order), each
-    // group's block built and compressed on its own (in parallel), then handed to Ceres.
+    // group's block built and compressed on its own (in parallel).
     std::vector<DataRow> rows(samples.size());
     parallel_slices(samples.size(), options.threads, 2048, [&](int, std::size_t begin, std::size_t end) {
       BasisRow row;
@@ -261,40 +301,86 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
       if (inserted) groups.push_back({it->first, {}, {}, {}});
       groups[it->second].samples.push_back(static_cast<int>(k));
     }
-    parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
-      for (std::size_t g = begin; g < end; ++g) build_data_block(samples, rows, options, data_scale, groups[g]);
-    });
-    rows = {};
-    for (DataGroup& g : groups) add(g.distinct, std::move(g.a), std::move(g.rhs));
-    for (const FairingBlock& fb : fairing) add(fb.distinct, fb.a, Eigen::VectorXd::Zero(fb.a.rows()));
-    if (options.control_ridge > 0) {  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
-      const double w = std::sqrt(options.control_ridge / static_cast<double>(blocks.size())) / diag;
-      for (std::size_t m = 0; m < blocks.size(); ++m)
-        add({static_cast<int>(m)}, w * Eigen::MatrixXd::Identity(3, 3), w * initial_control[m]);
-    }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.initial_trust_region_radius = 1e16;
-    so.max_num_iterations = 10;
-    so.num_threads = options.threads;
-    so.logging_type = ceres::SILENT;
-    so.function_tolerance = 1e-14;
-    so.gradient_tolerance = 1e-16;
-    so.parameter_tolerance = 1e-14;
-    ceres::Solver::Summary summary;
-    // Ceres logs a rejected Levenberg–Marquardt step (a rank-deficient system without fairing)
-    // through glog whatever logging_type says; msp reports convergence itself, so only glog
-    // errors get through.
-    FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
-    ceres::Solve(so, &problem, &summary);
-    if (summary.termination_type == ceres::FAILURE)
-      throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
-    if (summary.termination_type != ceres::CONVERGENCE) result.converged = false;
-    for (std::size_t i = 0; i < blocks.size(); ++i)
-      result.control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
-
     FitRound fr;
-    fr.solver_report = summary.BriefReport();
+    const double ridge = options.control_ridge > 0 ? std::sqrt(options.control_ridge / static_cast<double>(result.control.size())) / diag : 0.0;
+    if (split) {
+      // spline/split_least_squares.h: K ⊗ I₃ from the point-distance part, the fairing and the
+      // ridge, conjugate gradients for the tangent form's normal rows.
+      std::vector<ScalarBlock> data_scalar(groups.size());
+      std::vector<CoupledBlock> data_coupled(groups.size());
+      parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
+        for (std::size_t g = begin; g < end; ++g)
+          build_split_data_block(samples, rows, options, data_scale, groups[g], data_scalar[g], data_coupled[g]);
+      });
+      rows = {};
+      std::vector<ScalarBlock> ridge_blocks;
+      if (ridge > 0) {  // √(μ/M)/diag (c_m − c⁰_m)
+        for (std::size_t m = 0; m < result.control.size(); ++m)
+          ridge_blocks.push_back({{static_cast<int>(m)}, Eigen::MatrixXd::Constant(1, 1, ridge), ridge * initial_control[m].transpose()});
+      }
+      std::vector<const ScalarBlock*> scalar;
+      std::vector<const CoupledBlock*> coupled;
+      for (const ScalarBlock& b : data_scalar) scalar.push_back(&b);
+      for (const ScalarBlock& b : fairing_scalar) scalar.push_back(&b);
+      for (const ScalarBlock& b : ridge_blocks) scalar.push_back(&b);
+      for (const CoupledBlock& b : data_coupled)
+        if (b.a.rows() > 0) coupled.push_back(&b);
+      SplitLeastSquaresOptions so;
+      so.threads = options.threads;
+      const SplitLeastSquaresResult sr =
+          solve_split_least_squares(space.n_control_points(), scalar, coupled, result.control, so);
+      if (!sr.converged) result.converged = false;
+      result.control = sr.solution;
+      fr.solver_report = sr.message;
+      fr.energy = sr.energy;
+    } else {
+      std::vector<std::array<double, 3>> blocks(result.control.size());
+      for (std::size_t i = 0; i < blocks.size(); ++i)
+        for (int xyz = 0; xyz < 3; ++xyz) blocks[i][static_cast<std::size_t>(xyz)] = result.control[i][xyz];
+      ceres::Problem problem;
+      for (auto& b : blocks) problem.AddParameterBlock(b.data(), 3);
+      auto add = [&](const std::vector<int>& distinct, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
+        std::vector<double*> params;
+        for (int c : distinct) params.push_back(blocks[static_cast<std::size_t>(c)].data());
+        problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
+                                 nullptr, params);
+      };
+      parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
+        for (std::size_t g = begin; g < end; ++g) build_data_block(samples, rows, options, data_scale, groups[g]);
+      });
+      rows = {};
+      for (DataGroup& g : groups) add(g.distinct, std::move(g.a), std::move(g.rhs));
+      for (const FairingBlock& fb : fairing) {
+        Eigen::MatrixXd a = fb.expanded();
+        const Eigen::Index r = a.rows();
+        add(fb.distinct, std::move(a), Eigen::VectorXd::Zero(r));
+      }
+      if (ridge > 0)  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
+        for (std::size_t m = 0; m < blocks.size(); ++m)
+          add({static_cast<int>(m)}, ridge * Eigen::MatrixXd::Identity(3, 3), ridge * initial_control[m]);
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.initial_trust_region_radius = 1e16;
+      so.max_num_iterations = 10;
+      so.num_threads = options.threads;
+      so.logging_type = ceres::SILENT;
+      so.function_tolerance = 1e-14;
+      so.gradient_tolerance = 1e-16;
+      so.parameter_tolerance = 1e-14;
+      ceres::Solver::Summary summary;
+      // Ceres logs a rejected Levenberg–Marquardt step (a rank-deficient system without
+      // fairing) through glog whatever logging_type says; msp reports convergence itself, so
+      // only glog errors get through.
+      FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
+      ceres::Solve(so, &problem, &summary);
+      if (summary.termination_type == ceres::FAILURE)
+        throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
+      if (summary.termination_type != ceres::CONVERGENCE) result.converged = false;
+      for (std::size_t i = 0; i < blocks.size(); ++i)
+        result.control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
+      fr.solver_report = summary.BriefReport();
+      fr.energy = 2 * summary.final_cost;
+    }
     fr.fit_seconds = seconds_since(t0);
     std::vector<double> slice_sum2(static_cast<std::size_t>(options.threads), 0.0), slice_max(slice_sum2);
     parallel_slices(samples.size(), options.threads, 2048, [&](int slice, std::size_t begin, std::size_t end) {
@@ -336,7 +422,7 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
   result.rms_error = result.rounds.back().rms_error;
   result.max_error = result.rounds.back().max_error;
   result.samples = std::move(samples);
-  if (!result.converged) result.message = "a Ceres solve stopped before convergence: " + result.rounds.back().solver_report;
+  if (!result.converged) result.message = "a least-squares solve stopped before convergence: " + result.rounds.back().solver_report;
   return result;
 }
 

@@ -35,6 +35,16 @@ enum class FitDistance {
   tangent,  //!< Wang–Pottmann–Liu: (Δ·n)² + α |Δ_tan|²
 };
 
+//! How each round's linear least squares is solved.
+enum class FitSolver {
+  automatic,  //!< split for DMS, Ceres for the others
+  ceres,      //!< Ceres, sparse normal Cholesky on 3-vectors (the coupled 3n × 3n system)
+  //! spline/split_least_squares.h: the n × n part that acts on x, y, z alike factored once by
+  //! CHOLMOD, conjugate gradients for the tangent form's coupling. DMS couples whole vertex stars
+  //! (graded fairing): Ceres took 150–190 s for the 200k-vertex benchmark at 40k control points.
+  split,
+};
+
 struct SplineFitOptions {
   //! λ (dimensionless, see above). Thin-plate energy in conformal chart coordinates also
   //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
@@ -47,6 +57,7 @@ struct SplineFitOptions {
   FitDistance distance = FitDistance::tangent;
   double tangent_weight = 0.1;  //!< α of the tangent form
   int rounds = 5;               //!< fits; a parameter correction between consecutive ones
+  FitSolver solver = FitSolver::automatic;
   //! μ of a ridge term μ (1/M) Σ_m |c_m − c⁰_m|² / diag² toward the initial controls (the form of
   //! the paper's own fairing objective, Gu et al. 2008, Eq. 16), M the number of control points.
   //! 0 for Powell–Sabin; the DMS scheme needs it where its basis is not a partition of unity
@@ -64,7 +75,8 @@ struct SplineFitOptions {
 
 struct FitRound {
   double rms_error = 0, max_error = 0;  //!< |s(u_k) − p_k| / diag over the samples, after the fit
-  double data_energy = 0, fairing_energy = 0;  //!< the two terms of E at the solution
+  double data_energy = 0, fairing_energy = 0;  //!< the two terms of E at the solution (data: point distance)
+  double energy = 0;  //!< E as minimised (the data term in the chosen distance, with the ridge)
   std::string solver_report;                   //!< Ceres's brief report
   ParameterCorrectionReport correction;        //!< the correction that followed (none after the last)
   double fit_seconds = 0, correction_seconds = 0;
@@ -75,7 +87,8 @@ struct SplineFitResult {
   std::vector<SplineSample> samples;  //!< with their final (corrected) parameters
   std::vector<FitRound> rounds;
   double rms_error = 0, max_error = 0;  //!< of the final spline over the samples, relative to diag
-  bool converged = false;               //!< every Ceres solve ended in convergence
+  bool converged = false;               //!< every solve ended in convergence
+  std::string solver;                   //!< the solver that ran: "ceres" or "split"
   std::string message;
 };
 

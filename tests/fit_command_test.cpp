@@ -71,6 +71,7 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_EQ(j["scheme"], "dms");
   EXPECT_TRUE(j["graded_fairing"].get<bool>());  // the default
+  EXPECT_EQ(j["solver"], "split");               // the default for DMS
   EXPECT_LT(j["output_max_deviation"].get<double>(), 2e-2);
   EXPECT_EQ(j["degree"].get<int>(), 3);
   EXPECT_EQ(j["control_points"].get<int>(), 10 * j["domain_faces"].get<int>());
@@ -84,6 +85,7 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_EQ(j["scheme"], "loop");
   EXPECT_TRUE(j["graded_fairing"].is_null());
+  EXPECT_EQ(j["solver"], "ceres");
   EXPECT_EQ(j["degree"].get<int>(), 4);
   EXPECT_EQ(j["control_points"].get<int>(), j["domain_vertices"].get<int>());
   EXPECT_TRUE(j["c1_max_jump"].is_null());  // per-face parameterisation: the normal jump is the measure

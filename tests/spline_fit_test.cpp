@@ -1,5 +1,6 @@
 // Fitting Powell–Sabin splines with Ceres: exact reproduction of a quadratic surface, accuracy on
-// a torus of revolution with parameter correction, and the fairing trade-off.
+// a torus of revolution with parameter correction, the fairing trade-off, and the split solver
+// against Ceres.
 #include "spline/spline_fit.h"
 #include "spline/powell_sabin.h"
 
@@ -147,6 +148,38 @@ TEST(SplineFit, TangentDistanceFits) {
   EXPECT_TRUE(r.converged);
   std::printf("tangent distance: rms %.3e max %.3e\n", r.rms_error, r.max_error);
   EXPECT_LT(r.rms_error, 2e-4);  // measured 6.5e-5 (24×12 domain, 3 rounds)
+}
+
+TEST(SplineFit, SplitSolveMatchesCeres) {
+  // Two independent solvers of one round's least squares (no parameter correction in between,
+  // so the same system): Ceres's sparse normal Cholesky on 3-vectors, and the split solve
+  // (spline/split_least_squares.h: K ⊗ I₃ by CHOLMOD, conjugate gradients for the tangent form's
+  // coupling). Both point distance and tangent form.
+  const FitSetup s = setup(test::make_torus(24, 12, 2.0, 0.7));
+  const std::vector<SplineSample> samples = torus_samples(s, 2.0, 0.7, 8);
+  for (FitDistance distance : {FitDistance::point, FitDistance::tangent}) {
+    SplineFitOptions o;
+    o.distance = distance;
+    o.rounds = 1;
+    o.solver = FitSolver::ceres;
+    const SplineFitResult ceres = fit_spline(*s.space, s.start, samples, s.area, 6.0, o);
+    o.solver = FitSolver::split;
+    const SplineFitResult split = fit_spline(*s.space, s.start, samples, s.area, 6.0, o);
+    ASSERT_TRUE(ceres.converged && split.converged) << ceres.message << split.message;
+    // The controls are determined only up to the weak fairing (λ = 1e-12) in some directions;
+    // the surface at the data and the energy are what the least squares fixes.
+    double worst = 0;
+    for (const SplineSample& sm : samples)
+      worst = std::max(worst, (s.space->evaluate(ceres.control, sm.face, sm.barycentric).position -
+                               s.space->evaluate(split.control, sm.face, sm.barycentric).position).norm() / 6.0);
+    const double e_ceres = ceres.rounds[0].energy, e_split = split.rounds[0].energy;
+    std::printf("%s: split vs Ceres: surface %.2e of the diagonal, energy %.15e vs %.15e; %s\n",
+                distance == FitDistance::point ? "point" : "tangent", worst, e_split, e_ceres, split.rounds[0].solver_report.c_str());
+    // Measured (tangent): energies equal to 3e-15 relative, surfaces to 1.9e-10 of the diagonal
+    // (α = 0.1 leaves tangential slides cheap), 17 CG iterations.
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_NEAR(e_split, e_ceres, 1e-12 * e_ceres);
+  }
 }
 
 TEST(SplineFit, RejectsBadInput) {

@@ -1,5 +1,5 @@
 # Tests of spline/ (included from tests/CMakeLists.txt).
-foreach(_t IN ITEMS triangle_bvh_test spline_domain_test scan_parameterization_test powell_sabin_test spline_continuity_test hole_fill_test subdivision_hole_fill_test spline_tessellation_test spline_fit_test spline_evaluation_test bezier_conversion_test simplex_spline_test dms_space_test loop_space_test)
+foreach(_t IN ITEMS triangle_bvh_test spline_domain_test scan_parameterization_test powell_sabin_test spline_continuity_test hole_fill_test subdivision_hole_fill_test spline_tessellation_test spline_fit_test split_least_squares_test spline_evaluation_test bezier_conversion_test simplex_spline_test dms_space_test loop_space_test)
   msp_add_test(${_t} ${_t}.cpp LIBS msp_spline)
 endforeach()
 msp_add_test(scan_fit_test scan_fit_test.cpp LIBS msp_spline)
