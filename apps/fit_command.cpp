@@ -44,6 +44,8 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["domain_faces"] = r.domain_faces;
   j["domain_mesh_vertices"] = r.domain.mesh.n_vertices();
   j["domain_min_angle_deg"] = r.domain.stats.min_angle_deg;
+  j["domain_boundary_splits"] = r.domain_boundary_splits;
+  j["boundary_mode"] = r.atlas.metric.boundary_loops > 0 ? nlohmann::json(r.boundary_mode) : nlohmann::json();
   j["singular_vertex"] = r.atlas.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.atlas.singular_vertex) : nlohmann::json();
   j["atlas_ok"] = r.atlas.ok;
   j["atlas_message"] = r.atlas.message;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "atlas/singular_vertex_selection.h"
 #include "io/errors.h"
@@ -146,29 +147,64 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
   t = Clock::now();
   if (atlas_scheme) {
     phase(progress, "metric and atlas");
-    FlatAtlasOptions aopt;
-    aopt.metric.flow.progress = progress;
-    r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
-    // A converged metric can still leave a boundary face that violates a triangle inequality (a
-    // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
-    // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
-    if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
-      const SingularVertexChoice choice =
-          choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
-      std::vector<SingularVertexCandidate> ranked = choice.candidates;
-      std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
-        return x.predicted_log_area_range < y.predicted_log_area_range;
-      });
-      for (const SingularVertexCandidate& c : ranked) {
-        if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
-        if (++r.singular_vertex_retries > 4) break;
-        aopt.metric.singular_vertex = c.vertex;
-        FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
-        if (retry.metric.converged && usable_layout(retry)) {
-          r.atlas = std::move(retry);
-          break;
+    BoundaryMode boundary = BoundaryMode::free;
+    auto build_atlas = [&] {
+      FlatAtlasOptions aopt;
+      aopt.metric.flow.progress = progress;
+      aopt.metric.boundary = boundary;
+      r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
+      // A converged metric can still leave a boundary face that violates a triangle inequality (a
+      // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
+      // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
+      if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
+        const SingularVertexChoice choice =
+            choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
+        std::vector<SingularVertexCandidate> ranked = choice.candidates;
+        std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+          return x.predicted_log_area_range < y.predicted_log_area_range;
+        });
+        for (const SingularVertexCandidate& c : ranked) {
+          if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
+          if (++r.singular_vertex_retries > 4) break;
+          aopt.metric.singular_vertex = c.vertex;
+          FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
+          if (retry.metric.converged && usable_layout(retry)) {
+            r.atlas = std::move(retry);
+            break;
+          }
         }
       }
+    };
+    build_atlas();
+    // DMS needs every boundary vertex's domain angle below 2π (spline/dms_space.h). With all
+    // curvature on the boundary Σ_∂ θ_v = n_∂ π − 2πχ, so a surface of χ < 0 needs n_∂ > −2χ
+    // (eight.hole.off: 6 = −2χ, average exactly 2π), and the free boundary concentrates the
+    // curvature at the scan's corners (eight.hole at a 300-vertex domain: 6.85 rad after three
+    // splits). So: split the domain's boundary edges (spline/spline_domain.h) until n_∂ > −2χ
+    // and spread 2πχ evenly over the boundary vertices (BoundaryMode::fixed: θ_v = π − 2πχ/n_∂).
+    auto max_boundary_angle = [&] {
+      const IntrinsicTriangulation& tri = r.atlas.metric.flow.triangulation;
+      const std::vector<double> theta = tri.angle_sums();
+      double worst = 0;
+      for (int v = 0; v < tri.n_vertices(); ++v)
+        if (tri.is_boundary_vertex(v)) worst = std::max(worst, theta[static_cast<std::size_t>(v)]);
+      return worst;
+    };
+    auto boundary_vertices = [&] {
+      const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(r.domain.mesh);
+      int n = 0;
+      for (int v = 0; v < tri.n_vertices(); ++v) n += tri.is_boundary_vertex(v) ? 1 : 0;
+      return n;
+    };
+    if (options.scheme == SplineScheme::dms && r.atlas.metric.converged && max_boundary_angle() >= 2 * std::numbers::pi) {
+      // n_∂ > −2χ with a margin: θ_v ≤ 1.5π needs n_∂ ≥ −4χ.
+      while (boundary_vertices() < -4 * r.domain.euler_characteristic && r.domain_boundary_splits < 4) {
+        split_boundary_edges(r.domain);
+        ++r.domain_boundary_splits;
+      }
+      boundary = BoundaryMode::fixed;
+      r.boundary_mode = "fixed";
+      build_atlas();
     }
     if (r.atlas.metric.converged && !usable_layout(r.atlas))
       throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +

@@ -95,6 +95,11 @@ struct ScanFitResult {
   ContinuityReport continuity;
 
   int singular_vertex_retries = 0;  //!< other singular vertices tried (a degenerate boundary face)
+  //! DMS on an open scan whose free-boundary metric left a boundary vertex at an angle ≥ 2π: the
+  //! times every boundary edge of the domain was split (spline/spline_domain.h,
+  //! split_boundary_edges), and the boundary mode of the metric then ("fixed"; else "free").
+  int domain_boundary_splits = 0;
+  std::string boundary_mode = "free";
   int scan_points = 0;
   int points_unplaced = 0;         //!< scan vertices the projection could not place
   int hole_points = 0;             //!< placed in the singular star (fitted by the hole patch, measured)

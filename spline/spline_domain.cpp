@@ -7,6 +7,7 @@
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "io/errors.h"
@@ -296,6 +297,38 @@ SplineDomain decimate_to_domain(const TriangleMesh& scan, const DomainOptions& o
   shape_stats(out.mesh, out.stats);
   out.stats.seconds = seconds_since(start);
   return out;
+}
+
+int split_boundary_edges(SplineDomain& domain) {
+  TriangleMesh& m = domain.mesh;
+  // Directed edge a → b of a face, and the face; a boundary edge's reverse is in no face.
+  std::map<std::pair<int, int>, std::size_t> face_of;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) face_of[{m.triangles[f][k], m.triangles[f][(k + 1) % 3]}] = f;
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& [edge, f] : face_of)
+    if (!face_of.count({edge.second, edge.first})) boundary.push_back(edge);
+  for (const auto& [a, b] : boundary) {
+    const std::size_t f = face_of.at({a, b});
+    Triangle t = m.triangles[f];
+    while (t[0] != a) t = {t[1], t[2], t[0]};  // t = (a, b, c)
+    const int c = t[2], mid = static_cast<int>(m.points.size());
+    m.points.push_back(0.5 * (m.points[static_cast<std::size_t>(a)] + m.points[static_cast<std::size_t>(b)]));
+    domain.scan_vertex.push_back(-1);
+    m.triangles[f] = {a, mid, c};
+    m.triangles.push_back({mid, b, c});
+    face_of.erase({a, b});
+    face_of[{a, mid}] = f;
+    face_of[{mid, c}] = f;
+    face_of[{c, a}] = f;
+    face_of[{mid, b}] = m.triangles.size() - 1;
+    face_of[{b, c}] = m.triangles.size() - 1;
+    face_of[{c, mid}] = m.triangles.size() - 1;
+  }
+  domain.stats.vertices_after = m.points.size();
+  domain.stats.faces_after = m.triangles.size();
+  shape_stats(m, domain.stats);
+  return static_cast<int>(boundary.size());
 }
 
 }  // namespace msp

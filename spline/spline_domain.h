@@ -86,4 +86,12 @@ int minimum_domain_vertices(long euler_characteristic, std::size_t boundary_loop
 //!        the result's topology differs from the scan's (naming what changed).
 SplineDomain decimate_to_domain(const TriangleMesh& scan, const DomainOptions& options = {});
 
+//! Splits every boundary edge of the domain at its midpoint (its face into two): the boundary
+//! gets twice the vertices on the same polygon; the new vertices have scan_vertex −1. A flat
+//! metric with all curvature on the boundary has Σ_∂ θ_v = n_∂ π − 2πχ, so a surface of χ < 0
+//! needs n_∂ > −2χ boundary vertices before every θ_v can be below 2π (what the DMS scheme
+//! needs, spline/dms_space.h): eight.hole.off (genus 2, one loop) has 6 = −2χ. Updates the stats'
+//! vertex and face counts and min angle. \return the number of edges split.
+int split_boundary_edges(SplineDomain& domain);
+
 }  // namespace msp

@@ -72,6 +72,8 @@ TEST(FitCommand, DmsAndLoopSchemes) {
   EXPECT_EQ(j["scheme"], "dms");
   EXPECT_TRUE(j["graded_fairing"].get<bool>());  // the default
   EXPECT_EQ(j["solver"], "split");               // the default for DMS
+  EXPECT_EQ(j["domain_boundary_splits"].get<int>(), 0);
+  EXPECT_TRUE(j["boundary_mode"].is_null());     // closed
   EXPECT_LT(j["output_max_deviation"].get<double>(), 2e-2);
   EXPECT_EQ(j["degree"].get<int>(), 3);
   EXPECT_EQ(j["control_points"].get<int>(), 10 * j["domain_faces"].get<int>());

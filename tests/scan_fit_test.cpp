@@ -148,6 +148,29 @@ TEST(ScanFitDms, OpenScans) {
   }
 }
 
+// eight.hole.off: genus 2 with one boundary loop of 6 vertices. A flat metric with all curvature
+// on the boundary has Σ_∂ θ = n_∂ π − 2πχ = 12π, so some boundary vertex has θ ≥ 2π and DMS
+// cannot build its star (spline/dms_space.h); fit_scan splits the domain's boundary edges until
+// n_∂ ≥ −4χ and spreads the curvature evenly (θ = 1.5π).
+TEST(ScanFitDms, GenusTwoWithFewBoundaryVertices) {
+  ScanFitOptions o = dms_options();
+  o.domain_vertices = 300;
+  o.dms.graded_fairing = true;  // the default; the plain grid overshoots here (output max 3.8 %)
+  const ScanFitResult r = fit_path(test::data_path("eight.hole.off"), false, o);
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.domain_boundary_splits, 1);  // 6 → 12 = −4χ boundary vertices
+  EXPECT_EQ(r.boundary_mode, "fixed");
+  EXPECT_EQ(r.points_unplaced, 0);
+  EXPECT_LE(r.rms_error, 1e-3);
+  EXPECT_LE(r.max_error, 1e-2);
+  EXPECT_LT(r.continuity.max_jacobian_jump, 1e-6);
+  EXPECT_LT(r.output_max_deviation, 2e-2);
+  EXPECT_TRUE(r.watertight);
+  std::printf("eight.hole, DMS: %d boundary splits, %d control points; rms %.3g max %.3g, C1 %.2g, output max %.3g\n",
+              r.domain_boundary_splits, r.spline->n_control_points(), r.rms_error, r.max_error,
+              r.continuity.max_jacobian_jump, r.output_max_deviation);
+}
+
 // Where control points outnumber the scan's points (skull_low at a 600-vertex domain: 12,040 for
 // 5,154), the DMS fit bends within the knot clouds between the points unless the fairing sees
 // there: with the default graded fairing the output surface stays within 2 % of the diagonal of

@@ -135,6 +135,34 @@ TEST(SplineDomain, DiskKeepsItsRim) {
   EXPECT_GT(free_dist, 2 * DomainOptions{}.max_boundary_deviation);
 }
 
+TEST(SplineDomain, SplitBoundaryEdgesDoublesTheBoundary) {
+  // eight.hole.off: genus 2, one boundary loop of 6 vertices (= −2χ, too few for DMS).
+  const TriangleMesh scan = read_mesh(test::data_path("eight.hole.off")).mesh;
+  SplineDomain d = decimate_to_domain(scan, {.target_vertices = 300});
+  const Topology before = compute_topology(d.mesh);
+  ASSERT_EQ(before.boundary_loops.size(), 1u);
+  const std::size_t nb = before.boundary_loops[0].vertices.size(), nv = d.mesh.n_vertices(), nf = d.mesh.n_faces();
+  double area = 0;
+  for (const Triangle& t : d.mesh.triangles)
+    area += (d.mesh.points[t[1]] - d.mesh.points[t[0]]).cross(d.mesh.points[t[2]] - d.mesh.points[t[0]]).norm();
+  EXPECT_EQ(split_boundary_edges(d), static_cast<int>(nb));
+  const Topology after = compute_topology(d.mesh);
+  EXPECT_EQ(after.euler_characteristic, before.euler_characteristic);
+  ASSERT_EQ(after.boundary_loops.size(), 1u);
+  EXPECT_EQ(after.boundary_loops[0].vertices.size(), 2 * nb);
+  EXPECT_TRUE(after.manifold);
+  EXPECT_TRUE(after.inconsistent_edges.empty());
+  EXPECT_EQ(d.mesh.n_vertices(), nv + nb);
+  EXPECT_EQ(d.mesh.n_faces(), nf + nb);
+  EXPECT_EQ(d.stats.vertices_after, d.mesh.n_vertices());
+  EXPECT_EQ(d.scan_vertex.size(), d.mesh.n_vertices());
+  EXPECT_EQ(d.scan_vertex.back(), -1);
+  double area_after = 0;  // the same surface, triangulated finer
+  for (const Triangle& t : d.mesh.triangles)
+    area_after += (d.mesh.points[t[1]] - d.mesh.points[t[0]]).cross(d.mesh.points[t[2]] - d.mesh.points[t[0]]).norm();
+  EXPECT_NEAR(area_after, area, 1e-12 * area);
+}
+
 TEST(SplineDomain, CylinderKeepsTwoBoundaryLoops) {
   const TriangleMesh scan = test::make_cylinder(64, 32);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 200});
