@@ -1,8 +1,8 @@
 #pragma once
 //! Least-squares fitting of a spline (any SplineSpace: Powell–Sabin, DMS, Loop) to scan points
-//! with Ceres (issue 6, item 4; issue 7 shares it between the schemes).
+//! with Ceres or the split solver (issue 6, item 4; issue 7 shares it between the schemes).
 //!
-//! Unknowns: the control points (one Ceres parameter block of three numbers each).
+//! Unknowns: the control points (for Ceres one parameter block of three numbers each).
 //! Energy, dimensionless (diag = the scan's bounding-box diagonal):
 //!   E = (1/N) Σ_k ρ_k² / diag²  +  λ Σ_t w_t Σ_{mini μ ⊂ t} ∫_μ (|s_uu|² + 2|s_uv|² + |s_vv|²) du dv,
 //! with ρ_k the data residual of sample k and the thin-plate energy integrated by the space's
@@ -17,10 +17,11 @@
 //! Data residual: the point distance s(u_k) − p_k (three components), or the squared-distance
 //! form of Wang, Pottmann, Liu, "Fitting B-spline curves to point clouds by curvature-based
 //! squared distance minimization", ACM TOG 25 (2006): (Δ·n)² + α |Δ − (Δ·n) n|², n the scan
-//! normal. With fixed parameters u_k both are linear in the control points: Ceres's sparse
-//! normal Cholesky solves each round exactly (one Levenberg–Marquardt step with a huge trust
-//! region); between rounds spline/parameter_correction.h moves every u_k to its foot point on the
-//! current spline and the fit is repeated.
+//! normal. With fixed parameters u_k both are linear in the control points: each round is solved
+//! exactly by Ceres's sparse normal Cholesky (one Levenberg–Marquardt step with a huge trust
+//! region) or by spline/split_least_squares.h (FitSolver); between rounds
+//! spline/parameter_correction.h moves every u_k to its foot point on the current spline and the
+//! fit is repeated.
 #include <functional>
 #include <string>
 #include <vector>
@@ -41,7 +42,8 @@ enum class FitSolver {
   ceres,      //!< Ceres, sparse normal Cholesky on 3-vectors (the coupled 3n × 3n system)
   //! spline/split_least_squares.h: the n × n part that acts on x, y, z alike factored once by
   //! CHOLMOD, conjugate gradients for the tangent form's coupling. DMS couples whole vertex stars
-  //! (graded fairing): Ceres took 150–190 s for the 200k-vertex benchmark at 40k control points.
+  //! (graded fairing): Ceres took 148 s of fit for the 200k-vertex benchmark at 40k control
+  //! points, the split solver 29 s (README, "Fit solvers").
   split,
 };
 
@@ -50,7 +52,8 @@ struct SplineFitOptions {
   //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
   //! quickly (kitten, 2000-vertex domain, point distance, 3 rounds: rms 1.02e-4 at λ = 0,
   //! 1.03e-4 at 1e-12, 1.09e-4 at 1e-11, 1.42e-4 at 1e-10); without it the normal equations can
-  //! be singular where a vertex has no data (Ceres then damps). README, "Fairing".
+  //! be singular where a vertex has no data (Ceres then damps; the split solver stops with a
+  //! SolverError). README, "Fairing".
   double fairing = 1e-12;
   //! The tangent form converges in fewer rounds (README: spline / linear rms 0.42–0.98 on the
   //! dense shared scans against 0.70–1.15 with point distances, both 5 rounds).
@@ -77,7 +80,7 @@ struct FitRound {
   double rms_error = 0, max_error = 0;  //!< |s(u_k) − p_k| / diag over the samples, after the fit
   double data_energy = 0, fairing_energy = 0;  //!< the two terms of E at the solution (data: point distance)
   double energy = 0;  //!< E as minimised (the data term in the chosen distance, with the ridge)
-  std::string solver_report;                   //!< Ceres's brief report
+  std::string solver_report;                   //!< Ceres's brief report, or the split solver's line
   ParameterCorrectionReport correction;        //!< the correction that followed (none after the last)
   double fit_seconds = 0, correction_seconds = 0;
 };
