@@ -180,26 +180,18 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
     // curvature on the boundary Σ_∂ θ_v = n_∂ π − 2πχ, so a surface of χ < 0 needs n_∂ > −2χ
     // (eight.hole.off: 6 = −2χ, average exactly 2π), and the free boundary concentrates the
     // curvature at the scan's corners (eight.hole at a 300-vertex domain: 6.85 rad after three
-    // splits). So: split the domain's boundary edges (spline/spline_domain.h) until n_∂ > −2χ
-    // and spread 2πχ evenly over the boundary vertices (BoundaryMode::fixed: θ_v = π − 2πχ/n_∂).
-    auto max_boundary_angle = [&] {
-      const IntrinsicTriangulation& tri = r.atlas.metric.flow.triangulation;
-      const std::vector<double> theta = tri.angle_sums();
-      double worst = 0;
-      for (int v = 0; v < tri.n_vertices(); ++v)
-        if (tri.is_boundary_vertex(v)) worst = std::max(worst, theta[static_cast<std::size_t>(v)]);
-      return worst;
-    };
-    auto boundary_vertices = [&] {
-      const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(r.domain.mesh);
-      int n = 0;
-      for (int v = 0; v < tri.n_vertices(); ++v) n += tri.is_boundary_vertex(v) ? 1 : 0;
-      return n;
-    };
-    if (options.scheme == SplineScheme::dms && r.atlas.metric.converged && max_boundary_angle() >= 2 * std::numbers::pi) {
-      // n_∂ > −2χ with a margin: θ_v ≤ 1.5π needs n_∂ ≥ −4χ.
-      while (boundary_vertices() < -4 * r.domain.euler_characteristic && r.domain_boundary_splits < 4) {
-        split_boundary_edges(r.domain);
+    // splits). So: split the domain's boundary edges (spline/spline_domain.h) until n_∂ ≥ −4χ
+    // and spread 2πχ evenly over the boundary vertices (BoundaryMode::fixed: θ_v = π − 2πχ/n_∂,
+    // at most 1.5π).
+    const IntrinsicTriangulation& tri = r.atlas.metric.flow.triangulation;
+    const std::vector<double> theta = tri.angle_sums();
+    double max_boundary_angle = 0;
+    int n_boundary = 0;
+    for (int v = 0; v < tri.n_vertices(); ++v)
+      if (tri.is_boundary_vertex(v)) max_boundary_angle = std::max(max_boundary_angle, theta[static_cast<std::size_t>(v)]), ++n_boundary;
+    if (options.scheme == SplineScheme::dms && r.atlas.metric.converged && max_boundary_angle >= 2 * std::numbers::pi) {
+      while (n_boundary < -4 * r.domain.euler_characteristic && r.domain_boundary_splits < 4) {
+        n_boundary += split_boundary_edges(r.domain);  // one new vertex per boundary edge
         ++r.domain_boundary_splits;
       }
       boundary = BoundaryMode::fixed;

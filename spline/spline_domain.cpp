@@ -319,8 +319,7 @@ int split_boundary_edges(SplineDomain& domain) {
     m.triangles.push_back({mid, b, c});
     face_of.erase({a, b});
     face_of[{a, mid}] = f;
-    face_of[{mid, c}] = f;
-    face_of[{c, a}] = f;
+    face_of[{mid, c}] = f;  // (c, a) stays f's
     face_of[{mid, b}] = m.triangles.size() - 1;
     face_of[{b, c}] = m.triangles.size() - 1;
     face_of[{c, mid}] = m.triangles.size() - 1;

@@ -274,6 +274,13 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
       fairing_scalar.push_back({fb.distinct, std::move(fb.scalar), Eigen::MatrixXd::Zero(r, 3)});
     }
 
+  // The ridge √(μ/M)/diag (c_m − c⁰_m), for the split solver as one scalar block per control.
+  const double ridge = options.control_ridge > 0 ? std::sqrt(options.control_ridge / static_cast<double>(initial_control.size())) / diag : 0.0;
+  std::vector<ScalarBlock> ridge_blocks;
+  if (split && ridge > 0)
+    for (std::size_t m = 0; m < initial_control.size(); ++m)
+      ridge_blocks.push_back({{static_cast<int>(m)}, Eigen::MatrixXd::Constant(1, 1, ridge), ridge * initial_control[m].transpose()});
+
   SplineFitResult result;
   result.control = initial_control;
   result.converged = true;
@@ -302,7 +309,6 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
       groups[it->second].samples.push_back(static_cast<int>(k));
     }
     FitRound fr;
-    const double ridge = options.control_ridge > 0 ? std::sqrt(options.control_ridge / static_cast<double>(result.control.size())) / diag : 0.0;
     if (split) {
       // spline/split_least_squares.h: K ⊗ I₃ from the point-distance part, the fairing and the
       // ridge, conjugate gradients for the tangent form's normal rows.
@@ -313,11 +319,6 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
           build_split_data_block(samples, rows, options, data_scale, groups[g], data_scalar[g], data_coupled[g]);
       });
       rows = {};
-      std::vector<ScalarBlock> ridge_blocks;
-      if (ridge > 0) {  // √(μ/M)/diag (c_m − c⁰_m)
-        for (std::size_t m = 0; m < result.control.size(); ++m)
-          ridge_blocks.push_back({{static_cast<int>(m)}, Eigen::MatrixXd::Constant(1, 1, ridge), ridge * initial_control[m].transpose()});
-      }
       std::vector<const ScalarBlock*> scalar;
       std::vector<const CoupledBlock*> coupled;
       for (const ScalarBlock& b : data_scalar) scalar.push_back(&b);
