@@ -33,6 +33,9 @@ add_library(msp_atlas
   curvature_newton.cpp
   hyperbolic_geometry.cpp
   hyperbolic_layout.cpp
+  hyperbolic_placement.cpp
+  klein_chart_frames.cpp
+  loop_holonomy.cpp
   fuchsian_group.cpp
   length_spectrum.cpp
   teichmuller_coordinates.cpp

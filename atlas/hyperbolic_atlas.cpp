@@ -120,6 +120,9 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const H
   ao.model = MotionModel::projective;
   ao.chain_motion_fitter = fit_klein_isometry;
   r.atlas = build_affine_atlas(tri, r.cut, r.klein, ao);
+  KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
+  r.atlas = std::move(frames.atlas);
+  r.chart_frames = frames.stats;
   r.timings.charts = seconds_since(t);
   t = Clock::now();
   r.verification = verify_affine_atlas(tri, r.atlas, options.verification);

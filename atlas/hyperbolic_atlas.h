@@ -23,6 +23,7 @@
 #include "atlas/hyperbolic_layout.h"
 #include "atlas/hyperbolic_metric.h"
 #include "atlas/intrinsic_triangulation.h"
+#include "atlas/klein_chart_frames.h"
 #include "atlas/length_spectrum.h"
 #include "atlas/planar_layout.h"
 #include "atlas/teichmuller_coordinates.h"
@@ -73,7 +74,10 @@ struct HyperbolicAtlasResult {
   //! The development in Klein coordinates as a PlanarLayout (corner_uv, face_order, diameter),
   //! the input of build_affine_atlas with MotionModel::projective.
   PlanarLayout klein;
+  //! The charts of build_affine_atlas on `klein`, each re-developed in its own frame
+  //! (atlas/klein_chart_frames.h); the central chart is `klein` itself.
   AffineAtlas atlas;
+  KleinChartFramesStats chart_frames;
   AtlasVerification verification;
   //! The length spectrum (marking independent) is computed from the side pairings with their
   //! vertex-cycle relation. The Teichmüller length coordinates need canonical generators

@@ -10,7 +10,7 @@
 
 #include "atlas/cut_disk_development.h"
 #include "atlas/hyperbolic_geometry.h"
-#include "atlas/hyperbolic_triangle.h"
+#include "atlas/hyperbolic_placement.h"
 #include "io/errors.h"
 
 namespace msp {
@@ -18,58 +18,9 @@ namespace {
 
 
 using ld = long double;
-using cld = std::complex<ld>;
+using HPoint = HyperbolicPoint;
 
-//! A point in long double: the hyperboloid point (x, y, t); the disk coordinates follow exactly.
-struct HPoint {
-  ld x = 0, y = 0, t = 1;
-  cld z() const { return cld(x, y) / (1 + t); }  // Poincaré
-  ld s() const { return 2 / (1 + t); }           // 1 − |z|², without cancellation
-};
-
-//! The hyperboloid point of the disk point z with 1 − |z|² = s given (exact) separately.
-HPoint from_disk(cld z, ld s) {
-  HPoint p;
-  p.x = 2 * z.real() / s;
-  p.y = 2 * z.imag() / s;
-  p.t = std::sqrt(1 + p.x * p.x + p.y * p.y);
-  return p;
-}
-
-//! τ_a(q) = (q − a)/(1 − ā q), formed as w/((1 − |a|²) − ā w), w = q − a.
-cld to_origin(const HPoint& a, const HPoint& q) {
-  const cld za = a.z(), w = q.z() - za;
-  return w / (a.s() - std::conj(za) * w);
-}
-
-//! The point at distance l from a in the direction that makes angle `turn` (counterclockwise)
-//! with the direction from a to b.
-HPoint shoot(const HPoint& a, const HPoint& b, ld l, ld turn) {
-  const cld d = to_origin(a, b);
-  const cld zeta = std::tanh(l / 2) * (d / std::abs(d)) * std::polar(ld(1), turn);
-  const cld za = a.z(), den = ld(1) + std::conj(za) * zeta;
-  const ld c = std::cosh(l / 2);
-  const ld s = a.s() / (c * c * std::norm(den));  // (1 − |ζ|²)(1 − |a|²)/|1 + ā ζ|²
-  return from_disk((zeta + za) / den, s);
-}
-
-ld distance(const HPoint& p, const HPoint& q) { return hyperbolic_distance_ld(Vector3ld(p.x, p.y, p.t), Vector3ld(q.x, q.y, q.t)); }
-
-//! Third vertex of the face of h (a = tail h, b = head h, counterclockwise a, b, c): the mean of
-//! the placements from a (angle θ_a left of a → b, length ℓ_ac) and from b (θ_b right of b → a).
-HPoint place_third(ld theta_a, ld theta_b, ld l_ac, ld l_bc, const HPoint& a, const HPoint& b) {
-  const HPoint ca = shoot(a, b, l_ac, theta_a), cb = shoot(b, a, l_bc, -theta_b);
-  HPoint c;
-  c.x = (ca.x + cb.x) / 2;
-  c.y = (ca.y + cb.y) / 2;
-  c.t = std::sqrt(1 + c.x * c.x + c.y * c.y);
-  return c;
-}
-
-//! Counterclockwise: seen from a moved to the origin, c lies left of the ray to b.
-bool counterclockwise(const HPoint& a, const HPoint& b, const HPoint& c) {
-  return (std::conj(to_origin(a, b)) * to_origin(a, c)).imag() > 0;
-}
+ld distance(const HPoint& p, const HPoint& q) { return hyperbolic_distance(p, q); }
 
 }  // namespace
 
@@ -104,20 +55,8 @@ HyperbolicLayout layout_hyperbolic_disk(const IntrinsicTriangulation& tri, const
       throw InvalidInput(who + ": edge " + std::to_string(e) + " has length " +
                          std::to_string(edge_lengths[static_cast<std::size_t>(e)]) + " (must be positive and finite)");
   auto len = [&](int h) { return edge_lengths[static_cast<std::size_t>(tri.edge(h))]; };
-  // Corner angles per halfedge h: angle at tail(h) in face(h) (θ_a for the placement across h).
   const int nh = tri.n_halfedges(), nf = tri.n_faces();
-  std::vector<double> corner_angle(static_cast<std::size_t>(nh));
-  for (int f = 0; f < nf; ++f) {
-    const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
-    // Side k opposite corner k: corner tail(h0) is opposite h1, tail(h1) opposite h2, tail(h2) opposite h0.
-    const HyperbolicTriangleAngles A = hyperbolic_triangle_angles(len(h1), len(h2), len(h0));
-    if (!A.valid)
-      throw InvalidInput(who + ": face " + std::to_string(f) + " violates the triangle inequality (lengths " +
-                         std::to_string(len(h0)) + ", " + std::to_string(len(h1)) + ", " + std::to_string(len(h2)) + ")");
-    corner_angle[static_cast<std::size_t>(h0)] = A.angle[0];
-    corner_angle[static_cast<std::size_t>(h1)] = A.angle[1];
-    corner_angle[static_cast<std::size_t>(h2)] = A.angle[2];
-  }
+  const std::vector<double> corner_angle = hyperbolic_corner_angles(tri, edge_lengths, who);
 
   HyperbolicLayout R;
   auto t = Clock::now();

@@ -59,11 +59,11 @@ HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
 }
 
 //! Everything issue 5 asks of a closed mesh (the relation bound is the caller's; the issue's is
-//! 1e-8). Not asserted: r.ok, which also needs the chart seams and cocycles below 1e-9 — they
-//! reach 1e-9–2e-9 on these meshes (Klein coordinates in the layout's frame; README).
+//! 1e-8), and r.ok: the chart seams and cocycles below 1e-9 too (charts in their own frames).
 void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, double relation_bound) {
   SCOPED_TRACE(name);
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  EXPECT_TRUE(r.ok) << r.message;
   const double area = -2 * std::numbers::pi * r.euler_characteristic;
   EXPECT_NEAR(r.flow.hyperbolic_area, area, 1e-8 * area);
   EXPECT_LT(r.layout.max_relative_edge_error, 1e-9);
@@ -121,6 +121,14 @@ TEST(HyperbolicAtlas, SkullLowResolutionIsVerifiedEndToEnd) {
   const TriangleMesh mesh = data_mesh("skull_low_resolution.obj");
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
     expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "skull_low_resolution.obj", 1e-8);
+}
+
+TEST(HyperbolicAtlas, GenusThreeIsVerifiedEndToEnd) {
+  const auto path = test::shared_mesh_dir() / "3holes.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+  const TriangleMesh mesh = read_mesh(path.string()).mesh;
+  for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
+    expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "3holes.off", 1e-8);
 }
 
 TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
