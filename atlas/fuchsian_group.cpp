@@ -62,13 +62,10 @@ GroupWord in_pairings(const GroupWord& loop_word, const std::vector<GroupWord>& 
   return reduce_word(out);
 }
 
-Eigen::Matrix2d sl2r_of_word(const std::vector<FuchsianGenerator>& g, const GroupWord& word) {
-  Eigen::Matrix2d m = Eigen::Matrix2d::Identity();
-  for (int x : word) {
-    const Eigen::Matrix2d& a = g.at(at(std::abs(x) - 1)).element.sl2r;
-    m = m * (x > 0 ? a : Eigen::Matrix2d(a.inverse()));
-  }
-  return m;
+Matrix2ld inverse_sl2(const Matrix2ld& m) {
+  Matrix2ld r;
+  r << m(1, 1), -m(0, 1), -m(1, 0), m(0, 0);
+  return r;
 }
 
 //! The element of an SL(2,R) matrix (its Lorentz and SU(1,1) forms derived from it).
@@ -102,12 +99,16 @@ FuchsianElement fuchsian_element(const Eigen::Matrix3d& lorentz) {
   return e;
 }
 
-FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const CutGraph& cut,
-                                     const HyperbolicLayout& layout, const FuchsianGroupOptions& options) {
+FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                                     const CutGraph& cut, const HyperbolicLayout& layout,
+                                     const FuchsianGroupOptions& options) {
   const auto t_total = Clock::now();
   const std::string who = "compute_fuchsian_group";
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(who + ": invalid options: " + why);
+  if (edge_lengths.size() != at(tri.n_edges()))
+    throw InvalidInput(who + ": " + std::to_string(edge_lengths.size()) + " edge lengths, triangulation " +
+                       std::to_string(tri.n_edges()) + " edges");
   if (layout.corner_copy.size() != at(tri.n_halfedges()))
     throw InvalidInput(who + ": layout has " + std::to_string(layout.corner_copy.size()) + " corners, triangulation " +
                        std::to_string(tri.n_halfedges()) + " halfedges");
@@ -236,28 +237,36 @@ FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const Cu
   out.holonomies = loop_holonomies(out.boundary_word, based, lorentz);
   out.canonical = canonical_generators(out.boundary_word);
   if (out.holonomies.ok && out.canonical.ok) {
-    Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
-    Eigen::Matrix2d P2 = Eigen::Matrix2d::Identity();
-    // α_i, β_i as SL(2,R) products of the side pairings (layout frame): SL(2,R) entries are the
-    // square roots of the Lorentz ones, so these products keep about twice the digits.
     const std::vector<GroupWord> hol = holonomy_words(out.boundary_word, n_loops);
     for (std::size_t i = 0; i < out.canonical.a.size() && !hol.empty(); ++i) {
       out.alpha_words.push_back(in_pairings(out.canonical.a[i], hol));
       out.beta_words.push_back(in_pairings(out.canonical.b[i], hol));
-      const FuchsianElement a = element_from_sl2r(sl2r_of_word(out.generators, out.alpha_words.back()));
-      const FuchsianElement b = element_from_sl2r(sl2r_of_word(out.generators, out.beta_words.back()));
-      P = P * a.lorentz * b.lorentz * lorentz_inverse(a.lorentz) * lorentz_inverse(b.lorentz);
-      P2 = P2 * a.sl2r * b.sl2r * a.sl2r.inverse() * b.sl2r.inverse();  // det 1: the adjugate
-      out.alpha.push_back(a);
-      out.beta.push_back(b);
     }
-    out.canonical_relation_product = P;
-    out.canonical_relation_residual = max_entry_from_identity(P);
-    out.sl2r_relation_product = P2;
-    const double plus = (P2 - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
-    const double minus = (P2 + Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+    // α_i, β_i from the loop holonomies developed along the loops (long double, reference-face
+    // frame): accurate to ~1e-14, where products of the side pairings lose e^(domain diameter)
+    // per factor.
+    out.developed = develop_loop_holonomies(tri, edge_lengths, cut, out.boundary_word, LoopSide::left);
+    out.developed_right = develop_loop_holonomies(tri, edge_lengths, cut, out.boundary_word, LoopSide::right);
+    out.developed_relation_residual = static_cast<double>(
+        std::max(out.developed.boundary_word_residual, out.developed_right.boundary_word_residual));
+    Matrix2ld P = Matrix2ld::Identity();
+    Eigen::Matrix3d L = Eigen::Matrix3d::Identity();
+    for (std::size_t i = 0; i < out.canonical.a.size(); ++i) {
+      const Matrix2ld a = evaluate_holonomy_word(out.developed.loop, out.canonical.a[i]);
+      const Matrix2ld b = evaluate_holonomy_word(out.developed.loop, out.canonical.b[i]);
+      P = P * a * b * inverse_sl2(a) * inverse_sl2(b);
+      out.alpha.push_back(element_from_sl2r(a.cast<double>()));
+      out.beta.push_back(element_from_sl2r(b.cast<double>()));
+      const FuchsianElement &x = out.alpha.back(), &y = out.beta.back();
+      L = L * x.lorentz * y.lorentz * lorentz_inverse(x.lorentz) * lorentz_inverse(y.lorentz);
+    }
+    out.canonical_relation_product = L;
+    out.canonical_relation_residual = max_entry_from_identity(L);
+    out.sl2r_relation_product = P.cast<double>();
+    const long double plus = (P - Matrix2ld::Identity()).cwiseAbs().maxCoeff();
+    const long double minus = (P + Matrix2ld::Identity()).cwiseAbs().maxCoeff();
     out.sl2r_relation_sign = plus <= minus ? 1 : -1;
-    out.sl2r_relation_residual = std::min(plus, minus);
+    out.sl2r_relation_residual = static_cast<double>(std::min(plus, minus));
   }
   // The vertex-cycle relation in the pairings (layout frame).
   const int n = static_cast<int>(out.boundary_word.size());

@@ -34,6 +34,7 @@
 #include "atlas/hyperbolic_geometry.h"
 #include "atlas/hyperbolic_layout.h"
 #include "atlas/intrinsic_triangulation.h"
+#include "atlas/loop_holonomy.h"
 
 namespace msp {
 
@@ -84,9 +85,14 @@ struct FuchsianGroup {
   //! generators above are in the layout's frame.
   Eigen::Matrix3d base_frame = Eigen::Matrix3d::Identity();
   LoopHolonomies holonomies;       //!< Lorentz holonomies of the cut loops around the base vertex
-  //! The canonical generators α_i, β_i: the words a_i, b_i rewritten in the side pairings
-  //! (alpha_words, letter ±(k+1) = g_k^{±1}) and multiplied out in SL(2,R), in the layout's
-  //! frame (not base_frame).
+  //! The cut loops' holonomies developed along each loop on its left and on its right side
+  //! (atlas/loop_holonomy.h, long double), in the frame of the reference face at the base vertex;
+  //! the larger of their two cut-disk relation residuals |H_W ∓ I|.
+  LoopHolonomyDevelopment developed, developed_right;
+  double developed_relation_residual = 0;
+  //! The canonical generators α_i, β_i: the words a_i, b_i evaluated on `developed` (long double,
+  //! then rounded), in its frame. alpha_words / beta_words: the same words rewritten in the side
+  //! pairings (letter ±(k+1) = g_k^{±1}), for reference.
   std::vector<GroupWord> alpha_words, beta_words;
   std::vector<FuchsianElement> alpha, beta;
   //! The surface relation read off the cut disk: the product of the side pairings around its
@@ -102,12 +108,14 @@ struct FuchsianGroup {
   double relation_residual = 0;
   Eigen::Matrix3d lorentz_relation_product = Eigen::Matrix3d::Identity();
   double lorentz_relation_residual = 0;
-  //! Π [α_i, β_i] in SO⁺(2,1) (base frame), max |(Π − I)_jk|. The canonical words are products
-  //! of up to dozens of pairings, with entries up to e^(word length · loop length), so rounding
-  //! and the pairings' errors grow like the square of those entries: reported, not required.
+  //! Π [α_i, β_i] in SO⁺(2,1) from the rounded α_i, β_i, max |(Π − I)_jk|. The canonical words
+  //! are products of up to dozens of loops whose axes lie far from the base point (entries up to
+  //! ~1e7 on genus 3), and a commutator of such matrices loses their fourth power to rounding:
+  //! reported, not required (the relation holds exactly in the free group, and H_W = ±I is
+  //! checked on the loop holonomies: developed_relation_residual).
   Eigen::Matrix3d canonical_relation_product = Eigen::Matrix3d::Identity();
   double canonical_relation_residual = 0;
-  //! The same product from the SL(2,R) matrices; max |(Π ∓ I)_jk| and the sign that fits.
+  //! The same product in SL(2,R), long double; max |(Π ∓ I)_jk| and the sign that fits.
   Eigen::Matrix2d sl2r_relation_product = Eigen::Matrix2d::Identity();
   double sl2r_relation_residual = 0;
   int sl2r_relation_sign = 0;
@@ -115,11 +123,13 @@ struct FuchsianGroup {
   FuchsianGroupTimings timings;
 };
 
-//! \pre layout = layout_hyperbolic_disk(tri, lengths, cut.is_cut_edge), cut = compute_cut_graph(tri)
-//!      (or a user cut graph), the lengths a hyperbolic metric (K ≡ 0).
+//! \pre layout = layout_hyperbolic_disk(tri, edge_lengths, cut.is_cut_edge), cut =
+//!      compute_cut_graph(tri) (or a user cut graph), edge_lengths a hyperbolic metric (K ≡ 0;
+//!      tri supplies the connectivity only).
 //! \throw InvalidInput if the options are invalid, sizes do not match tri, or tri is closed with
 //!        χ ≥ 0 (no hyperbolic structure).
-FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const CutGraph& cut,
-                                     const HyperbolicLayout& layout, const FuchsianGroupOptions& options = {});
+FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                                     const CutGraph& cut, const HyperbolicLayout& layout,
+                                     const FuchsianGroupOptions& options = {});
 
 }  // namespace msp

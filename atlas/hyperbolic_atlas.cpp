@@ -59,9 +59,12 @@ PlanarLayout klein_planar_layout(const HyperbolicLayout& layout) {
 }
 
 HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const HyperbolicAtlasOptions& options) {
+  return compute_hyperbolic_atlas(IntrinsicTriangulation::from_mesh(mesh), options);
+}
+
+HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& input, const HyperbolicAtlasOptions& options) {
   const auto t_total = Clock::now();
   HyperbolicAtlasResult r;
-  const IntrinsicTriangulation input = IntrinsicTriangulation::from_mesh(mesh);
   r.vertices = input.n_vertices();
   r.faces = input.n_faces();
   r.euler_characteristic = input.euler_characteristic();
@@ -106,7 +109,7 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const H
   r.timings.layout = seconds_since(t);
   t = Clock::now();
   if (r.boundary_loops == 0) {
-    r.group = compute_fuchsian_group(tri, r.cut, r.layout, options.group);
+    r.group = compute_fuchsian_group(tri, r.flow.edge_lengths, r.cut, r.layout, options.group);
   } else {
     r.group.applicable = false;
     r.group.message = "surface with boundary: its Fuchsian group (a free group) is not computed";
@@ -149,12 +152,7 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const H
       r.teichmuller_message = std::string("length spectrum: ") + e.what();
     }
     try {
-      std::vector<Eigen::Matrix2d> generators;
-      for (std::size_t i = 0; i < r.group.alpha.size(); ++i) {
-        generators.push_back(r.group.alpha[i].sl2r);
-        generators.push_back(r.group.beta[i].sl2r);
-      }
-      r.coordinates = teichmuller_coordinates(generators);
+      r.coordinates = teichmuller_coordinates_from_loops(r.group.developed, r.group.developed_right, r.group.canonical);
       r.teichmuller_computed = true;
     } catch (const Error& e) {
       if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";

@@ -80,11 +80,10 @@ struct HyperbolicAtlasResult {
   KleinChartFramesStats chart_frames;
   AtlasVerification verification;
   //! The length spectrum (marking independent) is computed from the side pairings with their
-  //! vertex-cycle relation. The Teichmüller length coordinates need canonical generators
-  //! accurate enough that Π [α_i, β_i] = ±I holds to TeichmullerCoordinateOptions::
-  //! relation_tolerance; the canonical words are long products of side pairings, so on real
-  //! meshes this fails (FuchsianGroup::canonical_relation_residual): teichmuller_computed is then
-  //! false and teichmuller_message says why. Neither is part of ok.
+  //! vertex-cycle relation. The Teichmüller length coordinates come from the cut loops'
+  //! holonomies developed along the loops (FuchsianGroup::developed, atlas/loop_holonomy.h) and
+  //! the canonical words (teichmuller_coordinates_from_loops). teichmuller_computed is false
+  //! (and teichmuller_message says why) when either fails its checks; neither is part of ok.
   bool spectrum_computed = false;
   bool teichmuller_computed = false;
   std::string teichmuller_message;
@@ -106,5 +105,9 @@ PlanarLayout klein_planar_layout(const HyperbolicLayout& layout);
 //!        (invalid options, a user cut graph that is not valid).
 //! Stops after the metric (ok = false, later parts empty) when the flow did not converge.
 HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const HyperbolicAtlasOptions& options = {});
+//! The same from an intrinsic triangulation (its lengths are the start metric), e.g. a glued
+//! polygon that no mesh in R³ carries.
+HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& input,
+                                               const HyperbolicAtlasOptions& options = {});
 
 }  // namespace msp

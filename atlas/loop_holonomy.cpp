@@ -60,7 +60,7 @@ long double distance_from_plus_minus_identity(const Matrix2ld& m) {
 
 LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tri,
                                                 const std::vector<double>& edge_lengths, const CutGraph& cut,
-                                                const GroupWord& boundary_word) {
+                                                const GroupWord& boundary_word, LoopSide side) {
   const std::string who = "develop_loop_holonomies";
   if (static_cast<int>(edge_lengths.size()) != tri.n_edges())
     throw InvalidInput(who + ": edge_lengths has " + std::to_string(edge_lengths.size()) + " entries, the triangulation " +
@@ -109,18 +109,27 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
       s = n;
       ++faces;
     };
-    // Rotate around tail(o) from outgoing halfedge o (in the current face) to `target`.
+    // Rotate around tail(o) from outgoing halfedge o (in the current face) to `target`: clockwise
+    // (across o itself) for the left side, counterclockwise (across prev o) for the right side.
     auto rotate = [&](int o, int target) {
       for (int guard = 0; o != target; ++guard) {
         if (guard > tri.n_halfedges()) throw InvalidInput(where + ": side " + std::to_string(target) + " not around its tail");
-        cross(o);
-        o = tri.next(tri.twin(o));
+        if (side == LoopSide::left) {
+          cross(o);
+          o = tri.next(tri.twin(o));
+        } else {
+          cross(tri.prev(o));
+          o = tri.twin(tri.prev(o));
+        }
       }
     };
-    rotate(o0, sides[0]);
-    for (std::size_t j = 0; j < sides.size(); ++j) {
-      const int target = j + 1 < sides.size() ? sides[j + 1] : o0;
-      rotate(tri.next(sides[j]), target);
+    if (side == LoopSide::left) {
+      rotate(o0, sides[0]);
+      for (std::size_t j = 0; j < sides.size(); ++j) rotate(tri.next(sides[j]), j + 1 < sides.size() ? sides[j + 1] : o0);
+    } else {  // along face(twin h_j), whose outgoing halfedge at head(h_j) is twin(h_j)
+      rotate(o0, tri.next(tri.twin(sides[0])));
+      for (std::size_t j = 0; j < sides.size(); ++j)
+        rotate(tri.twin(sides[j]), j + 1 < sides.size() ? tri.next(tri.twin(sides[j + 1])) : o0);
     }
     const int k = slot_of(tri, o0);
     out.loop.push_back(holonomy_from_placement(s.corner[at(k)], s.corner[at((k + 1) % 3)]));

@@ -15,6 +15,10 @@
 //! inside the star of the base vertex is homotopic to any other with the same ends (K = 0
 //! there), so the sectors passed at the base vertex do not change the classes.
 //!
+//! The same loop pushed to its right (around v_j the other way, from face(twin h_j) to
+//! face(twin h_{j+1})) is homotopic to it with the same arcs at the base vertex, so it must give
+//! the same holonomy from a disjoint set of faces: LoopSide::right, an independent check.
+//!
 //! Precision. Each placement adds ε_ld e^r at distance r from F₀ (atlas/hyperbolic_placement.h),
 //! and a loop's strip stays within about its length ℓ of F₀, so H_γ carries ε_ld e^ℓ — where a
 //! product of side pairings fitted in a fundamental domain of radius R carries ε e^{2R} per
@@ -30,6 +34,8 @@
 namespace msp {
 
 using Matrix2ld = Eigen::Matrix<long double, 2, 2>;
+
+enum class LoopSide { left, right };
 
 struct LoopHolonomyDevelopment {
   int reference_face = -1;  //!< F₀: the face of the first side of loop 0
@@ -51,7 +57,7 @@ struct LoopHolonomyDevelopment {
 //!        inequality.
 LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tri,
                                                 const std::vector<double>& edge_lengths, const CutGraph& cut,
-                                                const GroupWord& boundary_word);
+                                                const GroupWord& boundary_word, LoopSide side = LoopSide::left);
 
 //! The product of a word in the loops (letter ±(k+1): loop k or its inverse), in long double.
 Matrix2ld evaluate_holonomy_word(const std::vector<Matrix2ld>& loop, const GroupWord& word);

@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "atlas/length_spectrum.h"
 #include "io/errors.h"
@@ -57,6 +59,60 @@ TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d
       throw InvalidInput("teichmuller_coordinates: the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the generators are not a Fuchsian surface group");
     c.length = geodesic_length_from_trace(c.abs_trace);
+    out.coordinates.push_back(c);
+  }
+  return out;
+}
+
+GroupWord cyclically_reduce_word(const GroupWord& w) {
+  GroupWord r = reduce_word(w);
+  std::size_t lo = 0, hi = r.size();
+  while (hi - lo >= 2 && r[lo] == -r[hi - 1]) {
+    ++lo;
+    --hi;
+  }
+  return GroupWord(r.begin() + static_cast<std::ptrdiff_t>(lo), r.begin() + static_cast<std::ptrdiff_t>(hi));
+}
+
+TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDevelopment& left,
+                                                          const LoopHolonomyDevelopment& right,
+                                                          const CanonicalGenerators& canonical,
+                                                          const TeichmullerCoordinateOptions& options) {
+  const std::string who = "teichmuller_coordinates_from_loops: ";
+  if (!canonical.ok) throw InvalidInput(who + "no canonical generators: " + canonical.message);
+  if (left.loop.size() != right.loop.size() || left.loop.size() != 2 * canonical.a.size() ||
+      canonical.a.size() != canonical.b.size() || canonical.a.size() < 2)
+    throw InvalidInput(who + std::to_string(left.loop.size()) + " and " + std::to_string(right.loop.size()) +
+                       " loop holonomies for " + std::to_string(canonical.a.size()) + " handles (genus ≥ 2 needed)");
+  TeichmullerCoordinates out;
+  out.genus = static_cast<int>(canonical.a.size());
+  out.relation_residual =
+      static_cast<double>(std::max(left.boundary_word_residual, right.boundary_word_residual));
+  if (!(out.relation_residual <= options.loop_relation_tolerance))
+    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(out.relation_residual) +
+                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
+  auto length_of = [](const LoopHolonomyDevelopment& d, const GroupWord& w, double& abs_trace) {
+    abs_trace = static_cast<double>(std::abs(evaluate_holonomy_word(d.loop, w).trace()));
+    return geodesic_length_from_trace(abs_trace);
+  };
+  for (const LengthCoordinateWord& w : teichmuller_coordinate_words(out.genus)) {
+    LengthCoordinate c;
+    c.word = w;
+    GroupWord in_loops;
+    for (int x : w.word) {  // letters: a_i = 2i − 1, b_i = 2i (1-based)
+      const std::size_t i = static_cast<std::size_t>((std::abs(x) - 1) / 2);
+      const GroupWord& g = std::abs(x) % 2 == 1 ? canonical.a[i] : canonical.b[i];
+      in_loops = concatenate(in_loops, x > 0 ? g : inverse_word(g));
+    }
+    c.loop_word = cyclically_reduce_word(in_loops);
+    double right_trace = 0;
+    c.length = length_of(left, c.loop_word, c.abs_trace);
+    const double right_length = length_of(right, c.loop_word, right_trace);
+    if (!(c.abs_trace > 2.0) || !(right_trace > 2.0))
+      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+                         " ≤ 2: the holonomies are not a Fuchsian surface group");
+    c.error_estimate = std::abs(c.length - right_length);
+    out.max_error_estimate = std::max(out.max_error_estimate, c.error_estimate);
     out.coordinates.push_back(c);
   }
   return out;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "atlas/canonical_generators.h"
+#include "atlas/loop_holonomy.h"
 
 namespace msp {
 
@@ -44,24 +45,52 @@ std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus);
 struct TeichmullerCoordinateOptions {
   double det_tolerance = 1e-9;       //!< see check_surface_group (atlas/length_spectrum.h)
   double relation_tolerance = 1e-6;  //!< see check_surface_group
+  //! teichmuller_coordinates_from_loops: bound on |H_W ∓ I| of the cut-disk word in the
+  //! developed loop holonomies (both sides).
+  double loop_relation_tolerance = 1e-8;
 };
 
 struct LengthCoordinate {
   LengthCoordinateWord word;
   double abs_trace = 0.0;  //!< |tr| of the product matrix
   double length = 0.0;     //!< 2 acosh(|tr|/2)
+  //! teichmuller_coordinates_from_loops only: the word in the cut loops, freely and cyclically
+  //! reduced (the trace is a class function), and |length − the same from the loops developed
+  //! on their right sides| — an independent computation, so an estimate of the error.
+  GroupWord loop_word;
+  double error_estimate = 0.0;
 };
 
 struct TeichmullerCoordinates {
   int genus = 0;
   std::vector<LengthCoordinate> coordinates;  //!< 6g − 5 entries (7 for g = 2)
-  double relation_residual = 0.0;             //!< of the input (check_surface_group)
+  double relation_residual = 0.0;             //!< of the input (check_surface_group; from loops: |H_W ∓ I|)
+  double max_error_estimate = 0.0;            //!< from loops: max over the coordinates
 };
 
 //! \throw InvalidInput as check_surface_group, or if a coordinate word is not hyperbolic (the
 //! matrices are then no Fuchsian surface group).
 TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d>& generators,
                                                const TeichmullerCoordinateOptions& options = {});
+
+//! The same coordinates from the developed holonomies of the cut loops (atlas/loop_holonomy.h)
+//! and the canonical generators as words in them (atlas/canonical_generators.h). Products of
+//! side pairings or of long canonical words lose e^(word length) to rounding (README); here each
+//! coordinate word is written in the loops, reduced freely and cyclically, and multiplied out in
+//! long double from holonomies accurate to ~1e-14. The relation needs no ill-conditioned
+//! product: Π [a_i, b_i] = u⁻¹ W u holds exactly in the free group (canonical.ok, verified by
+//! free reduction) and H_W = ±I is checked on both developments.
+//! \param left, right the developments of the same loops on their two sides (LoopSide).
+//! 	hrow InvalidInput if canonical is not ok or does not match the loops, the developments
+//!        differ in size, |H_W ∓ I| exceeds options.loop_relation_tolerance, or a coordinate
+//!        word is not hyperbolic.
+TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDevelopment& left,
+                                                          const LoopHolonomyDevelopment& right,
+                                                          const CanonicalGenerators& canonical,
+                                                          const TeichmullerCoordinateOptions& options = {});
+
+//! Free and cyclic reduction: also cancels x … x⁻¹ at the two ends (a conjugate of the input).
+GroupWord cyclically_reduce_word(const GroupWord& w);
 
 //! Euclidean distance between the length coordinates of two surfaces of the same genus (the
 //! paper's approximation of the Teichmüller distance, §5, Table 2). Marking-dependent.

@@ -44,7 +44,7 @@ Pipeline run(const TriangleMesh& mesh) {
   if (!p.flow.converged) return p;
   p.cut = compute_cut_graph(p.tri);
   p.layout = layout_hyperbolic_disk(p.tri, p.flow.edge_lengths, p.cut.is_cut_edge);
-  p.group = compute_fuchsian_group(p.tri, p.cut, p.layout);
+  p.group = compute_fuchsian_group(p.tri, p.flow.edge_lengths, p.cut, p.layout);
   return p;
 }
 
@@ -69,13 +69,13 @@ double loop_length(const Pipeline& p, int k) {
   return l;
 }
 
-// What holds to double precision. NOT asserted: the relation Π [α_i, β_i] = I to 1e-8 (and the
-// holonomies' consistency): measured 4.8e-7 (eight), 5e5 (skull), 9e12 (3holes) as max entry.
-// Each side pairing is exact on its short fitting chain (side residual ≤ 3e-11) but its
-// rotation error there, ~(layout error)/(chain length), grows like sinh(distance) across the
-// domain, and the canonical words multiply matrices of entries up to 1e13; even the
-// 4g-letter vertex-cycle product of the side pairings (partial products ≤ 5e3) measured only
-// 1e-10 (eight), 2e-8 (skull), 2e-4 (3holes).
+// What holds to double precision. NOT asserted: the relation Π [α_i, β_i] = I multiplied out
+// from the canonical generators (sl2r_relation_residual): the canonical words are products of
+// up to 16 loops whose axes lie far from the base point (entries ~1e7 on 3holes), and the
+// commutators lose the fourth power of that to rounding even in long double (measured 3e-10 on
+// eight, 1e-6 on skull, 1e4 on 3holes). The relation holds exactly in the free group; what is
+// asserted is H_W = ±I for the cut-disk word in the loop holonomies developed along the loops
+// (developed_relation_residual), and the two sides' developments agreeing.
 void expect_verified(const Pipeline& p) {
   ASSERT_TRUE(p.flow.converged) << p.flow.message;
   ASSERT_TRUE(p.layout.ok) << p.layout.message;
@@ -90,7 +90,17 @@ void expect_verified(const Pipeline& p) {
   ASSERT_TRUE(G.canonical.ok) << G.canonical.message;
   ASSERT_TRUE(G.holonomies.ok);
   EXPECT_EQ(static_cast<int>(G.alpha.size()), p.cut.genus);
-  EXPECT_EQ(G.sl2r_relation_sign, 1);  // +I, not −I, wherever the product is still finite
+  if (G.sl2r_relation_residual < 0.1) {
+    EXPECT_EQ(G.sl2r_relation_sign, 1);  // +I, not −I
+  }
+  EXPECT_LT(G.developed_relation_residual, 1e-8);
+  ASSERT_EQ(G.developed.loop.size(), G.generators.size());
+  ASSERT_EQ(G.developed_right.loop.size(), G.generators.size());
+  for (std::size_t k = 0; k < G.developed.loop.size(); ++k) {
+    const Matrix2ld &l = G.developed.loop[k], &r = G.developed_right.loop[k];
+    const long double d = std::min((l - r).cwiseAbs().maxCoeff(), (l + r).cwiseAbs().maxCoeff());
+    EXPECT_LT(static_cast<double>(d / l.cwiseAbs().maxCoeff()), 1e-12) << "loop " << k;
+  }
   for (std::size_t i = 0; i < G.alpha.size(); ++i) {
     EXPECT_TRUE(G.alpha[i].hyperbolic);
     EXPECT_TRUE(G.beta[i].hyperbolic);
@@ -145,7 +155,7 @@ TEST(FuchsianGroup, RejectsSurfacesWithoutHyperbolicStructureAndReportsBoundary)
   const IntrinsicTriangulation torus = IntrinsicTriangulation::from_mesh(test::torus_mesh(3, 1, 12, 8));
   const CutGraph tc = compute_cut_graph(torus);
   const HyperbolicLayout tl = layout_hyperbolic_disk(torus, torus.edge_lengths(), tc.is_cut_edge);
-  EXPECT_THROW(compute_fuchsian_group(torus, tc, tl), InvalidInput);
+  EXPECT_THROW(compute_fuchsian_group(torus, torus.edge_lengths(), tc, tl), InvalidInput);
   // A surface with boundary: not done, and said so.
   const std::filesystem::path f = std::filesystem::path(MSP_DATA_DIR) / "eight.hole.off";
   ASSERT_TRUE(std::filesystem::exists(f));
@@ -153,12 +163,12 @@ TEST(FuchsianGroup, RejectsSurfacesWithoutHyperbolicStructureAndReportsBoundary)
   ASSERT_TRUE(T.has_boundary());
   const CutGraph c = compute_cut_graph(T);
   const HyperbolicLayout L = layout_hyperbolic_disk(T, T.edge_lengths(), c.is_cut_edge);
-  const FuchsianGroup G = compute_fuchsian_group(T, c, L);
+  const FuchsianGroup G = compute_fuchsian_group(T, T.edge_lengths(), c, L);
   EXPECT_FALSE(G.applicable);
   EXPECT_FALSE(G.ok);
   EXPECT_FALSE(G.message.empty());
   // Mismatched sizes.
-  EXPECT_THROW(compute_fuchsian_group(T, tc, L), InvalidInput);
+  EXPECT_THROW(compute_fuchsian_group(T, T.edge_lengths(), tc, L), InvalidInput);
 }
 
 // fertility (genus 4), botijo (genus 5): measured, to show where double precision ends.

@@ -15,6 +15,7 @@
 #include "atlas/hyperbolic_atlas.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
+#include "tests/atlas_test_meshes.h"
 #include "tests/test_support.h"
 
 namespace msp {
@@ -52,6 +53,16 @@ std::vector<double> generator_lengths(const HyperbolicAtlasResult& r) {
   return l;
 }
 
+std::string coordinate_list(const HyperbolicAtlasResult& r) {
+  std::string out;
+  char buf[64];
+  for (const LengthCoordinate& c : r.coordinates.coordinates) {
+    std::snprintf(buf, sizeof buf, "%s%s %.6f", out.empty() ? "" : ", ", c.word.name.c_str(), c.length);
+    out += buf;
+  }
+  return out;
+}
+
 HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
   HyperbolicAtlasOptions o;
   o.scheme = s;
@@ -86,12 +97,32 @@ void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, do
   EXPECT_EQ(r.spectrum.lengths.size(), 20u);
   EXPECT_GT(r.spectrum.systole, 0.0);
   for (double l : generator_lengths(r)) EXPECT_GE(l, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance));
+  // The length coordinates, from the loop holonomies developed along the loops: every one is a
+  // closed curve, so no shorter than the systole, and every one within the certified bound is a
+  // length of the spectrum, which is computed independently (side pairings, Dirichlet domain).
+  ASSERT_TRUE(r.teichmuller_computed) << r.teichmuller_message;
+  const std::size_t expected = r.genus == 2 ? 7u : static_cast<std::size_t>(6 * r.genus - 5);
+  EXPECT_EQ(r.coordinates.coordinates.size(), expected);
+  EXPECT_LT(r.coordinates.relation_residual, 1e-8);
+  EXPECT_LT(r.coordinates.max_error_estimate, 1e-10);
+  int matched = 0;
+  for (const LengthCoordinate& c : r.coordinates.coordinates) {
+    EXPECT_GE(c.length, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance)) << c.word.name;
+    if (c.length > r.spectrum.certified_bound) continue;
+    double nearest = 1e300;
+    for (const ClosedGeodesic& g : r.spectrum.geodesics) nearest = std::min(nearest, std::abs(g.length - c.length));
+    EXPECT_LT(nearest, 1e-8 * c.length) << c.word.name << " = " << c.length << " is not in the spectrum";
+    ++matched;
+  }
+  EXPECT_GT(matched, 0);
   std::printf("%s (%s): %d faces, area %.12f (target %.12f), layout %.2e, max r %.2f, side %.2e, relation %.2e "
-              "(canonical %.2e), projective %.2e, affine fit %.2e, systole %.6f, %.2f s%s%s\n",
+              "(canonical %.2e), projective %.2e, affine fit %.2e, systole %.6f, length coordinates (error estimate "
+              "%.1e) %s, %.2f s%s%s\n",
               name, to_string(r.metric.scheme), r.faces, r.flow.hyperbolic_area, area,
               r.layout.max_relative_edge_error, r.layout.max_distance_from_origin, r.group.max_side_residual,
               r.group.relation_residual, r.group.canonical_relation_residual, r.verification.max_transition_residual,
-              r.verification.max_affine_fit_residual, r.spectrum.systole, r.timings.total,
+              r.verification.max_affine_fit_residual, r.spectrum.systole, r.coordinates.max_error_estimate,
+              coordinate_list(r).c_str(), r.timings.total,
               r.teichmuller_message.empty() ? "" : "; ", r.teichmuller_message.c_str());
 }
 
@@ -129,6 +160,58 @@ TEST(HyperbolicAtlas, GenusThreeIsVerifiedEndToEnd) {
   const TriangleMesh mesh = read_mesh(path.string()).mesh;
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
     expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "3holes.off", 1e-8);
+}
+
+//! The vertex loop along the octagon side whose level-0 edge is `side` (8..11 of glued_octagon)
+//! after `levels` midpoint subdivisions: its edges are [side·2^levels, (side+1)·2^levels).
+std::vector<int> octagon_side_loop(const IntrinsicTriangulation& tri, int side, int levels) {
+  const int lo = side << levels, hi = (side + 1) << levels;
+  std::vector<int> loop{1};
+  std::vector<char> used(static_cast<std::size_t>(tri.n_edges()), 0);
+  for (int step = 0; step < (hi - lo); ++step)
+    for (int h = 0; h < tri.n_halfedges(); ++h) {
+      const int e = tri.edge(h);
+      if (e < lo || e >= hi || used[static_cast<std::size_t>(e)] || tri.tail(h) != loop.back()) continue;
+      used[static_cast<std::size_t>(e)] = 1;
+      loop.push_back(tri.head(h));
+      break;
+    }
+  return loop;
+}
+
+// Ground truth (issue 5): the regular Euclidean octagon with opposite sides glued has an
+// automorphism of order 8 (the rotation by π/4 about its centre), and the only genus-2 Riemann
+// surface with one is the Bolza surface. Its uniformization, cut along the octagon's sides,
+// must give the regular octagon group: every side pairing with |tr| = 2(1 + √2) (translation
+// length 2 acosh(1 + √2)), the systole 2 acosh(1 + √2) with multiplicity 12, area 4π; the four
+// sides are exchanged by the rotation, so their lengths agree. The issue allows 1% for the
+// discretisation; but the subdivided octagon keeps the order-8 symmetry exactly, so its discrete
+// conformal structure is the Bolza surface itself for any subdivision, and 1e-9 is asserted
+// (measured: all 12 printed digits).
+TEST(HyperbolicAtlas, GluedRegularOctagonIsTheBolzaSurface) {
+  const int levels = 6;  // 8 · 4⁶ = 32768 faces
+  IntrinsicTriangulation tri = test::glued_octagon();
+  for (int i = 0; i < levels; ++i) tri = test::midpoint_subdivision(tri);
+  HyperbolicAtlasOptions o;
+  for (int side = 8; side < 12; ++side) o.cut_loops.push_back(octagon_side_loop(tri, side, levels));
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(tri, o);
+  expect_verified_closed(r, "glued regular octagon", 1e-8);
+  const double trace = 2 * (1 + std::sqrt(2.0)), systole = 2 * std::acosh(1 + std::sqrt(2.0));
+  ASSERT_EQ(r.group.generators.size(), 4u);
+  double lo = 1e300, hi = 0;
+  for (const FuchsianGenerator& g : r.group.generators) {
+    EXPECT_NEAR(g.element.trace, trace, 1e-9 * trace);
+    lo = std::min(lo, g.element.translation_length);
+    hi = std::max(hi, g.element.translation_length);
+  }
+  EXPECT_LT(hi / lo - 1, 1e-10);  // exchanged by the order-8 symmetry
+  EXPECT_NEAR(r.spectrum.systole, systole, 1e-9 * systole);
+  EXPECT_EQ(r.spectrum.systole_multiplicity, 12);
+  EXPECT_NEAR(r.flow.hyperbolic_area, 4 * std::numbers::pi, 1e-8 * 4 * std::numbers::pi);
+  std::printf("glued octagon, %d faces: traces", r.faces);
+  for (const FuchsianGenerator& g : r.group.generators) std::printf(" %.12f", g.element.trace);
+  std::printf(" (exact %.12f), systole %.12f x%d (exact %.12f)\n", trace, r.spectrum.systole, r.spectrum.systole_multiplicity,
+              systole);
 }
 
 TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
