@@ -22,7 +22,7 @@ namespace msp::cli {
 namespace {
 
 struct HyperbolicCommandOptions {
-  std::string mesh, json, output, picture, cut, scheme = "vertex-scaling";
+  std::string mesh, json, output, picture, cut, scheme = "vertex-scaling", start = "automatic";
   double tolerance = 1e-12;
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
@@ -49,6 +49,9 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["ok"] = r.ok;
   j["message"] = r.message;
   j["converged"] = r.flow.converged;
+  j["start_triangulation"] = to_string(r.start_triangulation);
+  j["delaunay_flips"] = r.delaunay_flips;
+  j["mesh_attempt"] = r.mesh_attempt;
   j["iterations"] = r.flow.iterations;
   j["error_history"] = r.flow.error_history;
   j["max_curvature_error"] = r.flow.max_curvature_error;
@@ -103,6 +106,9 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HyperbolicAtlasOptions ho;
   ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
+  ho.start = o.start == "mesh"       ? HyperbolicStart::mesh
+             : o.start == "delaunay" ? HyperbolicStart::intrinsic_delaunay
+                                     : HyperbolicStart::automatic;
   ho.flow.tolerance = o.tolerance;
   ho.flow.max_iterations = o.max_iterations;
   ho.flow.progress = &progress;
@@ -118,6 +124,9 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
               r.boundary_loops == 1 ? "" : "s", r.euler_characteristic,
               r.ok ? "hyperbolic structure verified" : r.message.c_str());
   if (r.flow.converged) {
+    if (r.start_triangulation == HyperbolicStart::intrinsic_delaunay)
+      std::printf("  on the intrinsic Delaunay triangulation (%zu flips)%s%s\n", r.delaunay_flips,
+                  r.mesh_attempt.empty() ? "" : "; ", r.mesh_attempt.c_str());
     std::printf("  %s metric: %d iterations, max|K| %.3g, area %.12g (-2 pi chi %.12g)\n", to_string(r.metric.scheme),
                 r.flow.iterations, r.flow.max_curvature_error, r.flow.hyperbolic_area, r.flow.target_area);
     std::printf("  layout edge error %.3g, %d flipped, min 1-|z| %.3g; generators %zu, side residual %.3g, relation "
@@ -160,6 +169,10 @@ Command add_hyperbolic_command(CLI::App& app) {
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("--scheme", o->scheme, "vertex-scaling (discrete conformal, default) or circle-packing (Thurston)")
       ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
+  sub->add_option("--start", o->start,
+                  "Triangulation of the metric: mesh (its own triangles), delaunay (its intrinsic Delaunay "
+                  "triangulation, by edge flips), automatic (mesh; delaunay if the flow stalls there; default)")
+      ->check(CLI::IsMember({"mesh", "delaunay", "automatic"}));
   sub->add_option("--tol", o->tolerance, "Stop when max |K| is below this (radians)")->check(CLI::PositiveNumber);
   sub->add_option("--max-iterations", o->max_iterations, "Newton iterations at most")->check(CLI::PositiveNumber);
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or a report's cut_loops");

@@ -12,7 +12,16 @@ nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   if (r.teichmuller_computed)
     for (const LengthCoordinate& c : r.coordinates.coordinates)
       j["length_coordinates"].push_back(
-          {{"name", c.word.name}, {"role", c.word.role}, {"word", c.word.word}, {"length", c.length}});
+          {{"name", c.word.name},
+           {"role", c.word.role},
+           {"word", c.word.word},
+           {"loop_word", c.loop_word},
+           {"length", c.length},
+           {"error_estimate", c.error_estimate}});
+  if (r.teichmuller_computed) {
+    j["coordinates_relation_residual"] = r.coordinates.relation_residual;
+    j["coordinates_max_error_estimate"] = r.coordinates.max_error_estimate;
+  }
   if (!r.spectrum_computed) return j;
   const LengthSpectrum& s = r.spectrum;
   j["length_spectrum"] = s.lengths;

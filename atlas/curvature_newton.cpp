@@ -40,6 +40,7 @@ std::string to_string(CurvatureFlowStop stop) {
     case CurvatureFlowStop::line_search_failed: return "line_search_failed";
     case CurvatureFlowStop::invalid_triangles: return "invalid_triangles";
     case CurvatureFlowStop::solver_failed: return "solver_failed";
+    case CurvatureFlowStop::stalled: return "stalled";
   }
   return "unknown";
 }
@@ -200,6 +201,14 @@ CurvatureNewtonReport curvature_newton(const CurvatureNewtonProblem& P, std::vec
       std::snprintf(line, sizeof line, "%s iteration %3d: max|K-Kbar| = %.3e, step %.3g", P.label.c_str(),
                     R.iterations, err, step);
       opt.progress->line(line);
+    }
+    const std::size_t w = static_cast<std::size_t>(opt.stall_window);
+    if (newton && w > 0 && R.step_history.size() >= w &&
+        std::all_of(R.step_history.end() - static_cast<std::ptrdiff_t>(w), R.step_history.end(),
+                    [](double t) { return t <= 1.0 / 16; }) &&
+        err > 0.5 * R.error_history[R.error_history.size() - 1 - w]) {
+      R.stop = CurvatureFlowStop::stalled;
+      break;
     }
   }
   R.max_curvature_error = err;

@@ -29,6 +29,7 @@ enum class CurvatureFlowStop {
   line_search_failed,  //!< no step of length ≥ 2^-max_line_search_steps was valid and decreasing
   invalid_triangles,   //!< the start point has invalid faces (see CurvatureNewtonProblem::evaluate)
   solver_failed,       //!< no finite Newton direction (CHOLMOD failed, and the LU fallback if enabled)
+  stalled,             //!< FlowControl::stall_window short steps without progress
 };
 std::string to_string(CurvatureFlowStop stop);
 

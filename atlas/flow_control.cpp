@@ -15,6 +15,7 @@ bool FlowControl::is_valid(std::string* why) const {
   if (max_line_search_steps < 1) return fail("max_line_search_steps must be >= 1");
   if (!(armijo > 0.0 && armijo < 0.5)) return fail("armijo must be in (0, 0.5)");
   if (gauge_vertex < -1) return fail("gauge_vertex must be -1 or a vertex index");
+  if (stall_window < 0) return fail("stall_window must be >= 0");
   for (double x : initial_u)
     if (!std::isfinite(x)) return fail("initial_u contains a non-finite value");
   return true;

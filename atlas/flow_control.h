@@ -26,6 +26,11 @@ struct FlowControl {
   int gauge_vertex = -1;
   std::vector<double> initial_u;  //!< starting conformal factors; empty: the scheme's default
   Progress* progress = nullptr;   //!< one line per iteration; nullptr = silent
+  //! Newton only: stop (CurvatureFlowStop::stalled) once the last stall_window accepted steps
+  //! were all ≤ 1/16 and max|K − K̄| fell by less than half over them — the step blocked by a
+  //! triangle inequality every time, where a converging Newton run takes full steps within a
+  //! few iterations. 0: never (run to max_iterations).
+  int stall_window = 0;
 
   //! True if every field is usable; otherwise false and *why (if given) says which is not.
   //! (Sizes against the mesh are checked by the solvers.)

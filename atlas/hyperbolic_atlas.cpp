@@ -15,6 +15,10 @@ namespace msp {
 
 namespace {
 
+//! The automatic start gives up on the mesh's own triangles after this many short steps
+//! without progress (FlowControl::stall_window): skull.obj stalls from its second iteration on.
+constexpr int automatic_stall_window = 8;
+
 
 //! tri's connectivity (same vertex, edge and face ids) with the given per-edge lengths.
 IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths) {
@@ -30,6 +34,15 @@ IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std
 }
 
 }  // namespace
+
+const char* to_string(HyperbolicStart start) {
+  switch (start) {
+    case HyperbolicStart::mesh: return "mesh";
+    case HyperbolicStart::intrinsic_delaunay: return "intrinsic Delaunay";
+    case HyperbolicStart::automatic: return "automatic";
+  }
+  return "?";
+}
 
 PlanarLayout klein_planar_layout(const HyperbolicLayout& layout) {
   PlanarLayout k;
@@ -62,9 +75,11 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const H
   return compute_hyperbolic_atlas(IntrinsicTriangulation::from_mesh(mesh), options);
 }
 
-HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& input, const HyperbolicAtlasOptions& options) {
+HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mesh_triangulation,
+                                               const HyperbolicAtlasOptions& options) {
   const auto t_total = Clock::now();
   HyperbolicAtlasResult r;
+  IntrinsicTriangulation input = mesh_triangulation;
   r.vertices = input.n_vertices();
   r.faces = input.n_faces();
   r.euler_characteristic = input.euler_characteristic();
@@ -78,8 +93,25 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& inp
 
   // ---- metric: K̄ ≡ 0 (geodesic curvature 0 on the boundary) ----
   auto t = Clock::now();
-  r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
-  r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), options.flow);
+  auto run_flow = [&](const HyperbolicFlowOptions& flow) {
+    r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
+    r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), flow);
+  };
+  auto flip_to_delaunay = [&] {
+    r.delaunay_flips = input.flip_to_delaunay(FlipKind::euclidean).flips;
+    r.start_triangulation = HyperbolicStart::intrinsic_delaunay;
+  };
+  r.start_triangulation = HyperbolicStart::mesh;
+  if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
+  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
+  HyperbolicFlowOptions first = options.flow;
+  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
+  run_flow(first);
+  if (!r.flow.converged && may_retry) {
+    r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
+    flip_to_delaunay();
+    run_flow(options.flow);
+  }
   r.timings.metric = seconds_since(t);
   if (!r.flow.converged) {
     r.message = "the hyperbolic metric did not converge: " + r.flow.message;

@@ -31,7 +31,23 @@
 
 namespace msp {
 
+//! The triangulation the discrete conformal metric lives on.
+enum class HyperbolicStart {
+  mesh,                //!< the mesh's own triangles
+  //! the intrinsic Delaunay triangulation of the mesh's Euclidean metric (edge flips with
+  //! Euclidean diagonals: the same polyhedral surface; Gillespie, Springborn, Crane 2021). Its
+  //! triangles are far from degenerate, where a scan's slivers stall vertex scaling at a triangle
+  //! inequality (skull.obj: 200 iterations at max|K| 0.26 on its own triangles, 7 iterations to
+  //! 7e-15 after 31670 flips).
+  intrinsic_delaunay,
+  //! mesh; if the flow does not converge there (and no user cut graph is given, whose vertex
+  //! loops need the mesh's edges), again on the intrinsic Delaunay triangulation.
+  automatic,
+};
+const char* to_string(HyperbolicStart start);
+
 struct HyperbolicAtlasOptions {
+  HyperbolicStart start = HyperbolicStart::automatic;
   //! Vertex scaling is the discrete conformal scheme (Bobenko–Pinkall–Springborn 2015): its
   //! metric is conformal to the mesh's own, which the Teichmüller descriptors are about.
   //! Circle packing is the papers' scheme; its intersection angles are clamped on real meshes.
@@ -63,10 +79,14 @@ struct HyperbolicAtlasTimings {  //!< seconds
 struct HyperbolicAtlasResult {
   int genus = 0, boundary_loops = 0, euler_characteristic = 0;
   int vertices = 0, faces = 0;
+  HyperbolicStart start_triangulation = HyperbolicStart::mesh;  //!< mesh or intrinsic_delaunay: what was used
+  std::size_t delaunay_flips = 0;
+  std::string mesh_attempt;  //!< automatic start: why the mesh's own triangulation failed (empty if it did not)
   HyperbolicMetric metric;   //!< scheme data of the start metric
   HyperbolicFlowResult flow;  //!< the metric: flow.edge_lengths per edge of `triangulation`
-  //! The mesh's connectivity with the hyperbolic lengths (its Euclidean reading is used only for
-  //! the cut graph's shortest paths; every later step takes flow.edge_lengths).
+  //! The start triangulation (the mesh's, or its intrinsic Delaunay one) with the hyperbolic
+  //! lengths (its Euclidean reading is used only for the cut graph's shortest paths; every later
+  //! step takes flow.edge_lengths). Same vertices as the mesh.
   IntrinsicTriangulation triangulation;
   CutGraph cut;
   HyperbolicLayout layout;

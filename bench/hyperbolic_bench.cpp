@@ -1,6 +1,6 @@
-// msp_bench_hyperbolic: times the hyperbolic Ricci flow (atlas/hyperbolic_metric.h, the shared
-// Newton driver of atlas/curvature_newton.h) phase by phase, both schemes, to max|K| < 1e-12 with
-// K̄ ≡ 0, on a generated ~100k-face genus-2 plate (issue 5's benchmark size) and the shared
+// msp_bench_hyperbolic: times the hyperbolic pipeline (atlas/hyperbolic_atlas.h: the Ricci flow
+// of atlas/hyperbolic_metric.h with the shared Newton driver, cut, layout, Fuchsian group, Klein
+// charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (issue 5's benchmark size) and the shared
 // skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) when present. The
 // reference is one CHOLMOD supernodal analyse + factorize + solve of the same Hessian (∂K/∂u at
 // the start, the flow's pattern), measured in the same process. The accuracy columns (iterations,
@@ -11,6 +11,7 @@
 //
 // Every case (mesh × scheme) runs in its own child process (fork), so that "peak RSS" (getrusage
 // ru_maxrss of the child) is the peak of that case alone: mesh, flow and reference together.
+#include "atlas/hyperbolic_atlas.h"
 #include "atlas/hyperbolic_metric.h"
 #include "atlas/intrinsic_triangulation.h"
 #include "atlas_test_meshes.h"
@@ -65,7 +66,10 @@ double reference_seconds(const msp::IntrinsicTriangulation& T, const msp::Hyperb
   return s;
 }
 
-// Runs one case `repeat` times and prints its table row; called in a child process.
+// Runs one case `repeat` times and prints its table row; called in a child process. The whole
+// pipeline of compute_hyperbolic_atlas (without the length spectrum): flow, cut graph, layout,
+// Fuchsian group (side pairings, developed loop holonomies, canonical generators), Klein charts
+// and their verification.
 int run_case(const Case& c, int repeat, bool verbose) {
   msp::IntrinsicTriangulation T;
   try {
@@ -74,40 +78,45 @@ int run_case(const Case& c, int repeat, bool verbose) {
     std::printf("| %s | %s | skipped: %s |\n", c.mesh.c_str(), to_string(c.scheme), e.what());
     return 0;
   }
-  const std::vector<double> target(T.n_vertices(), 0.0);
-  msp::HyperbolicFlowOptions opt;
-  opt.tolerance = 1e-12;  // as the tests: the area then meets 1e-8 relative
+  msp::HyperbolicAtlasOptions opt;
+  opt.scheme = c.scheme;
+  opt.compute_spectrum = false;
   const double area = -2.0 * std::numbers::pi * T.euler_characteristic();
-  std::vector<double> setup, evaluate, assemble, analyse, factorize, solve, total, reference;
-  msp::HyperbolicFlowResult last;
+  std::vector<double> evaluate, factorize, metric, cut, layout, group, required, atlas, total, reference;
+  msp::HyperbolicAtlasResult last;
   for (int r = 0; r < repeat; ++r) {
-    const msp::HyperbolicMetric m = msp::make_hyperbolic_metric(T, c.scheme, msp::uniformization_length_scale(T));
-    reference.push_back(reference_seconds(T, m));
-    msp::HyperbolicFlowResult R = msp::hyperbolic_flow(T, m, target, opt);
-    const msp::HyperbolicFlowTimings& t = R.timings;
-    setup.push_back(t.setup);
-    evaluate.push_back(t.evaluate);
-    assemble.push_back(t.assemble);
-    analyse.push_back(t.analyse);
-    factorize.push_back(t.factorize);
-    solve.push_back(t.solve);
+    reference.push_back(
+        reference_seconds(T, msp::make_hyperbolic_metric(T, c.scheme, msp::uniformization_length_scale(T))));
+    msp::HyperbolicAtlasResult R = msp::compute_hyperbolic_atlas(T, opt);
+    const msp::HyperbolicFlowTimings& f = R.flow.timings;
+    const msp::HyperbolicAtlasTimings& t = R.timings;
+    evaluate.push_back(f.evaluate);
+    factorize.push_back(f.analyse + f.factorize + f.solve);
+    metric.push_back(t.metric);
+    cut.push_back(t.cut);
+    layout.push_back(t.layout);
+    group.push_back(t.group);
+    required.push_back(t.metric + t.cut + t.layout + t.group);
+    atlas.push_back(t.charts + t.verify);
     total.push_back(t.total);
     if (verbose) {
-      std::fprintf(stderr, "%s, %s, run %d: %s\n  errors:", c.name.c_str(), to_string(c.scheme), r + 1,
-                   R.brief_report().c_str());
-      for (double e : R.error_history) std::fprintf(stderr, " %.2e", e);
+      std::fprintf(stderr, "%s, %s, run %d: %s; %s\n  errors:", c.name.c_str(), to_string(c.scheme), r + 1,
+                   R.flow.brief_report().c_str(), R.ok ? "ok" : R.message.c_str());
+      for (double e : R.flow.error_history) std::fprintf(stderr, " %.2e", e);
       std::fprintf(stderr, "\n  reference %.3f s\n", reference.back());
     }
     last = std::move(R);
   }
-  const double tot = median(total), ref = median(reference);
-  std::printf("| %s | %s | %d | %s | %d | %.1e | %.1e | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.0f |\n",
-              c.mesh.c_str(), to_string(c.scheme), T.n_faces(), last.converged ? "yes" : to_string(last.stop).c_str(),
-              last.iterations, last.max_curvature_error, std::abs(last.hyperbolic_area - area) / area, median(evaluate),
-              median(assemble), median(analyse), median(factorize), median(solve), tot, ref, tot / ref,
-              peak_rss_mib());
+  const double req = median(required), ref = median(reference);
+  std::printf("| %s | %s | %d | %s | %d | %.1e | %.1e | %.2e | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | **%.3f** | %.3f "
+              "| %.3f | %.3f | %.1f | %.0f |\n",
+              c.mesh.c_str(), to_string(c.scheme), T.n_faces(), last.ok ? "yes" : "no", last.flow.iterations,
+              last.flow.max_curvature_error, std::abs(last.flow.hyperbolic_area - area) / area,
+              last.group.relation_residual, median(evaluate), median(factorize), median(metric), median(cut),
+              median(layout), median(group), req, median(atlas), median(total), ref, req / ref, peak_rss_mib());
+  if (!last.ok) std::fprintf(stderr, "%s: %s\n", c.name.c_str(), last.message.c_str());
   std::fflush(stdout);
-  return last.converged ? 0 : 1;
+  return last.flow.converged ? 0 : 1;
 }
 
 }  // namespace
@@ -156,15 +165,18 @@ int main(int argc, char** argv) {
                        [f] { return IntrinsicTriangulation::from_mesh(msp::read_mesh(f.string()).mesh); }});
     }
   }
-  std::printf("Hyperbolic Ricci flow, K-bar = 0, to max|K| < 1e-12 (Newton, CHOLMOD, the shared driver); times in s, "
-              "median of %d; area error = |A - (-2 pi chi)| / (-2 pi chi) with A from the final lengths (L'Huilier); "
-              "reference = one CHOLMOD analyse+factorize+solve of dK/du at the start; RSS = peak of the case's "
-              "process.\n\n",
+  std::printf("compute_hyperbolic_atlas without the length spectrum: hyperbolic Ricci flow, K-bar = 0, to max|K| < "
+              "1e-12 (Newton, CHOLMOD, the shared driver), cut graph, Poincare-disk layout, Fuchsian group, Klein "
+              "charts + verification; times in s, median of %d; ok = the whole result verified; area error = |A - "
+              "(-2 pi chi)| / (-2 pi chi); relation = the group's vertex-cycle residual in SL(2,R); evaluate / "
+              "linear = the flow's curvature evaluations and CHOLMOD analyse+factorize+solve; metric+layout+group "
+              "= issue 5's benchmark (metric, cut, layout, group); reference = one CHOLMOD analyse+factorize+solve "
+              "of dK/du at the start; RSS = peak of the case's process.\n\n",
               repeat);
   for (const std::string& m : missing) std::printf("(%s not found: its rows are skipped)\n\n", m.c_str());
-  std::printf("| case | scheme | faces | converged | iters | max err | area err | evaluate | assemble | analyse | "
-              "factorize | solve | total | reference | total/ref | peak RSS MiB |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| case | scheme | faces | ok | iters | max err | area err | relation | evaluate | linear | metric | cut | "
+              "layout | group | metric+layout+group | charts+verify | total | reference | (m+l+g)/ref | peak RSS MiB |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_case(c, repeat, verbose); });
 }

@@ -231,5 +231,35 @@ TEST(CurvatureNewton, QuadraticConvergenceMeasure) {
   EXPECT_EQ(quadratic_convergence({1.0}).steps, 0);
 }
 
+// A wall the iterates cannot cross (admissible only below it) while the solution lies beyond:
+// every step is cut short and the error stays. With stall_window the driver says so early;
+// without it, it spends the whole budget.
+TEST(CurvatureNewton, StallDetection) {
+  PathProblem pb(20);
+  const double wall = 0.5 * *std::max_element(pb.u_star.begin(), pb.u_star.end());
+  CurvatureNewtonProblem P = pb.problem();
+  P.admissible = [wall](const std::vector<double>& u) { return *std::max_element(u.begin(), u.end()) <= wall; };
+  FlowControl o = tight();
+  o.max_iterations = 100;
+  o.stall_window = 4;
+  const CurvatureNewtonReport r = curvature_newton(P, std::vector<double>(pb.n, 0.0), o);
+  EXPECT_EQ(r.stop, CurvatureFlowStop::stalled) << r.message;
+  EXPECT_FALSE(r.converged);
+  EXPECT_LT(r.iterations, 30);
+  ASSERT_GE(r.step_history.size(), 4u);
+  for (std::size_t k = r.step_history.size() - 4; k < r.step_history.size(); ++k) EXPECT_LE(r.step_history[k], 1.0 / 16);
+  o.stall_window = 0;
+  const CurvatureNewtonReport full = curvature_newton(P, std::vector<double>(pb.n, 0.0), o);
+  EXPECT_NE(full.stop, CurvatureFlowStop::stalled);
+  EXPECT_FALSE(full.converged);
+  // A converging run is never called stalled (full steps from the start).
+  FlowControl healthy = tight();
+  healthy.stall_window = 1;
+  EXPECT_TRUE(curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), healthy).converged);
+  FlowControl bad;
+  bad.stall_window = -1;
+  EXPECT_FALSE(bad.is_valid());
+}
+
 }  // namespace
 }  // namespace msp

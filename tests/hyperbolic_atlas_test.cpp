@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <string>
 
 #include "atlas/hyperbolic_atlas.h"
 #include "io/errors.h"
@@ -244,8 +245,48 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
   EXPECT_LT(worst, 0.01);
 }
 
-// With boundary: the metric with geodesic boundary and its development. The projective atlas
-// is built and reported but does not verify yet (transition residuals ~1e-5: not done).
+// The real 100k-face skull stalls vertex scaling on its own triangles (slivers: every step cut
+// by a triangle inequality); the automatic start then takes its intrinsic Delaunay
+// triangulation (the same polyhedral surface) and everything verifies. Its low-resolution twin
+// (a coarser remesh of the scan, not a refinement) gives a spectrum within 1.5%; refining the
+// twin itself 4× moves its lengths by 0.1%, so the rest is the remesh's geometry, not the
+// discretisation.
+TEST(HyperbolicAtlas, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
+  const auto path = test::shared_mesh_dir() / "skull.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(read_mesh(path.string()).mesh);
+  EXPECT_EQ(r.start_triangulation, HyperbolicStart::intrinsic_delaunay);
+  EXPECT_GT(r.delaunay_flips, 0u);
+  EXPECT_NE(r.mesh_attempt.find("stalled"), std::string::npos) << r.mesh_attempt;
+  expect_verified_closed(r, "skull.obj", 1e-8);
+  const HyperbolicAtlasResult low = compute_hyperbolic_atlas(data_mesh("skull_low_resolution.obj"));
+  ASSERT_TRUE(low.spectrum_computed);
+  const double d = length_spectrum_distance(r.spectrum, low.spectrum, 20);
+  double worst = 0;
+  for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
+  std::printf("skull.obj (%d faces, %zu flips) vs skull_low_resolution.obj: spectrum distance %.3e, worst length ratio "
+              "%.3e, systole %.6f vs %.6f\n",
+              r.faces, r.delaunay_flips, d, worst, r.spectrum.systole, low.spectrum.systole);
+  EXPECT_LT(d, 0.01);  // the bound for two resolutions of a shared model (measured 3.0e-3)
+  EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
+}
+
+TEST(HyperbolicAtlas, IntrinsicDelaunayStartOnABundledMesh) {
+  HyperbolicAtlasOptions o;
+  o.start = HyperbolicStart::intrinsic_delaunay;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.off"), o);
+  EXPECT_EQ(r.start_triangulation, HyperbolicStart::intrinsic_delaunay);
+  EXPECT_GT(r.delaunay_flips, 0u);
+  EXPECT_TRUE(r.mesh_attempt.empty());
+  expect_verified_closed(r, "eight.off, intrinsic Delaunay start", 1e-8);
+  const HyperbolicAtlasResult m = compute_hyperbolic_atlas(data_mesh("eight.off"));
+  EXPECT_EQ(m.start_triangulation, HyperbolicStart::mesh);  // it converges on its own triangles
+  // Another triangulation of the same surface: another discretisation, lengths within 1%.
+  EXPECT_NEAR(r.spectrum.systole, m.spectrum.systole, 0.01 * m.spectrum.systole);
+}
+
+// With boundary: the metric with geodesic boundary, its development and the projective atlas
+// (charts in their own frames).
 TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.hole.off"));
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
@@ -255,6 +296,11 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_EQ(r.layout.flipped_triangles, 0);
   EXPECT_FALSE(r.group.applicable);
   EXPECT_FALSE(r.spectrum_computed);
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.verification.transition_group, "projective");
+  EXPECT_LT(r.verification.max_transition_residual, 1e-9);
+  EXPECT_LT(r.verification.max_cocycle_residual, 1e-9);
+  EXPECT_GT(r.verification.max_affine_fit_residual, 1e-3);
   std::printf("eight.hole.off: area %.12f (target %.12f), layout %.2e, projective atlas residual %.2e (%s)\n",
               r.flow.hyperbolic_area, area, r.layout.max_relative_edge_error, r.verification.max_transition_residual,
               r.message.c_str());

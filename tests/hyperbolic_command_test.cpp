@@ -28,10 +28,12 @@ TEST(HyperbolicCommand, GenusTwoReportGltfAndPicture) {
   const nlohmann::json j = test::load_json(json);
   for (const char* key : {"converged", "max_curvature_error", "hyperbolic_area", "layout_max_edge_error",
                           "flipped_triangles", "generators", "relation_residual", "charts", "transition_group",
-                          "max_transition_residual", "max_affine_fit_residual", "teichmuller"})
+                          "max_transition_residual", "max_affine_fit_residual", "teichmuller",
+                          "start_triangulation", "delaunay_flips", "mesh_attempt"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["ok"].get<bool>());
   EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["start_triangulation"], "mesh");  // automatic: it converges on its own triangles
   EXPECT_NEAR(j["hyperbolic_area"].get<double>(), 4 * std::numbers::pi, 1e-8 * 4 * std::numbers::pi);  // −2πχ, χ = −2
   EXPECT_EQ(j["flipped_triangles"].get<int>(), 0);
   EXPECT_EQ(j["transition_group"], "projective");
@@ -73,9 +75,8 @@ TEST(HyperbolicCommand, EulerCharacteristicZeroIsAClearErrorAndWritesNothing) {
   EXPECT_EQ(bad.exit_code, 3) << bad.output;
 }
 
-// Three meshes: the descriptor of each and the distance matrix. The eight twice must be at
-// distance 0, the eight and the skull not. (The length coordinates need canonical generators,
-// which are not accurate enough on these meshes; each mesh's message says so.)
+// Three meshes: the descriptor of each and the distance matrices. The eight twice must be at
+// distance 0, the eight and the skull not; every mesh has its 7 length coordinates.
 TEST(TeichmullerCommand, ThreeMeshesGiveDescriptorsAndADistanceMatrix) {
   test::ScratchDir dir;
   const fs::path json = dir.path() / "t.json";
@@ -90,6 +91,13 @@ TEST(TeichmullerCommand, ThreeMeshesGiveDescriptorsAndADistanceMatrix) {
     EXPECT_TRUE(m["spectrum_computed"].get<bool>()) << m["message"];
     EXPECT_EQ(m["length_spectrum"].size(), 20u);
     EXPECT_GT(m["systole"].get<double>(), 0);
+    ASSERT_TRUE(m["coordinates_computed"].get<bool>()) << m["message"];
+    ASSERT_EQ(m["length_coordinates"].size(), 7u);
+    for (const auto& c : m["length_coordinates"]) {
+      EXPECT_GE(c["length"].get<double>(), m["systole"].get<double>() * (1 - 1e-7)) << c["name"];
+      EXPECT_LT(c["error_estimate"].get<double>(), 1e-10) << c["name"];
+      EXPECT_FALSE(c["loop_word"].empty());
+    }
   }
   const auto& d = j["spectrum_distances"];
   ASSERT_EQ(d.size(), 3u);
@@ -97,6 +105,10 @@ TEST(TeichmullerCommand, ThreeMeshesGiveDescriptorsAndADistanceMatrix) {
   EXPECT_EQ(d[0][2].get<double>(), 0.0);   // the same mesh twice
   EXPECT_GT(d[0][1].get<double>(), 0.01);  // the eight is not the skull
   EXPECT_EQ(d[0][1].get<double>(), d[1][0].get<double>());
+  const auto& c = j["coordinate_distances"];  // marking dependent, but the same mesh gives the same marking
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0][2].get<double>(), 0.0);
+  EXPECT_GT(c[0][1].get<double>(), 0.01);
 }
 
 TEST(TeichmullerCommand, TorusIsAClearError) {
