@@ -51,6 +51,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["converged"] = r.flow.converged;
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;
+  j["ear_flips"] = r.ear_flips;
   j["mesh_attempt"] = r.mesh_attempt;
   j["iterations"] = r.flow.iterations;
   j["error_history"] = r.flow.error_history;

@@ -33,6 +33,28 @@ IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std
   return IntrinsicTriangulation::from_gluing(tri.n_vertices(), face_vertices, face_edges, edge_lengths);
 }
 
+//! A boundary vertex in a single face ("ear") has geodesic curvature π − θ ∈ (0, π) for every
+//! metric, so no geodesic boundary exists on that triangulation. Flipping the interior edge
+//! opposite it (with its Euclidean diagonal: the same polyhedral surface) puts the vertex into
+//! two faces. Returns the number of flips; ears whose opposite edge is a boundary edge or cannot
+//! be flipped are left (the flow then says which vertex).
+std::size_t flip_ears(IntrinsicTriangulation& tri) {
+  std::vector<int> corners(static_cast<std::size_t>(tri.n_vertices()), 0), corner(corners.size(), -1);
+  for (int h = 0; h < tri.n_halfedges(); ++h) {
+    ++corners[static_cast<std::size_t>(tri.tail(h))];
+    corner[static_cast<std::size_t>(tri.tail(h))] = h;
+  }
+  std::size_t flips = 0;
+  for (int v = 0; v < tri.n_vertices(); ++v) {
+    if (!tri.is_boundary_vertex(v) || corners[static_cast<std::size_t>(v)] != 1) continue;
+    const int h = corner[static_cast<std::size_t>(v)];
+    if (tri.tail(h) != v) continue;  // moved by an earlier flip (two ears on one quad)
+    const int opposite = tri.edge(tri.next(h));
+    if (!tri.is_boundary_edge(opposite) && tri.flip(opposite, FlipKind::euclidean)) ++flips;
+  }
+  return flips;
+}
+
 }  // namespace
 
 const char* to_string(HyperbolicStart start) {
@@ -102,6 +124,7 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
     r.start_triangulation = HyperbolicStart::intrinsic_delaunay;
   };
   r.start_triangulation = HyperbolicStart::mesh;
+  if (input.has_boundary()) r.ear_flips = flip_ears(input);
   if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
   const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
   HyperbolicFlowOptions first = options.flow;
@@ -154,13 +177,23 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
   AffineAtlasOptions ao;
   ao.model = MotionModel::projective;
   ao.chain_motion_fitter = fit_klein_isometry;
-  r.atlas = build_affine_atlas(tri, r.cut, r.klein, ao);
-  KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
-  r.atlas = std::move(frames.atlas);
-  r.chart_frames = frames.stats;
+  // The charts are grown on the domain's Klein coordinates, which saturate (1 − |k| below
+  // rounding) where the domain reaches r ≈ 18: the atlas is then not built, and ok says why.
+  std::string atlas_failure;
+  try {
+    r.atlas = build_affine_atlas(tri, r.cut, r.klein, ao);
+    KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
+    r.atlas = std::move(frames.atlas);
+    r.chart_frames = frames.stats;
+  } catch (const InvalidInput& e) {
+    r.atlas = AffineAtlas{};
+    atlas_failure = "the fundamental domain reaches hyperbolic distance " + format_g(r.layout.max_distance_from_origin) +
+                    " from its root face (1 - |z| = " + format_g(r.layout.min_one_minus_radius) +
+                    "), where its Klein coordinates saturate in double precision: " + e.what();
+  }
   r.timings.charts = seconds_since(t);
   t = Clock::now();
-  r.verification = verify_affine_atlas(tri, r.atlas, options.verification);
+  if (atlas_failure.empty()) r.verification = verify_affine_atlas(tri, r.atlas, options.verification);
   r.timings.verify = seconds_since(t);
 
   // ---- the length spectrum and Teichmüller coordinates (closed surfaces) ----
@@ -205,6 +238,8 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
     r.message = "layout: " + r.layout.message;
   else if (r.boundary_loops == 0 && !r.group.ok)
     r.message = "Fuchsian group: " + r.group.message;
+  else if (!atlas_failure.empty())
+    r.message = "projective atlas: " + atlas_failure;
   else if (!r.verification.ok)
     r.message = "projective atlas: " + r.verification.message;
   r.ok = r.message.empty();

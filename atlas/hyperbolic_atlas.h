@@ -81,6 +81,9 @@ struct HyperbolicAtlasResult {
   int vertices = 0, faces = 0;
   HyperbolicStart start_triangulation = HyperbolicStart::mesh;  //!< mesh or intrinsic_delaunay: what was used
   std::size_t delaunay_flips = 0;
+  //! Surfaces with boundary: interior edges flipped first because the boundary vertex opposite
+  //! them lay in one face only, where no geodesic boundary can exist (the same surface).
+  std::size_t ear_flips = 0;
   std::string mesh_attempt;  //!< automatic start: why the mesh's own triangulation failed (empty if it did not)
   HyperbolicMetric metric;   //!< scheme data of the start metric
   HyperbolicFlowResult flow;  //!< the metric: flow.edge_lengths per edge of `triangulation`

@@ -16,6 +16,7 @@
 #include "atlas/hyperbolic_atlas.h"
 #include "io/errors.h"
 #include "io/read_mesh.h"
+#include "io/repair.h"
 #include "tests/atlas_test_meshes.h"
 #include "tests/test_support.h"
 
@@ -303,6 +304,25 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_GT(r.verification.max_affine_fit_residual, 1e-3);
   std::printf("eight.hole.off: area %.12f (target %.12f), layout %.2e, projective atlas residual %.2e (%s)\n",
               r.flow.hyperbolic_area, area, r.layout.max_relative_edge_error, r.verification.max_transition_residual,
+              r.message.c_str());
+}
+
+// lionstatue.obj (genus 3, one boundary loop) has a boundary vertex in one face only, where no
+// geodesic boundary exists; flipping the edge opposite it lets the flow converge (area −2πχ =
+// 10π). Its metric then spans edges from ~1e-20 to 0.14 (conformal factors e^−41 in the thin
+// parts): beyond what a development in long double can place, and the layout says so — the
+// limit measured in the README, not a pass.
+TEST(HyperbolicAtlas, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
+  const auto path = test::shared_mesh_dir() / "lionstatue.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(repair_mesh(read_mesh(path.string()).mesh).mesh);
+  EXPECT_GE(r.ear_flips, 1u);
+  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  EXPECT_NEAR(r.flow.hyperbolic_area, 10 * std::numbers::pi, 1e-8 * 10 * std::numbers::pi);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.layout.ok);
+  EXPECT_NE(r.message.find("layout"), std::string::npos) << r.message;
+  std::printf("lionstatue.obj: %zu ear flips, converged in %d iterations, %s\n", r.ear_flips, r.flow.iterations,
               r.message.c_str());
 }
 

@@ -29,7 +29,7 @@ TEST(HyperbolicCommand, GenusTwoReportGltfAndPicture) {
   for (const char* key : {"converged", "max_curvature_error", "hyperbolic_area", "layout_max_edge_error",
                           "flipped_triangles", "generators", "relation_residual", "charts", "transition_group",
                           "max_transition_residual", "max_affine_fit_residual", "teichmuller",
-                          "start_triangulation", "delaunay_flips", "mesh_attempt"})
+                          "start_triangulation", "delaunay_flips", "ear_flips", "mesh_attempt"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["ok"].get<bool>());
   EXPECT_TRUE(j["converged"].get<bool>());
