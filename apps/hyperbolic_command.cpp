@@ -84,6 +84,27 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
                                          {"b_word", g.canonical.b[i]},
                                          {"a", element_json(g.alpha[i])},
                                          {"b", element_json(g.beta[i])}});
+  if (r.boundary_loops > 0) {
+    const OpenSurfaceGroup& og = r.open_group;
+    nlohmann::json o{{"computed", og.computed},
+                     {"message", og.message},
+                     {"relation_residual", og.relation_residual},
+                     {"all_hyperbolic", og.all_hyperbolic},
+                     {"max_boundary_length_error", og.max_boundary_length_error}};
+    o["loops"] = nlohmann::json::array();
+    for (const Matrix2ld& h : og.developed.loop) {
+      const Eigen::Matrix2d m = h.cast<double>();
+      o["loops"].push_back({{"sl2r", matrix_json(m)},
+                            {"trace", std::abs(m.trace())},
+                            {"translation_length", translation_length_from_trace(std::abs(m.trace()))}});
+    }
+    o["boundaries"] = nlohmann::json::array();
+    for (std::size_t b = 0; b < og.boundary_loop.size(); ++b)
+      o["boundaries"].push_back({{"loop", og.boundary_loop[b]},
+                                 {"length", og.boundary_length[b]},
+                                 {"translation_length", og.boundary_translation_length[b]}});
+    j["open_group"] = o;
+  }
   j["relation_word"] = g.relation_word;
   j["relation_residual"] = g.relation_residual;
   j["lorentz_relation_residual"] = g.lorentz_relation_residual;

@@ -55,6 +55,35 @@ std::size_t flip_ears(IntrinsicTriangulation& tri) {
   return flips;
 }
 
+OpenSurfaceGroup open_surface_group(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                                    const CutGraph& cut) {
+  OpenSurfaceGroup g;
+  try {
+    g.developed = develop_loop_holonomies(tri, lengths, cut, cut.check.boundary_word, LoopSide::left);
+  } catch (const InvalidInput& e) {
+    g.message = e.what();
+    return g;
+  }
+  g.computed = true;
+  g.relation_residual = static_cast<double>(g.developed.boundary_word_residual);
+  g.all_hyperbolic = true;
+  for (const Matrix2ld& h : g.developed.loop) g.all_hyperbolic = g.all_hyperbolic && std::abs(h.trace()) > 2;
+  const std::vector<BoundaryLoopSides> boundaries = boundary_loops(tri);
+  for (std::size_t k = 0; k < cut.loops.size(); ++k) {
+    if (cut.loop_kind[k] != CutLoopKind::boundary) continue;
+    const BoundaryLoopSides& b = boundaries.at(static_cast<std::size_t>(cut.loop_boundary_index[k]));
+    double length = 0;
+    for (int h : b.halfedges) length += lengths[static_cast<std::size_t>(tri.edge(h))];
+    const double translation =
+        translation_length_from_trace(static_cast<double>(std::abs(g.developed.loop[k].trace())));
+    g.boundary_loop.push_back(static_cast<int>(k));
+    g.boundary_length.push_back(length);
+    g.boundary_translation_length.push_back(translation);
+    g.max_boundary_length_error = std::max(g.max_boundary_length_error, std::abs(translation / length - 1));
+  }
+  return g;
+}
+
 }  // namespace
 
 const char* to_string(HyperbolicStart start) {
@@ -167,7 +196,8 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
     r.group = compute_fuchsian_group(tri, r.flow.edge_lengths, r.cut, r.layout, options.group);
   } else {
     r.group.applicable = false;
-    r.group.message = "surface with boundary: its Fuchsian group (a free group) is not computed";
+    r.group.message = "surface with boundary: see open_group (a free group)";
+    r.open_group = open_surface_group(tri, r.flow.edge_lengths, r.cut);
   }
   r.timings.group = seconds_since(t);
 
@@ -238,6 +268,15 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
     r.message = "layout: " + r.layout.message;
   else if (r.boundary_loops == 0 && !r.group.ok)
     r.message = "Fuchsian group: " + r.group.message;
+  else if (r.boundary_loops > 0 && !r.open_group.computed)
+    r.message = "loop holonomies: " + r.open_group.message;
+  else if (r.boundary_loops > 0 && !(r.open_group.relation_residual <= options.group.tolerance))
+    r.message = "loop holonomies: the cut-disk relation fails by " + format_g(r.open_group.relation_residual);
+  else if (r.boundary_loops > 0 && !(r.open_group.max_boundary_length_error <= options.group.tolerance))
+    r.message = "loop holonomies: a boundary's translation length differs from its length by " +
+                format_g(r.open_group.max_boundary_length_error) + " (relative)";
+  else if (r.boundary_loops > 0 && !r.open_group.all_hyperbolic)
+    r.message = "loop holonomies: a loop's holonomy is not hyperbolic";
   else if (!atlas_failure.empty())
     r.message = "projective atlas: " + atlas_failure;
   else if (!r.verification.ok)

@@ -24,6 +24,7 @@
 #include "atlas/hyperbolic_metric.h"
 #include "atlas/intrinsic_triangulation.h"
 #include "atlas/klein_chart_frames.h"
+#include "atlas/loop_holonomy.h"
 #include "atlas/length_spectrum.h"
 #include "atlas/planar_layout.h"
 #include "atlas/teichmuller_coordinates.h"
@@ -71,6 +72,23 @@ struct HyperbolicAtlasOptions {
   LengthSpectrumOptions spectrum;
 };
 
+//! The group of a surface with boundary (geodesic boundary; a free group, so no relation of its
+//! own): the cut loops' holonomies developed on their left sides (atlas/loop_holonomy.h). The
+//! cut-disk word, a product of all loops, must still give ±I; each boundary loop's holonomy is
+//! conjugate to the translation along that boundary, a closed geodesic, so its translation length
+//! must equal the boundary's hyperbolic length (Σ of its edges) — an independent check.
+struct OpenSurfaceGroup {
+  bool computed = false;
+  std::string message;  //!< why not computed
+  LoopHolonomyDevelopment developed;
+  std::vector<int> boundary_loop;                   //!< per boundary: its cut loop
+  std::vector<double> boundary_length;              //!< per boundary: Σ ℓ_e along it
+  std::vector<double> boundary_translation_length;  //!< per boundary: 2 acosh(|tr H|/2) of its loop
+  double max_boundary_length_error = 0;             //!< max relative difference of the two
+  double relation_residual = 0;                     //!< |H_W ∓ I| of the cut-disk word
+  bool all_hyperbolic = false;                      //!< every loop's holonomy |tr| > 2
+};
+
 struct HyperbolicAtlasTimings {  //!< seconds
   double metric = 0, cut = 0, layout = 0, group = 0, charts = 0, verify = 0, teichmuller = 0;
   double total = 0;
@@ -94,6 +112,7 @@ struct HyperbolicAtlasResult {
   CutGraph cut;
   HyperbolicLayout layout;
   FuchsianGroup group;
+  OpenSurfaceGroup open_group;  //!< surfaces with boundary
   //! The development in Klein coordinates as a PlanarLayout (corner_uv, face_order, diameter),
   //! the input of build_affine_atlas with MotionModel::projective.
   PlanarLayout klein;

@@ -65,8 +65,6 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
   if (static_cast<int>(edge_lengths.size()) != tri.n_edges())
     throw InvalidInput(who + ": edge_lengths has " + std::to_string(edge_lengths.size()) + " entries, the triangulation " +
                        std::to_string(tri.n_edges()) + " edges");
-  for (int h = 0; h < tri.n_halfedges(); ++h)
-    if (tri.twin(h) < 0) throw InvalidInput(who + ": the surface has boundary (halfedge " + std::to_string(h) + ")");
   if (cut.loops.empty() || cut.loops[0].empty()) throw InvalidInput(who + ": the cut graph has no loops");
   const std::vector<double> angle = hyperbolic_corner_angles(tri, edge_lengths, who);
   auto len = [&](int h) -> ld { return edge_lengths[at(tri.edge(h))]; };
@@ -99,6 +97,9 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     int faces = 0;
     // Cross halfedge o of the current face (o in s.face) into face(twin o).
     auto cross = [&](int o) {
+      if (tri.twin(o) < 0)
+        throw InvalidInput(where + ": its " + (side == LoopSide::left ? "left" : "right") +
+                           " side is cut by the boundary at halfedge " + std::to_string(o));
       const int t = tri.twin(o), kt = slot_of(tri, t), ko = slot_of(tri, o);
       Developed n;
       n.face = tri.face(t);
@@ -110,11 +111,11 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
       ++faces;
     };
     // Rotate around tail(o) from outgoing halfedge o (in the current face) to `target`: clockwise
-    // (across o itself) for the left side, counterclockwise (across prev o) for the right side.
-    auto rotate = [&](int o, int target) {
+    // (across o itself) or counterclockwise (across prev o).
+    auto rotate_in = [&](int o, int target, bool clockwise) {
       for (int guard = 0; o != target; ++guard) {
         if (guard > tri.n_halfedges()) throw InvalidInput(where + ": side " + std::to_string(target) + " not around its tail");
-        if (side == LoopSide::left) {
+        if (clockwise) {
           cross(o);
           o = tri.next(tri.twin(o));
         } else {
@@ -123,13 +124,31 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
         }
       }
     };
+    const bool clockwise = side == LoopSide::left;  // the left side's fans run clockwise
+    auto rotate = [&](int o, int target) { rotate_in(o, target, clockwise); };
+    // Around the base vertex any arc within its star will do; on a boundary vertex the star is
+    // a half disk, so go the way that does not meet the boundary.
+    auto reaches = [&](int o, int target, bool cw) {
+      for (int guard = 0; o != target; ++guard) {
+        const int crossed = cw ? o : tri.prev(o);
+        if (guard > tri.n_halfedges() || tri.twin(crossed) < 0) return false;
+        o = cw ? tri.next(tri.twin(o)) : tri.twin(tri.prev(o));
+      }
+      return true;
+    };
+    auto rotate_at_base = [&](int o, int target) { rotate_in(o, target, reaches(o, target, clockwise) ? clockwise : !clockwise); };
     if (side == LoopSide::left) {
-      rotate(o0, sides[0]);
-      for (std::size_t j = 0; j < sides.size(); ++j) rotate(tri.next(sides[j]), j + 1 < sides.size() ? sides[j + 1] : o0);
+      rotate_at_base(o0, sides[0]);
+      for (std::size_t j = 0; j + 1 < sides.size(); ++j) rotate(tri.next(sides[j]), sides[j + 1]);
+      rotate_at_base(tri.next(sides.back()), o0);
     } else {  // along face(twin h_j), whose outgoing halfedge at head(h_j) is twin(h_j)
-      rotate(o0, tri.next(tri.twin(sides[0])));
-      for (std::size_t j = 0; j < sides.size(); ++j)
-        rotate(tri.twin(sides[j]), j + 1 < sides.size() ? tri.next(tri.twin(sides[j + 1])) : o0);
+      if (tri.twin(sides[0]) < 0) throw InvalidInput(where + ": its right side is the boundary");
+      rotate_at_base(o0, tri.next(tri.twin(sides[0])));
+      for (std::size_t j = 0; j + 1 < sides.size(); ++j) {
+        if (tri.twin(sides[j + 1]) < 0) throw InvalidInput(where + ": its right side is the boundary");
+        rotate(tri.twin(sides[j]), tri.next(tri.twin(sides[j + 1])));
+      }
+      rotate_at_base(tri.twin(sides.back()), o0);
     }
     const int k = slot_of(tri, o0);
     out.loop.push_back(holonomy_from_placement(s.corner[at(k)], s.corner[at((k + 1) % 3)]));

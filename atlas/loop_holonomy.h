@@ -50,11 +50,14 @@ struct LoopHolonomyDevelopment {
 
 //! \param boundary_word the cut disk's word in the loops (CutGraphCheck::boundary_word); empty:
 //!        the residual is not computed.
-//! \pre tri closed, cut a cut graph of it (handle loops through cut.base_vertex), edge_lengths
-//!      a hyperbolic metric (K ≡ 0).
-//! \throw InvalidInput if the sizes do not match, the surface has boundary, a loop is not a
-//!        closed path of halfedges through the base vertex, or a face violates the triangle
-//!        inequality.
+//! \pre cut a cut graph of tri (loops through cut.base_vertex), edge_lengths a hyperbolic metric
+//!      (K ≡ 0; geodesic boundary).
+//! Surfaces with boundary: a boundary loop runs along its boundary with the faces on its left,
+//! so only LoopSide::left develops it; at the base vertex the rotation goes the way round that
+//! stays inside the surface.
+//! \throw InvalidInput if the sizes do not match, a loop is not a closed path of halfedges
+//!        through the base vertex, the chosen side of a loop meets the boundary, or a face
+//!        violates the triangle inequality.
 LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tri,
                                                 const std::vector<double>& edge_lengths, const CutGraph& cut,
                                                 const GroupWord& boundary_word, LoopSide side = LoopSide::left);

@@ -286,8 +286,8 @@ TEST(HyperbolicAtlas, IntrinsicDelaunayStartOnABundledMesh) {
   EXPECT_NEAR(r.spectrum.systole, m.spectrum.systole, 0.01 * m.spectrum.systole);
 }
 
-// With boundary: the metric with geodesic boundary, its development and the projective atlas
-// (charts in their own frames).
+// With boundary: the metric with geodesic boundary, its development, the projective atlas
+// (charts in their own frames) and the loop holonomies of the free group.
 TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.hole.off"));
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
@@ -302,6 +302,20 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_LT(r.verification.max_transition_residual, 1e-9);
   EXPECT_LT(r.verification.max_cocycle_residual, 1e-9);
   EXPECT_GT(r.verification.max_affine_fit_residual, 1e-3);
+  // The free group: the cut-disk word in the developed loop holonomies, and the boundary loop's
+  // holonomy translating along the boundary geodesic by exactly its hyperbolic length.
+  const OpenSurfaceGroup& g = r.open_group;
+  ASSERT_TRUE(g.computed) << g.message;
+  EXPECT_EQ(g.developed.loop.size(), r.cut.loops.size());
+  EXPECT_LT(g.relation_residual, 1e-9);
+  EXPECT_TRUE(g.all_hyperbolic);
+  ASSERT_EQ(g.boundary_length.size(), 1u);
+  EXPECT_NEAR(g.boundary_translation_length[0], g.boundary_length[0], 1e-12 * g.boundary_length[0]);
+  EXPECT_THROW(develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word,
+                                       LoopSide::right),
+               InvalidInput);  // the boundary loop has no right side
+  std::printf("eight.hole.off: boundary length %.15f, its holonomy's translation length %.15f, cut-disk word %.2e\n",
+              g.boundary_length[0], g.boundary_translation_length[0], g.relation_residual);
   std::printf("eight.hole.off: area %.12f (target %.12f), layout %.2e, projective atlas residual %.2e (%s)\n",
               r.flow.hyperbolic_area, area, r.layout.max_relative_edge_error, r.verification.max_transition_residual,
               r.message.c_str());

@@ -61,6 +61,23 @@ TEST(HyperbolicCommand, GenusTwoReportGltfAndPicture) {
   EXPECT_GT(text.size(), 10000u);
 }
 
+TEST(HyperbolicCommand, OpenSurfaceReportsItsFreeGroup) {
+  test::ScratchDir dir;
+  const fs::path json = dir.path() / "hole.json";
+  const test::CommandResult r =
+      test::run_msp("hyperbolic '" + test::data_path("eight.hole.off") + "' -q --json '" + json.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = test::load_json(json);
+  EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
+  const auto& g = j["open_group"];
+  ASSERT_TRUE(g["computed"].get<bool>()) << g["message"];
+  EXPECT_LT(g["relation_residual"].get<double>(), 1e-8);
+  EXPECT_EQ(g["loops"].size(), 5u);  // 2g + r cut loops
+  ASSERT_EQ(g["boundaries"].size(), 1u);
+  const double length = g["boundaries"][0]["length"];
+  EXPECT_NEAR(g["boundaries"][0]["translation_length"].get<double>(), length, 1e-12 * length);
+}
+
 TEST(HyperbolicCommand, EulerCharacteristicZeroIsAClearErrorAndWritesNothing) {
   test::ScratchDir dir;
   const fs::path json = dir.path() / "t.json", glb = dir.path() / "t.glb";
