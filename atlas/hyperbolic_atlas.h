@@ -11,8 +11,9 @@
 //! Luo, Gu, "Computing Teichmüller shape space", TVCG 2009, Algorithm 1 and §4.
 //!
 //! Closed surfaces with χ < 0. Surfaces with boundary (χ < 0) get the metric with geodesic
-//! boundary, the cut, the layout and the atlas; their Fuchsian group (a free group) and
-//! Teichmüller coordinates are not computed (FuchsianGroup::applicable = false).
+//! boundary, the cut, the layout, the atlas and their free group from the developed loop
+//! holonomies (OpenSurfaceGroup); their side pairings, length spectrum and Teichmüller
+//! coordinates are not computed (FuchsianGroup::applicable = false).
 #include <string>
 #include <vector>
 
@@ -132,8 +133,9 @@ struct HyperbolicAtlasResult {
   TeichmullerCoordinates coordinates;
   LengthSpectrum spectrum;
   //! The flow converged, the hyperbolic area equals −2πχ to 1e-8 relative, the cut is a disk,
-  //! the layout is within tolerance without flips, the group (closed surfaces) passes its
-  //! checks, the projective atlas verifies.
+  //! the layout is within tolerance without flips, the group (closed surfaces) or the open
+  //! surface's loop holonomies (relation and boundary lengths to FuchsianGroupOptions::tolerance)
+  //! pass their checks, the projective atlas verifies.
   bool ok = false;
   std::string message;  //!< first failure when !ok
   HyperbolicAtlasTimings timings;
