@@ -96,16 +96,6 @@ void set_corners(const AtlasContext& c, AtlasChart& chart, int f, const Eigen::M
   chart.interior_edge.push_back({0, 0, 0});
 }
 
-double bbox_diagonal(const AtlasChart& chart) {
-  if (chart.corner_uv.empty()) return 0;
-  Eigen::Vector2d lo = chart.corner_uv[0][0], hi = lo;
-  for (const auto& face : chart.corner_uv)
-    for (const Eigen::Vector2d& p : face) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-  return (hi - lo).norm();
-}
 
 AtlasChart central_chart(const AtlasContext& c) {
   AtlasChart chart;
@@ -121,7 +111,7 @@ AtlasChart central_chart(const AtlasContext& c) {
       chart.interior_edge[i][at(k)] = t >= 0 && !c.is_cut(c.tri.edge(t)) && local[at(c.tri.face(t))] >= 0;
     }
   }
-  chart.diameter = bbox_diagonal(chart);
+  chart.diameter = chart_bounding_box_diagonal(chart);
   return chart;
 }
 
@@ -180,7 +170,7 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
   for (int f : region) c.region_slot[at(f)] = -1;
   for (int v : centre) c.in_centre[at(v)] = 0;
   chart.centre_vertices = centre;
-  chart.diameter = bbox_diagonal(chart);
+  chart.diameter = chart_bounding_box_diagonal(chart);
   return simply_connected;
 }
 
@@ -353,6 +343,17 @@ void build_transitions(const IntrinsicTriangulation& tri, AffineAtlas& atlas) {
 }
 
 }  // namespace
+
+double chart_bounding_box_diagonal(const AtlasChart& chart) {
+  if (chart.corner_uv.empty()) return 0;
+  Eigen::Vector2d lo = chart.corner_uv[0][0], hi = lo;
+  for (const auto& face : chart.corner_uv)
+    for (const Eigen::Vector2d& p : face) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  return (hi - lo).norm();
+}
 
 bool AffineAtlasOptions::is_valid(std::string* why) const {
   if (!(split_tolerance > 0) || !std::isfinite(split_tolerance)) {

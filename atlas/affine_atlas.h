@@ -157,6 +157,9 @@ struct AffineAtlas {
   std::vector<std::vector<int>> face_transitions;
 };
 
+//! Bounding-box diagonal of a chart's corner coordinates (AtlasChart::diameter); 0 if empty.
+double chart_bounding_box_diagonal(const AtlasChart& chart);
+
 //! \pre cut is a cut graph of tri (compute_cut_graph) and layout its development: the flat
 //! layout_cut_disk(tri, cut.is_cut_edge) for the rigid model; for the projective model any
 //! development whose two copies of every chain differ by a homography (the Klein-disk layout

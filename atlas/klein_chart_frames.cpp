@@ -104,15 +104,6 @@ ChartPoints develop_chart(const IntrinsicTriangulation& tri, const AffineAtlas& 
   return p;
 }
 
-double bbox_diagonal(const AtlasChart& chart) {
-  Eigen::Vector2d lo = chart.corner_uv[0][0], hi = lo;
-  for (const auto& face : chart.corner_uv)
-    for (const Eigen::Vector2d& q : face) {
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-  return (hi - lo).norm();
-}
 
 }  // namespace
 
@@ -160,7 +151,7 @@ KleinChartFrames develop_klein_charts_in_own_frames(const IntrinsicTriangulation
       }
       chart.face_motion[i] = isometry_from_two_points(domain[0], domain[1], pts[i][0], pts[i][1]);
     }
-    chart.diameter = bbox_diagonal(chart);
+    chart.diameter = chart_bounding_box_diagonal(chart);
   }
 
   // Transitions, aligned on two corners of the overlap far apart.
