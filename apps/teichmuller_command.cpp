@@ -1,5 +1,6 @@
 // msp teichmuller MESH... [--json FILE]: Teichmüller length coordinates and the length spectrum
-// of each mesh's hyperbolic structure, and the distances between meshes of the same genus.
+// of each mesh's hyperbolic structure (of its double for a surface with boundary), and the
+// distances between meshes of the same topology.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -10,7 +11,9 @@
 #include "apps/exit_codes.h"
 #include "apps/hyperbolic_report.h"
 #include "apps/load_mesh.h"
+#include "atlas/boundary_loops.h"
 #include "atlas/hyperbolic_atlas.h"
+#include "atlas/surface_double.h"
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/progress.h"
@@ -18,6 +21,11 @@
 namespace msp::cli {
 
 namespace {
+
+struct Topology {
+  int genus = 0, boundaries = 0;
+  bool operator==(const Topology&) const = default;
+};
 
 struct TeichmullerCommandOptions {
   std::vector<std::string> meshes;
@@ -29,6 +37,7 @@ struct TeichmullerCommandOptions {
 int run_teichmuller(const TeichmullerCommandOptions& o) {
   Progress progress = Progress::for_stderr(o.quiet);
   std::vector<HyperbolicAtlasResult> results;
+  std::vector<Topology> topologies;  //!< of the input surfaces (results hold the doubles' of open ones)
   nlohmann::json report;
   report["meshes"] = nlohmann::json::array();
   bool all_ok = true;
@@ -39,16 +48,38 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     ho.spectrum.count = o.count;
     ho.flow.progress = &progress;
     HyperbolicAtlasResult r;
+    Topology topology;
+    nlohmann::json bordered;
     try {
-      r = compute_hyperbolic_atlas(mesh, ho);
+      const IntrinsicTriangulation input = IntrinsicTriangulation::from_mesh(mesh);
+      if (!input.has_boundary() || input.euler_characteristic() >= 0) {  // the latter: refused, with its χ
+        r = compute_hyperbolic_atlas(input, ho);
+        topology = {r.genus, 0};
+      } else {
+        // A surface with boundary is described through its double (atlas/surface_double.h): the
+        // double's spectrum and coordinates, and the boundary curves' geodesic lengths.
+        const SurfaceDouble d = double_along_boundary(input);
+        r = compute_hyperbolic_atlas(d.triangulation, ho);
+        const std::vector<BoundaryLoopSides> loops = boundary_loops(input);
+        topology = {(2 - input.euler_characteristic() - static_cast<int>(loops.size())) / 2, static_cast<int>(loops.size())};
+        nlohmann::json lengths = nlohmann::json::array();
+        if (r.flow.converged)
+          for (const BoundaryLoopSides& b : loops) {
+            double l = 0;
+            for (int h : b.halfedges) l += r.flow.edge_lengths[static_cast<std::size_t>(input.edge(h))];
+            lengths.push_back(l);
+          }
+        bordered = {{"double_genus", r.genus}, {"boundary_lengths", lengths}};
+      }
     } catch (const InvalidInput& e) {
       throw InvalidInput(path + ": " + e.what());
     }
     progress.finish();
-    if (r.boundary_loops > 0)
-      throw InvalidInput(path + ": Teichmüller coordinates of surfaces with boundary are not computed (" +
-                         std::to_string(r.boundary_loops) + " boundary loops)");
     nlohmann::json m = teichmuller_json(r);
+    m["genus"] = topology.genus;
+    m["boundary_loops"] = topology.boundaries;
+    m["descriptor_of"] = topology.boundaries > 0 ? "double" : "surface";
+    if (topology.boundaries > 0) m["double"] = bordered;
     m["mesh"] = path;
     m["faces"] = r.faces;
     m["ok"] = r.ok;
@@ -57,13 +88,18 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     m["seconds"] = r.timings.total;
     report["meshes"].push_back(m);
     all_ok = all_ok && r.spectrum_computed && r.spectrum.complete;
-    std::printf("%s: genus %d: %s", path.c_str(), r.genus, r.ok ? "ok" : r.message.c_str());
+    std::printf("%s: genus %d", path.c_str(), topology.genus);
+    if (topology.boundaries > 0)
+      std::printf(", %d boundary loop%s (described by its double, genus %d)", topology.boundaries,
+                  topology.boundaries == 1 ? "" : "s", r.genus);
+    std::printf(": %s", r.ok ? "ok" : r.message.c_str());
     if (!r.teichmuller_message.empty()) std::printf(" (%s)", r.teichmuller_message.c_str());
     if (r.spectrum_computed)
       std::printf(", systole %.10g, %zu lengths%s", r.spectrum.systole, r.spectrum.lengths.size(),
                   r.spectrum.complete ? "" : (" (incomplete: " + r.spectrum.message + ")").c_str());
     std::printf("\n");
     results.push_back(std::move(r));
+    topologies.push_back(topology);
   }
   // Distances between meshes of the same genus (null across genera or without a descriptor).
   const std::size_t n = results.size();
@@ -72,8 +108,9 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     nlohmann::json srow = nlohmann::json::array(), crow = nlohmann::json::array();
     for (std::size_t k = 0; k < n; ++k) {
       const HyperbolicAtlasResult &a = results[i], &b = results[k];
-      const bool comparable = a.spectrum_computed && b.spectrum_computed && a.genus == b.genus;
-      const bool coordinates = a.teichmuller_computed && b.teichmuller_computed && a.genus == b.genus;
+      const bool same = topologies[i] == topologies[k];
+      const bool comparable = a.spectrum_computed && b.spectrum_computed && same;
+      const bool coordinates = a.teichmuller_computed && b.teichmuller_computed && same;
       const int count = comparable ? static_cast<int>(std::min(a.spectrum.lengths.size(), b.spectrum.lengths.size())) : 0;
       srow.push_back(count > 0 ? nlohmann::json(length_spectrum_distance(a.spectrum, b.spectrum, count))
                                : nlohmann::json());
@@ -102,9 +139,10 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
 
 Command add_teichmuller_command(CLI::App& app) {
   auto o = std::make_shared<TeichmullerCommandOptions>();
-  CLI::App* sub = app.add_subcommand("teichmuller", "Teichmüller length coordinates and the length spectrum of closed "
-                                                    "surfaces of genus >= 2, with distances between meshes");
-  sub->add_option("meshes", o->meshes, "Input meshes (.obj, .off, .ply, .stl), closed, genus >= 2")->required();
+  CLI::App* sub = app.add_subcommand("teichmuller", "Teichmüller length coordinates and the length spectrum of "
+                                                    "surfaces with chi < 0 (of the double for a surface with "
+                                                    "boundary), with distances between meshes");
+  sub->add_option("meshes", o->meshes, "Input meshes (.obj, .off, .ply, .stl) with chi < 0")->required();
   sub->add_option("--scheme", o->scheme, "vertex-scaling (default) or circle-packing")
       ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
   sub->add_option("--count", o->count, "Closed geodesics in the length spectrum (with multiplicity)")

@@ -36,6 +36,7 @@ add_library(msp_atlas
   hyperbolic_placement.cpp
   klein_chart_frames.cpp
   loop_holonomy.cpp
+  surface_double.cpp
   fuchsian_group.cpp
   length_spectrum.cpp
   teichmuller_coordinates.cpp

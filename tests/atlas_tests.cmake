@@ -32,6 +32,7 @@ msp_add_test(hyperbolic_geometry_test hyperbolic_geometry_test.cpp LIBS msp_atla
 msp_add_test(hyperbolic_layout_test hyperbolic_layout_test.cpp LIBS msp_atlas)
 msp_add_test(klein_chart_frames_test klein_chart_frames_test.cpp LIBS msp_atlas)
 msp_add_test(loop_holonomy_test loop_holonomy_test.cpp LIBS msp_atlas)
+msp_add_test(surface_double_test surface_double_test.cpp LIBS msp_atlas)
 msp_add_test(fuchsian_group_test fuchsian_group_test.cpp LIBS msp_atlas)
 msp_add_test(length_spectrum_test length_spectrum_test.cpp LIBS msp_atlas)
 msp_add_test(teichmuller_coordinates_test teichmuller_coordinates_test.cpp LIBS msp_atlas)

@@ -128,6 +128,29 @@ TEST(TeichmullerCommand, ThreeMeshesGiveDescriptorsAndADistanceMatrix) {
   EXPECT_GT(c[0][1].get<double>(), 0.01);
 }
 
+// A surface with boundary is described by its double (genus 2g + r − 1 = 4 for eight.hole): its
+// one boundary curve is a closed geodesic of the double, fixed by the mirror symmetry, so its
+// length — taken from the double's metric — is a length of the double's spectrum.
+TEST(TeichmullerCommand, OpenSurfaceIsDescribedByItsDouble) {
+  test::ScratchDir dir;
+  const fs::path json = dir.path() / "t.json";
+  const test::CommandResult r =
+      test::run_msp("teichmuller '" + test::data_path("eight.hole.off") + "' -q --json '" + json.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = test::load_json(json)["meshes"][0];
+  EXPECT_EQ(m["genus"], 2);
+  EXPECT_EQ(m["boundary_loops"], 1);
+  EXPECT_EQ(m["descriptor_of"], "double");
+  EXPECT_EQ(m["double"]["double_genus"], 4);
+  ASSERT_TRUE(m["spectrum_computed"].get<bool>()) << m["message"];
+  ASSERT_EQ(m["double"]["boundary_lengths"].size(), 1u);
+  const double boundary = m["double"]["boundary_lengths"][0];
+  double nearest = 1e300;
+  for (const auto& g : m["geodesics"]) nearest = std::min(nearest, std::abs(g["length"].get<double>() - boundary));
+  EXPECT_LT(nearest, 1e-8 * boundary);
+  EXPECT_EQ(m["length_coordinates"].size(), 19u);  // 6·4 − 5, of the double
+}
+
 TEST(TeichmullerCommand, TorusIsAClearError) {
   test::ScratchDir dir;
   const fs::path json = dir.path() / "t.json";
