@@ -1,6 +1,20 @@
 #include "apps/hyperbolic_report.h"
 
+#include <cmath>
+
 namespace msp::cli {
+
+nlohmann::json length_coordinates_json(const TeichmullerCoordinates& t) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const LengthCoordinate& c : t.coordinates)
+    out.push_back({{"name", c.word.name},
+                   {"role", c.word.role},
+                   {"word", c.word.word},
+                   {"loop_word", c.loop_word},
+                   {"length", c.length},
+                   {"error_estimate", std::isfinite(c.error_estimate) ? nlohmann::json(c.error_estimate) : nlohmann::json()}});
+  return out;
+}
 
 nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   nlohmann::json j;
@@ -8,19 +22,12 @@ nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   j["coordinates_computed"] = r.teichmuller_computed;
   j["spectrum_computed"] = r.spectrum_computed;
   j["message"] = r.teichmuller_message;
-  j["length_coordinates"] = nlohmann::json::array();
-  if (r.teichmuller_computed)
-    for (const LengthCoordinate& c : r.coordinates.coordinates)
-      j["length_coordinates"].push_back(
-          {{"name", c.word.name},
-           {"role", c.word.role},
-           {"word", c.word.word},
-           {"loop_word", c.loop_word},
-           {"length", c.length},
-           {"error_estimate", c.error_estimate}});
+  j["length_coordinates"] = r.teichmuller_computed ? length_coordinates_json(r.coordinates) : nlohmann::json::array();
   if (r.teichmuller_computed) {
     j["coordinates_relation_residual"] = r.coordinates.relation_residual;
-    j["coordinates_max_error_estimate"] = r.coordinates.max_error_estimate;
+    j["coordinates_max_error_estimate"] = std::isfinite(r.coordinates.max_error_estimate)
+                                              ? nlohmann::json(r.coordinates.max_error_estimate)
+                                              : nlohmann::json();
   }
   if (!r.spectrum_computed) return j;
   const LengthSpectrum& s = r.spectrum;

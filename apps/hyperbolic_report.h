@@ -12,4 +12,7 @@ namespace msp::cli {
 //! spectrum_complete, certified_bound, spectrum_message.
 nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r);
 
+//! [{name, role, word, loop_word, length, error_estimate (null where not measured)}].
+nlohmann::json length_coordinates_json(const TeichmullerCoordinates& c);
+
 }  // namespace msp::cli

@@ -59,6 +59,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
         // A surface with boundary is described through its double (atlas/surface_double.h): the
         // double's spectrum and coordinates, and the boundary curves' geodesic lengths.
         const SurfaceDouble d = double_along_boundary(input);
+        const HyperbolicAtlasResult surface = compute_hyperbolic_atlas(input, ho);
         r = compute_hyperbolic_atlas(d.triangulation, ho);
         const std::vector<BoundaryLoopSides> loops = boundary_loops(input);
         topology = {(2 - input.euler_characteristic() - static_cast<int>(loops.size())) / 2, static_cast<int>(loops.size())};
@@ -69,7 +70,15 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
             for (int h : b.halfedges) l += r.flow.edge_lengths[static_cast<std::size_t>(input.edge(h))];
             lengths.push_back(l);
           }
-        bordered = {{"double_genus", r.genus}, {"boundary_lengths", lengths}};
+        bordered = {{"double_genus", r.genus},
+                    {"boundary_lengths", lengths},
+                    {"length_coordinates", r.teichmuller_computed ? length_coordinates_json(r.coordinates)
+                                                                  : nlohmann::json::array()}};
+        // The surface's own coordinates (6g − 6 + 3r, atlas/teichmuller_coordinates.h) replace
+        // the double's in the report and in the distances.
+        r.coordinates = surface.coordinates;
+        r.teichmuller_computed = surface.teichmuller_computed;
+        if (!surface.teichmuller_computed) r.teichmuller_message = surface.teichmuller_message;
       }
     } catch (const InvalidInput& e) {
       throw InvalidInput(path + ": " + e.what());

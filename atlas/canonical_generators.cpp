@@ -48,8 +48,11 @@ GroupWord inverse_word(const GroupWord& w) {
 
 GroupWord concatenate(const GroupWord& a, const GroupWord& b) { return join({a, b}); }
 
-CanonicalGenerators canonical_generators(const GroupWord& boundary_word) {
+CanonicalGenerators canonical_generators(const GroupWord& boundary_word, const std::vector<int>& boundary_letters) {
   CanonicalGenerators g;
+  auto is_boundary = [&](int x) {
+    return std::find(boundary_letters.begin(), boundary_letters.end(), std::abs(x)) != boundary_letters.end();
+  };
   std::map<int, int> count;
   for (int x : boundary_word) {
     if (x == 0) {
@@ -58,11 +61,17 @@ CanonicalGenerators canonical_generators(const GroupWord& boundary_word) {
     }
     ++count[x];
   }
-  for (const auto& [x, n] : count)
-    if (n != 1 || count.count(-x) == 0) {
+  for (const auto& [x, n] : count) {
+    if (is_boundary(x)) {
+      if (n != 1 || count.count(-x) != 0) {
+        g.message = "boundary letter " + std::to_string(std::abs(x)) + " does not occur exactly once";
+        return g;
+      }
+    } else if (n != 1 || count.count(-x) == 0) {
       g.message = "letter " + std::to_string(x) + " does not occur exactly once with each sign";
       return g;
     }
+  }
   GroupWord rest = boundary_word, u;
   while (!rest.empty()) {
     const std::size_t n = rest.size();
@@ -72,15 +81,33 @@ CanonicalGenerators canonical_generators(const GroupWord& boundary_word) {
     for (p = 0; p < n && !found; ++p) {
       q = static_cast<std::size_t>(std::find(rest.begin(), rest.end(), -rest[p]) - rest.begin());
       if (q < p) continue;
+      if (q == n) continue;  // a boundary letter: no partner
       for (i = p + 1; i < q && !found; ++i) {
         j = static_cast<std::size_t>(std::find(rest.begin(), rest.end(), -rest[i]) - rest.begin());
-        if (j > q) found = true;
+        if (j > q && j < n) found = true;
       }
       if (found) --i;
     }
     if (!found) {
-      g.message = "no linked pair of letters left: not a one-vertex schema";
-      return g;
+      // Left: boundary letters and non-crossing pairs. Nested pairs reduce away in the free
+      // group, so rest = Π S_j x_j S_j⁻¹ with S_j the reduced product of the paired letters
+      // before x_j; anything else (pairs but no boundary letter) is a schema with more vertices.
+      if (boundary_letters.empty() || std::none_of(rest.begin(), rest.end(), is_boundary)) {
+        g.message = "no linked pair of letters left: not a one-vertex schema";
+        return g;
+      }
+      GroupWord before;
+      for (int x : rest) {
+        if (is_boundary(x))
+          g.c.push_back(join({before, {x}, inverse_word(before)}));
+        else
+          before = join({before, {x}});
+      }
+      if (!before.empty()) {
+        g.message = "the pairs left between the boundary letters do not nest";
+        return g;
+      }
+      break;
     }
     --p;
     // Rotate so that s comes first: rest = A · rotated · A⁻¹ with A = rest[0, p).
@@ -105,6 +132,7 @@ CanonicalGenerators canonical_generators(const GroupWord& boundary_word) {
   // Check: u · Π [a_i, b_i] · u⁻¹ reduces to the boundary word.
   GroupWord product = u;
   for (std::size_t k = 0; k < g.a.size(); ++k) product = join({product, commutator(g.a[k], g.b[k])});
+  for (const GroupWord& c : g.c) product = join({product, c});
   product = join({product, inverse_word(u)});
   g.ok = product == reduce_word(boundary_word);
   if (!g.ok) g.message = "free reduction does not reproduce the boundary word";

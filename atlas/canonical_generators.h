@@ -31,14 +31,23 @@ GroupWord concatenate(const GroupWord& a, const GroupWord& b);
 
 struct CanonicalGenerators {
   std::vector<GroupWord> a, b;  //!< a_i, b_i as reduced words in the cut loops
-  GroupWord conjugator;         //!< u: W = u · Π [a_i, b_i] · u⁻¹ in the free group
+  //! With boundary letters: c_j, one per boundary letter in the order they are left over, each
+  //! a conjugate S_j x_j S_j⁻¹ of its letter (or of its inverse); W = u · Π [a_i, b_i] · Π c_j · u⁻¹.
+  std::vector<GroupWord> c;
+  GroupWord conjugator;         //!< u: W = u · Π [a_i, b_i] · (Π c_j) · u⁻¹ in the free group
   bool ok = false;              //!< the identity was verified by free reduction
   std::string message;          //!< why not, when !ok
 };
 
-//! \param boundary_word an orientable one-vertex schema: every letter once with each sign.
+//! \param boundary_word an orientable one-vertex schema: every letter once with each sign,
+//!        except the boundary letters.
+//! \param boundary_letters letters (positive ids) that occur once, with either sign: the cut
+//!        loops around boundary components of a surface with boundary. Handles are split off as
+//!        above (the identity holds whatever X, Y, Z, T contain); what is left when no linked
+//!        pair remains must be the boundary letters with properly nested pairs between them,
+//!        which is Π S_j x_j S_j⁻¹ exactly (S_j the pairs open before x_j).
 //! ok = false (with a message) for a word that is not one (a letter unpaired, or no linked pair
-//! left while letters remain — a schema with more than one vertex class).
-CanonicalGenerators canonical_generators(const GroupWord& boundary_word);
+//! left while paired letters remain crossing — a schema with more than one vertex class).
+CanonicalGenerators canonical_generators(const GroupWord& boundary_word, const std::vector<int>& boundary_letters = {});
 
 }  // namespace msp

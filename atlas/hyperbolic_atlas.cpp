@@ -69,6 +69,10 @@ OpenSurfaceGroup open_surface_group(const IntrinsicTriangulation& tri, const std
   g.all_hyperbolic = true;
   for (const Matrix2ld& h : g.developed.loop) g.all_hyperbolic = g.all_hyperbolic && std::abs(h.trace()) > 2;
   const std::vector<BoundaryLoopSides> boundaries = boundary_loops(tri);
+  std::vector<int> boundary_letters;
+  for (std::size_t k = 0; k < cut.loops.size(); ++k)
+    if (cut.loop_kind[k] == CutLoopKind::boundary) boundary_letters.push_back(static_cast<int>(k) + 1);
+  g.canonical = canonical_generators(cut.check.boundary_word, boundary_letters);
   for (std::size_t k = 0; k < cut.loops.size(); ++k) {
     if (cut.loop_kind[k] != CutLoopKind::boundary) continue;
     const BoundaryLoopSides& b = boundaries.at(static_cast<std::size_t>(cut.loop_boundary_index[k]));
@@ -253,8 +257,18 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
       if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
       r.teichmuller_message += std::string("length coordinates: ") + e.what();
     }
+  } else if (r.boundary_loops > 0 && r.open_group.computed) {
+    // The spectrum is of closed surfaces (msp teichmuller uses the double); the coordinates of
+    // the bordered surface from its loop holonomies.
+    r.teichmuller_message = "length spectrum: not computed for surfaces with boundary (see their double)";
+    try {
+      r.coordinates = bordered_teichmuller_coordinates_from_loops(r.open_group.developed, r.open_group.canonical);
+      r.teichmuller_computed = true;
+    } catch (const Error& e) {
+      r.teichmuller_message += std::string("; length coordinates: ") + e.what();
+    }
   } else {
-    r.teichmuller_message = r.boundary_loops > 0 ? "not computed for surfaces with boundary"
+    r.teichmuller_message = r.boundary_loops > 0 ? "no loop holonomies: " + r.open_group.message
                                                  : "no verified Fuchsian group";
   }
   r.timings.teichmuller = seconds_since(t);

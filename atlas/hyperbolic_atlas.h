@@ -88,6 +88,9 @@ struct OpenSurfaceGroup {
   double max_boundary_length_error = 0;             //!< max relative difference of the two
   double relation_residual = 0;                     //!< |H_W ∓ I| of the cut-disk word
   bool all_hyperbolic = false;                      //!< every loop's holonomy |tr| > 2
+  //! a_i, b_i, c_j with Π [a_i, b_i] Π c_j = 1 (the cut loops around boundaries as boundary
+  //! letters), the input of the length coordinates (HyperbolicAtlasResult::coordinates).
+  CanonicalGenerators canonical;
 };
 
 struct HyperbolicAtlasTimings {  //!< seconds

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <string>
 
@@ -39,6 +40,56 @@ std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus) {
     const std::string p = std::to_string(k - 1), q = std::to_string(k);
     w.push_back({"a" + p + " a" + q, "twist", {a_letter(k - 1), a_letter(k)}});
     if (genus > 2) w.push_back({"b" + p + " b" + q, "twist", {b_letter(k - 1), b_letter(k)}});
+  }
+  return w;
+}
+
+std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus, int boundaries) {
+  if (boundaries < 1 || 2 - 2 * genus - boundaries >= 0)
+    throw InvalidInput("teichmuller_coordinate_words: genus " + std::to_string(genus) + " with " +
+                       std::to_string(boundaries) + " boundary curves has no hyperbolic structure with boundary");
+  std::vector<LengthCoordinateWord> w;
+  const int n = genus + boundaries;
+  // hole k (1-based): its word and name
+  auto hole = [&](int k) -> std::pair<GroupWord, std::string> {
+    if (k <= genus)
+      return {{a_letter(k), b_letter(k), -a_letter(k), -b_letter(k)},
+              "[a" + std::to_string(k) + ",b" + std::to_string(k) + "]"};
+    return {{2 * genus + (k - genus)}, "c" + std::to_string(k - genus)};
+  };
+  for (int i = 1; i <= genus; ++i) {
+    const std::string s = std::to_string(i);
+    w.push_back({"a" + s, "torus", {a_letter(i)}});
+    w.push_back({"b" + s, "torus", {b_letter(i)}});
+    w.push_back({"a" + s + " b" + s, "torus", {a_letter(i), b_letter(i)}});
+  }
+  for (int j = 1; j <= boundaries; ++j) {
+    const auto [word, name] = hole(genus + j);
+    w.push_back({name, "boundary", word});
+  }
+  if (n >= 3) {
+    for (int k = 2; k <= n - 2; ++k) {
+      LengthCoordinateWord d{"", "cuff", {}};
+      for (int i = 1; i <= k; ++i) {
+        const auto [word, name] = hole(i);
+        d.name += name;
+        d.word.insert(d.word.end(), word.begin(), word.end());
+      }
+      w.push_back(d);
+    }
+    for (int k = 2; k <= n - 2; ++k) {
+      const auto [first, first_name] = hole(k);
+      const auto [second, second_name] = hole(k + 1);
+      LengthCoordinateWord t{first_name + " " + second_name, "twist", first};
+      t.word.insert(t.word.end(), second.begin(), second.end());
+      w.push_back(t);
+    }
+    for (int i = 1; i <= genus; ++i) {
+      const auto [next, next_name] = hole(i + 1);
+      LengthCoordinateWord t{"a" + std::to_string(i) + " " + next_name, "twist", {a_letter(i)}};
+      t.word.insert(t.word.end(), next.begin(), next.end());
+      w.push_back(t);
+    }
   }
   return w;
 }
@@ -113,6 +164,47 @@ TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDeve
                          " ≤ 2: the holonomies are not a Fuchsian surface group");
     c.error_estimate = std::abs(c.length - right_length);
     out.max_error_estimate = std::max(out.max_error_estimate, c.error_estimate);
+    out.coordinates.push_back(c);
+  }
+  return out;
+}
+
+TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHolonomyDevelopment& left,
+                                                                   const CanonicalGenerators& canonical,
+                                                                   const TeichmullerCoordinateOptions& options) {
+  const std::string who = "bordered_teichmuller_coordinates_from_loops: ";
+  if (!canonical.ok) throw InvalidInput(who + "no canonical generators: " + canonical.message);
+  if (canonical.c.empty()) throw InvalidInput(who + "no boundary curves");
+  const int g = static_cast<int>(canonical.a.size()), r = static_cast<int>(canonical.c.size());
+  if (left.loop.size() != static_cast<std::size_t>(2 * g + r))
+    throw InvalidInput(who + std::to_string(left.loop.size()) + " loop holonomies for " + std::to_string(g) +
+                       " handles and " + std::to_string(r) + " boundary curves");
+  TeichmullerCoordinates out;
+  out.genus = g;
+  out.boundaries = r;
+  out.relation_residual = static_cast<double>(left.boundary_word_residual);
+  if (!(out.relation_residual <= options.loop_relation_tolerance))
+    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(out.relation_residual) +
+                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
+  out.max_error_estimate = std::numeric_limits<double>::quiet_NaN();
+  for (const LengthCoordinateWord& w : teichmuller_coordinate_words(g, r)) {
+    LengthCoordinate c;
+    c.word = w;
+    GroupWord in_loops;
+    for (int x : w.word) {  // letters: a_i = 2i − 1, b_i = 2i (1-based), c_j = 2g + j
+      const int y = std::abs(x);
+      const GroupWord& part = y > 2 * g ? canonical.c[static_cast<std::size_t>(y - 2 * g - 1)]
+                              : y % 2 == 1 ? canonical.a[static_cast<std::size_t>((y - 1) / 2)]
+                                           : canonical.b[static_cast<std::size_t>((y - 1) / 2)];
+      in_loops = concatenate(in_loops, x > 0 ? part : inverse_word(part));
+    }
+    c.loop_word = cyclically_reduce_word(in_loops);
+    c.abs_trace = static_cast<double>(std::abs(evaluate_holonomy_word(left.loop, c.loop_word).trace()));
+    if (!(c.abs_trace > 2.0))
+      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+                         " ≤ 2: the holonomies are not a Fuchsian group of the surface");
+    c.length = geodesic_length_from_trace(c.abs_trace);
+    c.error_estimate = std::numeric_limits<double>::quiet_NaN();
     out.coordinates.push_back(c);
   }
   return out;

@@ -42,6 +42,21 @@ struct LengthCoordinateWord {
 //! \throw InvalidInput if genus < 2.
 std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus);
 
+//! Surfaces with r ≥ 1 boundary curves (geodesic boundary of free length; dim T = 6g − 6 + 3r),
+//! for canonical generators with Π [a_i, b_i] · c_1 ⋯ c_r = 1 (letters a_i = 2i − 1, b_i = 2i,
+//! c_j = 2g + j). The holes x_1 … x_n, n = g + r, are the handles' commutators [a_i, b_i] and then
+//! the c_j; the chain of pants bounded by d_k = x_1 ⋯ x_k (k = 2 … n − 2) cuts the surface:
+//!  - per handle a_i, b_i, a_i b_i (the one-holed torus with boundary x_i), 3g words;
+//!  - per boundary c_j, r words ("boundary");
+//!  - the interior cuffs d_k, n − 3 words, and per cuff a twist word x_k x_{k+1} crossing it;
+//!  - per handle a twist word a_i x_{i+1} crossing its boundary x_i (for n ≥ 3).
+//! Total 3g + r + 2(n − 3) + g = 6g − 6 + 3r for n ≥ 3; for n ≤ 2 (the one-holed torus) the
+//! 3 torus words and the boundary, 4 (one more than dim T, like the closed count).
+//! These are msp's choice for the paper's building-block decomposition (its figures are not
+//! in the OCR'd text); injectivity on T is not proven here.
+//! \throw InvalidInput if boundaries < 1 or 2 − 2g − r ≥ 0.
+std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus, int boundaries);
+
 struct TeichmullerCoordinateOptions {
   double det_tolerance = 1e-9;       //!< see check_surface_group (atlas/length_spectrum.h)
   double relation_tolerance = 1e-6;  //!< see check_surface_group
@@ -63,6 +78,7 @@ struct LengthCoordinate {
 
 struct TeichmullerCoordinates {
   int genus = 0;
+  int boundaries = 0;
   std::vector<LengthCoordinate> coordinates;  //!< 6g − 5 entries (7 for g = 2)
   double relation_residual = 0.0;             //!< of the input (check_surface_group; from loops: |H_W ∓ I|)
   double max_error_estimate = 0.0;            //!< from loops: max over the coordinates
@@ -88,6 +104,14 @@ TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDeve
                                                           const LoopHolonomyDevelopment& right,
                                                           const CanonicalGenerators& canonical,
                                                           const TeichmullerCoordinateOptions& options = {});
+
+//! Surfaces with boundary (canonical.c not empty; teichmuller_coordinate_words(g, r)): from the
+//! loops developed on their left sides only — a boundary loop has no right side — so
+//! error_estimate is NaN (not measured); the relation check is the same (H_W = ±I).
+//! \throw InvalidInput as above, or if canonical has no boundary words.
+TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHolonomyDevelopment& left,
+                                                                   const CanonicalGenerators& canonical,
+                                                                   const TeichmullerCoordinateOptions& options = {});
 
 //! Free and cyclic reduction: also cancels x … x⁻¹ at the two ends (a conjugate of the input).
 GroupWord cyclically_reduce_word(const GroupWord& w);

@@ -17,6 +17,13 @@
 namespace msp {
 namespace {
 
+//! The letters of w once freely and cyclically reduced (a conjugate's core).
+GroupWord cyclically_reduced_letters(GroupWord w) {
+  w = reduce_word(w);
+  while (w.size() >= 2 && w.front() == -w.back()) w = GroupWord(w.begin() + 1, w.end() - 1);
+  return w;
+}
+
 void expect_normalises(const GroupWord& w) {
   const CanonicalGenerators g = canonical_generators(w);
   ASSERT_TRUE(g.ok) << g.message;
@@ -51,6 +58,31 @@ TEST(CanonicalGenerators, RandomRelabelledCanonicalWords) {
       std::rotate(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(rng() % w.size()), w.end());
       expect_normalises(w);
     }
+}
+
+// Surfaces with boundary: the boundary loops' letters occur once. Handles are split off as in
+// the closed case and what is left are the boundary letters, conjugated by the pairs nested
+// around them; u · Π [a_i, b_i] · Π c_j · u⁻¹ = W by free reduction (checked inside: ok).
+TEST(CanonicalGenerators, BoundaryLettersBecomeConjugatedBoundaryWords) {
+  const CanonicalGenerators hole = canonical_generators({-1, -3, 4, -2, -4, 2, 5, 1, 3}, {5});  // eight.hole.off
+  ASSERT_TRUE(hole.ok) << hole.message;
+  EXPECT_EQ(hole.a.size(), 2u);
+  ASSERT_EQ(hole.c.size(), 1u);
+  EXPECT_EQ(cyclically_reduced_letters(hole.c[0]), GroupWord{5});
+  const CanonicalGenerators nested = canonical_generators({4, 3, -4, 1, 2, -1, -2, 5}, {3, 5});
+  ASSERT_TRUE(nested.ok) << nested.message;
+  EXPECT_EQ(nested.a.size(), 1u);
+  ASSERT_EQ(nested.c.size(), 2u);
+  // conjugates of loops 3 and 5, in the order the normalisation leaves them
+  std::vector<GroupWord> cores{cyclically_reduced_letters(nested.c[0]), cyclically_reduced_letters(nested.c[1])};
+  std::sort(cores.begin(), cores.end());
+  EXPECT_EQ(cores, (std::vector<GroupWord>{{3}, {5}}));
+  const CanonicalGenerators planar = canonical_generators({1, 3, 5, 2, 4}, {1, 2, 3, 4, 5});  // plane_holes-like
+  ASSERT_TRUE(planar.ok) << planar.message;
+  EXPECT_TRUE(planar.a.empty());
+  EXPECT_EQ(planar.c.size(), 5u);
+  EXPECT_FALSE(canonical_generators({1, 2, -1, -2, 3, 3}, {3}).ok);  // a boundary letter twice
+  EXPECT_FALSE(canonical_generators({1, 2, -1, -2, 3}).ok);           // 3 not declared a boundary letter
 }
 
 TEST(CanonicalGenerators, RejectsWordsThatAreNotOneVertexSchemata) {

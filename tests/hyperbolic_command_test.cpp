@@ -148,7 +148,15 @@ TEST(TeichmullerCommand, OpenSurfaceIsDescribedByItsDouble) {
   double nearest = 1e300;
   for (const auto& g : m["geodesics"]) nearest = std::min(nearest, std::abs(g["length"].get<double>() - boundary));
   EXPECT_LT(nearest, 1e-8 * boundary);
-  EXPECT_EQ(m["length_coordinates"].size(), 19u);  // 6·4 − 5, of the double
+  EXPECT_EQ(m["double"]["length_coordinates"].size(), 19u);  // 6·4 − 5, of the double
+  ASSERT_TRUE(m["coordinates_computed"].get<bool>()) << m["message"];
+  ASSERT_EQ(m["length_coordinates"].size(), 9u);  // 6g − 6 + 3r of the surface itself
+  for (const auto& c : m["length_coordinates"]) {
+    EXPECT_TRUE(c["error_estimate"].is_null());  // one development only (no right side of a boundary loop)
+    if (c["role"] == "boundary") {
+      EXPECT_NEAR(c["length"].get<double>(), boundary, 1e-10 * boundary);
+    }
+  }
 }
 
 TEST(TeichmullerCommand, TorusIsAClearError) {

@@ -5,6 +5,10 @@
 // geodesic of the double of the same length.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "atlas/boundary_loops.h"
 #include "atlas/hyperbolic_atlas.h"
 #include "atlas/surface_double.h"
@@ -63,6 +67,24 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   std::printf("eight.hole.off: double of genus %d, metric restriction %.1e (mirror %.1e), boundary %.12f in the "
               "double's spectrum to %.1e\n",
               whole.genus, worst, mirror, boundary, nearest);
+  // The surface's own length coordinates (6g − 6 + 3r = 9, from its loop holonomies): each is a
+  // closed curve in the surface, whose geodesic stays in it (geodesic boundary, convex), so
+  // within the certified bound its length is a length of the double's spectrum — computed on
+  // another triangulation from other generators. The boundary coordinate is the boundary length.
+  ASSERT_TRUE(half.teichmuller_computed) << half.teichmuller_message;
+  ASSERT_EQ(half.coordinates.coordinates.size(), 9u);
+  int matched = 0;
+  for (const LengthCoordinate& c : half.coordinates.coordinates) {
+    if (c.word.role == "boundary") {
+      EXPECT_NEAR(c.length, boundary, 1e-10 * boundary);
+    }
+    if (c.length > whole.spectrum.certified_bound) continue;
+    double best = 1e300;
+    for (const ClosedGeodesic& g : whole.spectrum.geodesics) best = std::min(best, std::abs(g.length - c.length));
+    EXPECT_LT(best, 1e-8 * c.length) << c.word.name << " = " << c.length;
+    ++matched;
+  }
+  EXPECT_GE(matched, 5);
 }
 
 }  // namespace

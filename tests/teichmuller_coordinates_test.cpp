@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -79,6 +81,19 @@ TEST(TeichmullerCoordinates, ConjugationInvariantButMarkingDependent) {
   const TeichmullerCoordinates t2 = teichmuller_coordinates(g2);
   EXPECT_NEAR(t2.coordinates[0].length, t.coordinates[2].length, 1e-12);
   EXPECT_GT(coordinate_distance(t, t2), 0.1);
+}
+
+// Surfaces with boundary: 6g − 6 + 3r words (dim T with free boundary lengths) from n = g + r ≥ 3
+// holes, the one-holed torus 4 (one more, as the closed count); each boundary curve is a word.
+TEST(TeichmullerCoordinates, BorderedWordCountIsTheDimension) {
+  for (const auto& [g, r] : std::vector<std::pair<int, int>>{{2, 1}, {0, 3}, {0, 4}, {3, 2}, {1, 2}, {0, 27}}) {
+    const auto w = teichmuller_coordinate_words(g, r);
+    EXPECT_EQ(static_cast<int>(w.size()), 6 * g - 6 + 3 * r) << g << ", " << r;
+    EXPECT_EQ(std::count_if(w.begin(), w.end(), [](const LengthCoordinateWord& x) { return x.role == "boundary"; }), r);
+  }
+  EXPECT_EQ(teichmuller_coordinate_words(1, 1).size(), 4u);
+  EXPECT_THROW(teichmuller_coordinate_words(0, 2), InvalidInput);  // an annulus: χ = 0
+  EXPECT_THROW(teichmuller_coordinate_words(2, 0), InvalidInput);  // closed: the other overload
 }
 
 TEST(TeichmullerCoordinates, RejectsInvalidInput) {
