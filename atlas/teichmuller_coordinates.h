@@ -9,7 +9,7 @@
 //! (Wolpert) while 6g − 5 suitable ones do (Schmutz 1993). The OCR'd paper has no figures, so
 //! the exact loops of its Fig. 5f cannot be read off; this is the set used here, for the
 //! decomposition of Fig. 5d (one-holed tori T_i joined by pairs of pants), closed surfaces
-//! only (r = 0):
+//! (r = 0; surfaces with boundary: the second overload below):
 //!  - for every handle i = 1..g: a_i, b_i, a_i b_i (3g words). They determine the one-holed torus
 //!    T_i, including its boundary c_i = [a_i, b_i] (tr c_i = x² + y² + z² − xyz − 2);
 //!  - for g ≥ 4, the separating curves d_k = [a1,b1]⋯[a_k,b_k], k = 2..g−2 (the interior cuffs
