@@ -17,6 +17,31 @@ namespace {
 int a_letter(int i) { return 2 * i - 1; }  // i 1-based
 int b_letter(int i) { return 2 * i; }
 
+//! A word in a_i = 2i − 1, b_i = 2i (1-based) and c_j = 2g + j written in the cut loops through
+//! the canonical generators, freely and cyclically reduced (the trace is a class function).
+GroupWord word_in_loops(const GroupWord& word, const CanonicalGenerators& canonical) {
+  const int g = static_cast<int>(canonical.a.size());
+  GroupWord in_loops;
+  for (int x : word) {
+    const int y = std::abs(x);
+    const GroupWord& part = y > 2 * g ? canonical.c.at(static_cast<std::size_t>(y - 2 * g - 1))
+                            : y % 2 == 1 ? canonical.a[static_cast<std::size_t>((y - 1) / 2)]
+                                         : canonical.b[static_cast<std::size_t>((y - 1) / 2)];
+    in_loops = concatenate(in_loops, x > 0 ? part : inverse_word(part));
+  }
+  return cyclically_reduce_word(in_loops);
+}
+
+double abs_trace(const LoopHolonomyDevelopment& d, const GroupWord& loop_word) {
+  return static_cast<double>(std::abs(evaluate_holonomy_word(d.loop, loop_word).trace()));
+}
+
+void check_loop_relation(double residual, const TeichmullerCoordinateOptions& options, const std::string& who) {
+  if (!(residual <= options.loop_relation_tolerance))
+    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(residual) +
+                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
+}
+
 }  // namespace
 
 std::vector<LengthCoordinateWord> teichmuller_coordinate_words(int genus) {
@@ -139,26 +164,15 @@ TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDeve
   out.genus = static_cast<int>(canonical.a.size());
   out.relation_residual =
       static_cast<double>(std::max(left.boundary_word_residual, right.boundary_word_residual));
-  if (!(out.relation_residual <= options.loop_relation_tolerance))
-    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(out.relation_residual) +
-                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
-  auto length_of = [](const LoopHolonomyDevelopment& d, const GroupWord& w, double& abs_trace) {
-    abs_trace = static_cast<double>(std::abs(evaluate_holonomy_word(d.loop, w).trace()));
-    return geodesic_length_from_trace(abs_trace);
-  };
+  check_loop_relation(out.relation_residual, options, who);
   for (const LengthCoordinateWord& w : teichmuller_coordinate_words(out.genus)) {
     LengthCoordinate c;
     c.word = w;
-    GroupWord in_loops;
-    for (int x : w.word) {  // letters: a_i = 2i − 1, b_i = 2i (1-based)
-      const std::size_t i = static_cast<std::size_t>((std::abs(x) - 1) / 2);
-      const GroupWord& g = std::abs(x) % 2 == 1 ? canonical.a[i] : canonical.b[i];
-      in_loops = concatenate(in_loops, x > 0 ? g : inverse_word(g));
-    }
-    c.loop_word = cyclically_reduce_word(in_loops);
-    double right_trace = 0;
-    c.length = length_of(left, c.loop_word, c.abs_trace);
-    const double right_length = length_of(right, c.loop_word, right_trace);
+    c.loop_word = word_in_loops(w.word, canonical);
+    c.abs_trace = abs_trace(left, c.loop_word);
+    const double right_trace = abs_trace(right, c.loop_word);
+    c.length = geodesic_length_from_trace(c.abs_trace);
+    const double right_length = geodesic_length_from_trace(right_trace);
     if (!(c.abs_trace > 2.0) || !(right_trace > 2.0))
       throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian surface group");
@@ -183,23 +197,13 @@ TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHol
   out.genus = g;
   out.boundaries = r;
   out.relation_residual = static_cast<double>(left.boundary_word_residual);
-  if (!(out.relation_residual <= options.loop_relation_tolerance))
-    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(out.relation_residual) +
-                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
+  check_loop_relation(out.relation_residual, options, who);
   out.max_error_estimate = std::numeric_limits<double>::quiet_NaN();
   for (const LengthCoordinateWord& w : teichmuller_coordinate_words(g, r)) {
     LengthCoordinate c;
     c.word = w;
-    GroupWord in_loops;
-    for (int x : w.word) {  // letters: a_i = 2i − 1, b_i = 2i (1-based), c_j = 2g + j
-      const int y = std::abs(x);
-      const GroupWord& part = y > 2 * g ? canonical.c[static_cast<std::size_t>(y - 2 * g - 1)]
-                              : y % 2 == 1 ? canonical.a[static_cast<std::size_t>((y - 1) / 2)]
-                                           : canonical.b[static_cast<std::size_t>((y - 1) / 2)];
-      in_loops = concatenate(in_loops, x > 0 ? part : inverse_word(part));
-    }
-    c.loop_word = cyclically_reduce_word(in_loops);
-    c.abs_trace = static_cast<double>(std::abs(evaluate_holonomy_word(left.loop, c.loop_word).trace()));
+    c.loop_word = word_in_loops(w.word, canonical);
+    c.abs_trace = abs_trace(left, c.loop_word);
     if (!(c.abs_trace > 2.0))
       throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian group of the surface");
