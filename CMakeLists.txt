@@ -18,6 +18,10 @@ option(MSP_BUILD_TESTS "Build the GoogleTest suite" ${MSP_TOP_LEVEL})
 option(MSP_BUILD_BENCH "Build the benchmarks under bench/" ${MSP_TOP_LEVEL})
 option(MSP_STRICT_WARNINGS "Treat warnings as errors" OFF)
 option(MSP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BUILD_SHARED_LIBS "Build msp's libraries as shared libraries" OFF)
+option(MSP_BUILD_EXAMPLES "Build the programs under examples/" ${MSP_TOP_LEVEL})
+# Position-independent code also in static libraries: they link into shared objects (a Python module).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Warnings and sanitizers apply to msp's own targets only (msp_options).
 add_library(msp_options INTERFACE)
@@ -35,7 +39,7 @@ if(MSP_SANITIZE)
   target_link_options(msp_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# ---- dependencies (all from Debian packages; see ../shared/docs/toolchain.md for the traps) ----
+# ---- dependencies (all from Debian packages; docs/design.md lists them and the traps) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)              # no version file shipped: no version argument
 find_package(OpenSubdiv 3.5 REQUIRED)        # cmake/FindOpenSubdiv.cmake (Debian's config is broken)
@@ -55,6 +59,8 @@ if(MSP_WITH_OCCT AND NOT OpenCASCADE_FOUND)
 endif()
 
 include(GNUInstallDirs)
+include(cmake/MspLayer.cmake)
+add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(atlas)
 add_subdirectory(spline)
@@ -79,13 +85,19 @@ if(MSP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 
-# ---- install and export: find_package(msp) in other projects ----
-install(TARGETS msp_io msp_atlas msp_spline EXPORT mspTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY io atlas spline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/msp FILES_MATCHING PATTERN "*.h")
-install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/FindStb.cmake cmake/CeresBlas.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
-install(EXPORT mspTargets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
+if(MSP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# ---- install and export: find_package(msp [COMPONENTS core io atlas spline]) ----
 include(CMakePackageConfigHelpers)
+get_property(_msp_components GLOBAL PROPERTY MSP_COMPONENTS)
+list(REMOVE_DUPLICATES _msp_components)
+foreach(_c IN LISTS _msp_components)
+  install(EXPORT msp-${_c}-targets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp COMPONENT ${_c})
+endforeach()
+install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/CeresBlas.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 configure_package_config_file(cmake/mspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mspConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -11,11 +11,11 @@
 #include "apps/exit_codes.h"
 #include "apps/flow_options.h"
 #include "apps/load_mesh.h"
-#include "atlas/flat_atlas.h"
-#include "io/atomic_file.h"
-#include "io/cut_file.h"
-#include "io/errors.h"
-#include "io/progress.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/io/atomic_file.h"
+#include "msp/io/cut_file.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
 
 namespace msp::cli {
 

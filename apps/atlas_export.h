@@ -3,9 +3,9 @@
 //! coordinates as texture coordinates under a checkerboard (the papers' figures of the
 //! one-singularity atlas), the cut loops as line meshes, and an SVG picture of the fundamental
 //! domain with its neighbouring copies under the deck transformations (the universal cover).
-#include "atlas/flat_atlas.h"
-#include "io/gltf_writer.h"
-#include "io/svg_picture.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/io/gltf_writer.h"
+#include "msp/io/svg_picture.h"
 
 #include <functional>
 #include <vector>

@@ -3,7 +3,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp::cli {
 
@@ -30,7 +30,7 @@ nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph&
   return loops;
 }
 
-void add_atlas_json(nlohmann::json& j, const AffineAtlas& atlas, const AtlasVerification& v) {
+void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerification& v) {
   j["charts"] = nlohmann::json::array();
   for (const AtlasChart& c : atlas.charts)
     j["charts"].push_back({{"kind", to_string(c.kind)},

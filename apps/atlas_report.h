@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "atlas/affine_atlas.h"
-#include "atlas/atlas_verification.h"
-#include "atlas/cut_graph.h"
+#include "msp/atlas/charts/chart_atlas.h"
+#include "msp/atlas/charts/atlas_verification.h"
+#include "msp/atlas/topology/cut_graph.h"
 
 namespace msp::cli {
 
@@ -21,7 +21,7 @@ nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph&
 //! max_orthogonality_residual, max_affine_fit_residual, underdetermined_fits,
 //! max_cocycle_residual, triple_overlap_faces, max_chart_seam, precision_floor,
 //! uncovered_vertices, uncovered_edges to j.
-void add_atlas_json(nlohmann::json& j, const AffineAtlas& atlas, const AtlasVerification& v);
+void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerification& v);
 
 //! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
 //! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.

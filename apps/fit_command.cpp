@@ -9,13 +9,13 @@
 #include "apps/exit_codes.h"
 #include "apps/fit_export.h"
 #include "apps/load_mesh.h"
-#include "io/atomic_file.h"
-#include "io/errors.h"
-#include "io/progress.h"
-#include "io/step_writer.h"
-#include "io/stopwatch.h"
-#include "spline/scan_fit.h"
-#include "spline/spline_step_export.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
+#include "msp/io/step_writer.h"
+#include "msp/core/stopwatch.h"
+#include "msp/spline/scan_fit.h"
+#include "msp/spline/spline_step_export.h"
 
 namespace msp::cli {
 

@@ -5,8 +5,8 @@
 #include <map>
 #include <tuple>
 
-#include "spline/dms_space.h"
-#include "spline/triangle_bvh.h"
+#include "msp/spline/dms_space.h"
+#include "msp/spline/triangle_bvh.h"
 
 namespace msp::cli {
 

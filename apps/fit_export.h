@@ -9,8 +9,8 @@
 //! [0, 1], piecewise linear through blue (0) → green (1/3) → yellow (2/3) → red (1 and above).
 #include <vector>
 
-#include "io/gltf_writer.h"
-#include "spline/scan_fit.h"
+#include "msp/io/gltf_writer.h"
+#include "msp/spline/scan_fit.h"
 
 namespace msp::cli {
 

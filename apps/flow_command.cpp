@@ -4,11 +4,11 @@
 #include "apps/exit_codes.h"
 #include "apps/flow_options.h"
 #include "apps/load_mesh.h"
-#include "atlas/flat_metric.h"
-#include "io/atomic_file.h"
-#include "io/errors.h"
-#include "io/metric_file.h"
-#include "io/progress.h"
+#include "msp/atlas/metric/flat_metric.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
+#include "msp/io/metric_file.h"
+#include "msp/core/progress.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 #include "apps/flow_options.h"
 
-#include "io/cone_file.h"
-#include "io/errors.h"
+#include "msp/io/cone_file.h"
+#include "msp/core/errors.h"
 
 namespace msp::cli {
 

@@ -4,7 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "atlas/flat_metric.h"
+#include "msp/atlas/metric/flat_metric.h"
 
 namespace msp {
 class Progress;

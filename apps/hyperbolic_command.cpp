@@ -11,11 +11,11 @@
 #include "apps/hyperbolic_export.h"
 #include "apps/hyperbolic_report.h"
 #include "apps/load_mesh.h"
-#include "atlas/hyperbolic_atlas.h"
-#include "io/atomic_file.h"
-#include "io/cut_file.h"
-#include "io/errors.h"
-#include "io/progress.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/io/atomic_file.h"
+#include "msp/io/cut_file.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
 
 namespace msp::cli {
 

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "apps/atlas_export.h"
-#include "atlas/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
 
 namespace msp::cli {
 

@@ -3,9 +3,9 @@
 //! coordinates (TEXCOORD_0, under a checkerboard) and Klein-disk coordinates (TEXCOORD_1), and
 //! an SVG of the fundamental polygon in the Poincaré disk with a tiling of neighbouring copies
 //! under the Fuchsian group (the papers' figures).
-#include "atlas/hyperbolic_atlas.h"
-#include "io/gltf_writer.h"
-#include "io/svg_picture.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/io/gltf_writer.h"
+#include "msp/io/svg_picture.h"
 
 namespace msp::cli {
 

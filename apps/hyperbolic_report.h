@@ -2,7 +2,7 @@
 //! The Teichmüller part of the reports of `msp hyperbolic` and `msp teichmuller`.
 #include <nlohmann/json.hpp>
 
-#include "atlas/hyperbolic_atlas.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
 
 namespace msp::cli {
 

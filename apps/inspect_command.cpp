@@ -1,14 +1,14 @@
 // msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [-o OUT]] [--quiet]
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
-#include "io/atomic_file.h"
-#include "io/inspect_report.h"
-#include "io/progress.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
-#include "io/topology.h"
-#include "io/validate.h"
-#include "io/write_mesh.h"
+#include "msp/io/atomic_file.h"
+#include "apps/inspect_report.h"
+#include "msp/core/progress.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
+#include "msp/io/write_mesh.h"
 
 #include <cstdio>
 #include <iostream>

@@ -1,10 +1,10 @@
 #include "apps/load_mesh.h"
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 
 namespace msp::cli {
 

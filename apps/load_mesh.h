@@ -1,7 +1,7 @@
 #pragma once
 //! Loading the input surface the way every algorithm subcommand does: read, optionally repair,
 //! then refuse (InvalidInput, naming each defect) anything that is not a clean surface.
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <string>
 

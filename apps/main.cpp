@@ -1,6 +1,6 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <iostream>
 

@@ -9,10 +9,10 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/load_mesh.h"
-#include "atlas/conformal_signature.h"
-#include "io/atomic_file.h"
-#include "io/errors.h"
-#include "io/progress.h"
+#include "msp/atlas/flat/conformal_signature.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
 
 namespace msp::cli {
 

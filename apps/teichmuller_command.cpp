@@ -11,12 +11,12 @@
 #include "apps/exit_codes.h"
 #include "apps/hyperbolic_report.h"
 #include "apps/load_mesh.h"
-#include "atlas/boundary_loops.h"
-#include "atlas/hyperbolic_atlas.h"
-#include "atlas/surface_double.h"
-#include "io/atomic_file.h"
-#include "io/errors.h"
-#include "io/progress.h"
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/atlas/mesh/surface_double.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
 
 namespace msp::cli {
 
@@ -56,7 +56,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
         r = compute_hyperbolic_atlas(input, ho);
         topology = {r.genus, 0};
       } else {
-        // A surface with boundary is described through its double (atlas/surface_double.h): the
+        // A surface with boundary is described through its double (atlas/mesh/surface_double.h): the
         // double's spectrum and coordinates, and the boundary curves' geodesic lengths.
         const SurfaceDouble d = double_along_boundary(input);
         const HyperbolicAtlasResult surface = compute_hyperbolic_atlas(input, ho);
@@ -74,7 +74,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
                     {"boundary_lengths", lengths},
                     {"length_coordinates", r.teichmuller_computed ? length_coordinates_json(r.coordinates)
                                                                   : nlohmann::json::array()}};
-        // The surface's own coordinates (6g − 6 + 3r, atlas/teichmuller_coordinates.h) replace
+        // The surface's own coordinates (6g − 6 + 3r, atlas/hyperbolic/teichmuller_coordinates.h) replace
         // the double's in the report and in the distances.
         r.coordinates = surface.coordinates;
         r.teichmuller_computed = surface.teichmuller_computed;

@@ -4,7 +4,7 @@ add_executable(msp_bench_flow flow_bench.cpp)
 target_include_directories(msp_bench_flow PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
 target_compile_definitions(msp_bench_flow PRIVATE
   MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
-target_link_libraries(msp_bench_flow PRIVATE msp_atlas msp_io msp_options)
+target_link_libraries(msp_bench_flow PRIVATE msp_atlas msp_io CHOLMOD::CHOLMOD msp_options)
 
 # msp_bench_atlas: the affine-atlas pipeline (cut, layout, deck, charts, verify) against the flow.
 add_executable(msp_bench_atlas atlas_bench.cpp)
@@ -19,7 +19,7 @@ add_executable(msp_bench_hyperbolic hyperbolic_bench.cpp)
 target_include_directories(msp_bench_hyperbolic PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
 target_compile_definitions(msp_bench_hyperbolic PRIVATE
   MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io msp_options)
+target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io CHOLMOD::CHOLMOD msp_options)
 
 # msp_bench_fit: the whole scan fit (msp fit) per phase against the decimation of the same scan.
 add_executable(msp_bench_fit fit_bench.cpp)

@@ -1,4 +1,4 @@
-// msp_bench_atlas: times the affine-atlas pipeline (atlas/flat_atlas.h) stage by stage on
+// msp_bench_atlas: times the affine-atlas pipeline (atlas/flat/flat_atlas.h) stage by stage on
 // generated meshes (and the shared skull mesh when present): the flat metric, then the cut
 // graph, the layout (gluing and polish separately), the deck transformations, the charts and the
 // verification. The reference is the flow's own time in the same run: issue 4's target is
@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "atlas/flat_atlas.h"
+#include "msp/atlas/flat/flat_atlas.h"
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
-#include "io/read_mesh.h"
+#include "msp/io/read_mesh.h"
 
 namespace {
 

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "bench_support.h"
-#include "io/read_mesh.h"
-#include "spline/scan_fit.h"
+#include "msp/io/read_mesh.h"
+#include "msp/spline/scan_fit.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// msp_bench_flow: times the vertex-scaling Ricci flow (atlas/ricci_flow.h) phase by phase on
+// msp_bench_flow: times the vertex-scaling Ricci flow (atlas/metric/vertex_scaling_flow.h) phase by phase on
 // generated meshes (and the shared skull mesh when present) and compares the total with one
 // CHOLMOD analyse + factorise + solve of the same mesh's cotan Laplacian, measured in the same
 // process. Prints a markdown table. Not a test: run it by hand (issue 3, "Performance").
@@ -7,12 +7,12 @@
 //
 // Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
 // the child) is the peak of that case alone: mesh generation, flow and reference together.
-#include "atlas/intrinsic_triangulation.h"
-#include "atlas/ricci_flow.h"
-#include "atlas/vertex_scaling_energy.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/atlas/metric/vertex_scaling_flow.h"
+#include "msp/atlas/metric/vertex_scaling_energy.h"
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
-#include "io/read_mesh.h"
+#include "msp/io/read_mesh.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>

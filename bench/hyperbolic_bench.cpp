@@ -1,5 +1,5 @@
-// msp_bench_hyperbolic: times the hyperbolic pipeline (atlas/hyperbolic_atlas.h: the Ricci flow
-// of atlas/hyperbolic_metric.h with the shared Newton driver, cut, layout, Fuchsian group, Klein
+// msp_bench_hyperbolic: times the hyperbolic pipeline (atlas/hyperbolic/hyperbolic_atlas.h: the Ricci flow
+// of atlas/hyperbolic/hyperbolic_metric.h with the shared Newton driver, cut, layout, Fuchsian group, Klein
 // charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (issue 5's benchmark size) and the shared
 // skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) when present. The
 // reference is one CHOLMOD supernodal analyse + factorize + solve of the same Hessian (∂K/∂u at
@@ -11,12 +11,12 @@
 //
 // Every case (mesh × scheme) runs in its own child process (fork), so that "peak RSS" (getrusage
 // ru_maxrss of the child) is the peak of that case alone: mesh, flow and reference together.
-#include "atlas/hyperbolic_atlas.h"
-#include "atlas/hyperbolic_metric.h"
-#include "atlas/intrinsic_triangulation.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/atlas/hyperbolic/hyperbolic_metric.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
-#include "io/read_mesh.h"
+#include "msp/io/read_mesh.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>

@@ -23,12 +23,12 @@
 #include <utility>
 #include <vector>
 
-#include "atlas/flat_atlas.h"
+#include "msp/atlas/flat/flat_atlas.h"
 #include "bench_support.h"
-#include "io/read_mesh.h"
-#include "spline/dms_space.h"
-#include "spline/loop_space.h"
-#include "spline/powell_sabin.h"
+#include "msp/io/read_mesh.h"
+#include "msp/spline/dms_space.h"
+#include "msp/spline/loop_space.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace {
 

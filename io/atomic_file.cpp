@@ -1,6 +1,6 @@
-#include "io/atomic_file.h"
+#include "msp/io/atomic_file.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
-#include "io/cone_file.h"
+#include "msp/io/cone_file.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <cmath>
 #include <cstdlib>

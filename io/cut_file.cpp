@@ -1,4 +1,4 @@
-#include "io/cut_file.h"
+#include "msp/io/cut_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 

@@ -1,6 +1,6 @@
-#include "io/file_precheck.h"
+#include "msp/io/file_precheck.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <algorithm>
 #include <array>

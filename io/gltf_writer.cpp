@@ -1,7 +1,7 @@
-#include "io/gltf_writer.h"
+#include "msp/io/gltf_writer.h"
 
-#include "io/atomic_file.h"
-#include "io/errors.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
 
 #include <stb_image_write.h>  // Debian's libstb (compiled library: no STB_*_IMPLEMENTATION here)
 #include <tiny_gltf.h>        // Debian's libtinygltf.so (no TINYGLTF_IMPLEMENTATION here)

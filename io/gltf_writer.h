@@ -8,7 +8,7 @@
 //! indices uint32; the checkerboard PNG lives in a buffer view (never a `data:` URI), which
 //! keeps the Khronos glTF-Validator at 0 errors and 0 warnings (tests/gltf_writer_test.cpp).
 //! tinygltf (a private dependency of msp::io) serialises the model.
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <Eigen/Dense>
 

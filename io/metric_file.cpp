@@ -1,6 +1,6 @@
-#include "io/metric_file.h"
+#include "msp/io/metric_file.h"
 
-#include "io/atomic_file.h"
+#include "msp/io/atomic_file.h"
 
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 //! loop or one of several between two vertices), its edge lengths and the conformal factor,
 //! plus the modified mesh when the flow changed the connectivity (cone-star refinement or
 //! removal).
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <array>
 #include <string>

@@ -1,8 +1,8 @@
-#include "io/read_mesh.h"
+#include "msp/io/read_mesh.h"
 
-#include "io/errors.h"
-#include "io/file_precheck.h"
-#include "io/progress.h"
+#include "msp/core/errors.h"
+#include "msp/io/file_precheck.h"
+#include "msp/core/progress.h"
 
 // OpenMesh: MeshIO.hh must come first (it registers the readers).
 #include <OpenMesh/Core/IO/MeshIO.hh>

@@ -7,7 +7,7 @@
 //! coordinates carry ~7 significant digits whatever the file holds (msp computes in double
 //! from there). STL stores no connectivity: its corners are welded at exact coordinate
 //! equality here, which is how an STL becomes a mesh at all.
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <cstddef>
 #include <string>

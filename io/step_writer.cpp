@@ -1,11 +1,11 @@
-#include "io/step_writer.h"
+#include "msp/io/step_writer.h"
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "io/atomic_file.h"
-#include "io/errors.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
 
 #ifdef MSP_HAVE_OCCT
 #include <BRepBuilderAPI_MakeFace.hxx>

@@ -1,7 +1,7 @@
-#include "io/svg_picture.h"
+#include "msp/io/svg_picture.h"
 
-#include "io/atomic_file.h"
-#include "io/errors.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 //! widths, marker radii and font sizes are given in output pixels. Generic: no atlas types.
 //!
 //! Drawing order: triangle layers (in order), then polylines, then markers, then labels.
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <Eigen/Dense>
 

@@ -1,7 +1,7 @@
-#include "io/write_mesh.h"
+#include "msp/io/write_mesh.h"
 
-#include "io/atomic_file.h"
-#include "io/errors.h"
+#include "msp/io/atomic_file.h"
+#include "msp/core/errors.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>

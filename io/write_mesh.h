@@ -1,7 +1,7 @@
 #pragma once
 //! Writing a triangle mesh through OpenMesh's writers (format from the extension: .obj, .off,
 //! .ply, .stl), with 17 significant digits and atomically (temporary file, then rename).
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <string>
 

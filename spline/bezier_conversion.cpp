@@ -1,9 +1,9 @@
-#include "spline/bezier_conversion.h"
+#include "msp/spline/bezier_conversion.h"
 
 #include <algorithm>
 #include <string>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 

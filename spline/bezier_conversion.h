@@ -12,7 +12,7 @@
 #include <array>
 #include <vector>
 
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 

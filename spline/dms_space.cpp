@@ -1,4 +1,4 @@
-#include "spline/dms_space.h"
+#include "msp/spline/dms_space.h"
 
 #include <algorithm>
 #include <chrono>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <numbers>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {
@@ -47,7 +47,7 @@ bool DmsOptions::is_valid(std::string* why) const {
   return true;
 }
 
-DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const DmsOptions& options) : tri_(&tri) {
+DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, const DmsOptions& options) : tri_(&tri) {
   const auto start = Clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("DmsSpace: " + why);

@@ -83,10 +83,10 @@
 #include <string>
 #include <vector>
 
-#include "atlas/affine_atlas.h"
-#include "atlas/intrinsic_triangulation.h"
-#include "spline/simplex_spline.h"
-#include "spline/spline_space.h"
+#include "msp/atlas/charts/chart_atlas.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/spline/simplex_spline.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 
@@ -128,7 +128,7 @@ class DmsSpace final : public SplineSpace {
   //!        triangulation, a vertex whose domain faces form several fans, a boundary vertex
   //!        whose domain angle is 2π or more, or a face where the DMS condition cannot be met
   //!        (named).
-  DmsSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const DmsOptions& options = {});
+  DmsSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, const DmsOptions& options = {});
 
   std::string scheme() const override { return "dms"; }
   int degree() const override { return n_; }

@@ -1,4 +1,4 @@
-#include "spline/hole_fill.h"
+#include "msp/spline/hole_fill.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -7,8 +7,8 @@
 #include <numbers>
 #include <set>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {
@@ -68,7 +68,7 @@ Vec3 default_hole_apex(const FlatAtlasResult& r, const TriangleMesh& domain_mesh
 HoleBoundary find_hole_boundary(const FlatAtlasResult& r, const TriangleMesh& domain_mesh) {
   HoleBoundary hole;
   const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
-  const AffineAtlas& atlas = r.atlas;
+  const ChartAtlas& atlas = r.atlas;
   int removed = -1;
   for (const SingularVertexReport& s : r.metric.singular_vertices)
     if (s.star_removed) removed = s.vertex;
@@ -350,7 +350,7 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
   HoleFill fill = start_fill(space, control, hole, options);
   if (hole.empty()) return fill;
   const double diag = std::max(bounding_box_diagonal(control), std::numeric_limits<double>::min());
-  const AffineAtlas& atlas = space.atlas();
+  const ChartAtlas& atlas = space.atlas();
   const int n = static_cast<int>(hole.edges.size());
 
   // D_a per loop position, in a's home chart.

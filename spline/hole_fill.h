@@ -5,7 +5,7 @@
 //! that fills the hole). msp fills it with one patch per hole edge, cubic Hermite toward the apex, G¹
 //! with the spline along the seam and meeting the other patches C⁰ along shared rays.
 //!
-//! The hole. For genus ≥ 2 the atlas excludes v*'s star (AffineAtlas::excluded_face; those
+//! The hole. For genus ≥ 2 the atlas excludes v*'s star (ChartAtlas::excluded_face; those
 //! faces stay in the triangulation); for genus 0 the flat metric removed v* and its star
 //! (SingularVertexReport::star_removed), so the hole is the triangulation's one boundary loop.
 //! Hole edge i runs from a_i to b_i = a_{i+1} with the hole on its LEFT: it is the reverse of
@@ -54,8 +54,8 @@
 #include <string>
 #include <vector>
 
-#include "atlas/flat_atlas.h"
-#include "spline/powell_sabin.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace msp {
 

@@ -1,6 +1,6 @@
-#include "spline/loop_space.h"
+#include "msp/spline/loop_space.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <algorithm>
 #include <cmath>

@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "spline/spline_space.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

@@ -1,10 +1,10 @@
-#include "spline/parameter_correction.h"
+#include "msp/spline/parameter_correction.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "io/parallel_slices.h"
-#include "io/stopwatch.h"
+#include "msp/core/parallel_slices.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 

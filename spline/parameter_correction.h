@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "spline/spline_space.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

@@ -1,4 +1,4 @@
-#include "spline/powell_sabin.h"
+#include "msp/spline/powell_sabin.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,9 +8,9 @@
 
 #include <Eigen/Cholesky>
 
-#include "atlas/rigid_motion.h"
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/atlas/charts/rigid_motion.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {
@@ -159,7 +159,7 @@ std::array<int, 6> mini_triangle_net(int mini) {
   return {3 + i, n, 6, 10 + i, 13 + n, 16 + i};
 }
 
-PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas,
+PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas,
                                    const PowellSabinOptions& options)
     : tri_(&tri), atlas_(&atlas) {
   const auto start = Clock::now();

@@ -47,10 +47,10 @@
 #include <string>
 #include <vector>
 
-#include "atlas/affine_atlas.h"
-#include "atlas/intrinsic_triangulation.h"
-#include "io/triangle_mesh.h"
-#include "spline/spline_space.h"
+#include "msp/atlas/charts/chart_atlas.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/core/triangle_mesh.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 
@@ -85,7 +85,7 @@ class PowellSabinSpace final : public SplineSpace {
   //! \param atlas the affine atlas (rigid model); its excluded faces are not in the domain
   //! \throw InvalidInput if the atlas is projective, sizes disagree, a vertex has no home chart
   //!        holding its whole star, or a PS triangle cannot be built (degenerate star).
-  PowellSabinSpace(const IntrinsicTriangulation& tri, const AffineAtlas& atlas, const PowellSabinOptions& options = {});
+  PowellSabinSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, const PowellSabinOptions& options = {});
 
   std::string scheme() const override { return "powell-sabin"; }
   int degree() const override { return 2; }
@@ -122,7 +122,7 @@ class PowellSabinSpace final : public SplineSpace {
   //! The chart the face's ordinates are assembled in (its first chart: the central chart).
   int assembly_chart(int face) const { return assembly_chart_[face]; }
   const IntrinsicTriangulation& triangulation() const override { return *tri_; }
-  const AffineAtlas& atlas() const { return *atlas_; }
+  const ChartAtlas& atlas() const { return *atlas_; }
 
   //! The 19×9 map of a domain face assembled in `chart` (an atlas chart containing the face,
   //! the PS triangles carried in by the atlas transitions; −1: the cached map, assembled in the
@@ -167,7 +167,7 @@ class PowellSabinSpace final : public SplineSpace {
 
  private:
   const IntrinsicTriangulation* tri_;
-  const AffineAtlas* atlas_;
+  const ChartAtlas* atlas_;
   std::vector<char> in_domain_;
   int n_domain_faces_ = 0;
   std::vector<int> domain_vertex_, vertex_slot_, home_chart_, assembly_chart_;

@@ -1,19 +1,19 @@
-#include "spline/scan_fit.h"
+#include "msp/spline/scan_fit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "atlas/singular_vertex_selection.h"
-#include "io/errors.h"
-#include "io/progress.h"
-#include "io/stopwatch.h"
-#include "io/topology.h"
-#include "spline/dms_space.h"
-#include "spline/loop_space.h"
-#include "spline/scan_parameterization.h"
-#include "spline/subdivision_hole_fill.h"
-#include "spline/triangle_bvh.h"
+#include "msp/atlas/metric/singular_vertex_selection.h"
+#include "msp/core/errors.h"
+#include "msp/core/progress.h"
+#include "msp/core/stopwatch.h"
+#include "msp/core/topology.h"
+#include "msp/spline/dms_space.h"
+#include "msp/spline/loop_space.h"
+#include "msp/spline/scan_parameterization.h"
+#include "msp/spline/subdivision_hole_fill.h"
+#include "msp/spline/triangle_bvh.h"
 
 namespace msp {
 namespace {
@@ -155,7 +155,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
       r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
       // A converged metric can still leave a boundary face that violates a triangle inequality (a
       // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
-      // singular-vertex candidates are tried (atlas/singular_vertex_selection.h's ranking).
+      // singular-vertex candidates are tried (atlas/metric/singular_vertex_selection.h's ranking).
       if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
         const SingularVertexChoice choice =
             choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);

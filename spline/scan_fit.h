@@ -2,7 +2,7 @@
 //! The main job (issue 6): a scanned mesh in, a fitted manifold spline surface out (Powell–Sabin by
 //! default; DMS triangular B-splines and the Loop baseline of issue 7 through the same driver).
 //! scan → domain (spline/spline_domain.h: quadric decimation keeping the topology) → flat
-//! metric and affine atlas of the domain (atlas/flat_atlas.h) → Powell–Sabin space
+//! metric and affine atlas of the domain (atlas/flat/flat_atlas.h) → Powell–Sabin space
 //! (spline/powell_sabin.h) → every scan vertex projected onto the domain (spline/
 //! scan_parameterization.h) → Ceres fit with fairing and parameter correction
 //! (spline/spline_fit.h) → the singular hole closed (spline/hole_fill.h) → tessellation
@@ -14,16 +14,16 @@
 #include <string>
 #include <vector>
 
-#include "atlas/flat_atlas.h"
-#include "io/triangle_mesh.h"
-#include "spline/dms_space.h"
-#include "spline/hole_fill.h"
-#include "spline/powell_sabin.h"
-#include "spline/spline_continuity.h"
-#include "spline/spline_domain.h"
-#include "spline/spline_fit.h"
-#include "spline/spline_tessellation.h"
-#include "spline/spline_space.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/triangle_mesh.h"
+#include "msp/spline/dms_space.h"
+#include "msp/spline/hole_fill.h"
+#include "msp/spline/powell_sabin.h"
+#include "msp/spline/spline_continuity.h"
+#include "msp/spline/spline_domain.h"
+#include "msp/spline/spline_fit.h"
+#include "msp/spline/spline_tessellation.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

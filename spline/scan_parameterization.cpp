@@ -1,13 +1,13 @@
-#include "spline/scan_parameterization.h"
+#include "msp/spline/scan_parameterization.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
-#include "io/tolerances.h"
-#include "spline/triangle_bvh.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
+#include "msp/core/tolerances.h"
+#include "msp/spline/triangle_bvh.h"
 
 namespace msp {
 namespace {

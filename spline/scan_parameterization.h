@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 

@@ -1,11 +1,11 @@
-#include "spline/simplex_spline.h"
+#include "msp/spline/simplex_spline.h"
 
 #include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 namespace {

@@ -1,4 +1,4 @@
-#include "spline/spline_continuity.h"
+#include "msp/spline/spline_continuity.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 //! rounding level; C⁰ alone would show a Jacobian jump of order one.
 #include <vector>
 
-#include "spline/powell_sabin.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace msp {
 

@@ -1,4 +1,4 @@
-#include "spline/spline_domain.h"
+#include "msp/spline/spline_domain.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -10,10 +10,10 @@
 #include <map>
 #include <numbers>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 
 namespace msp {
 namespace {

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 
@@ -79,7 +79,7 @@ int minimum_domain_vertices(long euler_characteristic, std::size_t boundary_loop
 
 //! Decimate `scan` to options.target_vertices vertices (see the file comment).
 //! \pre scan is a connected, consistently oriented, manifold triangle mesh without degenerate
-//!      faces, non-finite coordinates or unused vertices (what io/validate.h calls clean but for
+//!      faces, non-finite coordinates or unused vertices (what core/validate.h calls clean but for
 //!      duplicate vertices, which are allowed: they make a seam that counts as boundary).
 //! \throw InvalidInput if the options are invalid, the scan violates the precondition (naming the
 //!        defects), target_vertices is below minimum_domain_vertices of the scan's topology, or

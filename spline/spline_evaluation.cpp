@@ -1,10 +1,10 @@
-#include "spline/spline_evaluation.h"
+#include "msp/spline/spline_evaluation.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "io/errors.h"
-#include "io/parallel_slices.h"
+#include "msp/core/errors.h"
+#include "msp/core/parallel_slices.h"
 
 namespace msp {
 
@@ -24,7 +24,7 @@ std::vector<SplinePoint> evaluate_batch(const PowellSabinSpace& space, const std
 }
 
 ChartLocator::ChartLocator(const PowellSabinSpace& space, int chart) : space_(&space), chart_(chart) {
-  const AffineAtlas& atlas = space.atlas();
+  const ChartAtlas& atlas = space.atlas();
   if (chart < 0 || chart >= static_cast<int>(atlas.charts.size()))
     throw InvalidInput("ChartLocator: chart " + std::to_string(chart) + " does not exist (" +
                        std::to_string(atlas.charts.size()) + " charts)");

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "spline/powell_sabin.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace msp {
 

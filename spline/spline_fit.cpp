@@ -1,4 +1,4 @@
-#include "spline/spline_fit.h"
+#include "msp/spline/spline_fit.h"
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>
@@ -9,10 +9,10 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "io/errors.h"
-#include "io/parallel_slices.h"
-#include "io/stopwatch.h"
-#include "spline/split_least_squares.h"
+#include "msp/core/errors.h"
+#include "msp/core/parallel_slices.h"
+#include "msp/core/stopwatch.h"
+#include "msp/spline/split_least_squares.h"
 
 namespace msp {
 namespace {

@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "spline/parameter_correction.h"
-#include "spline/spline_space.h"
+#include "msp/spline/parameter_correction.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

@@ -1,4 +1,4 @@
-#include "spline/spline_space.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

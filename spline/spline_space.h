@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "atlas/intrinsic_triangulation.h"
-#include "io/triangle_mesh.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 

@@ -1,12 +1,12 @@
-#include "spline/spline_step_export.h"
+#include "msp/spline/spline_step_export.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "io/errors.h"
-#include "spline/bezier_conversion.h"
+#include "msp/core/errors.h"
+#include "msp/spline/bezier_conversion.h"
 
 namespace msp {
 

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "io/step_writer.h"
-#include "spline/hole_fill.h"
-#include "spline/powell_sabin.h"
+#include "msp/io/step_writer.h"
+#include "msp/spline/hole_fill.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace msp {
 

@@ -1,4 +1,4 @@
-#include "spline/spline_tessellation.h"
+#include "msp/spline/spline_tessellation.h"
 
 #include <Eigen/Geometry>
 
@@ -6,9 +6,9 @@
 #include <limits>
 #include <tuple>
 
-#include "atlas/rigid_motion.h"
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/atlas/charts/rigid_motion.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {
@@ -72,7 +72,7 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
 }
 
 SplineTessellation tessellate_spline(const SplineSpace& space, const std::vector<Vec3>& control, const HoleFill* hole,
-                                     const AffineAtlas* uv_atlas, const SplineTessellationOptions& options) {
+                                     const ChartAtlas* uv_atlas, const SplineTessellationOptions& options) {
   const auto start = Clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("tessellate_spline: " + why);

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "io/triangle_mesh.h"
-#include "spline/hole_fill.h"
-#include "spline/powell_sabin.h"
+#include "msp/core/triangle_mesh.h"
+#include "msp/spline/hole_fill.h"
+#include "msp/spline/powell_sabin.h"
 
 namespace msp {
 
@@ -81,6 +81,6 @@ SplineTessellation tessellate_spline(const PowellSabinSpace& space, const std::v
 //! schemes), else from each face's uv_corners (per-face frames: the Loop baseline has no atlas).
 //! \throw InvalidInput as above, or if a hole is given without its atlas.
 SplineTessellation tessellate_spline(const SplineSpace& space, const std::vector<Vec3>& control, const HoleFill* hole,
-                                     const AffineAtlas* uv_atlas, const SplineTessellationOptions& options = {});
+                                     const ChartAtlas* uv_atlas, const SplineTessellationOptions& options = {});
 
 }  // namespace msp

@@ -1,4 +1,4 @@
-#include "spline/split_least_squares.h"
+#include "msp/spline/split_least_squares.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/errors.h"
-#include "io/parallel_slices.h"
-#include "io/stopwatch.h"
+#include "msp/core/errors.h"
+#include "msp/core/parallel_slices.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {

@@ -13,7 +13,7 @@
 
 #include <Eigen/Dense>
 
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 

@@ -1,4 +1,4 @@
-#include "spline/subdivision_hole_fill.h"
+#include "msp/spline/subdivision_hole_fill.h"
 
 #include <Eigen/Sparse>
 #include <algorithm>
@@ -9,8 +9,8 @@
 #include <numbers>
 #include <utility>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {

@@ -76,9 +76,9 @@
 #include <string>
 #include <vector>
 
-#include "spline/hole_fill.h"
-#include "spline/loop_space.h"
-#include "spline/spline_space.h"
+#include "msp/spline/hole_fill.h"
+#include "msp/spline/loop_space.h"
+#include "msp/spline/spline_space.h"
 
 namespace msp {
 

@@ -1,12 +1,12 @@
-#include "spline/triangle_bvh.h"
+#include "msp/spline/triangle_bvh.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
 
-#include "io/errors.h"
-#include "io/stopwatch.h"
+#include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 namespace {

@@ -18,7 +18,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 

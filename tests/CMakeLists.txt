@@ -8,7 +8,7 @@ set(MSP_SHARED_MESH_DIR "${PROJECT_SOURCE_DIR}/../shared/data/meshes" CACHE PATH
 
 add_library(msp_test_support STATIC test_support.cpp)
 target_include_directories(msp_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(msp_test_support PUBLIC msp_io GTest::gtest msp_options)
+target_link_libraries(msp_test_support PUBLIC msp_io nlohmann_json::nlohmann_json GTest::gtest msp_options)
 target_compile_definitions(msp_test_support PUBLIC
   MSP_DATA_DIR="${MSP_DATA_DIR}" MSP_SHARED_MESH_DIR="${MSP_SHARED_MESH_DIR}"
   MSP_BINARY="$<TARGET_FILE:msp>"
@@ -30,7 +30,7 @@ msp_add_test(repair_test repair_test.cpp)
 msp_add_test(shared_meshes_test shared_meshes_test.cpp)
 msp_add_test(inspect_command_test inspect_command_test.cpp)
 add_dependencies(inspect_command_test msp)
-msp_add_test(toolchain_test toolchain_test.cpp LIBS msp_atlas msp_spline)
+msp_add_test(toolchain_test toolchain_test.cpp LIBS msp_atlas msp_spline CHOLMOD::CHOLMOD)
 msp_add_test(svg_picture_test svg_picture_test.cpp)
 # Reads its output back with tinygltf and stb, and runs the Khronos glTF-Validator on it.
 msp_add_test(gltf_writer_test gltf_writer_test.cpp LIBS TinyGLTF::TinyGLTF Stb::Stb)

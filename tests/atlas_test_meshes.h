@@ -2,9 +2,9 @@
 // Meshes generated for the atlas tests (no files): tori of revolution, a genus-2 voxel plate,
 // the regular octagon with opposite sides glued (a Δ-complex), midpoint subdivision of an
 // intrinsic triangulation, and small helpers.
-#include "atlas/intrinsic_triangulation.h"
-#include "atlas/triangle_geometry.h"
-#include "io/triangle_mesh.h"
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/atlas/mesh/triangle_geometry.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <array>
 #include <cmath>

@@ -1,7 +1,7 @@
 # Tests of atlas/ (included from tests/CMakeLists.txt); meshes are generated inside the tests.
 msp_add_test(intrinsic_triangulation_test intrinsic_triangulation_test.cpp LIBS msp_atlas)
 msp_add_test(vertex_scaling_energy_test vertex_scaling_energy_test.cpp LIBS msp_atlas)
-msp_add_test(ricci_flow_test ricci_flow_test.cpp LIBS msp_atlas)
+msp_add_test(vertex_scaling_flow_test vertex_scaling_flow_test.cpp LIBS msp_atlas)
 msp_add_test(unified_metric_test unified_metric_test.cpp LIBS msp_atlas)
 msp_add_test(circle_packing_flow_test circle_packing_flow_test.cpp LIBS msp_atlas)
 msp_add_test(cone_refinement_test cone_refinement_test.cpp LIBS msp_atlas)
@@ -17,7 +17,7 @@ msp_add_test(deck_transformations_test deck_transformations_test.cpp LIBS msp_at
 msp_add_test(conformal_signature_test conformal_signature_test.cpp LIBS msp_atlas)
 msp_add_test(signature_command_test signature_command_test.cpp LIBS msp_atlas)
 add_dependencies(signature_command_test msp)
-msp_add_test(affine_atlas_test affine_atlas_test.cpp LIBS msp_atlas)
+msp_add_test(chart_atlas_test chart_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(flat_atlas_test flat_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(atlas_command_test atlas_command_test.cpp)
 add_dependencies(atlas_command_test msp)

@@ -1,13 +1,13 @@
 // The triangle → tensor Bézier conversion (spline/bezier_conversion.h): random patches of degree
 // 1..5 agree with their tensor patches at random points to 1e-13 relative to the net's size, the
 // collapsed edge is one point, and the boundary curves are the triangle's edges.
-#include "spline/bezier_conversion.h"
+#include "msp/spline/bezier_conversion.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 namespace {

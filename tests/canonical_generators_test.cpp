@@ -1,8 +1,8 @@
-// Tests of atlas/canonical_generators: the handle normalisation reproduces the boundary word by
+// Tests of atlas/topology/canonical_generators: the handle normalisation reproduces the boundary word by
 // free reduction (u · Π[a_i, b_i] · u⁻¹ = W), finds g handles, rejects words that are not
 // one-vertex schemata, and on real cut graphs (genus 3 and 4, non-canonical words) the deck
 // matrices of the canonical generators satisfy [A1,B1]⋯[Ag,Bg] = I.
-#include "atlas/canonical_generators.h"
+#include "msp/atlas/topology/canonical_generators.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

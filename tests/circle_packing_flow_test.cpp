@@ -1,12 +1,12 @@
-// Tests of atlas/circle_packing_flow: Newton's method (and the papers' gradient flow) for the
+// Tests of atlas/metric/circle_packing_flow: Newton's method (and the papers' gradient flow) for the
 // Thurston and inversive-distance circle-packing metrics on a fixed triangulation. The genus-2
 // single-cone runs are measurements for choosing the default scheme: they print what happened
 // and check only that the report is honest.
-#include "atlas/circle_packing_flow.h"
-#include "atlas/ricci_flow.h"
+#include "msp/atlas/metric/circle_packing_flow.h"
+#include "msp/atlas/metric/vertex_scaling_flow.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 
 #include <gtest/gtest.h>
 

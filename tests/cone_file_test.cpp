@@ -1,6 +1,6 @@
 // Cone files: the format, multiples of pi, and clear errors.
-#include "io/cone_file.h"
-#include "io/errors.h"
+#include "msp/io/cone_file.h"
+#include "msp/core/errors.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // Connectivity changes around the singular vertex keep the geometry and the topology.
-#include "atlas/cone_refinement.h"
-#include "io/errors.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/atlas/mesh/cone_refinement.h"
+#include "msp/core/errors.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

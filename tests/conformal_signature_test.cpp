@@ -1,8 +1,8 @@
-// Tests of atlas/conformal_signature (and circle_domain, fundamental_polygon) against analytic
+// Tests of atlas/flat/conformal_signature (and circle_domain, fundamental_polygon) against analytic
 // conformal invariants: the modulus i·sqrt(R² − r²)/r of a torus of revolution, the radius ratio
 // e^{−h/ρ} of a cylinder and r/R of a planar annulus, the circles of a planar circle domain; the
 // SL(2, Z) reduction on bases of known lattices; the paired sides of the genus-2 polygon.
-#include "atlas/conformal_signature.h"
+#include "msp/atlas/flat/conformal_signature.h"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 #include <numbers>
 #include <random>
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

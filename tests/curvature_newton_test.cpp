@@ -1,9 +1,9 @@
-// Tests of atlas/curvature_newton: the fixed-pattern Newton driver shared by circle_packing_flow
+// Tests of atlas/metric/curvature_newton: the fixed-pattern Newton driver shared by circle_packing_flow
 // and hyperbolic_flow, on synthetic problems with known solutions (no mesh): a convex path-graph
 // problem g(u) = L u + e^u − c (Hessian L + diag e^u, SPD), a Laplacian with its constant kernel
 // (pinned vertex), and a linear symmetric indefinite system (LU fallback). The schemes themselves
 // are tested in circle_packing_flow_test and hyperbolic_metric_test.
-#include "atlas/curvature_newton.h"
+#include "msp/atlas/metric/curvature_newton.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // once each way, one vertex class, intersection rank 2g), on generated meshes, data meshes,
 // a Δ-complex (the glued octagon) and the flipped triangulation of a flat-metric flow; the
 // first loop checked against a brute-force shortest non-separating loop through the base.
-#include "atlas/cut_graph.h"
+#include "msp/atlas/topology/cut_graph.h"
 
 #include <gtest/gtest.h>
 
@@ -19,11 +19,11 @@
 #include <random>
 #include <string>
 
-#include "atlas/boundary_loops.h"
-#include "atlas/flat_metric.h"
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/metric/flat_metric.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

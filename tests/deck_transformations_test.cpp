@@ -1,8 +1,9 @@
-// Tests of atlas/deck_transformations: the least-squares rigid fit recovers a known motion; a
+// Tests of atlas/flat/deck_transformations: the least-squares rigid fit recovers a known motion; a
 // flat torus has two translation generators spanning a lattice of covolume = area; the genus-2
 // one-cone metric (eight.off) has rigid generators along each loop whose product around the base
 // vertex (in the order the cut's boundary word gives) is the identity.
-#include "atlas/deck_transformations.h"
+#include "msp/atlas/flat/deck_transformations.h"
+#include "msp/atlas/charts/rigid_motion.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "atlas/flat_metric.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/metric/flat_metric.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

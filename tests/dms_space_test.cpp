@@ -2,7 +2,7 @@
 // reproduction of the polynomials of degree n through the blossom, C^{n−1} across a knot line
 // inside a face, chart independence on a torus and on a genus-2 mesh, option validation.
 // Measured numbers are printed (RecordProperty and stdout); the assertions use the stated bounds.
-#include "spline/dms_space.h"
+#include "msp/spline/dms_space.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <memory>
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "test_support.h"
 
 namespace msp {

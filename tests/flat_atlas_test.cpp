@@ -1,20 +1,20 @@
-// Tests of atlas/flat_atlas (the whole issue-4 pipeline) on every shared mesh of genus ≥ 1 and
+// Tests of atlas/flat/flat_atlas (the whole issue-4 pipeline) on every shared mesh of genus ≥ 1 and
 // every open one: transitions rigid to 1e-9, cocycle 1e-9, no flipped triangles, deck relation
 // 1e-8 — wherever double precision can hold 1e-9 on the metric's dynamic range. Where it cannot
 // (precision_floor, the ε·diameter error of the global frame relative to the smallest chart, is
 // above 1e-10: fertility, genus 4, and botijo, genus 5, with one cone; lionstatue, genus 3 with
 // all curvature on its one boundary, whose edges span 20 orders of magnitude), the atlas must say so (ok = false) and its residuals must be explained by the
 // floor, not larger: a bug would show as residuals far above it.
-#include "atlas/flat_atlas.h"
+#include "msp/atlas/flat/flat_atlas.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 
-#include "io/read_mesh.h"
-#include "io/repair.h"
-#include "io/topology.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
+#include "msp/core/topology.h"
 #include "tests/test_support.h"
 
 namespace msp {

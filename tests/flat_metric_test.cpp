@@ -1,12 +1,12 @@
 // Flat metrics on real and generated surfaces, checked against mathematics: Gauss-Bonnet,
 // flatness at every non-singular vertex, the cone angle 2π(2g − 1), the annulus modulus
 // e^{-h/r} of a cylinder under the uniform flat metric, equal lengths of straight boundaries.
-#include "atlas/boundary_loops.h"
-#include "atlas/flat_metric.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
-#include "io/topology.h"
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/metric/flat_metric.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
+#include "msp/core/topology.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Tests of atlas/fuchsian_group on the uniformization metrics of the genus ≥ 2 meshes
+// Tests of atlas/hyperbolic/fuchsian_group on the uniformization metrics of the genus ≥ 2 meshes
 // (hyperbolic_flow to 1e-12, Poincaré-disk layout). Ground truth from mathematics: every
 // element of a closed surface's Fuchsian group is hyperbolic (|tr| > 2); the side pairing maps
 // every vertex of its side onto the other copy, not only the two end points it was fitted on;
@@ -6,7 +6,7 @@
 // the shortest curve in its free homotopy class, so the translation length of a cut loop's
 // holonomy is at most the loop's hyperbolic length; and the uniformization metric is
 // independent of rotation and scale of the input, so are the translation lengths.
-#include "atlas/fuchsian_group.h"
+#include "msp/atlas/hyperbolic/fuchsian_group.h"
 
 #include <gtest/gtest.h>
 
@@ -15,12 +15,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "atlas/cut_graph.h"
-#include "atlas/hyperbolic_layout.h"
-#include "atlas/hyperbolic_metric.h"
+#include "msp/atlas/topology/cut_graph.h"
+#include "msp/atlas/hyperbolic/hyperbolic_layout.h"
+#include "msp/atlas/hyperbolic/hyperbolic_metric.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,9 +1,9 @@
 // write_gltf: a textured, coloured torus with a cut loop, written as .glb and .gltf, read back
 // with tinygltf's loader (an independent JSON/GLB parser and stb PNG decoder), checked by the
 // Khronos glTF-Validator, and refused (with nothing written) on bad input.
-#include "io/gltf_writer.h"
+#include "msp/io/gltf_writer.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 #include "tests/test_support.h"
 
 #include <stb_image.h>  // Debian's libstb: decoder compiled into the library

@@ -1,7 +1,7 @@
 // Hole fill of the singular vertex's star: the hole boundary for genus 2 (excluded star) and
 // genus 0 (removed star), G¹ with the spline along the seam, C⁰ between patches, the apex, the
 // analytic derivatives, and no hole on a torus or an open surface.
-#include "spline/hole_fill.h"
+#include "msp/spline/hole_fill.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <random>
 #include <set>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "spline_fixture.h"
 #include "test_support.h"
 

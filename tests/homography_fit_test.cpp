@@ -1,8 +1,8 @@
-// Tests of atlas/homography_fit: exact recovery of random homographies from 4 and from many
+// Tests of atlas/charts/homography_fit: exact recovery of random homographies from 4 and from many
 // points (also far from the origin, where an unnormalised DLT is ill-conditioned), the
 // behaviour under noise (error at the noise level, the geometric refinement no worse than the
 // DLT), and degenerate input rejected with InvalidInput.
-#include "atlas/homography_fit.h"
+#include "msp/atlas/charts/homography_fit.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <random>
 
-#include "atlas/rigid_motion.h"
-#include "io/errors.h"
+#include "msp/atlas/charts/rigid_motion.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 namespace {

@@ -1,4 +1,4 @@
-// The whole hyperbolic pipeline (atlas/hyperbolic_atlas.h) on real meshes, checked against
+// The whole hyperbolic pipeline (atlas/hyperbolic/hyperbolic_atlas.h) on real meshes, checked against
 // mathematics rather than against itself: Gauss–Bonnet for the area, the surface-group relation,
 // every Fuchsian generator hyperbolic and exact on its whole side, projective (not affine)
 // transitions, the systole bounded by every closed curve the marking names, and invariance of
@@ -13,10 +13,10 @@
 #include <numbers>
 #include <string>
 
-#include "atlas/hyperbolic_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
 #include "tests/atlas_test_meshes.h"
 #include "tests/test_support.h"
 

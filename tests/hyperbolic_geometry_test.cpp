@@ -1,9 +1,9 @@
-// Tests of atlas/hyperbolic_geometry: model conversions, the SU(1,1) / SO⁺(2,1) / SL(2,R)
+// Tests of atlas/hyperbolic/hyperbolic_geometry: model conversions, the SU(1,1) / SO⁺(2,1) / SL(2,R)
 // forms of the isometry group and the two-point alignment. Ground truth from closed forms:
 // distances of points given in polar form (d(o, p_r) = r; sinh(d/2) = sinh r sin(φ/2) for two
 // points at radius r and angle φ), boosts of known translation length, the homomorphism
 // property, the Cayley conjugation w ↦ (w − i)/(w + i) and tr Λ = (tr A)² − 1.
-#include "atlas/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-// Tests of atlas/hyperbolic_layout: the Poincaré-disk development of a cut hyperbolic metric.
+// Tests of atlas/hyperbolic/hyperbolic_layout: the Poincaré-disk development of a cut hyperbolic metric.
 // Ground truth: the fan of eight equilateral triangles with angle π/4 (the vertex star of the
 // {3,8} tiling, flat in H²), whose development is the regular octagon at radius tanh(ℓ/2) and
 // closes exactly; and the uniformized metrics of the genus ≥ 2 meshes (hyperbolic_flow to 1e-12),
 // whose development must reproduce every edge length and flip nothing.
-#include "atlas/hyperbolic_layout.h"
+#include "msp/atlas/hyperbolic/hyperbolic_layout.h"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +13,12 @@
 #include <filesystem>
 #include <numbers>
 
-#include "atlas/cut_graph.h"
-#include "atlas/hyperbolic_geometry.h"
-#include "atlas/hyperbolic_metric.h"
-#include "atlas/hyperbolic_triangle.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/topology/cut_graph.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/hyperbolic_metric.h"
+#include "msp/atlas/hyperbolic/hyperbolic_triangle.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,17 +1,17 @@
-// Tests of atlas/hyperbolic_metric: the hyperbolic Ricci flows (Thurston circle packing with
+// Tests of atlas/hyperbolic/hyperbolic_metric: the hyperbolic Ricci flows (Thurston circle packing with
 // u = ln tanh(γ/2), and hyperbolic vertex scaling). Ground truth: ∂K/∂u against finite
 // differences, symmetry and definiteness of the Hessian, Gauss–Bonnet through L'Huilier's
 // area (independent of the angles the flow drives), quadratic convergence, invariance under
 // rotation and scaling of the input. The shared meshes with χ < 0 (closed, and open with a
 // geodesic boundary) must all be uniformized: converged, quadratic, area −2πχ.
-#include "atlas/hyperbolic_metric.h"
-#include "atlas/curvature_newton.h"
-#include "atlas/hyperbolic_triangle.h"
-#include "atlas/unified_metric.h"
+#include "msp/atlas/hyperbolic/hyperbolic_metric.h"
+#include "msp/atlas/metric/curvature_newton.h"
+#include "msp/atlas/hyperbolic/hyperbolic_triangle.h"
+#include "msp/atlas/metric/unified_metric.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
 #include "test_support.h"
 
 #include <Eigen/Dense>
@@ -150,7 +150,7 @@ TEST(HyperbolicMetric, CirclePackingLengthsAgainstCosineLaw) {
 TEST(HyperbolicMetric, EuclideanLimitMatchesEuclideanCirclePacking) {
   // Scaled down by s, hyperbolic geometry becomes Euclidean up to O(s²): the start curvatures of
   // hyperbolic circle packing must approach those of the Euclidean Thurston metric
-  // (atlas/unified_metric, same face_mean radii, Φ from the Euclidean cosine law).
+  // (atlas/metric/unified_metric, same face_mean radii, Φ from the Euclidean cosine law).
   const IntrinsicTriangulation T = eight();
   const UnifiedMetric e = make_unified_metric(T, ConformalScheme::thurston, RadiusInit::face_mean);
   const std::vector<double> Ke = evaluate_unified(T, e, e.u0, false).curvature;
@@ -290,7 +290,7 @@ TEST(HyperbolicMetric, GeodesicBoundary) {
   }
 }
 
-// A mesh of the shared corpus, repaired as the other shared-mesh tests do (io/repair: re-orients
+// A mesh of the shared corpus, repaired as the other shared-mesh tests do (core/repair: re-orients
 // lionstatue.obj's flipped faces, welds exact duplicates, drops unreferenced vertices; no
 // geometry change).
 IntrinsicTriangulation load_shared(const std::filesystem::path& f) {

@@ -1,7 +1,7 @@
-// Tests of atlas/hyperbolic_triangle: angles against closed forms (equilateral, right-angled)
+// Tests of atlas/hyperbolic/hyperbolic_triangle: angles against closed forms (equilateral, right-angled)
 // and the plain cosine law, the area from angles against L'Huilier's formula, derivatives
 // against central finite differences, the Euclidean limit and the degenerate extension.
-#include "atlas/hyperbolic_triangle.h"
+#include "msp/atlas/hyperbolic/hyperbolic_triangle.h"
 
 #include <gtest/gtest.h>
 

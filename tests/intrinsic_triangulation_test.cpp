@@ -1,9 +1,9 @@
-// Tests of atlas/intrinsic_triangulation: construction, navigation, angles, flips, Delaunay.
-#include "atlas/intrinsic_triangulation.h"
-#include "atlas/lobachevsky.h"
-#include "atlas/triangle_geometry.h"
+// Tests of atlas/mesh/intrinsic_triangulation: construction, navigation, angles, flips, Delaunay.
+#include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/atlas/metric/lobachevsky.h"
+#include "msp/atlas/mesh/triangle_geometry.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 #include <gtest/gtest.h>
 

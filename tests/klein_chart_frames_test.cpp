@@ -1,4 +1,4 @@
-// Tests of atlas/klein_chart_frames: the projective atlas's charts re-developed in their own
+// Tests of atlas/hyperbolic/klein_chart_frames: the projective atlas's charts re-developed in their own
 // frames. Checked against the metric itself (every chart edge has its hyperbolic length), the
 // input atlas (same charts, faces and overlaps; face motions carry the fundamental domain's copy
 // onto the chart), the isometry group (transitions are Lorentz matrices carrying one chart's
@@ -10,12 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "atlas/atlas_verification.h"
-#include "atlas/hyperbolic_atlas.h"
-#include "atlas/hyperbolic_geometry.h"
-#include "atlas/klein_chart_frames.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/charts/atlas_verification.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/klein_chart_frames.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {
@@ -23,17 +23,17 @@ namespace {
 
 struct Case {
   HyperbolicAtlasResult r;
-  AffineAtlas global;  //!< build_affine_atlas on the domain's Klein coordinates
+  ChartAtlas global;  //!< build_chart_atlas on the domain's Klein coordinates
   KleinChartFrames frames;
 };
 
 Case make_case(const std::filesystem::path& mesh) {
   Case c;
   c.r = compute_hyperbolic_atlas(read_mesh(mesh.string()).mesh);
-  AffineAtlasOptions o;
+  ChartAtlasOptions o;
   o.model = MotionModel::projective;
   o.chain_motion_fitter = fit_klein_isometry;
-  c.global = build_affine_atlas(c.r.triangulation, c.r.cut, c.r.klein, o);
+  c.global = build_chart_atlas(c.r.triangulation, c.r.cut, c.r.klein, o);
   c.frames = develop_klein_charts_in_own_frames(c.r.triangulation, c.r.flow.edge_lengths, c.r.layout, c.global);
   return c;
 }
@@ -41,7 +41,7 @@ Case make_case(const std::filesystem::path& mesh) {
 void expect_charts_in_own_frames(const Case& c, const char* name) {
   SCOPED_TRACE(name);
   const IntrinsicTriangulation& tri = c.r.triangulation;
-  const AffineAtlas& a = c.frames.atlas;
+  const ChartAtlas& a = c.frames.atlas;
   ASSERT_EQ(a.charts.size(), c.global.charts.size());
   ASSERT_EQ(a.transitions.size(), c.global.transitions.size());
   double edge = 0, motion = 0, transition = 0, lorentz = 0;
@@ -74,8 +74,8 @@ void expect_charts_in_own_frames(const Case& c, const char* name) {
         transition = std::max(transition, hyperbolic_distance(hyperboloid_point(moved.x(), moved.y()), klein_to_hyperboloid(pb)));
       }
   }
-  const AtlasVerification v = verify_affine_atlas(tri, a);
-  const AtlasVerification vg = verify_affine_atlas(tri, c.global);
+  const AtlasVerification v = verify_chart_atlas(tri, a);
+  const AtlasVerification vg = verify_chart_atlas(tri, c.global);
   std::printf("[%s] %d charts re-developed, max chart radius %.3f, closure %.2e; edge length error %.2e, face motion "
               "%.2e, transition %.2e (hyperbolic distance), Lorentz defect %.2e; verification: transition %.2e "
               "(domain frame %.2e), cocycle %.2e (%.2e), seam %.2e (%.2e); %.3f s\n",
@@ -112,7 +112,7 @@ TEST(KleinChartFrames, GenusThreeMeetsTheTolerance) {
 
 TEST(KleinChartFrames, RejectsARigidAtlasAndMismatchedSizes) {
   const Case c = make_case(test::data_path("eight.off"));
-  AffineAtlas rigid = c.global;
+  ChartAtlas rigid = c.global;
   rigid.model = MotionModel::rigid;
   EXPECT_THROW(develop_klein_charts_in_own_frames(c.r.triangulation, c.r.flow.edge_lengths, c.r.layout, rigid),
                InvalidInput);

@@ -1,9 +1,9 @@
-// Tests of atlas/length_spectrum: lengths from traces (stable near |tr| = 2), canonical cyclic
+// Tests of atlas/hyperbolic/length_spectrum: lengths from traces (stable near |tr| = 2), canonical cyclic
 // words, and the certified enumeration on surfaces with known answers — the Bolza surface
 // (regular octagon with angles π/4, opposite sides paired: systole 2 acosh(1+√2), 12 systoles;
 // Schmutz, GAFA 3 (1993)), two one-holed tori glued along their boundary (the pants curves come
 // out as built), invariance under conjugation and change of marking, and invalid input.
-#include "atlas/length_spectrum.h"
+#include "msp/atlas/hyperbolic/length_spectrum.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <numbers>
 #include <random>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 #include "tests/glued_tori.h"
 
 namespace msp {
@@ -58,7 +58,7 @@ double relation(const std::vector<Mat2>& g) {
 
 // The Bolza group: g_k = R_{kπ/4} T R_{−kπ/4}, T the translation by 2 acosh(cot(π/8)) pairing
 // opposite sides of the regular octagon; g0 g1⁻¹ g2 g3⁻¹ g0⁻¹ g1 g2⁻¹ g3 = 1 (checked), brought
-// to canonical generators by atlas/canonical_generators.
+// to canonical generators by atlas/topology/canonical_generators.
 std::vector<Mat2> bolza_canonical() {
   const double l = 2 * std::acosh(1 + std::sqrt(2.0));
   std::vector<Mat2> x;

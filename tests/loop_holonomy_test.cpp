@@ -1,4 +1,4 @@
-// Tests of atlas/loop_holonomy: the cut loops' holonomies developed along the loops. Checked
+// Tests of atlas/hyperbolic/loop_holonomy: the cut loops' holonomies developed along the loops. Checked
 // against group theory (the cut-disk word is the identity; developing is a homomorphism: a
 // loop run after another gives the product of their holonomies), against an independent
 // development (the loop pushed to its right side, through other faces), and against the
@@ -9,10 +9,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "atlas/hyperbolic_atlas.h"
-#include "atlas/loop_holonomy.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/atlas/hyperbolic/loop_holonomy.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

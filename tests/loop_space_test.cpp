@@ -1,10 +1,10 @@
 // Tests of spline/loop_space.h: the Loop limit surface through OpenSubdiv's patch table,
 // checked against OpenSubdiv's independent limit masks (Far::PrimvarRefiner::Limit), finite
 // differences, affine reproduction and smoothness across edges.
-#include "spline/loop_space.h"
+#include "msp/spline/loop_space.h"
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

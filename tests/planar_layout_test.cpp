@@ -1,8 +1,8 @@
-// Tests of atlas/planar_layout: a planar disk is laid out congruently to itself; a flat torus cut
+// Tests of atlas/charts/planar_layout: a planar disk is laid out congruently to itself; a flat torus cut
 // open lays out without distortion and its cut sides differ by translations of one lattice whose
 // covolume is the surface area (the deck group of a flat torus); the genus-2 one-cone metric lays
 // out as an immersion without flipped triangles; cuts that leave several pieces are refused.
-#include "atlas/planar_layout.h"
+#include "msp/atlas/charts/planar_layout.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <numbers>
 #include <vector>
 
-#include "atlas/flat_metric.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/metric/flat_metric.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,15 +1,15 @@
 // Powell–Sabin space on affine atlases: the 6-split, PS triangles, the basis (non-negative,
 // partition of unity), exact reproduction of quadratics, chart independence.
-#include "spline/powell_sabin.h"
+#include "msp/spline/powell_sabin.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "test_support.h"
 
 namespace msp {
@@ -122,7 +122,7 @@ TEST(PowellSabinSpace, PlanarDiskBasisAndQuadraticReproduction) {
   // planes L_v (Dierckx 1997: the PS space contains the quadratics).
   auto f = [](const Vec2& p) { return 0.3 + 0.7 * p.x() - 0.2 * p.y() + 1.1 * p.x() * p.x() - 0.6 * p.x() * p.y() + 0.4 * p.y() * p.y(); };
   auto grad = [](const Vec2& p) { return Vec2(0.7 + 2.2 * p.x() - 0.6 * p.y(), -0.2 - 0.6 * p.x() + 0.8 * p.y()); };
-  const AffineAtlas& atlas = fx.atlas.atlas;
+  const ChartAtlas& atlas = fx.atlas.atlas;
   const IntrinsicTriangulation& tri = s.triangulation();
   std::vector<Vec3> control(static_cast<std::size_t>(s.n_control_points()));
   for (int i = 0; i < s.n_domain_vertices(); ++i) {
@@ -214,7 +214,7 @@ TEST(PowellSabinSpace, GenusTwoExcludesTheSingularStarAndIsChartIndependent) {
 
 TEST(PowellSabinSpace, RefusesAProjectiveAtlas) {
   const Fixture fx = build(test::make_torus(12, 8));
-  AffineAtlas projective = fx.atlas.atlas;
+  ChartAtlas projective = fx.atlas.atlas;
   projective.model = MotionModel::projective;
   EXPECT_THROW(PowellSabinSpace(fx.atlas.metric.flow.triangulation, projective), InvalidInput);
 }

@@ -1,4 +1,4 @@
-// Tests of the projective motion model of atlas/affine_atlas and its verification, without
+// Tests of the projective motion model of atlas/charts/chart_atlas and its verification, without
 // hyperbolic geometry: the flat layout of eight.off (genus 2, one cone) is mapped by one fixed
 // non-affine homography P, which is finite and orientation-preserving on the whole layout
 // (homogeneous weight in [0.5, 1.5]). Its chain motions are P M P⁻¹, so the projective atlas
@@ -13,16 +13,16 @@
 #include <cstdio>
 #include <random>
 
-#include "atlas/affine_atlas.h"
-#include "atlas/atlas_verification.h"
-#include "atlas/deck_transformations.h"
-#include "atlas/flat_atlas.h"
-#include "atlas/cut_graph.h"
-#include "atlas/hyperbolic_geometry.h"
-#include "atlas/hyperbolic_layout.h"
-#include "atlas/hyperbolic_metric.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/charts/chart_atlas.h"
+#include "msp/atlas/charts/atlas_verification.h"
+#include "msp/atlas/flat/deck_transformations.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/atlas/topology/cut_graph.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/hyperbolic_layout.h"
+#include "msp/atlas/hyperbolic/hyperbolic_metric.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {
@@ -80,8 +80,8 @@ ChainMotionFitter conjugating_fitter(const Fixture& f) {
   };
 }
 
-AffineAtlasOptions projective_options(const Fixture& f) {
-  AffineAtlasOptions o;
+ChartAtlasOptions projective_options(const Fixture& f) {
+  ChartAtlasOptions o;
   o.singular_vertex = f.flat.atlas.singular_vertex;
   o.model = MotionModel::projective;
   o.chain_motion_fitter = conjugating_fitter(f);
@@ -104,8 +104,8 @@ TEST(ProjectiveAtlas, IsTheFlatAtlasConjugatedByAHomography) {
     ASSERT_LT(w, 1.55);
   }
   ASSERT_GT(f.p.determinant(), 0);
-  const AffineAtlas& flat = f.flat.atlas;
-  const AffineAtlas atlas = build_affine_atlas(tri, f.flat.cut, f.mapped, projective_options(f));
+  const ChartAtlas& flat = f.flat.atlas;
+  const ChartAtlas atlas = build_chart_atlas(tri, f.flat.cut, f.mapped, projective_options(f));
   EXPECT_EQ(atlas.model, MotionModel::projective);
   ASSERT_EQ(atlas.charts.size(), flat.charts.size());
   ASSERT_EQ(atlas.transitions.size(), flat.transitions.size());
@@ -136,7 +136,7 @@ TEST(ProjectiveAtlas, IsTheFlatAtlasConjugatedByAHomography) {
       ++projective;
     }
   }
-  const AtlasVerification v = verify_affine_atlas(tri, atlas);
+  const AtlasVerification v = verify_chart_atlas(tri, atlas);
   double min_affine = 1e300;
   for (std::size_t t = 0; t < v.transitions.size(); ++t)
     if (flat.transitions[t].kind != TransitionKind::identity && v.transitions[t].fit_determined)
@@ -194,10 +194,10 @@ TEST(ProjectiveAtlas, RigidModelWithExplicitFitterAgreesWithTheDefault) {
   // same least-squares problem, so the same atlas up to rounding.
   const Fixture& f = fixture();
   const IntrinsicTriangulation& tri = f.flat.metric.flow.triangulation;
-  AffineAtlasOptions o;
+  ChartAtlasOptions o;
   o.singular_vertex = f.flat.atlas.singular_vertex;
   o.chain_motion_fitter = fit_rigid_motion;
-  const AffineAtlas atlas = build_affine_atlas(tri, f.flat.cut, f.flat.layout, o);
+  const ChartAtlas atlas = build_chart_atlas(tri, f.flat.cut, f.flat.layout, o);
   ASSERT_EQ(atlas.transitions.size(), f.flat.atlas.transitions.size());
   double worst = 0;
   for (std::size_t t = 0; t < atlas.transitions.size(); ++t) {
@@ -207,26 +207,26 @@ TEST(ProjectiveAtlas, RigidModelWithExplicitFitterAgreesWithTheDefault) {
   }
   std::printf("rigid model, walk-ordered fitter vs default: max transition difference %.3g\n", worst);
   EXPECT_LT(worst, 1e-12);
-  EXPECT_TRUE(verify_affine_atlas(tri, atlas).ok);
+  EXPECT_TRUE(verify_chart_atlas(tri, atlas).ok);
 }
 
 TEST(ProjectiveAtlas, RejectsMissingOrBadFitters) {
   const Fixture& f = fixture();
   const IntrinsicTriangulation& tri = f.flat.metric.flow.triangulation;
-  AffineAtlasOptions o;
+  ChartAtlasOptions o;
   o.model = MotionModel::projective;
   std::string why;
   EXPECT_FALSE(o.is_valid(&why));
   EXPECT_NE(why.find("chain_motion_fitter"), std::string::npos);
-  EXPECT_THROW(build_affine_atlas(tri, f.flat.cut, f.mapped, o), InvalidInput);
+  EXPECT_THROW(build_chart_atlas(tri, f.flat.cut, f.mapped, o), InvalidInput);
   o.chain_motion_fitter = [](const std::vector<Eigen::Vector2d>&, const std::vector<Eigen::Vector2d>&) {
     return Eigen::Matrix3d::Zero().eval();
   };
-  EXPECT_THROW(build_affine_atlas(tri, f.flat.cut, f.mapped, o), InvalidInput);
+  EXPECT_THROW(build_chart_atlas(tri, f.flat.cut, f.mapped, o), InvalidInput);
   // The rigid model refuses a fitter that returns a homography.
-  AffineAtlasOptions r;
+  ChartAtlasOptions r;
   r.chain_motion_fitter = conjugating_fitter(f);
-  EXPECT_THROW(build_affine_atlas(tri, f.flat.cut, f.mapped, r), InvalidInput);
+  EXPECT_THROW(build_chart_atlas(tri, f.flat.cut, f.mapped, r), InvalidInput);
 }
 
 TEST(ProjectiveAtlas, ClassifiesHomographies) {
@@ -258,7 +258,7 @@ TEST(ProjectiveAtlas, KleinIsometryFitterRecoversLorentzMatrices) {
     m.a = std::polar(std::sqrt(1 + std::norm(m.b)), 3.0 * u(rng));
     const Eigen::Matrix3d lorentz = lorentz_matrix(m);
     std::vector<Eigen::Vector2d> from{Eigen::Vector2d(0.5 * u(rng), 0.5 * u(rng))}, to;
-    const int n = 1 + trial % 7;  // n edges: 2n pairs, as build_affine_atlas passes them
+    const int n = 1 + trial % 7;  // n edges: 2n pairs, as build_chart_atlas passes them
     for (int k = 0; k < n; ++k) {
       Eigen::Vector2d next = from.back() + 0.1 * Eigen::Vector2d(u(rng), u(rng));
       if (trial % 5 == 0 && k == n - 1) next = from.front();  // a chain that closes up
@@ -286,7 +286,7 @@ TEST(ProjectiveAtlas, KleinIsometryFitterRecoversLorentzMatrices) {
 }
 
 //! The Klein-disk coordinates of a hyperbolic development, as the PlanarLayout the atlas reads
-//! (corner_uv, face_order and diameter are what build_affine_atlas uses).
+//! (corner_uv, face_order and diameter are what build_chart_atlas uses).
 PlanarLayout klein_layout(const HyperbolicLayout& h) {
   PlanarLayout k;
   k.corner_copy = h.corner_copy;
@@ -321,11 +321,11 @@ TEST(ProjectiveAtlas, KleinAtlasOfTheUniformizedGenusTwoSurface) {
   const HyperbolicLayout development = layout_hyperbolic_disk(tri, flow.edge_lengths, cut.is_cut_edge);
   ASSERT_TRUE(development.ok) << development.message;
   const PlanarLayout klein = klein_layout(development);
-  AffineAtlasOptions o;
+  ChartAtlasOptions o;
   o.model = MotionModel::projective;
   o.chain_motion_fitter = fit_klein_isometry;  // no singular vertex: the hyperbolic metric has no cone
-  const AffineAtlas atlas = build_affine_atlas(tri, cut, klein, o);
-  const AtlasVerification v = verify_affine_atlas(tri, atlas);
+  const ChartAtlas atlas = build_chart_atlas(tri, cut, klein, o);
+  const AtlasVerification v = verify_chart_atlas(tri, atlas);
   double lorentz = 0;
   int projective = 0;
   for (const AtlasTransition& t : atlas.transitions) {

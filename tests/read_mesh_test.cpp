@@ -1,6 +1,6 @@
 // Reading every supported format, and every way a file can be broken.
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // Repairs that keep the geometry: welding, isolated vertices, orientation.
-#include "io/errors.h"
-#include "io/repair.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/core/errors.h"
+#include "msp/core/repair.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -3,15 +3,15 @@
 // diagonal at the default domain size), C¹ across every domain edge, a G¹ seam around the
 // singular hole, a watertight output, and the comparison with the piecewise-linear mesh of the
 // same number of degrees of freedom.
-#include "spline/scan_fit.h"
+#include "msp/spline/scan_fit.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/repair.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/repair.h"
 #include "test_support.h"
 
 namespace msp {

@@ -4,7 +4,7 @@
 // the normal test does not; the consistency pass moves an injected outlier back to its
 // neighbours' sheet; far points and points facing the wrong way are unplaced with the reason;
 // excluded faces are flagged, zero-area faces never chosen; bad input is refused.
-#include "spline/scan_parameterization.h"
+#include "msp/spline/scan_parameterization.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <random>
 #include <string>
 
-#include "io/errors.h"
-#include "spline/spline_domain.h"
-#include "spline/triangle_bvh.h"
+#include "msp/core/errors.h"
+#include "msp/spline/spline_domain.h"
+#include "msp/spline/triangle_bvh.h"
 #include "tests/test_support.h"
 
 namespace msp {

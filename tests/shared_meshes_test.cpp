@@ -2,9 +2,9 @@
 // figures. The shared corpus comes with MANIFEST.md (computed by a separate Python checker);
 // every row of its table is checked. data/ holds a few of the same files for the project's
 // own, always-run tests.
-#include "io/read_mesh.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "atlas/conformal_signature.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/conformal_signature.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,7 +1,7 @@
 // Bivariate simplex splines (spline/simplex_spline.h): the base case, the 1D analogue, the
 // derivative rule against finite differences, the DMS normalisation ∫M = n!/(n+2)!, and the
 // independence of the recurrence from the knot order and the choice of W.
-#include "spline/simplex_spline.h"
+#include "msp/spline/simplex_spline.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 namespace {

@@ -1,11 +1,11 @@
 // The automatic singular vertex: symmetric candidates get equal predictions (an independent
 // check of the linear solves), and on a real genus-2 mesh the chosen vertex's *actual* area
 // distortion is no worse than the median over the candidates.
-#include "atlas/cone_refinement.h"
-#include "atlas/ricci_flow.h"
-#include "atlas/singular_vertex_selection.h"
-#include "atlas/target_curvature.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/mesh/cone_refinement.h"
+#include "msp/atlas/metric/vertex_scaling_flow.h"
+#include "msp/atlas/metric/singular_vertex_selection.h"
+#include "msp/atlas/metric/target_curvature.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
 // C¹ continuity of Powell–Sabin splines across every domain edge, cut edges included, measured
 // with random control points (C¹ is a property of the space, not of the data).
-#include "spline/spline_continuity.h"
+#include "msp/spline/spline_continuity.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/io/read_mesh.h"
 #include "test_support.h"
 
 namespace msp {

@@ -4,7 +4,7 @@
 // BVH) and well shaped (min angle, aspect ratio); its vertices are the scan vertices it names; the
 // boundary constraint keeps a disk's rim; small input comes back unchanged; bad input and
 // unreachable targets are refused with the reason.
-#include "spline/spline_domain.h"
+#include "msp/spline/spline_domain.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@
 #include <cstdio>
 #include <string>
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/topology.h"
-#include "spline/triangle_bvh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/topology.h"
+#include "msp/spline/triangle_bvh.h"
 #include "tests/test_support.h"
 
 namespace msp {

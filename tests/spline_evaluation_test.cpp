@@ -1,14 +1,14 @@
 // Batch evaluation and (chart, u, v) evaluation of Powell–Sabin splines.
-#include "spline/spline_evaluation.h"
+#include "msp/spline/spline_evaluation.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "spline/spline_fit.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/spline/spline_fit.h"
 #include "test_support.h"
 
 namespace msp {

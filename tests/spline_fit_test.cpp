@@ -1,8 +1,8 @@
 // Fitting Powell–Sabin splines with Ceres: exact reproduction of a quadratic surface, accuracy on
 // a torus of revolution with parameter correction, the fairing trade-off, and the split solver
 // against Ceres.
-#include "spline/spline_fit.h"
-#include "spline/powell_sabin.h"
+#include "msp/spline/spline_fit.h"
+#include "msp/spline/powell_sabin.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <numbers>
 #include <random>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
 #include "test_support.h"
 
 namespace msp {

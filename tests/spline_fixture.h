@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "atlas/flat_atlas.h"
-#include "spline/powell_sabin.h"
-#include "spline/spline_fit.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/spline/powell_sabin.h"
+#include "msp/spline/spline_fit.h"
 
 namespace msp::test {
 

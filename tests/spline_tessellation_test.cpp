@@ -1,7 +1,7 @@
 // Uniform tessellation of Powell–Sabin splines: exact vertex and triangle counts, watertightness
 // (closed surfaces, genus 2 and 0 with the hole filled), boundary edges of an open surface,
 // exact unit normals against the triangles' own normals, corner UVs continuous off the cut.
-#include "spline/spline_tessellation.h"
+#include "msp/spline/spline_tessellation.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <memory>
 #include <numbers>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "spline_fixture.h"
 #include "test_support.h"
 

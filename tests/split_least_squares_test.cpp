@@ -1,12 +1,12 @@
 // The split least-squares solver (K ⊗ I₃ by CHOLMOD, conjugate gradients for the coupling) against
 // a dense solve of the normal equations assembled here from the blocks' definition.
-#include "spline/split_least_squares.h"
+#include "msp/spline/split_least_squares.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 
 namespace msp {
 namespace {

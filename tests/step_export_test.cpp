@@ -12,11 +12,11 @@
 #include <memory>
 #include <random>
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/step_writer.h"
-#include "spline/scan_fit.h"
-#include "spline/spline_step_export.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/io/step_writer.h"
+#include "msp/spline/scan_fit.h"
+#include "msp/spline/spline_step_export.h"
 #include "test_support.h"
 
 namespace msp {

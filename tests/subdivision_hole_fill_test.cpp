@@ -2,7 +2,7 @@
 // eight.off and a genus-0 sphere: near the spline along the seam (a least-squares fit, so only
 // approximately C⁰/G¹ there), exactly one smooth surface inside (adjacent patches share their edge
 // and are C¹ across it), against the Hermite fill of spline/hole_fill.h on the same spline.
-#include "spline/subdivision_hole_fill.h"
+#include "msp/spline/subdivision_hole_fill.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <random>
 
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "spline_fixture.h"
 #include "test_support.h"
 

@@ -1,4 +1,4 @@
-// Tests of atlas/surface_double: the double of a surface with boundary is closed with χ doubled
+// Tests of atlas/mesh/surface_double: the double of a surface with boundary is closed with χ doubled
 // (genus 2g + r − 1), every input element keeps its id and meets its mirror image only on the
 // boundary, and — the point of it — the hyperbolic metric of the double restricts to the
 // metric with geodesic boundary of the input (symmetry), each boundary curve becoming a closed
@@ -9,11 +9,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "atlas/boundary_loops.h"
-#include "atlas/hyperbolic_atlas.h"
-#include "atlas/surface_double.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+#include "msp/atlas/mesh/surface_double.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,8 +1,8 @@
 // write_svg_picture: a disk's triangles, its boundary, markers and a label, with the y axis up
 // and a viewBox fitted to the content; bad input is refused and nothing is written.
-#include "io/svg_picture.h"
+#include "msp/io/svg_picture.h"
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

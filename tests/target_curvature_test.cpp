@@ -1,8 +1,8 @@
 // Target curvatures: Gauss-Bonnet as assembled, the uniform flat metric's boundary rule,
 // admissibility errors; boundary loops of an intrinsic triangulation.
-#include "atlas/boundary_loops.h"
-#include "atlas/target_curvature.h"
-#include "io/errors.h"
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/metric/target_curvature.h"
+#include "msp/core/errors.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

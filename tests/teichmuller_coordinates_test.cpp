@@ -1,8 +1,8 @@
-// Tests of atlas/teichmuller_coordinates: the documented word set (6g − 5 words, 7 for genus 2),
+// Tests of atlas/hyperbolic/teichmuller_coordinates: the documented word set (6g − 5 words, 7 for genus 2),
 // lengths equal to the Fricke traces a surface was built from (two one-holed tori glued along
 // their boundary), invariance under conjugation, dependence on the marking (a1 → a1 b1 moves
 // the "a1" coordinate to the old "a1 b1" one), the Euclidean distance, and invalid input.
-#include "atlas/teichmuller_coordinates.h"
+#include "msp/atlas/hyperbolic/teichmuller_coordinates.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <cmath>
 #include <random>
 
-#include "atlas/length_spectrum.h"
-#include "io/errors.h"
+#include "msp/atlas/hyperbolic/length_spectrum.h"
+#include "msp/core/errors.h"
 #include "tests/glued_tori.h"
 
 namespace msp {

@@ -2,7 +2,7 @@
 //! Shared helpers for msp's tests: mesh generators with known topology, writers for every
 //! input format (written here byte by byte, independently of OpenMesh, so reading is tested
 //! against an independent encoder), a scratch directory, and a runner for the msp binary.
-#include "io/triangle_mesh.h"
+#include "msp/core/triangle_mesh.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 // Topology of generated meshes with known answers.
-#include "io/topology.h"
+#include "msp/core/topology.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

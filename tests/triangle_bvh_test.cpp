@@ -2,7 +2,7 @@
 // onto the face's plane, else the nearest side) on a sphere and a torus to 1e-12; zero-area faces
 // give the closest point on their sides without NaN; the face filter and the distance limit are
 // honoured; bad input is refused. Query throughput on a 100k-face torus is printed, not asserted.
-#include "spline/triangle_bvh.h"
+#include "msp/spline/triangle_bvh.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "io/errors.h"
+#include "msp/core/errors.h"
 #include "tests/test_support.h"
 
 namespace msp {

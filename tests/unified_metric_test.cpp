@@ -1,12 +1,12 @@
-// Tests of atlas/unified_metric: the unified discrete conformal metric (Zhang et al. 2014) for
+// Tests of atlas/metric/unified_metric: the unified discrete conformal metric (Zhang et al. 2014) for
 // Thurston, inversive-distance and vertex-scaling schemes — curvature Jacobian against central
 // differences, symmetry, definiteness, the cotan Laplacian for vertex scaling, and how well each
 // scheme's initial metric reproduces the input lengths.
-#include "atlas/unified_metric.h"
-#include "atlas/vertex_scaling_energy.h"
+#include "msp/atlas/metric/unified_metric.h"
+#include "msp/atlas/metric/vertex_scaling_energy.h"
 #include "atlas_test_meshes.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

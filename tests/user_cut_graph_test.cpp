@@ -1,13 +1,13 @@
-// Tests of atlas/user_cut_graph: the computed cut graphs of closed and open surfaces, written as
+// Tests of atlas/topology/user_cut_graph: the computed cut graphs of closed and open surfaces, written as
 // vertex lists and read back, give the same boundary word and pass check_cut_graph; loops given
 // in the other direction are accepted; malformed loops are refused with the loop and position.
-#include "atlas/user_cut_graph.h"
+#include "msp/atlas/topology/user_cut_graph.h"
 
 #include <gtest/gtest.h>
 
-#include "atlas/flat_atlas.h"
-#include "io/errors.h"
-#include "io/read_mesh.h"
+#include "msp/atlas/flat/flat_atlas.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
 #include "tests/test_support.h"
 
 namespace msp {

@@ -1,8 +1,8 @@
 // The malformed-mesh corpus: each defect is counted, named and classified.
-#include "io/errors.h"
-#include "io/read_mesh.h"
-#include "io/topology.h"
-#include "io/validate.h"
+#include "msp/core/errors.h"
+#include "msp/io/read_mesh.h"
+#include "msp/core/topology.h"
+#include "msp/core/validate.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// Tests of atlas/vertex_scaling_energy: the SSP 2008 energy, its gradient K − K̄ and its
+// Tests of atlas/metric/vertex_scaling_energy: the SSP 2008 energy, its gradient K − K̄ and its
 // Hessian (cotan Laplacian) against finite differences, on a simplicial mesh and a Δ-complex.
-#include "atlas/vertex_scaling_energy.h"
+#include "msp/atlas/metric/vertex_scaling_energy.h"
 #include "atlas_test_meshes.h"
 
 #include <Eigen/Dense>

@@ -1,0 +1,303 @@
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
+
+#include "msp/core/stopwatch.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "msp/atlas/mesh/boundary_loops.h"
+#include "msp/atlas/topology/user_cut_graph.h"
+#include "msp/core/errors.h"
+
+namespace msp {
+
+namespace {
+
+//! The automatic start gives up on the mesh's own triangles after this many short steps
+//! without progress (FlowControl::stall_window): skull.obj stalls from its second iteration on.
+constexpr int automatic_stall_window = 8;
+
+
+//! tri's connectivity (same vertex, edge and face ids) with the given per-edge lengths.
+IntrinsicTriangulation with_lengths(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths) {
+  std::vector<Triangle> face_vertices(tri.n_faces()), face_edges(tri.n_faces());
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const auto h = tri.face_halfedges(f);
+    for (int c = 0; c < 3; ++c) {
+      face_vertices[f][c] = tri.tail(h[c]);
+      face_edges[f][c] = tri.edge(h[c]);
+    }
+  }
+  return IntrinsicTriangulation::from_gluing(tri.n_vertices(), face_vertices, face_edges, edge_lengths);
+}
+
+//! A boundary vertex in a single face ("ear") has geodesic curvature π − θ ∈ (0, π) for every
+//! metric, so no geodesic boundary exists on that triangulation. Flipping the interior edge
+//! opposite it (with its Euclidean diagonal: the same polyhedral surface) puts the vertex into
+//! two faces. Returns the number of flips; ears whose opposite edge is a boundary edge or cannot
+//! be flipped are left (the flow then says which vertex).
+std::size_t flip_ears(IntrinsicTriangulation& tri) {
+  std::vector<int> corners(static_cast<std::size_t>(tri.n_vertices()), 0), corner(corners.size(), -1);
+  for (int h = 0; h < tri.n_halfedges(); ++h) {
+    ++corners[static_cast<std::size_t>(tri.tail(h))];
+    corner[static_cast<std::size_t>(tri.tail(h))] = h;
+  }
+  std::size_t flips = 0;
+  for (int v = 0; v < tri.n_vertices(); ++v) {
+    if (!tri.is_boundary_vertex(v) || corners[static_cast<std::size_t>(v)] != 1) continue;
+    const int h = corner[static_cast<std::size_t>(v)];
+    if (tri.tail(h) != v) continue;  // moved by an earlier flip (two ears on one quad)
+    const int opposite = tri.edge(tri.next(h));
+    if (!tri.is_boundary_edge(opposite) && tri.flip(opposite, FlipKind::euclidean)) ++flips;
+  }
+  return flips;
+}
+
+OpenSurfaceGroup open_surface_group(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                                    const CutGraph& cut) {
+  OpenSurfaceGroup g;
+  try {
+    g.developed = develop_loop_holonomies(tri, lengths, cut, cut.check.boundary_word, LoopSide::left);
+  } catch (const InvalidInput& e) {
+    g.message = e.what();
+    return g;
+  }
+  g.computed = true;
+  g.relation_residual = static_cast<double>(g.developed.boundary_word_residual);
+  g.all_hyperbolic = true;
+  for (const Matrix2ld& h : g.developed.loop) g.all_hyperbolic = g.all_hyperbolic && std::abs(h.trace()) > 2;
+  const std::vector<BoundaryLoopSides> boundaries = boundary_loops(tri);
+  std::vector<int> boundary_letters;
+  for (std::size_t k = 0; k < cut.loops.size(); ++k)
+    if (cut.loop_kind[k] == CutLoopKind::boundary) boundary_letters.push_back(static_cast<int>(k) + 1);
+  g.canonical = canonical_generators(cut.check.boundary_word, boundary_letters);
+  for (std::size_t k = 0; k < cut.loops.size(); ++k) {
+    if (cut.loop_kind[k] != CutLoopKind::boundary) continue;
+    const BoundaryLoopSides& b = boundaries.at(static_cast<std::size_t>(cut.loop_boundary_index[k]));
+    double length = 0;
+    for (int h : b.halfedges) length += lengths[static_cast<std::size_t>(tri.edge(h))];
+    const double translation =
+        translation_length_from_trace(static_cast<double>(std::abs(g.developed.loop[k].trace())));
+    g.boundary_loop.push_back(static_cast<int>(k));
+    g.boundary_length.push_back(length);
+    g.boundary_translation_length.push_back(translation);
+    g.max_boundary_length_error = std::max(g.max_boundary_length_error, std::abs(translation / length - 1));
+  }
+  return g;
+}
+
+}  // namespace
+
+const char* to_string(HyperbolicStart start) {
+  switch (start) {
+    case HyperbolicStart::mesh: return "mesh";
+    case HyperbolicStart::intrinsic_delaunay: return "intrinsic Delaunay";
+    case HyperbolicStart::automatic: return "automatic";
+  }
+  return "?";
+}
+
+PlanarLayout klein_planar_layout(const HyperbolicLayout& layout) {
+  PlanarLayout k;
+  k.corner_copy = layout.corner_copy;
+  k.copy_vertex = layout.copy_vertex;
+  k.copy_uv = layout.copy_klein;
+  k.corner_uv.resize(layout.corner_copy.size());
+  for (std::size_t h = 0; h < layout.corner_copy.size(); ++h) k.corner_uv[h] = layout.copy_klein[layout.corner_copy[h]];
+  k.face_order = layout.face_order;
+  k.parent_halfedge = layout.parent_halfedge;
+  k.root_face = layout.root_face;
+  k.euler_characteristic = layout.euler_characteristic;
+  k.is_disk = layout.is_disk;
+  k.max_relative_edge_error = layout.max_relative_edge_error;  // hyperbolic lengths
+  k.flipped_triangles = layout.flipped_triangles;
+  if (!k.copy_uv.empty()) {
+    Eigen::Vector2d lo = k.copy_uv[0], hi = lo;
+    for (const Eigen::Vector2d& p : k.copy_uv) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    k.diameter = (hi - lo).norm();
+  }
+  k.ok = layout.ok;
+  k.message = layout.message;
+  return k;
+}
+
+HyperbolicAtlasResult compute_hyperbolic_atlas(const TriangleMesh& mesh, const HyperbolicAtlasOptions& options) {
+  return compute_hyperbolic_atlas(IntrinsicTriangulation::from_mesh(mesh), options);
+}
+
+HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mesh_triangulation,
+                                               const HyperbolicAtlasOptions& options) {
+  const auto t_total = Clock::now();
+  HyperbolicAtlasResult r;
+  IntrinsicTriangulation input = mesh_triangulation;
+  r.vertices = input.n_vertices();
+  r.faces = input.n_faces();
+  r.euler_characteristic = input.euler_characteristic();
+  r.boundary_loops = static_cast<int>(boundary_loops(input).size());
+  r.genus = (2 - r.euler_characteristic - r.boundary_loops) / 2;  // one component (cut graph checks)
+  if (r.euler_characteristic >= 0)
+    throw InvalidInput("hyperbolic structure: the surface has Euler characteristic " +
+                       std::to_string(r.euler_characteristic) +
+                       " (genus " + std::to_string(r.genus) + ", " + std::to_string(r.boundary_loops) +
+                       " boundary loops); a hyperbolic metric needs χ < 0");
+
+  // ---- metric: K̄ ≡ 0 (geodesic curvature 0 on the boundary) ----
+  auto t = Clock::now();
+  auto run_flow = [&](const HyperbolicFlowOptions& flow) {
+    r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
+    r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), flow);
+  };
+  auto flip_to_delaunay = [&] {
+    r.delaunay_flips = input.flip_to_delaunay(FlipKind::euclidean).flips;
+    r.start_triangulation = HyperbolicStart::intrinsic_delaunay;
+  };
+  r.start_triangulation = HyperbolicStart::mesh;
+  if (input.has_boundary()) r.ear_flips = flip_ears(input);
+  if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
+  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
+  HyperbolicFlowOptions first = options.flow;
+  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
+  run_flow(first);
+  if (!r.flow.converged && may_retry) {
+    r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
+    flip_to_delaunay();
+    run_flow(options.flow);
+  }
+  r.timings.metric = seconds_since(t);
+  if (!r.flow.converged) {
+    r.message = "the hyperbolic metric did not converge: " + r.flow.message;
+    r.timings.total = seconds_since(t_total);
+    return r;
+  }
+  const double area_target = -2.0 * std::numbers::pi * r.euler_characteristic;
+  const double area_error = std::abs(r.flow.hyperbolic_area - area_target) / area_target;
+  r.triangulation = with_lengths(input, r.flow.edge_lengths);
+  const IntrinsicTriangulation& tri = r.triangulation;
+
+  // ---- cut graph, shortest in the hyperbolic lengths ----
+  t = Clock::now();
+  if (options.cut_loops.empty()) {
+    CutGraphOptions co;
+    co.base_vertex = options.base_vertex;
+    r.cut = compute_cut_graph(tri, co);
+  } else {
+    r.cut = cut_graph_from_loops(tri, options.cut_loops, options.cut_kinds);
+    if (!r.cut.check.ok) throw InvalidInput("cut graph: " + r.cut.check.message);
+  }
+  r.timings.cut = seconds_since(t);
+
+  // ---- development in H², Fuchsian group ----
+  t = Clock::now();
+  r.layout = layout_hyperbolic_disk(tri, r.flow.edge_lengths, r.cut.is_cut_edge, options.layout);
+  r.timings.layout = seconds_since(t);
+  t = Clock::now();
+  if (r.boundary_loops == 0) {
+    r.group = compute_fuchsian_group(tri, r.flow.edge_lengths, r.cut, r.layout, options.group);
+  } else {
+    r.group.applicable = false;
+    r.group.message = "surface with boundary: see open_group (a free group)";
+    r.open_group = open_surface_group(tri, r.flow.edge_lengths, r.cut);
+  }
+  r.timings.group = seconds_since(t);
+
+  // ---- the real projective atlas in the Klein model ----
+  t = Clock::now();
+  r.klein = klein_planar_layout(r.layout);
+  ChartAtlasOptions ao;
+  ao.model = MotionModel::projective;
+  ao.chain_motion_fitter = fit_klein_isometry;
+  // The charts are grown on the domain's Klein coordinates, which saturate (1 − |k| below
+  // rounding) where the domain reaches r ≈ 18: the atlas is then not built, and ok says why.
+  std::string atlas_failure;
+  try {
+    r.atlas = build_chart_atlas(tri, r.cut, r.klein, ao);
+    KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
+    r.atlas = std::move(frames.atlas);
+    r.chart_frames = frames.stats;
+  } catch (const InvalidInput& e) {
+    r.atlas = ChartAtlas{};
+    atlas_failure = "the fundamental domain reaches hyperbolic distance " + format_g(r.layout.max_distance_from_origin) +
+                    " from its root face (1 - |z| = " + format_g(r.layout.min_one_minus_radius) +
+                    "), where its Klein coordinates saturate in double precision: " + e.what();
+  }
+  r.timings.charts = seconds_since(t);
+  t = Clock::now();
+  if (atlas_failure.empty()) r.verification = verify_chart_atlas(tri, r.atlas, options.verification);
+  r.timings.verify = seconds_since(t);
+
+  // ---- the length spectrum and Teichmüller coordinates (closed surfaces) ----
+  // The spectrum from the side pairings with their vertex-cycle relation (well conditioned);
+  // the coordinates need the canonical generators (see the header).
+  t = Clock::now();
+  // Gated on a usable group, not on r.group.ok: the spectrum checks its own input (relation to
+  // LengthSpectrumOptions::relation_tolerance), and a relation residual just above the group's
+  // 1e-8 still gives lengths accurate to far better than the discretisation.
+  if (r.group.applicable && r.group.all_hyperbolic && r.group.holonomies.ok) {
+    try {
+      if (options.compute_spectrum) {
+        std::vector<Eigen::Matrix2d> pairings;
+        for (const FuchsianGenerator& g : r.group.generators) pairings.push_back(g.element.sl2r);
+        LengthSpectrumOptions so = options.spectrum;
+        so.relator = r.group.relation_word;
+        r.spectrum = length_spectrum(pairings, so);
+        r.spectrum_computed = true;
+      }
+    } catch (const Error& e) {
+      r.teichmuller_message = std::string("length spectrum: ") + e.what();
+    }
+    try {
+      r.coordinates = teichmuller_coordinates_from_loops(r.group.developed, r.group.developed_right, r.group.canonical);
+      r.teichmuller_computed = true;
+    } catch (const Error& e) {
+      if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
+      r.teichmuller_message += std::string("length coordinates: ") + e.what();
+    }
+  } else if (r.boundary_loops > 0 && r.open_group.computed) {
+    // The spectrum is of closed surfaces (msp teichmuller uses the double); the coordinates of
+    // the bordered surface from its loop holonomies.
+    r.teichmuller_message = "length spectrum: not computed for surfaces with boundary (see their double)";
+    try {
+      r.coordinates = bordered_teichmuller_coordinates_from_loops(r.open_group.developed, r.open_group.canonical);
+      r.teichmuller_computed = true;
+    } catch (const Error& e) {
+      r.teichmuller_message += std::string("; length coordinates: ") + e.what();
+    }
+  } else {
+    r.teichmuller_message = r.boundary_loops > 0 ? "no loop holonomies: " + r.open_group.message
+                                                 : "no verified Fuchsian group";
+  }
+  r.timings.teichmuller = seconds_since(t);
+
+  if (!(area_error <= 1e-8))
+    r.message = "hyperbolic area " + format_g(r.flow.hyperbolic_area) + " differs from -2 pi chi = " +
+                format_g(area_target) + " by " + format_g(area_error) + " (relative)";
+  else if (!r.cut.check.ok)
+    r.message = "cut graph: " + r.cut.check.message;
+  else if (!r.layout.ok)
+    r.message = "layout: " + r.layout.message;
+  else if (r.boundary_loops == 0 && !r.group.ok)
+    r.message = "Fuchsian group: " + r.group.message;
+  else if (r.boundary_loops > 0 && !r.open_group.computed)
+    r.message = "loop holonomies: " + r.open_group.message;
+  else if (r.boundary_loops > 0 && !(r.open_group.relation_residual <= options.group.tolerance))
+    r.message = "loop holonomies: the cut-disk relation fails by " + format_g(r.open_group.relation_residual);
+  else if (r.boundary_loops > 0 && !(r.open_group.max_boundary_length_error <= options.group.tolerance))
+    r.message = "loop holonomies: a boundary's translation length differs from its length by " +
+                format_g(r.open_group.max_boundary_length_error) + " (relative)";
+  else if (r.boundary_loops > 0 && !r.open_group.all_hyperbolic)
+    r.message = "loop holonomies: a loop's holonomy is not hyperbolic";
+  else if (!atlas_failure.empty())
+    r.message = "projective atlas: " + atlas_failure;
+  else if (!r.verification.ok)
+    r.message = "projective atlas: " + r.verification.message;
+  r.ok = r.message.empty();
+  r.timings.total = seconds_since(t_total);
+  return r;
+}
+
+}  // namespace msp
