@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Set up a fresh Debian 12 machine, build msp and run the whole test suite: once in Release
-# with warnings as errors, once under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Set up a fresh Debian 12 machine, build msp and run the whole test suite:
+#  1. Release, static libraries, warnings as errors: every test and example (ctest);
+#  2. the installed package: `cmake --install`, then examples/ built on its own against it with
+#     find_package(msp COMPONENTS ...), every installed header compiled alone, the examples run;
+#  3. shared libraries under AddressSanitizer + UndefinedBehaviorSanitizer: every test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"
@@ -13,8 +16,14 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON -DMSP_GL
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
+rm -rf build/stage build/consumer
+cmake --install build --prefix build/stage
+cmake -S examples -B build/consumer -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PWD/build/stage"
+cmake --build build/consumer -j"$jobs"
+ctest --test-dir build/consumer --output-on-failure -j"$jobs"
+
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSP_SANITIZE=ON -DMSP_BUILD_BENCH=OFF \
-  -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
+  -DBUILD_SHARED_LIBS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
 cmake --build build-asan -j"$jobs"
 # OpenCASCADE's static registries outlive main(): scripts/lsan-suppressions.txt names its libraries.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
