@@ -80,6 +80,10 @@ if(MSP_BUILD_TESTS)
   find_program(MSP_NODE_EXECUTABLE node DOC "Node.js, which runs scripts/validate-gltf.js in the tests")
   enable_testing()
   add_subdirectory(tests)
+  # The layer rule of docs/design.md on the sources (cmake/CheckLayering.cmake).
+  add_test(NAME Layering.NoIncludeAgainstTheLayerOrder
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+  set_tests_properties(Layering.NoIncludeAgainstTheLayerOrder PROPERTIES LABELS unit)
 endif()
 if(MSP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
