@@ -86,7 +86,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
                                          {"b", element_json(g.beta[i])}});
   if (r.boundary_loops > 0) {
     const OpenSurfaceGroup& og = r.open_group;
-    nlohmann::json o{{"computed", og.computed},
+    nlohmann::json o{{"computed", og.ok},
                      {"message", og.message},
                      {"relation_residual", og.relation_residual},
                      {"all_hyperbolic", og.all_hyperbolic},
@@ -158,10 +158,10 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
     std::printf("  %zu charts, %zu transitions (%s), max residual %.3g, best affine fit %.3g; %.3f s in all\n",
                 r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
                 r.verification.max_transition_residual, r.verification.max_affine_fit_residual, r.timings.total);
-    if (r.spectrum_computed)
+    if (r.spectrum_ok)
       std::printf("  systole %.10g (%s), %zu lengths in the spectrum%s\n", r.spectrum.systole,
                   word_to_string(r.spectrum.systole_word).c_str(), r.spectrum.lengths.size(),
-                  r.spectrum.complete ? " (certified)" : "");
+                  r.spectrum.ok ? " (certified)" : "");
   }
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
   if (!r.flow.converged) {

@@ -19,17 +19,17 @@ nlohmann::json length_coordinates_json(const TeichmullerCoordinates& t) {
 nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   nlohmann::json j;
   j["genus"] = r.genus;
-  j["coordinates_computed"] = r.teichmuller_computed;
-  j["spectrum_computed"] = r.spectrum_computed;
+  j["coordinates_computed"] = r.teichmuller_ok;
+  j["spectrum_computed"] = r.spectrum_ok;
   j["message"] = r.teichmuller_message;
-  j["length_coordinates"] = r.teichmuller_computed ? length_coordinates_json(r.coordinates) : nlohmann::json::array();
-  if (r.teichmuller_computed) {
+  j["length_coordinates"] = r.teichmuller_ok ? length_coordinates_json(r.coordinates) : nlohmann::json::array();
+  if (r.teichmuller_ok) {
     j["coordinates_relation_residual"] = r.coordinates.relation_residual;
     j["coordinates_max_error_estimate"] = std::isfinite(r.coordinates.max_error_estimate)
                                               ? nlohmann::json(r.coordinates.max_error_estimate)
                                               : nlohmann::json();
   }
-  if (!r.spectrum_computed) return j;
+  if (!r.spectrum_ok) return j;
   const LengthSpectrum& s = r.spectrum;
   j["length_spectrum"] = s.lengths;
   j["geodesics"] = nlohmann::json::array();
@@ -41,7 +41,7 @@ nlohmann::json teichmuller_json(const HyperbolicAtlasResult& r) {
   j["systole"] = s.systole;
   j["systole_word"] = word_to_string(s.systole_word);
   j["systole_multiplicity"] = s.systole_multiplicity;
-  j["spectrum_complete"] = s.complete;
+  j["spectrum_complete"] = s.ok;
   j["certified_bound"] = s.certified_bound;
   j["spectrum_message"] = s.message;
   return j;

@@ -72,13 +72,13 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
           }
         bordered = {{"double_genus", r.genus},
                     {"boundary_lengths", lengths},
-                    {"length_coordinates", r.teichmuller_computed ? length_coordinates_json(r.coordinates)
+                    {"length_coordinates", r.teichmuller_ok ? length_coordinates_json(r.coordinates)
                                                                   : nlohmann::json::array()}};
         // The surface's own coordinates (6g − 6 + 3r, atlas/hyperbolic/teichmuller_coordinates.h) replace
         // the double's in the report and in the distances.
         r.coordinates = surface.coordinates;
-        r.teichmuller_computed = surface.teichmuller_computed;
-        if (!surface.teichmuller_computed) r.teichmuller_message = surface.teichmuller_message;
+        r.teichmuller_ok = surface.teichmuller_ok;
+        if (!surface.teichmuller_ok) r.teichmuller_message = surface.teichmuller_message;
       }
     } catch (const InvalidInput& e) {
       throw InvalidInput(path + ": " + e.what());
@@ -96,16 +96,16 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     m["relation_residual"] = r.group.relation_residual;
     m["seconds"] = r.timings.total;
     report["meshes"].push_back(m);
-    all_ok = all_ok && r.spectrum_computed && r.spectrum.complete;
+    all_ok = all_ok && r.spectrum_ok && r.spectrum.ok;
     std::printf("%s: genus %d", path.c_str(), topology.genus);
     if (topology.boundaries > 0)
       std::printf(", %d boundary loop%s (described by its double, genus %d)", topology.boundaries,
                   topology.boundaries == 1 ? "" : "s", r.genus);
     std::printf(": %s", r.ok ? "ok" : r.message.c_str());
     if (!r.teichmuller_message.empty()) std::printf(" (%s)", r.teichmuller_message.c_str());
-    if (r.spectrum_computed)
+    if (r.spectrum_ok)
       std::printf(", systole %.10g, %zu lengths%s", r.spectrum.systole, r.spectrum.lengths.size(),
-                  r.spectrum.complete ? "" : (" (incomplete: " + r.spectrum.message + ")").c_str());
+                  r.spectrum.ok ? "" : (" (incomplete: " + r.spectrum.message + ")").c_str());
     std::printf("\n");
     results.push_back(std::move(r));
     topologies.push_back(topology);
@@ -118,8 +118,8 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     for (std::size_t k = 0; k < n; ++k) {
       const HyperbolicAtlasResult &a = results[i], &b = results[k];
       const bool same = topologies[i] == topologies[k];
-      const bool comparable = a.spectrum_computed && b.spectrum_computed && same;
-      const bool coordinates = a.teichmuller_computed && b.teichmuller_computed && same;
+      const bool comparable = a.spectrum_ok && b.spectrum_ok && same;
+      const bool coordinates = a.teichmuller_ok && b.teichmuller_ok && same;
       const int count = comparable ? static_cast<int>(std::min(a.spectrum.lengths.size(), b.spectrum.lengths.size())) : 0;
       srow.push_back(count > 0 ? nlohmann::json(length_spectrum_distance(a.spectrum, b.spectrum, count))
                                : nlohmann::json());

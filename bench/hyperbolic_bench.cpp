@@ -17,6 +17,7 @@
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
 #include "msp/io/read_mesh.h"
+#include "msp/core/stopwatch.h"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
@@ -38,8 +39,8 @@ namespace {
 using msp::bench::median;
 using msp::bench::peak_rss_mib;
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using msp::Clock;
+using msp::seconds_since;
 
 struct Case {
   std::string name;  // mesh, scheme: what --case matches

@@ -94,15 +94,15 @@ void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, do
   EXPECT_EQ(r.verification.uncovered_vertices, 0);
   // The systole is the shortest closed geodesic: no side pairing can be shorter (up to the
   // spectrum's clustering tolerance: its lengths are means over a cluster of products).
-  ASSERT_TRUE(r.spectrum_computed) << r.teichmuller_message;
-  ASSERT_TRUE(r.spectrum.complete) << r.spectrum.message;
+  ASSERT_TRUE(r.spectrum_ok) << r.teichmuller_message;
+  ASSERT_TRUE(r.spectrum.ok) << r.spectrum.message;
   EXPECT_EQ(r.spectrum.lengths.size(), 20u);
   EXPECT_GT(r.spectrum.systole, 0.0);
   for (double l : generator_lengths(r)) EXPECT_GE(l, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance));
   // The length coordinates, from the loop holonomies developed along the loops: every one is a
   // closed curve, so no shorter than the systole, and every one within the certified bound is a
   // length of the spectrum, which is computed independently (side pairings, Dirichlet domain).
-  ASSERT_TRUE(r.teichmuller_computed) << r.teichmuller_message;
+  ASSERT_TRUE(r.teichmuller_ok) << r.teichmuller_message;
   const std::size_t expected = r.genus == 2 ? 7u : static_cast<std::size_t>(6 * r.genus - 5);
   EXPECT_EQ(r.coordinates.coordinates.size(), expected);
   EXPECT_LT(r.coordinates.relation_residual, 1e-8);
@@ -140,8 +140,8 @@ TEST(HyperbolicAtlas, EightIsVerifiedEndToEnd) {
 TEST(HyperbolicAtlas, EightHasLengthCoordinatesNoShorterThanTheSystole) {
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
     const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.off"), scheme(s));
-    ASSERT_TRUE(r.teichmuller_computed) << r.teichmuller_message;
-    ASSERT_TRUE(r.spectrum_computed) << r.teichmuller_message;
+    ASSERT_TRUE(r.teichmuller_ok) << r.teichmuller_message;
+    ASSERT_TRUE(r.spectrum_ok) << r.teichmuller_message;
     ASSERT_EQ(r.coordinates.coordinates.size(), 7u);
     for (const LengthCoordinate& c : r.coordinates.coordinates)
       EXPECT_GE(c.length, r.spectrum.systole * (1 - LengthSpectrumOptions{}.cluster_tolerance)) << c.word.name;
@@ -222,7 +222,7 @@ TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   for (Vec3& p : moved.points) p = 3.7 * (R * p) + Vec3(5, -2, 1);
   const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(moved);
-  ASSERT_TRUE(a.spectrum_computed && b.spectrum_computed) << a.teichmuller_message << " / " << b.teichmuller_message;
+  ASSERT_TRUE(a.spectrum_ok && b.spectrum_ok) << a.teichmuller_message << " / " << b.teichmuller_message;
   const std::vector<double> la = generator_lengths(a), lb = generator_lengths(b);
   ASSERT_EQ(la.size(), lb.size());
   for (std::size_t k = 0; k < la.size(); ++k) EXPECT_NEAR(la[k], lb[k], 1e-9 * la[k]);
@@ -236,7 +236,7 @@ TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
 TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
   const TriangleMesh mesh = data_mesh("eight.off");
   const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(midpoint_refined(mesh));
-  ASSERT_TRUE(a.spectrum_computed && b.spectrum_computed) << a.teichmuller_message << " / " << b.teichmuller_message;
+  ASSERT_TRUE(a.spectrum_ok && b.spectrum_ok) << a.teichmuller_message << " / " << b.teichmuller_message;
   const double d = length_spectrum_distance(a.spectrum, b.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k)
@@ -261,7 +261,7 @@ TEST(HyperbolicAtlas, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   EXPECT_NE(r.mesh_attempt.find("stalled"), std::string::npos) << r.mesh_attempt;
   expect_verified_closed(r, "skull.obj", 1e-8);
   const HyperbolicAtlasResult low = compute_hyperbolic_atlas(data_mesh("skull_low_resolution.obj"));
-  ASSERT_TRUE(low.spectrum_computed);
+  ASSERT_TRUE(low.spectrum_ok);
   const double d = length_spectrum_distance(r.spectrum, low.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
@@ -296,7 +296,7 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_LT(r.layout.max_relative_edge_error, 1e-9);
   EXPECT_EQ(r.layout.flipped_triangles, 0);
   EXPECT_FALSE(r.group.applicable);
-  EXPECT_FALSE(r.spectrum_computed);
+  EXPECT_FALSE(r.spectrum_ok);
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.verification.transition_group, "projective");
   EXPECT_LT(r.verification.max_transition_residual, 1e-9);
@@ -305,7 +305,7 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   // The free group: the cut-disk word in the developed loop holonomies, and the boundary loop's
   // holonomy translating along the boundary geodesic by exactly its hyperbolic length.
   const OpenSurfaceGroup& g = r.open_group;
-  ASSERT_TRUE(g.computed) << g.message;
+  ASSERT_TRUE(g.ok) << g.message;
   EXPECT_EQ(g.developed.loop.size(), r.cut.loops.size());
   EXPECT_LT(g.relation_residual, 1e-9);
   EXPECT_TRUE(g.all_hyperbolic);

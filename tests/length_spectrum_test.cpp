@@ -106,7 +106,7 @@ Mat2 random_sl2(std::mt19937& rng) {
 }
 
 void expect_same_spectrum(const LengthSpectrum& a, const LengthSpectrum& b, double tol) {
-  ASSERT_TRUE(a.complete && b.complete);
+  ASSERT_TRUE(a.ok && b.ok);
   ASSERT_EQ(a.lengths.size(), b.lengths.size());
   for (std::size_t i = 0; i < a.lengths.size(); ++i) EXPECT_NEAR(a.lengths[i], b.lengths[i], tol * a.lengths[i]) << i;
   EXPECT_NEAR(a.systole, b.systole, tol * a.systole);
@@ -116,16 +116,16 @@ void expect_same_spectrum(const LengthSpectrum& a, const LengthSpectrum& b, doub
 TEST(LengthSpectrum, LengthFromTraceIsStableNearTwo) {
   for (double l : {1e-3, 0.5, 3.0, 20.0}) {
     const double t = 2 * std::cosh(l / 2);  // rounding of t limits the relative accuracy to ~eps/l²
-    EXPECT_NEAR(geodesic_length_from_trace(t), l, 1e-9 * l) << l;
-    EXPECT_NEAR(geodesic_length_from_trace(-t), l, 1e-9 * l) << l;
+    EXPECT_NEAR(translation_length_from_trace(t), l, 1e-9 * l) << l;
+    EXPECT_NEAR(translation_length_from_trace(-t), l, 1e-9 * l) << l;
   }
   // |tr| = 2 + 2e with e = 2^-40 exact: l = 2 acosh(1 + e) = 2√(2e)(1 − e/12 + 3e²/160 − …) to
   // full precision (the naive log(x + √(x² − 1)) loses half the digits here).
   const double e = std::ldexp(1.0, -40);
-  EXPECT_NEAR(geodesic_length_from_trace(2 + 2 * e), 2 * std::sqrt(2 * e) * (1 - e / 12), 4e-16 * std::sqrt(e));
-  EXPECT_THROW(geodesic_length_from_trace(2.0), InvalidInput);
-  EXPECT_THROW(geodesic_length_from_trace(1.0), InvalidInput);
-  EXPECT_THROW(geodesic_length_from_trace(std::nan("")), InvalidInput);
+  EXPECT_NEAR(translation_length_from_trace(2 + 2 * e), 2 * std::sqrt(2 * e) * (1 - e / 12), 4e-16 * std::sqrt(e));
+  EXPECT_THROW(geodesic_length(Mat2::Identity()), InvalidInput);  // |tr| = 2
+  EXPECT_THROW(geodesic_length((Mat2() << 1, 1, -1, 0).finished()), InvalidInput);  // |tr| = 1
+  EXPECT_THROW(geodesic_length(Mat2::Constant(std::nan(""))), InvalidInput);
 }
 
 TEST(LengthSpectrum, CanonicalCyclicWordsIdentifyConjugatesAndInverses) {
@@ -154,7 +154,7 @@ TEST(LengthSpectrum, BolzaSurface) {
   for (const ClosedGeodesic& c : s.geodesics)
     std::cout << "  l = " << c.length << " x" << c.multiplicity << " (" << c.multiplicity_estimate << ") "
               << word_to_string(c.word) << "\n";
-  ASSERT_TRUE(s.complete) << s.message;
+  ASSERT_TRUE(s.ok) << s.message;
   EXPECT_EQ(s.genus, 2);
   EXPECT_LT(s.domain_area_error, 1e-8 * 4 * kPi);
   EXPECT_NEAR(s.systole, 2 * std::acosh(1 + std::sqrt(2.0)), 1e-10);
@@ -164,7 +164,7 @@ TEST(LengthSpectrum, BolzaSurface) {
   // The word of each entry evaluates to its length, and the Bolza group is arithmetic: every
   // trace lies in 2 Z[√2]... checked as |tr|/2 = m + n√2 with integers m, n.
   for (const ClosedGeodesic& c : s.geodesics) {
-    EXPECT_NEAR(geodesic_length_from_trace(c.abs_trace), c.length, 1e-9 * c.length);
+    EXPECT_NEAR(translation_length_from_trace(c.abs_trace), c.length, 1e-9 * c.length);
     const double h = c.abs_trace / 2;
     bool integral = false;
     for (int n = 0; n <= static_cast<int>(h) + 1 && !integral; ++n) {
@@ -182,7 +182,7 @@ TEST(LengthSpectrum, GluedToriHaveThePantsCurvesAsBuilt) {
   LengthSpectrumOptions opt;
   opt.length_bound = 6.0;
   const LengthSpectrum s = length_spectrum(g, opt);
-  ASSERT_TRUE(s.complete) << s.message;
+  ASSERT_TRUE(s.ok) << s.message;
   EXPECT_GE(s.certified_bound, 6.0);
   const double kappa = x1 * x1 + y1 * y1 + z1 * z1 - x1 * y1 * z1 - 2;
   // The pants curves a1, a2, c = [a1, b1] (and b1, b2) are closed geodesics of the built lengths.
@@ -241,7 +241,7 @@ TEST(LengthSpectrum, RegularSurfacesOfGenusThreeAndFive) {
               << s.systole_multiplicity << ", 20th " << (s.lengths.empty() ? 0.0 : s.lengths.back()) << "\n";
     for (const ClosedGeodesic& c : s.geodesics)
       if (!c.multiplicity_certified) std::cout << "  uncertified: l = " << c.length << " estimate " << c.multiplicity_estimate << "\n";
-    ASSERT_TRUE(s.complete) << s.message;
+    ASSERT_TRUE(s.ok) << s.message;
     EXPECT_TRUE(s.multiplicities_certified);
     EXPECT_LT(s.domain_area_error, 1e-8 * 4 * kPi * (genus - 1));
     double gen_min = 1e300;

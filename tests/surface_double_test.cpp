@@ -58,8 +58,8 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(mirror, 1e-12);
-  ASSERT_TRUE(whole.spectrum_computed) << whole.teichmuller_message;
-  ASSERT_TRUE(half.open_group.computed);
+  ASSERT_TRUE(whole.spectrum_ok) << whole.teichmuller_message;
+  ASSERT_TRUE(half.open_group.ok);
   const double boundary = half.open_group.boundary_length.at(0);
   double nearest = 1e300;
   for (const ClosedGeodesic& g : whole.spectrum.geodesics) nearest = std::min(nearest, std::abs(g.length - boundary));
@@ -71,7 +71,7 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   // closed curve in the surface, whose geodesic stays in it (geodesic boundary, convex), so
   // within the certified bound its length is a length of the double's spectrum — computed on
   // another triangulation from other generators. The boundary coordinate is the boundary length.
-  ASSERT_TRUE(half.teichmuller_computed) << half.teichmuller_message;
+  ASSERT_TRUE(half.teichmuller_ok) << half.teichmuller_message;
   ASSERT_EQ(half.coordinates.coordinates.size(), 9u);
   int matched = 0;
   for (const LengthCoordinate& c : half.coordinates.coordinates) {

@@ -64,7 +64,7 @@ OpenSurfaceGroup open_surface_group(const IntrinsicTriangulation& tri, const std
     g.message = e.what();
     return g;
   }
-  g.computed = true;
+  g.ok = true;
   g.relation_residual = static_cast<double>(g.developed.boundary_word_residual);
   g.all_hyperbolic = true;
   for (const Matrix2ld& h : g.developed.loop) g.all_hyperbolic = g.all_hyperbolic && std::abs(h.trace()) > 2;
@@ -245,25 +245,25 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
         LengthSpectrumOptions so = options.spectrum;
         so.relator = r.group.relation_word;
         r.spectrum = length_spectrum(pairings, so);
-        r.spectrum_computed = true;
+        r.spectrum_ok = true;
       }
     } catch (const Error& e) {
       r.teichmuller_message = std::string("length spectrum: ") + e.what();
     }
     try {
       r.coordinates = teichmuller_coordinates_from_loops(r.group.developed, r.group.developed_right, r.group.canonical);
-      r.teichmuller_computed = true;
+      r.teichmuller_ok = true;
     } catch (const Error& e) {
       if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
       r.teichmuller_message += std::string("length coordinates: ") + e.what();
     }
-  } else if (r.boundary_loops > 0 && r.open_group.computed) {
+  } else if (r.boundary_loops > 0 && r.open_group.ok) {
     // The spectrum is of closed surfaces (msp teichmuller uses the double); the coordinates of
     // the bordered surface from its loop holonomies.
     r.teichmuller_message = "length spectrum: not computed for surfaces with boundary (see their double)";
     try {
       r.coordinates = bordered_teichmuller_coordinates_from_loops(r.open_group.developed, r.open_group.canonical);
-      r.teichmuller_computed = true;
+      r.teichmuller_ok = true;
     } catch (const Error& e) {
       r.teichmuller_message += std::string("; length coordinates: ") + e.what();
     }
@@ -282,7 +282,7 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
     r.message = "layout: " + r.layout.message;
   else if (r.boundary_loops == 0 && !r.group.ok)
     r.message = "Fuchsian group: " + r.group.message;
-  else if (r.boundary_loops > 0 && !r.open_group.computed)
+  else if (r.boundary_loops > 0 && !r.open_group.ok)
     r.message = "loop holonomies: " + r.open_group.message;
   else if (r.boundary_loops > 0 && !(r.open_group.relation_residual <= options.group.tolerance))
     r.message = "loop holonomies: the cut-disk relation fails by " + format_g(r.open_group.relation_residual);

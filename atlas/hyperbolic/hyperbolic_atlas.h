@@ -79,8 +79,10 @@ struct HyperbolicAtlasOptions {
 //! conjugate to the translation along that boundary, a closed geodesic, so its translation length
 //! must equal the boundary's hyperbolic length (Σ of its edges) — an independent check.
 struct OpenSurfaceGroup {
-  bool computed = false;
-  std::string message;  //!< why not computed
+  //! The loop holonomies were developed (their checks against FuchsianGroupOptions::tolerance
+  //! are part of HyperbolicAtlasResult::ok, not of this).
+  bool ok = false;
+  std::string message;  //!< why not, when !ok
   LoopHolonomyDevelopment developed;
   std::vector<int> boundary_loop;                   //!< per boundary: its cut loop
   std::vector<double> boundary_length;              //!< per boundary: Σ ℓ_e along it
@@ -128,10 +130,11 @@ struct HyperbolicAtlasResult {
   //! The length spectrum (marking independent) is computed from the side pairings with their
   //! vertex-cycle relation. The Teichmüller length coordinates come from the cut loops'
   //! holonomies developed along the loops (FuchsianGroup::developed, atlas/hyperbolic/loop_holonomy.h) and
-  //! the canonical words (teichmuller_coordinates_from_loops). teichmuller_computed is false
-  //! (and teichmuller_message says why) when either fails its checks; neither is part of ok.
-  bool spectrum_computed = false;
-  bool teichmuller_computed = false;
+  //! the canonical words (teichmuller_coordinates_from_loops). spectrum_ok / teichmuller_ok is
+  //! false (and teichmuller_message says why) when that part fails its checks; neither is part
+  //! of ok.
+  bool spectrum_ok = false;
+  bool teichmuller_ok = false;
   std::string teichmuller_message;
   TeichmullerCoordinates coordinates;
   LengthSpectrum spectrum;

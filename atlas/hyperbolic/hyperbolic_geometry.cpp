@@ -138,8 +138,8 @@ Eigen::Matrix3d isometry_from_two_points(const Eigen::Vector3d& a, const Eigen::
   return lorentz_matrix(su11_from_two_points(a, b, a2, b2));
 }
 
-double translation_length_from_trace(double abs_trace) {
-  const double delta = abs_trace / 2.0 - 1.0;
+double translation_length_from_trace(double trace) {
+  const double delta = std::abs(trace) / 2.0 - 1.0;
   if (!(delta > 0.0)) return 0.0;
   return 2.0 * std::log1p(delta + std::sqrt(delta * (2.0 + delta)));
 }

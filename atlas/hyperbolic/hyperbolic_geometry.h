@@ -105,10 +105,11 @@ Eigen::Matrix3d isometry_from_two_points(const Eigen::Vector3d& a, const Eigen::
 Su11 su11_from_two_points(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& a2,
                           const Eigen::Vector3d& b2);
 
-//! Translation length of a hyperbolic element from |tr| of its SU(1,1)/SL(2,R) matrix:
-//! 2 acosh(|tr|/2) = 2 log1p(δ + sqrt(δ(2 + δ))), δ = |tr|/2 − 1 (no loss near |tr| = 2);
-//! 0 for |tr| ≤ 2 (elliptic or parabolic).
-double translation_length_from_trace(double abs_trace);
+//! Translation length of a hyperbolic element (the length of its closed geodesic) from the
+//! trace of its SU(1,1)/SL(2,R) matrix, l = 2 acosh(|tr|/2) (Jin, Zeng, Luo, Gu 2009, §3.3:
+//! |tr φ_γ| = 2 cosh(l_γ/2)), evaluated as 2 log1p(δ + sqrt(δ(2 + δ))), δ = |tr|/2 − 1, which
+//! keeps full relative precision near |tr| = 2. 0 for |tr| ≤ 2 (elliptic or parabolic) or NaN.
+double translation_length_from_trace(double trace);
 
 //! The chain fitter of a Klein-disk layout (ChartAtlasOptions::chain_motion_fitter with MotionModel::projective): the hyperbolic
 //! isometry (a Lorentz matrix, atlas/hyperbolic/hyperbolic_geometry.h, acting on the Klein disk as a

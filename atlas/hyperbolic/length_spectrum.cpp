@@ -394,7 +394,7 @@ Domain dirichlet_domain(const std::vector<Mat2>& g, const LengthSpectrumOptions&
     Domain dom;
     for (int e : order) {
       const double tr = std::abs(mat[static_cast<std::size_t>(e)].trace());
-      if (tr > 2.0) dom.min_length = std::min(dom.min_length, geodesic_length_from_trace(tr));
+      if (tr > 2.0) dom.min_length = std::min(dom.min_length, translation_length_from_trace(tr));
     }
     Polygon poly;
     poly.v = {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)};
@@ -501,15 +501,13 @@ struct Candidate {
 
 }  // namespace
 
-double geodesic_length_from_trace(double trace) {
+double geodesic_length(const Eigen::Matrix2d& m) {
+  const double trace = m.trace();
   if (!std::isfinite(trace)) throw InvalidInput("geodesic length: the trace " + num(trace) + " is not finite");
-  const double e = std::abs(trace) / 2.0 - 1.0;
-  if (!(e > 0.0))
+  if (!(std::abs(trace) / 2.0 - 1.0 > 0.0))
     throw InvalidInput("geodesic length: |tr| = " + num(std::abs(trace)) + " ≤ 2, the element is not hyperbolic");
-  return 2.0 * std::log1p(e + std::sqrt(e * (e + 2.0)));
+  return translation_length_from_trace(trace);
 }
-
-double geodesic_length(const Eigen::Matrix2d& m) { return geodesic_length_from_trace(m.trace()); }
 
 Eigen::Matrix2d evaluate_word(const std::vector<Eigen::Matrix2d>& generators, const GroupWord& word) {
   Mat2 r = Mat2::Identity();
@@ -524,18 +522,8 @@ Eigen::Matrix2d evaluate_word(const std::vector<Eigen::Matrix2d>& generators, co
   return r;
 }
 
-GroupWord cyclically_reduce(const GroupWord& word) {
-  GroupWord w = reduce_word(word);
-  std::size_t i = 0, j = w.size();
-  while (j - i >= 2 && w[i] == -w[j - 1]) {
-    ++i;
-    --j;
-  }
-  return GroupWord(w.begin() + static_cast<std::ptrdiff_t>(i), w.begin() + static_cast<std::ptrdiff_t>(j));
-}
-
 GroupWord canonical_cyclic_word(const GroupWord& word) {
-  const GroupWord w = cyclically_reduce(word);
+  const GroupWord w = cyclically_reduce_word(word);
   if (w.empty()) return w;
   GroupWord best;
   for (const GroupWord& v : {w, inverse_word(w)}) {
@@ -746,7 +734,7 @@ LengthSpectrum length_spectrum(const std::vector<Eigen::Matrix2d>& generators, c
       if (!kept[e]) continue;
       const double tr = std::abs(r_mat[e].trace());
       if (!(tr > 2.0)) continue;
-      const double len = geodesic_length_from_trace(tr);
+      const double len = translation_length_from_trace(tr);
       if (len > bound) continue;
       const Vec3 n = axis_normal(r_mat[e]);
       if (std::abs(n.z()) >= std::tanh(dom.radius) * std::hypot(n.x(), n.y())) continue;  // axis misses D
@@ -801,8 +789,8 @@ LengthSpectrum length_spectrum(const std::vector<Eigen::Matrix2d>& generators, c
   for (const ClosedGeodesic& geo : out.geodesics)
     for (int k = 0; k < geo.multiplicity && static_cast<int>(out.lengths.size()) < opt.count; ++k)
       out.lengths.push_back(geo.length);
-  out.complete = static_cast<int>(out.lengths.size()) >= opt.count;
-  if (!out.complete && out.message.empty()) out.message = "fewer than count geodesics certified";
+  out.ok = static_cast<int>(out.lengths.size()) >= opt.count;
+  if (!out.ok && out.message.empty()) out.message = "fewer than count geodesics certified";
   if (!out.geodesics.empty()) {
     out.systole = out.geodesics.front().length;
     out.systole_word = out.geodesics.front().word;

@@ -48,22 +48,19 @@
 #include <vector>
 
 #include "msp/atlas/topology/canonical_generators.h"
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
 
 namespace msp {
 
-//! Geodesic length from a trace, l = 2 acosh(|tr|/2) (Teichmüller paper §3.3), evaluated as
-//! 2 log1p(e + sqrt(e (e + 2))) with e = |tr|/2 − 1, which keeps full relative precision near
-//! |tr| = 2. \throw InvalidInput if the trace is not finite or |tr| ≤ 2 (not hyperbolic).
-double geodesic_length_from_trace(double trace);
-//! The same for a matrix. \throw InvalidInput as above.
+//! The length of the closed geodesic of a hyperbolic SL(2,R) element,
+//! translation_length_from_trace(tr m) (atlas/hyperbolic/hyperbolic_geometry.h).
+//! \throw InvalidInput if the trace is not finite or |tr| ≤ 2 (not hyperbolic).
 double geodesic_length(const Eigen::Matrix2d& m);
 
 //! The product of the generator matrices along a word (letter k+1 = generators[k], −(k+1) its
 //! inverse). \throw InvalidInput if a letter is 0 or out of range.
 Eigen::Matrix2d evaluate_word(const std::vector<Eigen::Matrix2d>& generators, const GroupWord& word);
 
-//! Free and cyclic reduction (cancel x … x⁻¹ around the ends as well).
-GroupWord cyclically_reduce(const GroupWord& word);
 //! Canonical representative of a cyclic word up to rotation and inversion: the lexicographically
 //! smallest rotation of the cyclically reduced word or of its inverse. Conjugate words (in the
 //! free group) and inverse words get the same form.
@@ -90,7 +87,7 @@ SurfaceGroupCheck check_surface_group(const std::vector<Eigen::Matrix2d>& genera
 
 struct LengthSpectrumOptions {
   //! Enumerate until at least this many closed geodesics (counted with multiplicity) are
-  //! certified; the descriptor `lengths` has this many entries when `complete`.
+  //! certified; the descriptor `lengths` has this many entries when `ok`.
   int count = 20;
   //! Also enumerate every closed geodesic of length ≤ this (hyperbolic units); 0: only `count`.
   double length_bound = 0.0;
@@ -115,8 +112,8 @@ struct LengthSpectrumOptions {
   //! The Dirichlet polygon is accepted when |area − 4π(g−1)| ≤ this · 4π(g−1).
   double domain_area_tolerance = 1e-8;
   double length_step = 0.5;          //!< growth of the certified bound Λ per round
-  double max_length_bound = 40.0;    //!< stop (complete = false) beyond this Λ
-  std::size_t max_elements = 20'000'000;  //!< stop (complete = false) beyond this many tiles
+  double max_length_bound = 40.0;    //!< stop (ok = false) beyond this Λ
+  std::size_t max_elements = 20'000'000;  //!< stop (ok = false) beyond this many tiles
   //! \return false (with a reason) for non-positive count, negative or non-finite tolerances.
   bool is_valid(std::string* why = nullptr) const;
 };
@@ -137,16 +134,16 @@ struct LengthSpectrum {
   int genus = 0;
   std::vector<ClosedGeodesic> geodesics;  //!< distinct lengths, ascending, all ≤ certified_bound
   //! The descriptor: the first `count` lengths with multiplicity (each length repeated
-  //! multiplicity times), ascending; fewer when !complete.
+  //! multiplicity times), ascending; fewer when !ok.
   std::vector<double> lengths;
   double systole = 0.0;
   GroupWord systole_word;
   int systole_multiplicity = 0;
   //! Every closed geodesic of length ≤ this was enumerated (the Λ of the last round).
   double certified_bound = 0.0;
-  bool complete = false;                  //!< lengths holds `count` certified entries
+  bool ok = false;                        //!< complete: lengths holds `count` certified entries
   bool multiplicities_certified = false;  //!< every entry's multiplicity is certified
-  std::string message;                    //!< why not complete, when not
+  std::string message;                    //!< why not, when !ok
 
   // Diagnostics.
   SurfaceGroupCheck input;

@@ -134,20 +134,10 @@ TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d
     if (!(c.abs_trace > 2.0))
       throw InvalidInput("teichmuller_coordinates: the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the generators are not a Fuchsian surface group");
-    c.length = geodesic_length_from_trace(c.abs_trace);
+    c.length = translation_length_from_trace(c.abs_trace);
     out.coordinates.push_back(c);
   }
   return out;
-}
-
-GroupWord cyclically_reduce_word(const GroupWord& w) {
-  GroupWord r = reduce_word(w);
-  std::size_t lo = 0, hi = r.size();
-  while (hi - lo >= 2 && r[lo] == -r[hi - 1]) {
-    ++lo;
-    --hi;
-  }
-  return GroupWord(r.begin() + static_cast<std::ptrdiff_t>(lo), r.begin() + static_cast<std::ptrdiff_t>(hi));
 }
 
 TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDevelopment& left,
@@ -171,8 +161,8 @@ TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDeve
     c.loop_word = word_in_loops(w.word, canonical);
     c.abs_trace = abs_trace(left, c.loop_word);
     const double right_trace = abs_trace(right, c.loop_word);
-    c.length = geodesic_length_from_trace(c.abs_trace);
-    const double right_length = geodesic_length_from_trace(right_trace);
+    c.length = translation_length_from_trace(c.abs_trace);
+    const double right_length = translation_length_from_trace(right_trace);
     if (!(c.abs_trace > 2.0) || !(right_trace > 2.0))
       throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian surface group");
@@ -207,7 +197,7 @@ TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHol
     if (!(c.abs_trace > 2.0))
       throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian group of the surface");
-    c.length = geodesic_length_from_trace(c.abs_trace);
+    c.length = translation_length_from_trace(c.abs_trace);
     c.error_estimate = std::numeric_limits<double>::quiet_NaN();
     out.coordinates.push_back(c);
   }

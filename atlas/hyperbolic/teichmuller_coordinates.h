@@ -113,9 +113,6 @@ TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHol
                                                                    const CanonicalGenerators& canonical,
                                                                    const TeichmullerCoordinateOptions& options = {});
 
-//! Free and cyclic reduction: also cancels x … x⁻¹ at the two ends (a conjugate of the input).
-GroupWord cyclically_reduce_word(const GroupWord& w);
-
 //! Euclidean distance between the length coordinates of two surfaces of the same genus (the
 //! paper's approximation of the Teichmüller distance, §5, Table 2). Marking-dependent.
 //! \throw InvalidInput if the genera differ.

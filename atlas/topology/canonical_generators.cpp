@@ -40,6 +40,16 @@ GroupWord reduce_word(const GroupWord& w) {
   return out;
 }
 
+GroupWord cyclically_reduce_word(const GroupWord& w) {
+  GroupWord r = reduce_word(w);
+  std::size_t lo = 0, hi = r.size();
+  while (hi - lo >= 2 && r[lo] == -r[hi - 1]) {
+    ++lo;
+    --hi;
+  }
+  return GroupWord(r.begin() + static_cast<std::ptrdiff_t>(lo), r.begin() + static_cast<std::ptrdiff_t>(hi));
+}
+
 GroupWord inverse_word(const GroupWord& w) {
   GroupWord out(w.rbegin(), w.rend());
   for (int& x : out) x = -x;

@@ -26,6 +26,8 @@ using GroupWord = std::vector<int>;
 
 //! Free reduction (cancel adjacent x x⁻¹ until none is left).
 GroupWord reduce_word(const GroupWord& w);
+//! Free and cyclic reduction: also cancels x … x⁻¹ around the two ends (a conjugate of the input).
+GroupWord cyclically_reduce_word(const GroupWord& w);
 GroupWord inverse_word(const GroupWord& w);
 GroupWord concatenate(const GroupWord& a, const GroupWord& b);
 
