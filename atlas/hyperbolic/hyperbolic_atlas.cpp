@@ -16,7 +16,7 @@ namespace msp {
 namespace {
 
 //! The automatic start gives up on the mesh's own triangles after this many short steps
-//! without progress (FlowControl::stall_window): skull.obj stalls from its second iteration on.
+//! without progress (FlowControl::stall_window): a scan's slivers stall it early.
 constexpr int automatic_stall_window = 8;
 
 
@@ -88,6 +88,131 @@ OpenSurfaceGroup open_surface_group(const IntrinsicTriangulation& tri, const std
   return g;
 }
 
+//! The hyperbolic metric K̄ ≡ 0 (geodesic curvature 0 on the boundary) on `input`, which is
+//! flipped (ears; the intrinsic Delaunay start, also as the automatic retry) as the options say.
+void compute_metric(IntrinsicTriangulation& input, const HyperbolicAtlasOptions& options, HyperbolicAtlasResult& r) {
+  auto run_flow = [&](const HyperbolicFlowOptions& flow) {
+    r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
+    r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), flow);
+  };
+  auto flip_to_delaunay = [&] {
+    r.delaunay_flips = input.flip_to_delaunay(FlipKind::euclidean).flips;
+    r.start_triangulation = HyperbolicStart::intrinsic_delaunay;
+  };
+  r.start_triangulation = HyperbolicStart::mesh;
+  if (input.has_boundary()) r.ear_flips = flip_ears(input);
+  if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
+  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
+  HyperbolicFlowOptions first = options.flow;
+  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
+  run_flow(first);
+  if (!r.flow.converged && may_retry) {
+    r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
+    flip_to_delaunay();
+    run_flow(options.flow);
+  }
+}
+
+//! The user's cut graph, or tree–cotree shortest in the hyperbolic lengths.
+//! \throw InvalidInput if the user's cut graph is not valid.
+CutGraph hyperbolic_cut_graph(const IntrinsicTriangulation& tri, const HyperbolicAtlasOptions& options) {
+  if (options.cut_loops.empty()) {
+    CutGraphOptions co;
+    co.base_vertex = options.base_vertex;
+    return compute_cut_graph(tri, co);
+  }
+  CutGraph cut = cut_graph_from_loops(tri, options.cut_loops, options.cut_kinds);
+  if (!cut.check.ok) throw InvalidInput("cut graph: " + cut.check.message);
+  return cut;
+}
+
+//! The real projective atlas in the Klein model (r.klein, r.atlas, r.chart_frames). Returns why
+//! it was not built, empty if it was.
+std::string build_projective_atlas(const IntrinsicTriangulation& tri, HyperbolicAtlasResult& r) {
+  r.klein = klein_planar_layout(r.layout);
+  ChartAtlasOptions ao;
+  ao.model = MotionModel::projective;
+  ao.chain_motion_fitter = fit_klein_isometry;
+  // The charts are grown on the domain's Klein coordinates, which saturate (1 − |k| below
+  // rounding) where the domain reaches r ≈ 18: the atlas is then not built, and ok says why.
+  try {
+    r.atlas = build_chart_atlas(tri, r.cut, r.klein, ao);
+    KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
+    r.atlas = std::move(frames.atlas);
+    r.chart_frames = frames.stats;
+  } catch (const InvalidInput& e) {
+    r.atlas = ChartAtlas{};
+    return "the fundamental domain reaches hyperbolic distance " + format_g(r.layout.max_distance_from_origin) +
+           " from its root face (1 - |z| = " + format_g(r.layout.min_one_minus_radius) +
+           "), where its Klein coordinates saturate in double precision: " + e.what();
+  }
+  return {};
+}
+
+//! The length spectrum and the Teichmüller coordinates. The spectrum from the side pairings
+//! with their vertex-cycle relation (well conditioned); the coordinates need the canonical
+//! generators (see the header).
+void compute_descriptors(const HyperbolicAtlasOptions& options, HyperbolicAtlasResult& r) {
+  // Gated on a usable group, not on r.group.ok: the spectrum checks its own input (relation to
+  // LengthSpectrumOptions::relation_tolerance), and a relation residual just above the group's
+  // 1e-8 still gives lengths accurate to far better than the discretisation.
+  if (r.group.applicable && r.group.all_hyperbolic && r.group.holonomies.ok) {
+    try {
+      if (options.compute_spectrum) {
+        std::vector<Eigen::Matrix2d> pairings;
+        for (const FuchsianGenerator& g : r.group.generators) pairings.push_back(g.element.sl2r);
+        LengthSpectrumOptions so = options.spectrum;
+        so.relator = r.group.relation_word;
+        r.spectrum = length_spectrum(pairings, so);
+        r.spectrum_ok = true;
+      }
+    } catch (const Error& e) {
+      r.teichmuller_message = std::string("length spectrum: ") + e.what();
+    }
+    try {
+      r.coordinates = teichmuller_coordinates_from_loops(r.group.developed, r.group.developed_right, r.group.canonical);
+      r.teichmuller_ok = true;
+    } catch (const Error& e) {
+      if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
+      r.teichmuller_message += std::string("length coordinates: ") + e.what();
+    }
+  } else if (r.boundary_loops > 0 && r.open_group.ok) {
+    // The spectrum is of closed surfaces (msp teichmuller uses the double); the coordinates of
+    // the bordered surface from its loop holonomies.
+    r.teichmuller_message = "length spectrum: not computed for surfaces with boundary (see their double)";
+    try {
+      r.coordinates = bordered_teichmuller_coordinates_from_loops(r.open_group.developed, r.open_group.canonical);
+      r.teichmuller_ok = true;
+    } catch (const Error& e) {
+      r.teichmuller_message += std::string("; length coordinates: ") + e.what();
+    }
+  } else {
+    r.teichmuller_message = r.boundary_loops > 0 ? "no loop holonomies: " + r.open_group.message
+                                                 : "no verified Fuchsian group";
+  }
+}
+
+//! The first failed check of HyperbolicAtlasResult::ok, empty if none.
+std::string first_failure(const HyperbolicAtlasResult& r, const HyperbolicAtlasOptions& options, double area_error,
+                          double area_target, const std::string& atlas_failure) {
+  if (!(area_error <= 1e-8))
+    return "hyperbolic area " + format_g(r.flow.hyperbolic_area) + " differs from -2 pi chi = " +
+           format_g(area_target) + " by " + format_g(area_error) + " (relative)";
+  if (!r.cut.check.ok) return "cut graph: " + r.cut.check.message;
+  if (!r.layout.ok) return "layout: " + r.layout.message;
+  if (r.boundary_loops == 0 && !r.group.ok) return "Fuchsian group: " + r.group.message;
+  if (r.boundary_loops > 0 && !r.open_group.ok) return "loop holonomies: " + r.open_group.message;
+  if (r.boundary_loops > 0 && !(r.open_group.relation_residual <= options.group.tolerance))
+    return "loop holonomies: the cut-disk relation fails by " + format_g(r.open_group.relation_residual);
+  if (r.boundary_loops > 0 && !(r.open_group.max_boundary_length_error <= options.group.tolerance))
+    return "loop holonomies: a boundary's translation length differs from its length by " +
+           format_g(r.open_group.max_boundary_length_error) + " (relative)";
+  if (r.boundary_loops > 0 && !r.open_group.all_hyperbolic) return "loop holonomies: a loop's holonomy is not hyperbolic";
+  if (!atlas_failure.empty()) return "projective atlas: " + atlas_failure;
+  if (!r.verification.ok) return "projective atlas: " + r.verification.message;
+  return {};
+}
+
 }  // namespace
 
 const char* to_string(HyperbolicStart start) {
@@ -146,28 +271,8 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
                        " (genus " + std::to_string(r.genus) + ", " + std::to_string(r.boundary_loops) +
                        " boundary loops); a hyperbolic metric needs χ < 0");
 
-  // ---- metric: K̄ ≡ 0 (geodesic curvature 0 on the boundary) ----
   auto t = Clock::now();
-  auto run_flow = [&](const HyperbolicFlowOptions& flow) {
-    r.metric = make_hyperbolic_metric(input, options.scheme, uniformization_length_scale(input));
-    r.flow = hyperbolic_flow(input, r.metric, std::vector<double>(input.n_vertices(), 0.0), flow);
-  };
-  auto flip_to_delaunay = [&] {
-    r.delaunay_flips = input.flip_to_delaunay(FlipKind::euclidean).flips;
-    r.start_triangulation = HyperbolicStart::intrinsic_delaunay;
-  };
-  r.start_triangulation = HyperbolicStart::mesh;
-  if (input.has_boundary()) r.ear_flips = flip_ears(input);
-  if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
-  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
-  HyperbolicFlowOptions first = options.flow;
-  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
-  run_flow(first);
-  if (!r.flow.converged && may_retry) {
-    r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
-    flip_to_delaunay();
-    run_flow(options.flow);
-  }
+  compute_metric(input, options, r);
   r.timings.metric = seconds_since(t);
   if (!r.flow.converged) {
     r.message = "the hyperbolic metric did not converge: " + r.flow.message;
@@ -179,16 +284,8 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
   r.triangulation = with_lengths(input, r.flow.edge_lengths);
   const IntrinsicTriangulation& tri = r.triangulation;
 
-  // ---- cut graph, shortest in the hyperbolic lengths ----
   t = Clock::now();
-  if (options.cut_loops.empty()) {
-    CutGraphOptions co;
-    co.base_vertex = options.base_vertex;
-    r.cut = compute_cut_graph(tri, co);
-  } else {
-    r.cut = cut_graph_from_loops(tri, options.cut_loops, options.cut_kinds);
-    if (!r.cut.check.ok) throw InvalidInput("cut graph: " + r.cut.check.message);
-  }
+  r.cut = hyperbolic_cut_graph(tri, options);
   r.timings.cut = seconds_since(t);
 
   // ---- development in H², Fuchsian group ----
@@ -205,96 +302,18 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
   }
   r.timings.group = seconds_since(t);
 
-  // ---- the real projective atlas in the Klein model ----
   t = Clock::now();
-  r.klein = klein_planar_layout(r.layout);
-  ChartAtlasOptions ao;
-  ao.model = MotionModel::projective;
-  ao.chain_motion_fitter = fit_klein_isometry;
-  // The charts are grown on the domain's Klein coordinates, which saturate (1 − |k| below
-  // rounding) where the domain reaches r ≈ 18: the atlas is then not built, and ok says why.
-  std::string atlas_failure;
-  try {
-    r.atlas = build_chart_atlas(tri, r.cut, r.klein, ao);
-    KleinChartFrames frames = develop_klein_charts_in_own_frames(tri, r.flow.edge_lengths, r.layout, r.atlas);
-    r.atlas = std::move(frames.atlas);
-    r.chart_frames = frames.stats;
-  } catch (const InvalidInput& e) {
-    r.atlas = ChartAtlas{};
-    atlas_failure = "the fundamental domain reaches hyperbolic distance " + format_g(r.layout.max_distance_from_origin) +
-                    " from its root face (1 - |z| = " + format_g(r.layout.min_one_minus_radius) +
-                    "), where its Klein coordinates saturate in double precision: " + e.what();
-  }
+  const std::string atlas_failure = build_projective_atlas(tri, r);
   r.timings.charts = seconds_since(t);
   t = Clock::now();
   if (atlas_failure.empty()) r.verification = verify_chart_atlas(tri, r.atlas, options.verification);
   r.timings.verify = seconds_since(t);
 
-  // ---- the length spectrum and Teichmüller coordinates (closed surfaces) ----
-  // The spectrum from the side pairings with their vertex-cycle relation (well conditioned);
-  // the coordinates need the canonical generators (see the header).
   t = Clock::now();
-  // Gated on a usable group, not on r.group.ok: the spectrum checks its own input (relation to
-  // LengthSpectrumOptions::relation_tolerance), and a relation residual just above the group's
-  // 1e-8 still gives lengths accurate to far better than the discretisation.
-  if (r.group.applicable && r.group.all_hyperbolic && r.group.holonomies.ok) {
-    try {
-      if (options.compute_spectrum) {
-        std::vector<Eigen::Matrix2d> pairings;
-        for (const FuchsianGenerator& g : r.group.generators) pairings.push_back(g.element.sl2r);
-        LengthSpectrumOptions so = options.spectrum;
-        so.relator = r.group.relation_word;
-        r.spectrum = length_spectrum(pairings, so);
-        r.spectrum_ok = true;
-      }
-    } catch (const Error& e) {
-      r.teichmuller_message = std::string("length spectrum: ") + e.what();
-    }
-    try {
-      r.coordinates = teichmuller_coordinates_from_loops(r.group.developed, r.group.developed_right, r.group.canonical);
-      r.teichmuller_ok = true;
-    } catch (const Error& e) {
-      if (!r.teichmuller_message.empty()) r.teichmuller_message += "; ";
-      r.teichmuller_message += std::string("length coordinates: ") + e.what();
-    }
-  } else if (r.boundary_loops > 0 && r.open_group.ok) {
-    // The spectrum is of closed surfaces (msp teichmuller uses the double); the coordinates of
-    // the bordered surface from its loop holonomies.
-    r.teichmuller_message = "length spectrum: not computed for surfaces with boundary (see their double)";
-    try {
-      r.coordinates = bordered_teichmuller_coordinates_from_loops(r.open_group.developed, r.open_group.canonical);
-      r.teichmuller_ok = true;
-    } catch (const Error& e) {
-      r.teichmuller_message += std::string("; length coordinates: ") + e.what();
-    }
-  } else {
-    r.teichmuller_message = r.boundary_loops > 0 ? "no loop holonomies: " + r.open_group.message
-                                                 : "no verified Fuchsian group";
-  }
+  compute_descriptors(options, r);
   r.timings.teichmuller = seconds_since(t);
 
-  if (!(area_error <= 1e-8))
-    r.message = "hyperbolic area " + format_g(r.flow.hyperbolic_area) + " differs from -2 pi chi = " +
-                format_g(area_target) + " by " + format_g(area_error) + " (relative)";
-  else if (!r.cut.check.ok)
-    r.message = "cut graph: " + r.cut.check.message;
-  else if (!r.layout.ok)
-    r.message = "layout: " + r.layout.message;
-  else if (r.boundary_loops == 0 && !r.group.ok)
-    r.message = "Fuchsian group: " + r.group.message;
-  else if (r.boundary_loops > 0 && !r.open_group.ok)
-    r.message = "loop holonomies: " + r.open_group.message;
-  else if (r.boundary_loops > 0 && !(r.open_group.relation_residual <= options.group.tolerance))
-    r.message = "loop holonomies: the cut-disk relation fails by " + format_g(r.open_group.relation_residual);
-  else if (r.boundary_loops > 0 && !(r.open_group.max_boundary_length_error <= options.group.tolerance))
-    r.message = "loop holonomies: a boundary's translation length differs from its length by " +
-                format_g(r.open_group.max_boundary_length_error) + " (relative)";
-  else if (r.boundary_loops > 0 && !r.open_group.all_hyperbolic)
-    r.message = "loop holonomies: a loop's holonomy is not hyperbolic";
-  else if (!atlas_failure.empty())
-    r.message = "projective atlas: " + atlas_failure;
-  else if (!r.verification.ok)
-    r.message = "projective atlas: " + r.verification.message;
+  r.message = first_failure(r, options, area_error, area_target, atlas_failure);
   r.ok = r.message.empty();
   r.timings.total = seconds_since(t_total);
   return r;

@@ -86,6 +86,14 @@ Su11 su11_from_sl2r(const Eigen::Matrix2d& A);  //!< inverse of sl2r_from_su11
 //! w ↦ (A00 w + A01)/(A10 w + A11) on the upper half plane.
 std::complex<double> apply(const Eigen::Matrix2d& A, std::complex<double> w);
 
+//! [[d, −b], [−c, a]]: the inverse of a 2×2 matrix of determinant 1 (SL(2,R); exact).
+template <class T>
+Eigen::Matrix<T, 2, 2> inverse_sl2(const Eigen::Matrix<T, 2, 2>& m) {
+  Eigen::Matrix<T, 2, 2> r;
+  r << m(1, 1), -m(0, 1), -m(1, 0), m(0, 0);
+  return r;
+}
+
 //! Λ⁻¹ = η Λᵀ η (exact for a Lorentz matrix).
 Eigen::Matrix3d lorentz_inverse(const Eigen::Matrix3d& L);
 //! max |(Lᵀ η L − η)_ij|: how far L is from O(2,1).

@@ -16,28 +16,15 @@
 namespace msp {
 namespace {
 
-
 using ld = long double;
 using HPoint = HyperbolicPoint;
 
 ld distance(const HPoint& p, const HPoint& q) { return hyperbolic_distance(p, q); }
 
-}  // namespace
-
-bool HyperbolicLayoutOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (root_face < -1) return fail("root_face must be -1 or a face index");
-  if (!(edge_tolerance >= 0.0) || !std::isfinite(edge_tolerance)) return fail("edge_tolerance must be >= 0 and finite");
-  return true;
-}
-
-HyperbolicLayout layout_hyperbolic_disk(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
-                                        const std::vector<char>& is_cut_edge, const HyperbolicLayoutOptions& options) {
-  const auto t_total = Clock::now();
-  const std::string who = "layout_hyperbolic_disk";
+//! \throw InvalidInput as layout_hyperbolic_disk documents.
+void check_layout_input(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                        const std::vector<char>& is_cut_edge, const HyperbolicLayoutOptions& options,
+                        const std::string& who) {
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput(who + ": invalid options: " + why);
   if (static_cast<int>(is_cut_edge.size()) != tri.n_edges())
@@ -54,33 +41,21 @@ HyperbolicLayout layout_hyperbolic_disk(const IntrinsicTriangulation& tri, const
     if (!(edge_lengths[static_cast<std::size_t>(e)] > 0) || !std::isfinite(edge_lengths[static_cast<std::size_t>(e)]))
       throw InvalidInput(who + ": edge " + std::to_string(e) + " has length " +
                          std::to_string(edge_lengths[static_cast<std::size_t>(e)]) + " (must be positive and finite)");
+}
+
+//! Places every copy by gluing the faces in `order` (R.corner_copy set); fills R.parent_halfedge,
+//! R.face_order and R.max_closure_mismatch, and returns the copies' points.
+std::vector<HPoint> glue_faces(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                               const std::vector<double>& corner_angle, const std::vector<GluingStep>& order,
+                               HyperbolicLayout& R) {
   auto len = [&](int h) { return edge_lengths[static_cast<std::size_t>(tri.edge(h))]; };
-  const int nh = tri.n_halfedges(), nf = tri.n_faces();
-  const std::vector<double> corner_angle = hyperbolic_corner_angles(tri, edge_lengths, who);
-
-  HyperbolicLayout R;
-  auto t = Clock::now();
-  CutDiskSlices slices = slice_cut_surface(tri, is_cut_edge);
-  R.corner_copy = std::move(slices.corner_copy);
-  R.copy_vertex = std::move(slices.copy_vertex);
-  R.euler_characteristic = slices.euler_characteristic;
-  R.is_disk = R.euler_characteristic == 1;
-  const int n_copies = static_cast<int>(R.copy_vertex.size());
-  R.timings.slice = seconds_since(t);
-
-  t = Clock::now();
-  R.root_face = options.root_face >= 0 ? options.root_face : face_farthest_from_cut(tri, is_cut_edge);
-  const std::vector<GluingStep> order = gluing_order(tri, is_cut_edge, edge_lengths, R.root_face, who);
-  R.timings.order = seconds_since(t);
-
-  // ---- glue ----
-  t = Clock::now();
   auto copy_of = [&](int h) { return R.corner_copy[static_cast<std::size_t>(h)]; };
   auto angle = [&](int h) -> ld { return corner_angle[static_cast<std::size_t>(h)]; };
-  std::vector<HPoint> x(static_cast<std::size_t>(n_copies));
-  std::vector<char> placed(static_cast<std::size_t>(n_copies), 0);
-  R.parent_halfedge.assign(static_cast<std::size_t>(nf), -1);
-  R.face_order.reserve(static_cast<std::size_t>(nf));
+  const std::size_t n_copies = R.copy_vertex.size(), nf = static_cast<std::size_t>(tri.n_faces());
+  std::vector<HPoint> x(n_copies);
+  std::vector<char> placed(n_copies, 0);
+  R.parent_halfedge.assign(nf, -1);
+  R.face_order.reserve(nf);
   ld max_mismatch = 0;
   for (const GluingStep& step : order) {
     int h = step.halfedge;
@@ -106,34 +81,79 @@ HyperbolicLayout layout_hyperbolic_disk(const IntrinsicTriangulation& tri, const
     R.face_order.push_back(step.face);
   }
   R.max_closure_mismatch = static_cast<double>(max_mismatch);
-  R.timings.glue = seconds_since(t);
+  return x;
+}
 
-  // ---- measure and export ----
-  t = Clock::now();
-  for (int h = 0; h < nh; ++h) {
-    const ld d = distance(x[static_cast<std::size_t>(copy_of(tri.next(h)))], x[static_cast<std::size_t>(copy_of(h))]);
+//! Edge errors, flipped faces, the copies in the three models and their reach towards the
+//! circle at infinity.
+void measure_and_export(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                        const std::vector<HPoint>& x, HyperbolicLayout& R) {
+  auto len = [&](int h) { return edge_lengths[static_cast<std::size_t>(tri.edge(h))]; };
+  auto point = [&](int h) -> const HPoint& { return x[static_cast<std::size_t>(R.corner_copy[static_cast<std::size_t>(h)])]; };
+  for (int h = 0; h < tri.n_halfedges(); ++h) {
+    const ld d = distance(point(tri.next(h)), point(h));
     R.max_relative_edge_error = std::max(R.max_relative_edge_error, static_cast<double>(std::abs(d / len(h) - 1)));
   }
-  for (int f = 0; f < nf; ++f) {
+  for (int f = 0; f < tri.n_faces(); ++f) {
     const int h = tri.face_halfedge(f);
-    if (!counterclockwise(x[static_cast<std::size_t>(copy_of(h))], x[static_cast<std::size_t>(copy_of(tri.next(h)))],
-                          x[static_cast<std::size_t>(copy_of(tri.prev(h)))]))
-      ++R.flipped_triangles;
+    if (!counterclockwise(point(h), point(tri.next(h)), point(tri.prev(h)))) ++R.flipped_triangles;
   }
-  R.copy_point.resize(static_cast<std::size_t>(n_copies));
-  R.copy_poincare.resize(static_cast<std::size_t>(n_copies));
-  R.copy_klein.resize(static_cast<std::size_t>(n_copies));
-  for (int c = 0; c < n_copies; ++c) {
-    const HPoint& p = x[static_cast<std::size_t>(c)];
+  const std::size_t n_copies = x.size();
+  R.copy_point.resize(n_copies);
+  R.copy_poincare.resize(n_copies);
+  R.copy_klein.resize(n_copies);
+  for (std::size_t c = 0; c < n_copies; ++c) {
+    const HPoint& p = x[c];
     const Eigen::Vector3d q(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.t));
-    R.copy_point[static_cast<std::size_t>(c)] = q;
-    R.copy_poincare[static_cast<std::size_t>(c)] = hyperboloid_to_poincare(q);
-    R.copy_klein[static_cast<std::size_t>(c)] = hyperboloid_to_klein(q);
+    R.copy_point[c] = q;
+    R.copy_poincare[c] = hyperboloid_to_poincare(q);
+    R.copy_klein[c] = hyperboloid_to_klein(q);
     R.max_distance_from_origin = std::max(R.max_distance_from_origin, static_cast<double>(std::acosh(p.t)));
     // 1 − |z| = (1 + t − |xy|)/(1 + t) with t − |xy| = 1/(t + |xy|).
     const ld r = std::hypot(p.x, p.y);
     R.min_one_minus_radius = std::min(R.min_one_minus_radius, static_cast<double>((1 + 1 / (p.t + r)) / (1 + p.t)));
   }
+}
+
+}  // namespace
+
+bool HyperbolicLayoutOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (root_face < -1) return fail("root_face must be -1 or a face index");
+  if (!(edge_tolerance >= 0.0) || !std::isfinite(edge_tolerance)) return fail("edge_tolerance must be >= 0 and finite");
+  return true;
+}
+
+HyperbolicLayout layout_hyperbolic_disk(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                                        const std::vector<char>& is_cut_edge, const HyperbolicLayoutOptions& options) {
+  const auto t_total = Clock::now();
+  const std::string who = "layout_hyperbolic_disk";
+  check_layout_input(tri, edge_lengths, is_cut_edge, options, who);
+  const std::vector<double> corner_angle = hyperbolic_corner_angles(tri, edge_lengths, who);
+
+  HyperbolicLayout R;
+  auto t = Clock::now();
+  CutDiskSlices slices = slice_cut_surface(tri, is_cut_edge);
+  R.corner_copy = std::move(slices.corner_copy);
+  R.copy_vertex = std::move(slices.copy_vertex);
+  R.euler_characteristic = slices.euler_characteristic;
+  R.is_disk = R.euler_characteristic == 1;
+  R.timings.slice = seconds_since(t);
+
+  t = Clock::now();
+  R.root_face = options.root_face >= 0 ? options.root_face : face_farthest_from_cut(tri, is_cut_edge);
+  const std::vector<GluingStep> order = gluing_order(tri, is_cut_edge, edge_lengths, R.root_face, who);
+  R.timings.order = seconds_since(t);
+
+  t = Clock::now();
+  const std::vector<HPoint> x = glue_faces(tri, edge_lengths, corner_angle, order, R);
+  R.timings.glue = seconds_since(t);
+
+  t = Clock::now();
+  measure_and_export(tri, edge_lengths, x, R);
   R.ok = R.flipped_triangles == 0 && R.max_relative_edge_error <= options.edge_tolerance;
   if (!R.ok)
     R.message = std::to_string(R.flipped_triangles) + " flipped triangles, max relative edge error " +

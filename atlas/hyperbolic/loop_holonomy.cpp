@@ -6,6 +6,7 @@
 #include <complex>
 #include <limits>
 
+#include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
 #include "msp/atlas/hyperbolic/hyperbolic_placement.h"
 #include "msp/core/errors.h"
 
@@ -41,15 +42,26 @@ Matrix2ld holonomy_from_placement(const HyperbolicPoint& a2, const HyperbolicPoi
   return m;
 }
 
+//! \throw InvalidInput unless `sides` is a closed path of halfedges starting at `base`.
+void check_loop_path(const IntrinsicTriangulation& tri, const std::vector<int>& sides, int base,
+                     const std::string& where) {
+  if (sides.empty()) throw InvalidInput(where + " is empty");
+  for (std::size_t j = 0; j < sides.size(); ++j) {
+    const int h = sides[j];
+    if (h < 0 || h >= tri.n_halfedges()) throw InvalidInput(where + " side " + std::to_string(j) + " is not a halfedge");
+    if (tri.head(h) != tri.tail(sides[(j + 1) % sides.size()]))
+      throw InvalidInput(where + " is not a closed path at side " + std::to_string(j));
+  }
+  if (tri.tail(sides[0]) != base) throw InvalidInput(where + " does not start at the base vertex");
+}
+
 }  // namespace
 
 Matrix2ld evaluate_holonomy_word(const std::vector<Matrix2ld>& loop, const GroupWord& word) {
   Matrix2ld m = Matrix2ld::Identity();
   for (int x : word) {
     const Matrix2ld& g = loop.at(at(std::abs(x) - 1));
-    Matrix2ld inv;
-    inv << g(1, 1), -g(0, 1), -g(1, 0), g(0, 0);  // det 1
-    m = m * (x > 0 ? g : inv);
+    m = m * (x > 0 ? g : inverse_sl2(g));
   }
   return m;
 }
@@ -85,14 +97,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
   for (std::size_t li = 0; li < cut.loops.size(); ++li) {
     const std::vector<int>& sides = cut.loops[li];
     const std::string where = who + ": loop " + std::to_string(li);
-    if (sides.empty()) throw InvalidInput(where + " is empty");
-    for (std::size_t j = 0; j < sides.size(); ++j) {
-      const int h = sides[j];
-      if (h < 0 || h >= tri.n_halfedges()) throw InvalidInput(where + " side " + std::to_string(j) + " is not a halfedge");
-      if (tri.head(h) != tri.tail(sides[(j + 1) % sides.size()]))
-        throw InvalidInput(where + " is not a closed path at side " + std::to_string(j));
-    }
-    if (tri.tail(sides[0]) != tri.tail(o0)) throw InvalidInput(where + " does not start at the base vertex");
+    check_loop_path(tri, sides, tri.tail(o0), where);
     Developed s = start;
     int faces = 0;
     // Cross halfedge o of the current face (o in s.face) into face(twin o).
