@@ -1,6 +1,6 @@
 #pragma once
-//! The Fuchsian group of a developed hyperbolic fundamental domain (issue 5, item 3; Jin, Zeng,
-//! Luo, Gu, "Computing Teichmüller shape space", TVCG 2009, §4.2.3): for each cut loop the
+//! The Fuchsian group of a developed hyperbolic fundamental domain (Jin, Zeng, Luo, Gu,
+//! "Computing Teichmüller shape space", TVCG 2009, §4.2.3): for each cut loop the
 //! isometry of H² carrying one side of the cut onto the other, in three forms (Lorentz matrix of
 //! SO⁺(2,1), SU(1,1) on the Poincaré disk, SL(2,R) on the upper half plane by the Cayley map;
 //! atlas/hyperbolic/hyperbolic_geometry.h), and the canonical generators α_i, β_i with their relation.
@@ -97,9 +97,9 @@ struct FuchsianGroup {
   std::vector<FuchsianElement> alpha, beta;
   //! The surface relation read off the cut disk: the product of the side pairings around its
   //! one vertex cycle (as DeckTransformations::relation_word: n(+k) = g_k⁻¹, n(−k) = g_k), in the
-  //! layout's frame: in SL(2,R), max |(Π ∓ I)_jk| (the smaller sign) — the issue's relation
-  //! residual — and in SO⁺(2,1), max |(Π − I)_jk| (entries are squares of the SL(2,R) ones, so it
-  //! loses twice the digits). Equivalent to the canonical relation (the canonical words are
+  //! layout's frame: in SL(2,R), max |(Π ∓ I)_jk| (the smaller sign), the relation residual;
+  //! in SO⁺(2,1), max |(Π − I)_jk| (entries are squares of the SL(2,R) ones, so it loses twice
+  //! the digits). Equivalent to the canonical relation (the canonical words are
   //! verified by free reduction) and far better conditioned: 4g factors with entries
   //! ~cosh(domain diameter / 2). Its floor is the pairings' angular error (side residual / side
   //! length) times e^(domain diameter).
@@ -109,8 +109,8 @@ struct FuchsianGroup {
   Eigen::Matrix3d lorentz_relation_product = Eigen::Matrix3d::Identity();
   double lorentz_relation_residual = 0;
   //! Π [α_i, β_i] in SO⁺(2,1) from the rounded α_i, β_i, max |(Π − I)_jk|. The canonical words
-  //! are products of up to dozens of loops whose axes lie far from the base point (entries up to
-  //! ~1e7 on genus 3), and a commutator of such matrices loses their fourth power to rounding:
+  //! are products of up to dozens of loops whose axes lie far from the base point (large
+  //! entries), and a commutator of such matrices loses their fourth power to rounding:
   //! reported, not required (the relation holds exactly in the free group, and H_W = ±I is
   //! checked on the loop holonomies: developed_relation_residual).
   Eigen::Matrix3d canonical_relation_product = Eigen::Matrix3d::Identity();

@@ -1,5 +1,5 @@
 #pragma once
-//! The whole hyperbolic pipeline of issue 5 on one mesh, the counterpart of atlas/flat/flat_atlas.h:
+//! The whole hyperbolic pipeline of the papers below on one mesh, the counterpart of atlas/flat/flat_atlas.h:
 //! hyperbolic Ricci flow to K ≡ 0 (atlas/hyperbolic/hyperbolic_metric.h) → cut graph (atlas/topology/cut_graph.h,
 //! shortest paths in the hyperbolic metric) → isometric development of the cut disk in H²
 //! (atlas/hyperbolic/hyperbolic_layout.h) → Fuchsian group and canonical generators
@@ -39,8 +39,7 @@ enum class HyperbolicStart {
   //! the intrinsic Delaunay triangulation of the mesh's Euclidean metric (edge flips with
   //! Euclidean diagonals: the same polyhedral surface; Gillespie, Springborn, Crane 2021). Its
   //! triangles are far from degenerate, where a scan's slivers stall vertex scaling at a triangle
-  //! inequality (skull.obj: 200 iterations at max|K| 0.26 on its own triangles, 7 iterations to
-  //! 7e-15 after 31670 flips).
+  //! inequality.
   intrinsic_delaunay,
   //! mesh; if the flow does not converge there (and no user cut graph is given, whose vertex
   //! loops need the mesh's edges), again on the intrinsic Delaunay triangulation.

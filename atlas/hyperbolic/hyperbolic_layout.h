@@ -1,7 +1,7 @@
 #pragma once
 //! Isometric development of a hyperbolic metric, cut open along a cut graph, into the hyperbolic
 //! plane: the fundamental domain in the Poincaré disk of Jin, Zeng, Luo, Gu, "Computing
-//! Teichmüller shape space", TVCG 2009, §4.2.2 (issue 5, item 2). The first face is put at the
+//! Teichmüller shape space", TVCG 2009, §4.2.2. The first face is put at the
 //! origin (its first edge along the positive real axis), then every face glued to a placed
 //! neighbour across a non-cut edge gets its third vertex at the intersection of the hyperbolic
 //! circles (a, ℓ_ac) and (b, ℓ_bc) on the left of a → b — computed not by intersecting the

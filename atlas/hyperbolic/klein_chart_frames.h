@@ -1,5 +1,6 @@
 #pragma once
-//! The charts of the real projective atlas, each developed in its own frame (issue 5, item 4).
+//! The charts of the real projective atlas, each developed in its own frame (Jin, Luo, Gu,
+//! "Computing surface hyperbolic structure and real projective structure", SPM 2006, §2).
 //!
 //! build_chart_atlas with MotionModel::projective gives every chart the coordinates of the
 //! fundamental domain's Klein layout, moved by products of side pairings: a chart near the

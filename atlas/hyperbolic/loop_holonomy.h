@@ -1,7 +1,8 @@
 #pragma once
 //! Holonomies of the cut loops of a hyperbolic metric by developing each loop's strip of faces
-//! (issue 5, items 3 and 5): the representation of π₁(S, x₀) in PSL(2,R) read off the
-//! developing map itself, without products of side pairings.
+//! (Jin, Zeng, Luo, Gu, "Computing Teichmüller shape space", TVCG 2009, §4.2.3): the
+//! representation of π₁(S, x₀) in PSL(2,R) read off the developing map itself, without products
+//! of side pairings.
 //!
 //! The basepoint x₀ lies in a reference face F₀ at the cut's base vertex, which is placed in
 //! the Poincaré disk with its base corner at the origin and its next corner on the positive real
