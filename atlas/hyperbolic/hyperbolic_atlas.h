@@ -1,5 +1,5 @@
 #pragma once
-//! The whole hyperbolic pipeline of issue 5 on one mesh, the counterpart of atlas/flat/flat_atlas.h:
+//! The whole hyperbolic pipeline of the papers below on one mesh, the counterpart of atlas/flat/flat_atlas.h:
 //! hyperbolic Ricci flow to K ≡ 0 (atlas/hyperbolic/hyperbolic_metric.h) → cut graph (atlas/topology/cut_graph.h,
 //! shortest paths in the hyperbolic metric) → isometric development of the cut disk in H²
 //! (atlas/hyperbolic/hyperbolic_layout.h) → Fuchsian group and canonical generators
@@ -39,8 +39,7 @@ enum class HyperbolicStart {
   //! the intrinsic Delaunay triangulation of the mesh's Euclidean metric (edge flips with
   //! Euclidean diagonals: the same polyhedral surface; Gillespie, Springborn, Crane 2021). Its
   //! triangles are far from degenerate, where a scan's slivers stall vertex scaling at a triangle
-  //! inequality (skull.obj: 200 iterations at max|K| 0.26 on its own triangles, 7 iterations to
-  //! 7e-15 after 31670 flips).
+  //! inequality.
   intrinsic_delaunay,
   //! mesh; if the flow does not converge there (and no user cut graph is given, whose vertex
   //! loops need the mesh's edges), again on the intrinsic Delaunay triangulation.
@@ -79,8 +78,10 @@ struct HyperbolicAtlasOptions {
 //! conjugate to the translation along that boundary, a closed geodesic, so its translation length
 //! must equal the boundary's hyperbolic length (Σ of its edges) — an independent check.
 struct OpenSurfaceGroup {
-  bool computed = false;
-  std::string message;  //!< why not computed
+  //! The loop holonomies were developed (their checks against FuchsianGroupOptions::tolerance
+  //! are part of HyperbolicAtlasResult::ok, not of this).
+  bool ok = false;
+  std::string message;  //!< why not, when !ok
   LoopHolonomyDevelopment developed;
   std::vector<int> boundary_loop;                   //!< per boundary: its cut loop
   std::vector<double> boundary_length;              //!< per boundary: Σ ℓ_e along it
@@ -128,10 +129,11 @@ struct HyperbolicAtlasResult {
   //! The length spectrum (marking independent) is computed from the side pairings with their
   //! vertex-cycle relation. The Teichmüller length coordinates come from the cut loops'
   //! holonomies developed along the loops (FuchsianGroup::developed, atlas/hyperbolic/loop_holonomy.h) and
-  //! the canonical words (teichmuller_coordinates_from_loops). teichmuller_computed is false
-  //! (and teichmuller_message says why) when either fails its checks; neither is part of ok.
-  bool spectrum_computed = false;
-  bool teichmuller_computed = false;
+  //! the canonical words (teichmuller_coordinates_from_loops). spectrum_ok / teichmuller_ok is
+  //! false (and teichmuller_message says why) when that part fails its checks; neither is part
+  //! of ok.
+  bool spectrum_ok = false;
+  bool teichmuller_ok = false;
   std::string teichmuller_message;
   TeichmullerCoordinates coordinates;
   LengthSpectrum spectrum;
