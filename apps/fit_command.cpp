@@ -7,7 +7,6 @@
 
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
-#include "apps/fit_export.h"
 #include "apps/load_mesh.h"
 #include "msp/io/atomic_file.h"
 #include "msp/core/errors.h"
@@ -15,6 +14,7 @@
 #include "msp/io/step_writer.h"
 #include "msp/core/stopwatch.h"
 #include "msp/spline/scan_fit.h"
+#include "msp/spline/spline_gltf_scene.h"
 #include "msp/spline/spline_step_export.h"
 
 namespace msp::cli {
@@ -24,7 +24,7 @@ namespace {
 struct FitCommandOptions {
   std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
-  double fairing = SplineFitOptions{}.fairing, colour_max = FitExportOptions{}.colour_max;
+  double fairing = SplineFitOptions{}.fairing, colour_max = SplineGltfOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
   bool grid_fairing = false;
 };
@@ -50,8 +50,9 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["atlas_ok"] = r.atlas.ok;
   j["atlas_message"] = r.atlas.message;
   j["flips"] = r.atlas.metric.flow.n_flips;
-  j["control_points"] = r.spline->n_control_points();
-  j["degrees_of_freedom"] = 3 * r.spline->n_control_points();
+  // Null when the metric failed and no spline was built.
+  j["control_points"] = r.spline ? nlohmann::json(r.spline->n_control_points()) : nlohmann::json();
+  j["degrees_of_freedom"] = r.spline ? nlohmann::json(3 * r.spline->n_control_points()) : nlohmann::json();
   j["fairing"] = o.fairing;
   j["graded_fairing"] = r.scheme == "dms" ? nlohmann::json(!o.grid_fairing) : nlohmann::json(nullptr);
   j["distance"] = o.distance;
@@ -172,6 +173,11 @@ int run_fit(const FitCommandOptions& o) {
     throw InvalidInput("msp fit: -o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
                        "(interpolated), not for the loop baseline");
   const ScanFitResult r = fit_scan(scan, so);
+  if (!r.spline) {  // the metric failed: no surface to print or export, the report still written
+    if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+    std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
+    return exit_code::solver_failed;
+  }
 
   std::printf("%s: %d scan vertices: %s spline of degree %d, %d control points on a %d-vertex domain; rms %.3g, max "
               "%.3g of the diagonal (%d unplaced), C1 jump %.2g, %s, %.1f s\n",
@@ -187,11 +193,11 @@ int run_fit(const FitCommandOptions& o) {
   nlohmann::json step_report;
   if (step) step_report = export_step(o.output, r);
   if (!o.output.empty() && !step) {
-    FitExportOptions eo;
+    SplineGltfOptions eo;
     eo.checkerboard = o.checkerboard;
     eo.colour_max = o.colour_max;
     eo.control_net = !o.no_control_net;
-    write_gltf(o.output, fit_gltf_scene(r, scan, eo));
+    write_gltf(o.output, spline_gltf_scene(r, eo));
   }
   if (!o.json.empty()) {
     nlohmann::json j = report_json(o, r, read_seconds);

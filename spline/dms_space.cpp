@@ -14,23 +14,9 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-constexpr int kMaxDegree = 5;
 constexpr double kGolden = 0.6180339887498949;  // φ = (√5 − 1)/2
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-//! Third corner of a triangle on the base (0,0)–(l,0) at distances da from the origin and db
-//! from (l,0), above the base.
-Vec2 apex(double l, double da, double db) {
-  const double x = (l * l + da * da - db * db) / (2 * l);
-  return {x, std::sqrt(std::max(0.0, da * da - x * x))};
-}
-
-Eigen::Matrix2d rotation(double angle) {
-  Eigen::Matrix2d r;
-  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-  return r;
-}
 
 }  // namespace
 
@@ -39,7 +25,7 @@ bool DmsOptions::is_valid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (degree < 1 || degree > kMaxDegree) return fail("degree must be in [1, 5], got " + std::to_string(degree));
+  if (degree < 1 || degree > DmsOptions::max_degree) return fail("degree must be in [1, 5], got " + std::to_string(degree));
   if (!(cloud_fraction > 0 && cloud_fraction <= 0.5))
     return fail("cloud_fraction must be in (0, 0.5], got " + std::to_string(cloud_fraction));
   if (fairing_grid < 1 || fairing_grid > 64)
@@ -78,12 +64,7 @@ DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, c
 
   out_.assign(nv, {});
   for (int h = 0; h < tri.n_halfedges(); ++h) out_[tri.tail(h)].push_back(h);
-  face_frame_.assign(nf, {});
-  for (int f = 0; f < nf; ++f) {
-    const std::array<int, 3> hs = tri.face_halfedges(f);
-    const double l0 = tri.length(tri.edge(hs[0])), l1 = tri.length(tri.edge(hs[1])), l2 = tri.length(tri.edge(hs[2]));
-    face_frame_[f] = {Vec2(0, 0), Vec2(l0, 0), apex(l0, l2, l1)};
-  }
+  face_frame_ = face_frames(tri);
   develop_stars();
   boundary_mask_.assign(static_cast<std::size_t>(tri.n_faces()), 0);
   for (int f = 0; f < tri.n_faces(); ++f) {
@@ -101,61 +82,23 @@ DmsSpace::DmsSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, c
   seconds = seconds_since(start);
 }
 
-// Star frames as PowellSabinSpace::develop_stars: walk v's domain faces counter-clockwise from
-// the first one of its fan, accumulating the corner angles (flat metric lengths only).
+// Star frames (spline/star_frames.h), and the boundary vertices with their domain angles.
 void DmsSpace::develop_stars() {
-  const IntrinsicTriangulation& tri = *tri_;
-  const int nv = tri.n_vertices();
-  star_motion_.assign(tri.n_halfedges(), StarMotion{});
-  boundary_vertex_.assign(nv, 0);
-  fan_angle_.assign(nv, 0);
-  auto usable = [&](int h) { return h >= 0 && in_domain_[tri.face(h)]; };
-  for (int v = 0; v < nv; ++v) {
-    int total = 0, h0 = -1;
-    for (int h : out_[v])
-      if (usable(h)) ++total, h0 = h;
-    if (total == 0) continue;
-    int first = h0;
-    for (int k = 0; k < total; ++k) {  // clockwise to the start of the fan
-      const int t = tri.twin(first);
-      if (t < 0 || !usable(tri.next(t)) || tri.next(t) == h0) break;
-      first = tri.next(t);
-    }
-    double phi = 0;
-    int reached = 0;
-    bool closed = false;
-    for (int h = first; usable(h) && reached < total;) {
-      const std::array<int, 3> hs = tri.face_halfedges(tri.face(h));
-      const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-      const std::array<Vec2, 3>& p = face_frame_[tri.face(h)];
-      const Vec2 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
-      StarMotion& m = star_motion_[h];
-      m.rotation = rotation(phi - std::atan2(e1.y(), e1.x()));
-      m.translation = -(m.rotation * p[c]);
-      m.valid = true;
-      ++reached;
-      phi += std::atan2(cross(e1, e2), e1.dot(e2));  // corner angle at v
-      const int t = tri.twin(tri.prev(h));
-      if (t == first) closed = true;
-      if (t < 0 || t == first) break;
-      h = t;
-    }
-    if (reached != total)
-      throw InvalidInput("DmsSpace: vertex " + std::to_string(v) + ": its domain faces form more than one fan (" +
-                         std::to_string(reached) + " of " + std::to_string(total) + " reached going around it)");
-    boundary_vertex_[v] = closed ? 0 : 1;
-    fan_angle_[v] = phi;
-    // A boundary vertex's fan of 2π or more overlaps itself in its star frame, where the knot
-    // clouds and the lifts live: no completion beyond the boundary exists in the plane, and the
-    // lifts of the far side of the fan fall onto the near side (eight.hole.off at a 297-vertex
-    // domain: six boundary vertices at 5.9–7.2 rad, C¹ jump 0.07, output 92 % off the scan).
-    // The open boundary of a surface of genus ≥ 1 carries curvature 2πχ; spread over few
-    // vertices it gives such angles.
+  // A boundary vertex's fan of 2π or more overlaps itself in its star frame, where the knot
+  // clouds and the lifts live: no completion beyond the boundary exists in the plane, and the
+  // lifts of the far side of the fan fall onto the near side (C¹ jumps and an output far off the
+  // scan). The open boundary of a surface of genus ≥ 1 carries curvature 2πχ; spread over few
+  // vertices it gives such angles.
+  auto check = [](int v, bool closed, double phi) {
     if (!closed && phi >= 2 * std::numbers::pi)
       throw InvalidInput("DmsSpace: boundary vertex " + std::to_string(v) + " has a domain angle of " +
                          format_g(phi) + " rad, at least 2π: its star overlaps itself in the plane (a larger domain "
                          "spreads the boundary's curvature over more vertices)");
-  }
+  };
+  StarFrames stars = msp::develop_stars(*tri_, in_domain_, face_frame_, out_, "DmsSpace", check);
+  star_motion_ = std::move(stars.motion);
+  fan_angle_ = std::move(stars.fan_angle);
+  boundary_vertex_ = std::move(stars.boundary);
 }
 
 void DmsSpace::build_clouds(const DmsOptions& options) {
@@ -332,242 +275,6 @@ void DmsSpace::build_tables() {
     }
   }
   lift_begin_[nf] = static_cast<int>(lift_face_.size());
-}
-
-namespace {
-
-//! Per-thread scratch of the evaluator: M on the DMS sets of one lift, the barycentric
-//! coordinates' gradients of the sets' W, and the memo for the sets that lost a cloud.
-struct DmsScratch {
-  static constexpr int kSide = kMaxDegree + 2;  // prefix lengths 0..n+1
-  static constexpr int kSets = kSide * kSide * kSide;
-  std::array<double, kSets> value{};
-  std::array<char, kSets> live{};
-  std::array<std::array<Vec2, 3>, kSets> grad{};
-  SimplexSplineMemo memo;
-};
-
-}  // namespace
-
-bool DmsSpace::on_boundary(int face, const Eigen::Vector3d& b) const {
-  const unsigned mask = boundary_mask_[face];
-  if (mask == 0) return false;
-  for (int c = 0; c < 3; ++c) {
-    if ((mask >> c) & 1u && b[c] <= 1e-12) return true;                     // on the boundary edge opposite c
-    if ((mask >> (3 + c)) & 1u && b[c] >= 1 - 1e-12) return true;           // at a boundary vertex
-  }
-  return false;
-}
-
-// The evaluator. For a lift (face G seen from F), M(·|V) is evaluated in G's own frame at
-// y = R⁻¹(x − t) (barycentric coordinates, hence the recurrence, are invariant under the rigid
-// motion; gradients are rotated back by R, Hessians to R H Rᵀ). The DMS sets of G are
-// V(a, b, c) = {t_{i,0..a−1}, t_{j,0..b−1}, t_{k,0..c−1}} (V_β = V(β + 1)); with W the last knot
-// of each cloud (the choice of SimplexSplineMemo with groups) the recurrence maps V(a, b, c) to
-// V(a − 1, b, c), V(a, b − 1, c), V(a, b, c − 1), so all sets with a, b, c ≥ 1 live in a dense
-// table filled bottom-up. A set whose prefix boxes miss y is zero (y is outside its hull). A
-// set with an emptied cloud (a = 0, say) has no such structure: SimplexSplineMemo evaluates it
-// (greedy W, bitmask memo), as before, unless its knots lie strictly on one side of the line
-// through y parallel to the edge they hug (the axis boxes are loose along a slanted edge).
-template <class Sink>
-void DmsSpace::visit_basis(int face, const Eigen::Vector3d& barycentric_in, int derivatives, Sink&& sink) const {
-  const std::array<Vec2, 3>& p = face_frame_[face];
-  // On the domain boundary the knots of boundary vertices are collinear (build_clouds) and the
-  // splines are not smooth there: a point on a boundary edge or at a boundary vertex is moved
-  // 1e-9 of the way to the centroid, so its value and derivatives are the limits from inside.
-  Eigen::Vector3d barycentric = barycentric_in;
-  if (on_boundary(face, barycentric)) barycentric = (1 - 1e-9) * barycentric + Eigen::Vector3d::Constant(1e-9 / 3);
-  const Vec2 x = barycentric[0] * p[0] + barycentric[1] * p[1] + barycentric[2] * p[2];
-  thread_local DmsScratch scratch;
-  const int n = n_, g = n + 1, count = 3 * g, nb = n_beta();
-  constexpr int S = DmsScratch::kSide;
-  auto at = [](int a, int b, int c) { return (a * S + b) * S + c; };
-  double* value = scratch.value.data();
-  char* live = scratch.live.data();
-  // The derivatives need every child of the sets they differentiate, also those with λ = 0.
-  const int full_from = n + 3 - (derivatives >= 2 ? 1 : 0);
-  for (int li = lift_begin_[face], lend = lift_begin_[face + 1]; li < lend; ++li) {
-    const double* lb = &lift_box_[4 * static_cast<std::size_t>(li)];
-    // The box tests are shortcuts only (the recurrence is exact for any set), so they keep a
-    // rounding margin: a point within rounding of a knot (a domain vertex seen through another
-    // face's motion) must reach the half-open rule of simplex_spline_base, which decides it as
-    // the knot itself; a strict test dropped such sets and lost up to 0.9 of the partition of
-    // unity at vertices.
-    const double margin = 1e-12 * (std::abs(x.x()) + std::abs(x.y()) + lb[2] - lb[0] + lb[3] - lb[1]);
-    if ((x.x() < lb[0] - margin) | (x.y() < lb[1] - margin) | (x.x() > lb[2] + margin) | (x.y() > lb[3] + margin)) continue;
-    const int G = lift_face_[li];
-    const double* mo = &lift_motion_[6 * static_cast<std::size_t>(li)];
-    const bool identity = li == lift_begin_[face];
-    Eigen::Matrix2d rot;
-    rot << mo[0], mo[2], mo[1], mo[3];
-    Vec2 y = identity ? x : Vec2(rot.transpose() * (x - Vec2(mo[4], mo[5])));
-    const Vec2* k = &flat_knots_[static_cast<std::size_t>(G) * count];
-    // A domain vertex seen through the lift's motion lands within rounding of G's own vertex knot,
-    // not on it: the half-open decisions on the many knot lines through that knot then describe
-    // no single point (measured: up to 0.9 of the partition of unity lost at vertices). Within
-    // 1e-10 of G's size, y is that knot.
-    {
-      const double size = (k[g] - k[0]).cwiseAbs().sum() + (k[2 * g] - k[0]).cwiseAbs().sum();
-      for (int c = 0; c < 3; ++c)
-        if ((y - k[c * g]).cwiseAbs().sum() <= 1e-10 * size) y = k[c * g];
-    }
-    // Boxes of the cloud prefixes t_{c,0..r}.
-    std::array<Vec2, 3 * (kMaxDegree + 1)> lo, hi;
-    for (int c = 0; c < 3; ++c) {
-      lo[c * g] = hi[c * g] = k[c * g];
-      for (int r = 1; r < g; ++r) {
-        lo[c * g + r] = lo[c * g + r - 1].cwiseMin(k[c * g + r]);
-        hi[c * g + r] = hi[c * g + r - 1].cwiseMax(k[c * g + r]);
-      }
-    }
-    const double box_margin = 1e-12 * (std::abs(y.x()) + std::abs(y.y()) + std::abs(k[0].x()) + std::abs(k[0].y()) +
-                                       std::abs(k[g].x()) + std::abs(k[2 * g].y()));
-    auto outside = [&](int a, int b, int c) {  // all knots of V(a, b, c) on one side of y, beyond rounding
-      const Vec2 l = lo[a - 1].cwiseMin(lo[g + b - 1]).cwiseMin(lo[2 * g + c - 1]);
-      const Vec2 h = hi[a - 1].cwiseMax(hi[g + b - 1]).cwiseMax(hi[2 * g + c - 1]);
-      return l.x() > y.x() + box_margin || l.y() > y.y() + box_margin || h.x() < y.x() - box_margin ||
-             h.y() < y.y() - box_margin;
-    };
-    scratch.memo.reset(k, count, y, g);
-    // Slabs along the edge opposite corner l, computed when a set without cloud l first needs
-    // them: unit normal ν_l, ranges of ν_l · t over the prefixes of the other two clouds.
-    std::array<bool, 3> slab_ready{false, false, false};
-    std::array<std::array<double, 2 * 3 * (kMaxDegree + 1)>, 3> slab;
-    std::array<double, 3> slab_y{};
-    // The edge's two vertex knots lie on the line: within rounding of it y is left to the
-    // recurrence (the half-open rule decides a degree-0 set there, alike from every chart).
-    const double slab_tolerance =
-        1e-11 * (std::abs(y.x()) + std::abs(y.y()) + std::abs(k[g].x()) + std::abs(k[2 * g].x()) + std::abs(k[2 * g].y()));
-    auto general = [&](int a, int b, int c) {  // a set with an emptied cloud, into the table
-      const int l = a == 0 ? 0 : b == 0 ? 1 : 2;
-      if (!slab_ready[l]) {
-        slab_ready[l] = true;
-        const Vec2 e = k[((l + 2) % 3) * g] - k[((l + 1) % 3) * g];
-        const Vec2 nu = Vec2(-e.y(), e.x()).normalized();
-        slab_y[l] = nu.dot(y);
-        for (int m = 1; m <= 2; ++m) {
-          const int cl = (l + m) % 3;
-          double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-          for (int r = 0; r < g; ++r) {
-            const double t = nu.dot(k[cl * g + r]);
-            mn = std::min(mn, t), mx = std::max(mx, t);
-            slab[l][2 * (cl * g + r)] = mn;
-            slab[l][2 * (cl * g + r) + 1] = mx;
-          }
-        }
-      }
-      const int len[3] = {a, b, c};
-      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-      for (int m = 0; m < 3; ++m)
-        if (len[m] > 0) {
-          mn = std::min(mn, slab[l][2 * (m * g + len[m] - 1)]);
-          mx = std::max(mx, slab[l][2 * (m * g + len[m] - 1) + 1]);
-        }
-      double v = 0;
-      if (mn <= slab_y[l] + slab_tolerance && mx >= slab_y[l] - slab_tolerance)
-        v = scratch.memo.value(prefix_mask_[0][a] | prefix_mask_[1][b] | prefix_mask_[2][c]);
-      value[at(a, b, c)] = v;
-      return v;
-    };
-    // Size 3: the face's own triangle (degree 0; no box test, as SimplexSplineMemo).
-    value[at(1, 1, 1)] = simplex_spline_base(k[0], k[g], k[2 * g], y);
-    live[at(1, 1, 1)] = 1;
-    bool any = false;
-    for (int s = 4; s <= n + 3; ++s)
-      for (int a = std::max(1, s - 2 * g); a <= std::min(g, s - 2); ++a)
-        for (int b = std::max(1, s - a - g); b <= std::min(g, s - a - 1); ++b) {
-          const int c = s - a - b, e = at(a, b, c);
-          if (outside(a, b, c)) {
-            value[e] = 0;
-            live[e] = 0;
-            continue;
-          }
-          live[e] = 1;
-          any = true;
-          // W = (t_{i,a−1}, t_{j,b−1}, t_{k,c−1}): barycentric coordinates of y, gradients.
-          const Vec2& p0 = k[a - 1];
-          const Vec2 e1 = k[g + b - 1] - p0, e2 = k[2 * g + c - 1] - p0, r = y - p0;
-          const double iv = 1.0 / (e1.x() * e2.y() - e1.y() * e2.x());
-          const Vec2 g1(e2.y() * iv, -e2.x() * iv), g2(-e1.y() * iv, e1.x() * iv), g0 = -(g1 + g2);
-          const double l1 = g1.dot(r), l2 = g2.dot(r), l0 = 1 - l1 - l2;
-          if (s >= n + 2) scratch.grad[e] = {g0, g1, g2};  // for the derivatives
-          const bool full = s >= full_from;
-          double sum = 0;
-          if (l0 != 0 || full) sum += l0 * (a == 1 ? general(0, b, c) : value[at(a - 1, b, c)]);
-          if (l1 != 0 || full) sum += l1 * (b == 1 ? general(a, 0, c) : value[at(a, b - 1, c)]);
-          if (l2 != 0 || full) sum += l2 * (c == 1 ? general(a, b, 0) : value[at(a, b, c - 1)]);
-          value[e] = sum;
-        }
-    if (!any) continue;  // every V_β is zero near y
-    // Gradient of a set from its children (table sets: the stored W; others: the memo).
-    auto child_gradient = [&](int a, int b, int c) -> Vec2 {
-      if (a == 0 || b == 0 || c == 0)
-        return scratch.memo.evaluate(prefix_mask_[0][a] | prefix_mask_[1][b] | prefix_mask_[2][c], 1).gradient;
-      const int d = a + b + c - 3, e = at(a, b, c);
-      if (d <= 0 || !live[e]) return Vec2::Zero();
-      const std::array<Vec2, 3>& gr = scratch.grad[e];
-      return d * (value[at(a - 1, b, c)] * gr[0] + value[at(a, b - 1, c)] * gr[1] + value[at(a, b, c - 1)] * gr[2]);
-    };
-    const double* det = &flat_det_[static_cast<std::size_t>(G) * nb];
-    for (int bi = 0; bi < nb; ++bi) {
-      const std::array<int, 3>& beta = beta_[bi];
-      const int a = beta[0] + 1, b = beta[1] + 1, c = beta[2] + 1, e = at(a, b, c);
-      if (!live[e]) continue;  // zero near y: value and derivatives vanish
-      SimplexSplineValue v;
-      v.value = value[e];
-      if (derivatives >= 1) {
-        const std::array<Vec2, 3>& gr = scratch.grad[e];
-        const double v0 = value[at(a - 1, b, c)], v1 = value[at(a, b - 1, c)], v2 = value[at(a, b, c - 1)];
-        v.gradient = n * v0 * gr[0];
-        v.gradient += n * v1 * gr[1];
-        v.gradient += n * v2 * gr[2];
-        if (derivatives >= 2 && n >= 2) {
-          v.hessian += n * gr[0] * child_gradient(a - 1, b, c).transpose();
-          v.hessian += n * gr[1] * child_gradient(a, b - 1, c).transpose();
-          v.hessian += n * gr[2] * child_gradient(a, b, c - 1).transpose();
-          v.hessian = 0.5 * (v.hessian + v.hessian.transpose()).eval();
-        }
-      }
-      if (v.value == 0 && v.gradient.isZero(0) && v.hessian.isZero(0)) continue;
-      v.value *= det[bi];
-      if (identity) {
-        v.gradient *= det[bi];
-        v.hessian *= det[bi];
-      } else {
-        v.gradient = det[bi] * (rot * v.gradient);
-        v.hessian = det[bi] * (rot * v.hessian * rot.transpose());
-      }
-      sink(offset_[G] + bi, li - lift_begin_[face], bi, v);
-    }
-  }
-}
-
-void DmsSpace::basis_values(int face, const Eigen::Vector3d& barycentric, int derivatives,
-                            std::vector<DmsBasisValue>& out) const {
-  out.clear();
-  visit_basis(face, barycentric, derivatives, [&](int control, int lift, int beta, const SimplexSplineValue& v) {
-    out.push_back({control, lift, beta, v});
-  });
-}
-
-void DmsSpace::basis(int face, const Eigen::Vector3d& barycentric, BasisRow& row) const {
-  row.clear();
-  visit_basis(face, barycentric, 1, [&](int control, int, int, const SimplexSplineValue& v) {
-    row.add(control, v.value, v.gradient.x(), v.gradient.y());
-  });
-}
-
-SplinePoint DmsSpace::evaluate(const std::vector<Vec3>& control, int face, const Eigen::Vector3d& barycentric) const {
-  SplinePoint p;
-  visit_basis(face, barycentric, 1, [&](int m, int, int, const SimplexSplineValue& v) {
-    const Vec3& c = control[static_cast<std::size_t>(m)];
-    p.position += v.value * c;
-    p.du += v.gradient.x() * c;
-    p.dv += v.gradient.y() * c;
-  });
-  const Vec3 nrm = p.du.cross(p.dv);
-  if (nrm.norm() > 0) p.normal = nrm.normalized();
-  return p;
 }
 
 std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {

@@ -87,10 +87,12 @@
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "msp/spline/simplex_spline.h"
 #include "msp/spline/spline_space.h"
+#include "msp/spline/star_frames.h"
 
 namespace msp {
 
 struct DmsOptions {
+  static constexpr int max_degree = 5;  //!< the evaluator's tables are sized for it
   int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
   double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
   int fairing_grid = 8;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (4 left modes that oscillate between the nodes unfaired: controls of 1000 diagonals on an underdetermined torus fit; 8: 4)
@@ -184,11 +186,6 @@ class DmsSpace final : public SplineSpace {
   std::vector<std::uint32_t> beta_mask_;
   std::vector<std::array<int, 3>> beta_w_;
   std::vector<std::vector<int>> out_;
-  struct StarMotion {  // face frame → star frame of the halfedge's tail: x ↦ rotation x + translation
-    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
-    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-    bool valid = false;
-  };
   std::vector<StarMotion> star_motion_;
   std::vector<std::array<Eigen::Vector2d, 3>> face_frame_;
   std::vector<std::vector<Eigen::Vector2d>> cloud_, face_knots_;

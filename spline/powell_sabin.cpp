@@ -23,13 +23,6 @@ Vec2 incenter_of(const Vec2& a, const Vec2& b, const Vec2& c, double opp_a, doub
   return (opp_a * a + opp_b * b + opp_c * c) / (opp_a + opp_b + opp_c);
 }
 
-//! Third corner of a triangle on the base (0,0)–(l,0), at distances da from the origin and db from
-//! (l,0), above the base (sign +1) or below (−1).
-Vec2 apex(double l, double da, double db, double sign) {
-  const double x = (l * l + da * da - db * db) / (2 * l);
-  return {x, sign * std::sqrt(std::max(0.0, da * da - x * x))};
-}
-
 //! Bernstein weights of a quadratic net (P0, P1, P2, m01, m12, m20) at barycentrics l, and their
 //! partial derivatives with respect to l0, l1, l2.
 void quadratic_bernstein(const Eigen::Vector3d& l, std::array<double, 6>& w, std::array<std::array<double, 3>, 6>& dw) {
@@ -72,93 +65,6 @@ bool PowellSabinOptions::is_valid(std::string* why) const {
   return true;
 }
 
-std::array<Vec2, 3> smallest_equilateral_triangle(const std::vector<Vec2>& points, int orientations, double margin) {
-  if (points.empty()) throw InvalidInput("smallest_equilateral_triangle: no points");
-  for (const Vec2& p : points)
-    if (!p.allFinite()) throw InvalidInput("smallest_equilateral_triangle: a point is not finite");
-  constexpr double third = 2 * std::numbers::pi / 3;
-  // Outward normals n_k at θ + k·120°; support h_k = max n_k·p. For an equilateral triangle the
-  // distances of any inner point to the sides sum to 3r with Σ n_k = 0, so 3r = Σ h_k: minimise it.
-  auto support_sum = [&](double theta, std::array<double, 3>* h) {
-    double sum = 0;
-    for (int k = 0; k < 3; ++k) {
-      const Vec2 n(std::cos(theta + k * third), std::sin(theta + k * third));
-      double best = -std::numeric_limits<double>::infinity();
-      for (const Vec2& p : points) best = std::max(best, n.dot(p));
-      if (h) (*h)[k] = best;
-      sum += best;
-    }
-    return sum;
-  };
-  double best_theta = 0, best = std::numeric_limits<double>::infinity();
-  const double step = third / orientations;
-  for (int i = 0; i < orientations; ++i) {
-    const double v = support_sum(i * step, nullptr);
-    if (v < best) best = v, best_theta = i * step;
-  }
-  // Golden-section refinement on [θ − step, θ + step] (the support sum is continuous).
-  double lo = best_theta - step, hi = best_theta + step;
-  const double g = (std::sqrt(5.0) - 1) / 2;
-  for (int it = 0; it < 40; ++it) {
-    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (support_sum(a, nullptr) < support_sum(b, nullptr)) hi = b; else lo = a;
-  }
-  const double theta = support_sum(0.5 * (lo + hi), nullptr) < best ? 0.5 * (lo + hi) : best_theta;
-  std::array<double, 3> h{};
-  const double sum = support_sum(theta, &h);
-  // Inradius r = Σh/3; a point with single extent (all points equal) gets a tiny triangle.
-  double pad = margin * std::max(sum / 3, 0.0);
-  if (sum <= 0) pad = std::max(1e-12, 1e-9 * points.front().norm());
-  std::array<Vec2, 3> n;
-  for (int k = 0; k < 3; ++k) {
-    n[k] = Vec2(std::cos(theta + k * third), std::sin(theta + k * third));
-    h[k] += pad;
-  }
-  // Corner between sides k and k+1: solve n_k·x = h_k, n_{k+1}·x = h_{k+1}.
-  std::array<Vec2, 3> corner;
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Matrix2d m;
-    m.row(0) = n[k].transpose();
-    m.row(1) = n[(k + 1) % 3].transpose();
-    corner[k] = m.inverse() * Vec2(h[k], h[(k + 1) % 3]);
-  }
-  // Counter-clockwise order.
-  const Vec2 e1 = corner[1] - corner[0], e2 = corner[2] - corner[0];
-  if (e1.x() * e2.y() - e1.y() * e2.x() < 0) std::swap(corner[1], corner[2]);
-  return corner;
-}
-
-MiniTrianglePoint locate_in_split(const Eigen::Vector3d& z, const std::array<double, 3>& s, const Eigen::Vector3d& p) {
-  // Sector i = triangle (V_i, V_{i+1}, Z) is the one whose opposite corner k = i+2 minimises
-  // p_k / z_k; there p = α V_i + β V_{i+1} + w Z with w = p_k / z_k.
-  int k = 0;
-  for (int m = 1; m < 3; ++m)
-    if (p[m] / z[m] < p[k] / z[k]) k = m;
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
-  const double w = p[k] / z[k];
-  const double alpha = std::max(0.0, p[i] - w * z[i]), beta = std::max(0.0, p[j] - w * z[j]);
-  MiniTrianglePoint r;
-  const double t = alpha + beta > 0 ? beta / (alpha + beta) : 0.0;
-  if (t <= s[i]) {  // (V_i, R_i, Z): β = γ s
-    const double gamma = beta / s[i];
-    r.mini = 2 * i;
-    r.barycentric = {alpha - gamma * (1 - s[i]), gamma, w};
-  } else {  // (R_i, V_{i+1}, Z): α = γ (1 − s)
-    const double gamma = alpha / (1 - s[i]);
-    r.mini = 2 * i + 1;
-    r.barycentric = {gamma, beta - gamma * s[i], w};
-  }
-  r.barycentric = r.barycentric.cwiseMax(0.0);
-  r.barycentric /= r.barycentric.sum();
-  return r;
-}
-
-std::array<int, 6> mini_triangle_net(int mini) {
-  const int i = mini / 2, n = (i + 1) % 3;
-  if (mini % 2 == 0) return {i, 3 + i, 6, 7 + i, 16 + i, 13 + i};
-  return {3 + i, n, 6, 10 + i, 13 + n, 16 + i};
-}
-
 PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const ChartAtlas& atlas,
                                    const PowellSabinOptions& options)
     : tri_(&tri), atlas_(&atlas) {
@@ -194,7 +100,7 @@ PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const Char
       const double l = tri.length(tri.edge(h));
       const double ac = tri.length(tri.edge(tri.prev(h))), bc = tri.length(tri.edge(tri.next(h)));
       const double ad = tri.length(tri.edge(tri.next(t))), bd = tri.length(tri.edge(tri.prev(t)));
-      const Vec2 a(0, 0), b(l, 0), c = apex(l, ac, bc, 1), d = apex(l, ad, bd, -1);
+      const Vec2 a(0, 0), b(l, 0), c = triangle_apex(l, ac, bc, 1), d = triangle_apex(l, ad, bd, -1);
       const Vec2 z1 = incenter_of(a, b, c, bc, ac, l), z2 = incenter_of(a, b, d, bd, ad, l);
       const double x = z1.x() + (z2.x() - z1.x()) * z1.y() / (z1.y() - z2.y());
       const double s = x / l;
@@ -219,14 +125,8 @@ PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const Char
         break;
       }
 
-  // Face frames from the lengths (full relative precision whatever the conformal factor).
-  face_frame_.assign(nf, {});
-  for (int f = 0; f < nf; ++f) {
-    const std::array<int, 3> hs = tri.face_halfedges(f);
-    const double l0 = tri.length(tri.edge(hs[0])), l1 = tri.length(tri.edge(hs[1])), l2 = tri.length(tri.edge(hs[2]));
-    face_frame_[f] = {Vec2(0, 0), Vec2(l0, 0), apex(l0, l2, l1, 1)};
-  }
-  develop_stars();
+  face_frame_ = face_frames(tri);
+  star_motion_ = develop_stars(tri, in_domain_, face_frame_, out_, "PowellSabinSpace").motion;
 
   // Home charts (atlas): the star chart centred at v, else the central chart; checked below.
   home_chart_.assign(nv, -1);
@@ -261,46 +161,6 @@ PowellSabinSpace::PowellSabinSpace(const IntrinsicTriangulation& tri, const Char
     bezier_[f] = assemble_bezier_map(face_frame_[f], q, incenter_[f], split_[f]);
   }
   seconds = seconds_since(start);
-}
-
-void PowellSabinSpace::develop_stars() {
-  const IntrinsicTriangulation& tri = *tri_;
-  star_motion_.assign(tri.n_halfedges(), StarMotion{});
-  auto usable = [&](int h) { return h >= 0 && in_domain_[tri.face(h)]; };
-  for (int v : domain_vertex_) {
-    int total = 0, h0 = -1;
-    for (int h : out_[v])
-      if (usable(h)) ++total, h0 = h;
-    // Counter-clockwise around v: h → twin(prev(h)); clockwise: h → next(twin(h)).
-    int first = h0;
-    for (int k = 0; k < total; ++k) {
-      const int t = tri.twin(first);
-      if (t < 0 || !usable(tri.next(t)) || tri.next(t) == h0) break;
-      first = tri.next(t);
-    }
-    double phi = 0;
-    int reached = 0;
-    for (int h = first; usable(h) && reached < total;) {
-      const std::array<int, 3> hs = tri.face_halfedges(tri.face(h));
-      const int c = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-      const std::array<Vec2, 3>& p = face_frame_[tri.face(h)];
-      const Vec2 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
-      const double rot = phi - std::atan2(e1.y(), e1.x());
-      StarMotion& m = star_motion_[h];
-      m.rotation << std::cos(rot), -std::sin(rot), std::sin(rot), std::cos(rot);
-      m.translation = -(m.rotation * p[c]);
-      m.valid = true;
-      ++reached;
-      phi += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));  // corner angle at v
-      const int t = tri.twin(tri.prev(h));
-      if (t < 0 || t == first) break;
-      h = t;
-    }
-    if (reached != total)
-      throw InvalidInput("PowellSabinSpace: vertex " + std::to_string(v) + ": its domain faces form " +
-                         "more than one fan (" + std::to_string(reached) + " of " + std::to_string(total) +
-                         " reached going around it)");
-  }
 }
 
 std::array<Vec2, 3> PowellSabinSpace::star_corner_uv(int h) const {

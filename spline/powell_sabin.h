@@ -51,6 +51,7 @@
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "msp/core/triangle_mesh.h"
 #include "msp/spline/spline_space.h"
+#include "msp/spline/star_frames.h"
 
 namespace msp {
 
@@ -172,15 +173,9 @@ class PowellSabinSpace final : public SplineSpace {
   int n_domain_faces_ = 0;
   std::vector<int> domain_vertex_, vertex_slot_, home_chart_, assembly_chart_;
   std::vector<std::vector<int>> out_;  // outgoing halfedges per vertex
-  struct StarMotion {  // face frame → star frame of the halfedge's tail: x ↦ rotation x + translation
-    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
-    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-    bool valid = false;
-  };
   std::vector<StarMotion> star_motion_;  // per halfedge
   std::vector<std::array<Eigen::Vector2d, 3>> face_frame_, star_ps_triangle_;
   std::vector<Eigen::Matrix2d> chart_rotation_;  // face frame → assembly chart (linear part)
-  void develop_stars();
   Eigen::Matrix3d star_to_home_chart(int v) const;
   std::vector<std::array<Eigen::Vector2d, 3>> ps_triangle_;
   std::vector<Eigen::Vector3d> incenter_;

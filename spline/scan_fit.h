@@ -115,6 +115,8 @@ struct ScanFitResult {
   //! (closest point), relative to the diagonal. Catches what the scan-to-surface errors cannot:
   //! parts of the surface away from every scan point (overshoots, folds of a hole patch).
   double output_rms_deviation = 0, output_max_deviation = 0;
+  //! The same per vertex of surface.mesh (the deviation colours of spline/spline_gltf_scene.h).
+  std::vector<double> output_vertex_deviation;
   //! Piecewise-linear baseline with (about) the same degrees of freedom: the scan decimated to
   //! n_control_points vertices (3 coordinates each), distances from the scan vertices to it.
   //! 0 (not computed) when the scan has no more vertices than the spline has control points.
@@ -124,13 +126,18 @@ struct ScanFitResult {
   //! scan's boundary loops (open scans).
   bool watertight = false;
   int output_boundary_loops = 0;
-  bool ok = false;                 //!< metric converged, fit converged, every check measured
-  std::string message;
+  //! The metric converged with a usable layout, the fit converged and every check was measured.
+  //! When the metric fails, the result stops after the atlas: spline is null and nothing past
+  //! `atlas` is filled.
+  bool ok = false;
+  std::string message;  //!< the first reason when not ok
   ScanFitTimings timings;
 };
 
+//! \return ok = false with the message when the flat metric does not converge or leaves no usable
+//!         layout, or when the fit does not converge (spline/spline_fit.h).
 //! \throw InvalidInput for a scan the domain or the metric cannot accept (names the defect);
-//!        SolverError if the flow or a Ceres solve fails.
+//!        SolverError if a Ceres solve fails outright.
 ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options = {});
 
 }  // namespace msp

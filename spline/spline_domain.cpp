@@ -163,6 +163,94 @@ void shape_stats(const TriangleMesh& m, DomainStats& s) {
   if (m.triangles.empty()) s.min_angle_deg = 0;
 }
 
+//! The halfedge collapses (see the file comment) of the scan down to `target` vertices, into out's
+//! mesh, scan_vertex, ok, message and collapse stats; diagonal: the scan's.
+void collapse_to_target(const TriangleMesh& scan, double diagonal, const DomainOptions& options, std::size_t target,
+                        SplineDomain& out) {
+  Mesh mesh;
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_face_status();
+  mesh.request_face_normals();
+  std::vector<Mesh::VertexHandle> vh;
+  vh.reserve(scan.n_vertices());
+  for (const Vec3& p : scan.points) vh.push_back(mesh.add_vertex(Mesh::Point(p.x(), p.y(), p.z())));
+  OpenMesh::VPropHandleT<int> source;
+  mesh.add_property(source);
+  for (std::size_t v = 0; v < vh.size(); ++v) mesh.property(source, vh[v]) = static_cast<int>(v);
+  for (std::size_t f = 0; f < scan.n_faces(); ++f) {
+    const Triangle& t = scan.triangles[f];
+    if (!mesh.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])],
+                       vh[static_cast<std::size_t>(t[2])])
+             .is_valid())
+      throw InvalidInput("decimate_to_domain: OpenMesh refused scan face " + std::to_string(f) +
+                         " (a complex edge or vertex the validation did not catch)");
+  }
+  mesh.update_face_normals();
+
+  OpenMesh::Decimater::DecimaterT<Mesh> decimater(mesh);
+  ModTrackedQuadricT<Mesh>::Handle quadric;
+  OpenMesh::Decimater::ModNormalFlippingT<Mesh>::Handle normals;
+  OpenMesh::Decimater::ModAspectRatioT<Mesh>::Handle aspect;
+  ModBoundaryDeviationT<Mesh>::Handle boundary;
+  decimater.add(quadric);  // non-binary: the priority
+  decimater.module(quadric).length_weight = options.length_weight;
+  decimater.add(normals);
+  decimater.module(normals).set_max_normal_deviation(options.max_normal_deviation_deg);
+  decimater.add(aspect);
+  decimater.module(aspect).set_aspect_ratio(static_cast<float>(options.max_aspect_ratio));
+  if (std::isfinite(options.max_boundary_deviation) && out.boundary_loops > 0) {
+    decimater.add(boundary);
+    const double d = options.max_boundary_deviation * diagonal;
+    decimater.module(boundary).max_distance2 = d * d;
+  }
+  if (!decimater.initialize()) throw SolverError("decimate_to_domain: OpenMesh's decimater did not initialise");
+  out.stats.collapses = decimater.decimate_to(target);
+  out.stats.max_quadric_error = decimater.module(quadric).max_error;
+  mesh.garbage_collection();
+
+  out.mesh.points.reserve(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    const Mesh::Point& p = mesh.point(v);
+    out.mesh.points.emplace_back(p[0], p[1], p[2]);
+    out.scan_vertex.push_back(mesh.property(source, v));
+  }
+  out.mesh.triangles.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    Triangle t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[static_cast<std::size_t>(k++)] = v.idx();
+    out.mesh.triangles.push_back(t);
+  }
+  out.ok = out.mesh.n_vertices() == target;
+  if (!out.ok) {
+    out.message = "the decimater stopped at " + std::to_string(out.mesh.n_vertices()) + " vertices (target " +
+                  std::to_string(target) + "): every remaining collapse breaks the link condition or a constraint " +
+                  "(normal deviation <= " + format_g(options.max_normal_deviation_deg) +
+                  " deg, aspect ratio <= " + format_g(options.max_aspect_ratio);
+    if (boundary.is_valid())
+      out.message += ", boundary deviation <= " + format_g(options.max_boundary_deviation) + " of the diagonal";
+    out.message += ")";
+  }
+}
+
+//! The collapses keep the topology by construction; check it rather than trust it.
+void check_topology_kept(const SplineDomain& out) {
+  const Topology after = compute_topology(out.mesh);
+  std::vector<std::string> changed;
+  if (after.euler_characteristic != out.euler_characteristic)
+    changed.push_back("Euler characteristic " + std::to_string(out.euler_characteristic) + " -> " +
+                      std::to_string(after.euler_characteristic));
+  if (after.boundary_loops.size() != out.boundary_loops)
+    changed.push_back("boundary loops " + std::to_string(out.boundary_loops) + " -> " +
+                      std::to_string(after.boundary_loops.size()));
+  if (after.components.size() != 1) changed.push_back(std::to_string(after.components.size()) + " components");
+  if (!after.manifold) changed.push_back("no longer manifold");
+  if (!after.inconsistent_edges.empty() || !after.orientable) changed.push_back("no longer consistently oriented");
+  if (after.used_vertices != out.mesh.n_vertices()) changed.push_back("unused vertices left");
+  if (!changed.empty()) throw InvalidInput("decimate_to_domain: decimation changed the topology: " + join(changed));
+}
+
 }  // namespace
 
 bool DomainOptions::is_valid(std::string* why) const {
@@ -187,10 +275,27 @@ int minimum_domain_vertices(long chi, std::size_t boundary_loops) {
   return static_cast<int>(std::ceil((7.0 + std::sqrt(49.0 - 24.0 * static_cast<double>(chi))) / 2.0 - 1e-12));
 }
 
+PreparedScan prepare_scan(const TriangleMesh& scan) {
+  PreparedScan p;
+  p.mesh = &scan;
+  p.topology = checked_topology(scan);
+  p.diagonal = bounding_box_diagonal(scan);
+  return p;
+}
+
 SplineDomain decimate_to_domain(const TriangleMesh& scan, const DomainOptions& options) {
   const auto start = Clock::now();
   if (std::string why; !options.is_valid(&why)) throw InvalidInput("decimate_to_domain: " + why);
-  const Topology topo = checked_topology(scan);
+  SplineDomain out = decimate_to_domain(prepare_scan(scan), options);
+  out.stats.seconds = seconds_since(start);
+  return out;
+}
+
+SplineDomain decimate_to_domain(const PreparedScan& prepared, const DomainOptions& options) {
+  const auto start = Clock::now();
+  if (std::string why; !options.is_valid(&why)) throw InvalidInput("decimate_to_domain: " + why);
+  const TriangleMesh& scan = *prepared.mesh;
+  const Topology& topo = prepared.topology;
   SplineDomain out;
   out.euler_characteristic = topo.euler_characteristic;
   out.boundary_loops = topo.boundary_loops.size();
@@ -209,88 +314,10 @@ SplineDomain decimate_to_domain(const TriangleMesh& scan, const DomainOptions& o
     out.mesh = scan;
     out.scan_vertex.resize(scan.n_vertices());
     for (std::size_t v = 0; v < scan.n_vertices(); ++v) out.scan_vertex[v] = static_cast<int>(v);
-    out.unchanged = out.reached_target = true;
+    out.unchanged = out.ok = true;
   } else {
-    Mesh mesh;
-    mesh.request_vertex_status();
-    mesh.request_edge_status();
-    mesh.request_face_status();
-    mesh.request_face_normals();
-    std::vector<Mesh::VertexHandle> vh;
-    vh.reserve(scan.n_vertices());
-    for (const Vec3& p : scan.points) vh.push_back(mesh.add_vertex(Mesh::Point(p.x(), p.y(), p.z())));
-    OpenMesh::VPropHandleT<int> source;
-    mesh.add_property(source);
-    for (std::size_t v = 0; v < vh.size(); ++v) mesh.property(source, vh[v]) = static_cast<int>(v);
-    for (std::size_t f = 0; f < scan.n_faces(); ++f) {
-      const Triangle& t = scan.triangles[f];
-      if (!mesh.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])],
-                         vh[static_cast<std::size_t>(t[2])])
-               .is_valid())
-        throw InvalidInput("decimate_to_domain: OpenMesh refused scan face " + std::to_string(f) +
-                           " (a complex edge or vertex the validation did not catch)");
-    }
-    mesh.update_face_normals();
-
-    OpenMesh::Decimater::DecimaterT<Mesh> decimater(mesh);
-    ModTrackedQuadricT<Mesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<Mesh>::Handle normals;
-    OpenMesh::Decimater::ModAspectRatioT<Mesh>::Handle aspect;
-    ModBoundaryDeviationT<Mesh>::Handle boundary;
-    decimater.add(quadric);  // non-binary: the priority
-    decimater.module(quadric).length_weight = options.length_weight;
-    decimater.add(normals);
-    decimater.module(normals).set_max_normal_deviation(options.max_normal_deviation_deg);
-    decimater.add(aspect);
-    decimater.module(aspect).set_aspect_ratio(static_cast<float>(options.max_aspect_ratio));
-    if (std::isfinite(options.max_boundary_deviation) && out.boundary_loops > 0) {
-      decimater.add(boundary);
-      const double d = options.max_boundary_deviation * bounding_box_diagonal(scan);
-      decimater.module(boundary).max_distance2 = d * d;
-    }
-    if (!decimater.initialize()) throw SolverError("decimate_to_domain: OpenMesh's decimater did not initialise");
-    out.stats.collapses = decimater.decimate_to(target);
-    out.stats.max_quadric_error = decimater.module(quadric).max_error;
-    mesh.garbage_collection();
-
-    out.mesh.points.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) {
-      const Mesh::Point& p = mesh.point(v);
-      out.mesh.points.emplace_back(p[0], p[1], p[2]);
-      out.scan_vertex.push_back(mesh.property(source, v));
-    }
-    out.mesh.triangles.reserve(mesh.n_faces());
-    for (auto f : mesh.faces()) {
-      Triangle t{};
-      int k = 0;
-      for (auto v : mesh.fv_range(f)) t[static_cast<std::size_t>(k++)] = v.idx();
-      out.mesh.triangles.push_back(t);
-    }
-    out.reached_target = out.mesh.n_vertices() == target;
-    if (!out.reached_target) {
-      out.message = "the decimater stopped at " + std::to_string(out.mesh.n_vertices()) + " vertices (target " +
-                    std::to_string(target) + "): every remaining collapse breaks the link condition or a constraint " +
-                    "(normal deviation <= " + format_g(options.max_normal_deviation_deg) +
-                    " deg, aspect ratio <= " + format_g(options.max_aspect_ratio);
-      if (boundary.is_valid())
-        out.message += ", boundary deviation <= " + format_g(options.max_boundary_deviation) + " of the diagonal";
-      out.message += ")";
-    }
-
-    // The collapses keep the topology by construction; check it rather than trust it.
-    const Topology after = compute_topology(out.mesh);
-    std::vector<std::string> changed;
-    if (after.euler_characteristic != out.euler_characteristic)
-      changed.push_back("Euler characteristic " + std::to_string(out.euler_characteristic) + " -> " +
-                        std::to_string(after.euler_characteristic));
-    if (after.boundary_loops.size() != out.boundary_loops)
-      changed.push_back("boundary loops " + std::to_string(out.boundary_loops) + " -> " +
-                        std::to_string(after.boundary_loops.size()));
-    if (after.components.size() != 1) changed.push_back(std::to_string(after.components.size()) + " components");
-    if (!after.manifold) changed.push_back("no longer manifold");
-    if (!after.inconsistent_edges.empty() || !after.orientable) changed.push_back("no longer consistently oriented");
-    if (after.used_vertices != out.mesh.n_vertices()) changed.push_back("unused vertices left");
-    if (!changed.empty()) throw InvalidInput("decimate_to_domain: decimation changed the topology: " + join(changed));
+    collapse_to_target(scan, prepared.diagonal, options, target, out);
+    check_topology_kept(out);
   }
   out.stats.vertices_after = out.mesh.n_vertices();
   out.stats.faces_after = out.mesh.n_faces();

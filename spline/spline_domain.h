@@ -1,5 +1,5 @@
 #pragma once
-//! The coarse spline domain of a dense scan (issue 6): the scan decimated by halfedge collapses
+//! The coarse spline domain of a dense scan: the scan decimated by halfedge collapses
 //! with OpenMesh's decimater, ordered by Garland–Heckbert error quadrics ("Surface simplification
 //! using quadric error metrics", SIGGRAPH 1997; OpenMesh ModQuadricT, face planes weighted by
 //! area; a small edge-length term breaks the ties of flat regions), under binary constraints
@@ -17,11 +17,12 @@
 //!
 //! Not guaranteed: the domain is not an approximation with a bounded Hausdorff distance (the
 //! quadric error orders the collapses, it bounds nothing); the target may not be reached when
-//! every remaining collapse breaks a constraint (SplineDomain::reached_target says so).
+//! every remaining collapse breaks a constraint (SplineDomain::ok says so).
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "msp/core/topology.h"
 #include "msp/core/triangle_mesh.h"
 
 namespace msp {
@@ -64,7 +65,7 @@ struct SplineDomain {
   TriangleMesh mesh;               //!< compact (no unused vertex), oriented like the scan
   std::vector<int> scan_vertex;    //!< per domain vertex: the scan vertex it is (same position)
   bool unchanged = false;          //!< the scan had ≤ target_vertices vertices: returned as is
-  bool reached_target = false;     //!< mesh has exactly target_vertices vertices (or unchanged)
+  bool ok = false;                 //!< the target was reached: exactly target_vertices vertices (or unchanged)
   long euler_characteristic = 0;   //!< of the scan and of the domain (checked equal)
   std::size_t boundary_loops = 0;  //!< the same
   std::string message;             //!< why the target was not reached; empty otherwise
@@ -77,6 +78,17 @@ struct SplineDomain {
 //! Ringel 1980); with boundary, 3 per loop (a necessary count only).
 int minimum_domain_vertices(long euler_characteristic, std::size_t boundary_loops);
 
+//! A scan checked once against decimate_to_domain's precondition, with what every decimation of
+//! it (the spline domain, the linear baseline) and its callers reuse. The scan must outlive it.
+struct PreparedScan {
+  const TriangleMesh* mesh = nullptr;
+  Topology topology;    //!< compute_topology(*mesh)
+  double diagonal = 0;  //!< bounding_box_diagonal(*mesh)
+};
+
+//! \throw InvalidInput if the scan violates decimate_to_domain's precondition (naming the defects).
+PreparedScan prepare_scan(const TriangleMesh& scan);
+
 //! Decimate `scan` to options.target_vertices vertices (see the file comment).
 //! \pre scan is a connected, consistently oriented, manifold triangle mesh without degenerate
 //!      faces, non-finite coordinates or unused vertices (what core/validate.h calls clean but for
@@ -85,6 +97,8 @@ int minimum_domain_vertices(long euler_characteristic, std::size_t boundary_loop
 //!        defects), target_vertices is below minimum_domain_vertices of the scan's topology, or
 //!        the result's topology differs from the scan's (naming what changed).
 SplineDomain decimate_to_domain(const TriangleMesh& scan, const DomainOptions& options = {});
+//! The same on a prepared scan (its check not repeated; stats.seconds then leaves it out).
+SplineDomain decimate_to_domain(const PreparedScan& scan, const DomainOptions& options = {});
 
 //! Splits every boundary edge of the domain at its midpoint (its face into two): the boundary
 //! gets twice the vertices on the same polygon; the new vertices have scan_vertex −1. A flat

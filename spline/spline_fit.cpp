@@ -223,6 +223,206 @@ std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::
   return area;
 }
 
+namespace {
+
+//! The fairing nodes of every domain face and w_t = chart area / 3D area (spline/spline_fit.h);
+//! the mean ratio stands in for faces of zero 3D area.
+struct FaceFairing {
+  std::vector<std::vector<FairingNode>> nodes;
+  std::vector<double> weight;
+};
+FaceFairing face_fairing(const SplineSpace& space, const std::vector<double>& face_area_3d, const SplineFitOptions& options) {
+  const int nf = space.n_faces();
+  FaceFairing ff;
+  ff.nodes.assign(static_cast<std::size_t>(nf), {});
+  ff.weight.assign(static_cast<std::size_t>(nf), 0.0);
+  double chart_total = 0, area_total = 0;
+  for (int f = 0; f < nf; ++f) {
+    if (!space.in_domain(f)) continue;
+    if (options.fairing > 0) ff.nodes[static_cast<std::size_t>(f)] = space.fairing_nodes(f);
+    double a = 0;
+    for (const FairingNode& node : ff.nodes[static_cast<std::size_t>(f)]) a += node.weight;
+    ff.weight[static_cast<std::size_t>(f)] = a;
+    chart_total += a;
+    area_total += face_area_3d[static_cast<std::size_t>(f)];
+  }
+  const double mean_ratio = area_total > 0 ? chart_total / area_total : 1.0;
+  for (int f = 0; f < nf; ++f) {
+    const double a3 = face_area_3d[static_cast<std::size_t>(f)];
+    ff.weight[static_cast<std::size_t>(f)] = a3 > 1e-12 * area_total / nf ? ff.weight[static_cast<std::size_t>(f)] / a3 : mean_ratio;
+  }
+  return ff;
+}
+
+//! The residual blocks that do not change between rounds: the fairing (per face) and the ridge
+//! √(μ/M)/diag (c_m − c⁰_m), the latter for the split solver as one scalar block per control.
+struct FixedBlocks {
+  std::vector<FairingBlock> fairing;      //!< for Ceres
+  std::vector<ScalarBlock> fairing_scalar;  //!< the same for the split solver
+  std::vector<ScalarBlock> ridge_blocks;
+  double ridge = 0;
+};
+FixedBlocks fixed_blocks(const FaceFairing& ff, const std::vector<Vec3>& initial_control, double diag, bool split,
+                         const SplineFitOptions& options) {
+  FixedBlocks fb;
+  if (options.fairing > 0)
+    for (std::size_t f = 0; f < ff.nodes.size(); ++f)
+      if (!ff.nodes[f].empty()) fb.fairing.push_back(fairing_block(ff.nodes[f], options.fairing * ff.weight[f]));
+  if (split)
+    for (FairingBlock& b : fb.fairing) {
+      const Eigen::Index r = b.scalar.rows();
+      fb.fairing_scalar.push_back({b.distinct, std::move(b.scalar), Eigen::MatrixXd::Zero(r, 3)});
+    }
+  fb.ridge = options.control_ridge > 0 ? std::sqrt(options.control_ridge / static_cast<double>(initial_control.size())) / diag : 0.0;
+  if (split && fb.ridge > 0)
+    for (std::size_t m = 0; m < initial_control.size(); ++m)
+      fb.ridge_blocks.push_back({{static_cast<int>(m)}, Eigen::MatrixXd::Constant(1, 1, fb.ridge), fb.ridge * initial_control[m].transpose()});
+  return fb;
+}
+
+//! Each sample's basis row (in parallel), and the samples grouped by the control points their rows
+//! involve (in insertion order).
+std::vector<DataGroup> group_samples(const SplineSpace& space, const std::vector<SplineSample>& samples, int threads,
+                                     std::vector<DataRow>& rows) {
+  rows.assign(samples.size(), {});
+  parallel_slices(samples.size(), threads, 2048, [&](int, std::size_t begin, std::size_t end) {
+    BasisRow row;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (samples[k].face < 0) continue;
+      space.basis(samples[k].face, samples[k].barycentric, row);
+      rows[k].control = row.control;
+      rows[k].value = row.value;
+    }
+  });
+  std::unordered_map<std::vector<int>, std::size_t, VectorHash> group_of;
+  std::vector<DataGroup> groups;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (samples[k].face < 0) continue;
+    const auto [it, inserted] = group_of.try_emplace(distinct_controls(rows[k].control), groups.size());
+    if (inserted) groups.push_back({it->first, {}, {}, {}});
+    groups[it->second].samples.push_back(static_cast<int>(k));
+  }
+  return groups;
+}
+
+//! One round by spline/split_least_squares.h: K ⊗ I₃ from the point-distance part, the fairing
+//! and the ridge, conjugate gradients for the tangent form's normal rows. Returns whether it
+//! converged; control is updated.
+bool solve_round_split(const SplineSpace& space, const std::vector<SplineSample>& samples, std::vector<DataRow>& rows,
+                       const std::vector<DataGroup>& groups, const FixedBlocks& fixed, double data_scale,
+                       const SplineFitOptions& options, std::vector<Vec3>& control, FitRound& fr) {
+  std::vector<ScalarBlock> data_scalar(groups.size());
+  std::vector<CoupledBlock> data_coupled(groups.size());
+  parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t g = begin; g < end; ++g)
+      build_split_data_block(samples, rows, options, data_scale, groups[g], data_scalar[g], data_coupled[g]);
+  });
+  rows = {};
+  std::vector<const ScalarBlock*> scalar;
+  std::vector<const CoupledBlock*> coupled;
+  for (const ScalarBlock& b : data_scalar) scalar.push_back(&b);
+  for (const ScalarBlock& b : fixed.fairing_scalar) scalar.push_back(&b);
+  for (const ScalarBlock& b : fixed.ridge_blocks) scalar.push_back(&b);
+  for (const CoupledBlock& b : data_coupled)
+    if (b.a.rows() > 0) coupled.push_back(&b);
+  SplitLeastSquaresOptions so;
+  so.threads = options.threads;
+  const SplitLeastSquaresResult sr = solve_split_least_squares(space.n_control_points(), scalar, coupled, control, so);
+  control = sr.solution;
+  fr.solver_report = sr.message;
+  fr.energy = sr.energy;
+  return sr.ok;
+}
+
+//! One round by Ceres's sparse normal Cholesky (one Levenberg–Marquardt step with a huge trust
+//! region). Returns whether it converged; control is updated.
+//! \throw SolverError if Ceres fails outright.
+bool solve_round_ceres(const std::vector<SplineSample>& samples, std::vector<DataRow>& rows,
+                       std::vector<DataGroup>& groups, const FixedBlocks& fixed, double data_scale,
+                       const std::vector<Vec3>& initial_control, const SplineFitOptions& options, int round,
+                       std::vector<Vec3>& control, FitRound& fr) {
+  std::vector<std::array<double, 3>> blocks(control.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    for (int xyz = 0; xyz < 3; ++xyz) blocks[i][static_cast<std::size_t>(xyz)] = control[i][xyz];
+  ceres::Problem problem;
+  for (auto& b : blocks) problem.AddParameterBlock(b.data(), 3);
+  auto add = [&](const std::vector<int>& distinct, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
+    std::vector<double*> params;
+    for (int c : distinct) params.push_back(blocks[static_cast<std::size_t>(c)].data());
+    problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
+                             nullptr, params);
+  };
+  parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t g = begin; g < end; ++g) build_data_block(samples, rows, options, data_scale, groups[g]);
+  });
+  rows = {};
+  for (DataGroup& g : groups) add(g.distinct, std::move(g.a), std::move(g.rhs));
+  for (const FairingBlock& fb : fixed.fairing) {
+    Eigen::MatrixXd a = fb.expanded();
+    const Eigen::Index r = a.rows();
+    add(fb.distinct, std::move(a), Eigen::VectorXd::Zero(r));
+  }
+  if (fixed.ridge > 0)  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
+    for (std::size_t m = 0; m < blocks.size(); ++m)
+      add({static_cast<int>(m)}, fixed.ridge * Eigen::MatrixXd::Identity(3, 3), fixed.ridge * initial_control[m]);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.initial_trust_region_radius = 1e16;
+  so.max_num_iterations = 10;
+  so.num_threads = options.threads;
+  so.logging_type = ceres::SILENT;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  // Ceres logs a rejected Levenberg–Marquardt step (a rank-deficient system without
+  // fairing) through glog whatever logging_type says; msp reports convergence itself, so
+  // only glog errors get through.
+  FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
+  ceres::Solve(so, &problem, &summary);
+  if (summary.termination_type == ceres::FAILURE)
+    throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
+  for (std::size_t i = 0; i < blocks.size(); ++i) control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
+  fr.solver_report = summary.BriefReport();
+  fr.energy = 2 * summary.final_cost;
+  return summary.termination_type == ceres::CONVERGENCE;
+}
+
+//! The round's errors over the samples (relative to diag; n samples in the domain) and its
+//! fairing energy λ Σ w_t ∫ |D²s|² at the solution (the data term Ceres saw is the tangent
+//! form's for FitDistance::tangent, so it cannot be subtracted from Ceres's cost).
+void measure_round(const SplineSpace& space, const std::vector<Vec3>& control, const std::vector<SplineSample>& samples,
+                   int n, double diag, const FaceFairing& ff, const SplineFitOptions& options, FitRound& fr) {
+  std::vector<double> slice_sum2(static_cast<std::size_t>(options.threads), 0.0), slice_max(slice_sum2);
+  parallel_slices(samples.size(), options.threads, 2048, [&](int slice, std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const SplineSample& s = samples[k];
+      if (s.face < 0) continue;
+      const double d = (space.evaluate(control, s.face, s.barycentric).position - s.target).norm() / diag;
+      slice_sum2[static_cast<std::size_t>(slice)] += d * d;
+      slice_max[static_cast<std::size_t>(slice)] = std::max(slice_max[static_cast<std::size_t>(slice)], d);
+    }
+  });
+  double sum2 = 0;
+  for (std::size_t t = 0; t < slice_sum2.size(); ++t) sum2 += slice_sum2[t], fr.max_error = std::max(fr.max_error, slice_max[t]);
+  fr.rms_error = std::sqrt(sum2 / n);
+  fr.data_energy = sum2 / n;
+  for (std::size_t f = 0; f < ff.nodes.size(); ++f)
+    for (const FairingNode& node : ff.nodes[f]) {
+      Vec3 uu = Vec3::Zero(), uv = Vec3::Zero(), vv = Vec3::Zero();
+      for (std::size_t m = 0; m < node.control.size(); ++m) {
+        const Vec3& c = control[static_cast<std::size_t>(node.control[m])];
+        uu += node.uu[m] * c;
+        uv += node.uv[m] * c;
+        vv += node.vv[m] * c;
+      }
+      fr.fairing_energy += options.fairing * ff.weight[f] * node.weight *
+                           (uu.squaredNorm() + 2 * uv.squaredNorm() + vv.squaredNorm());
+    }
+}
+
+}  // namespace
+
 SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& initial_control,
                            std::vector<SplineSample> samples, const std::vector<double>& face_area_3d, double diag,
                            const SplineFitOptions& options) {
@@ -239,178 +439,28 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
   const int n = static_cast<int>(std::count_if(samples.begin(), samples.end(), [](const SplineSample& s) { return s.face >= 0; }));
   if (n == 0) throw InvalidInput("fit_spline: no sample lies in the spline domain");
 
-  // Fairing nodes per face and w_t = chart area / 3D area; the mean ratio stands in for faces of
-  // zero 3D area.
-  const int nf = space.n_faces();
-  std::vector<std::vector<FairingNode>> nodes(static_cast<std::size_t>(nf));
-  std::vector<double> weight(static_cast<std::size_t>(nf), 0.0);
-  double chart_total = 0, area_total = 0;
-  for (int f = 0; f < nf; ++f) {
-    if (!space.in_domain(f)) continue;
-    if (options.fairing > 0) nodes[static_cast<std::size_t>(f)] = space.fairing_nodes(f);
-    double a = 0;
-    for (const FairingNode& node : nodes[static_cast<std::size_t>(f)]) a += node.weight;
-    weight[static_cast<std::size_t>(f)] = a;
-    chart_total += a;
-    area_total += face_area_3d[static_cast<std::size_t>(f)];
-  }
-  const double mean_ratio = area_total > 0 ? chart_total / area_total : 1.0;
-  for (int f = 0; f < nf; ++f) {
-    const double a3 = face_area_3d[static_cast<std::size_t>(f)];
-    weight[static_cast<std::size_t>(f)] = a3 > 1e-12 * area_total / nf ? weight[static_cast<std::size_t>(f)] / a3 : mean_ratio;
-  }
-
-  // The fairing blocks do not change between rounds.
-  std::vector<FairingBlock> fairing;
-  if (options.fairing > 0)
-    for (int f = 0; f < nf; ++f)
-      if (!nodes[static_cast<std::size_t>(f)].empty())
-        fairing.push_back(fairing_block(nodes[static_cast<std::size_t>(f)], options.fairing * weight[static_cast<std::size_t>(f)]));
+  const FaceFairing ff = face_fairing(space, face_area_3d, options);
   const bool split = options.solver == FitSolver::split || (options.solver == FitSolver::automatic && space.scheme() == "dms");
-  std::vector<ScalarBlock> fairing_scalar;
-  if (split)
-    for (FairingBlock& fb : fairing) {
-      const Eigen::Index r = fb.scalar.rows();
-      fairing_scalar.push_back({fb.distinct, std::move(fb.scalar), Eigen::MatrixXd::Zero(r, 3)});
-    }
-
-  // The ridge √(μ/M)/diag (c_m − c⁰_m), for the split solver as one scalar block per control.
-  const double ridge = options.control_ridge > 0 ? std::sqrt(options.control_ridge / static_cast<double>(initial_control.size())) / diag : 0.0;
-  std::vector<ScalarBlock> ridge_blocks;
-  if (split && ridge > 0)
-    for (std::size_t m = 0; m < initial_control.size(); ++m)
-      ridge_blocks.push_back({{static_cast<int>(m)}, Eigen::MatrixXd::Constant(1, 1, ridge), ridge * initial_control[m].transpose()});
+  const FixedBlocks fixed = fixed_blocks(ff, initial_control, diag, split, options);
 
   SplineFitResult result;
   result.control = initial_control;
-  result.converged = true;
+  result.ok = true;
   result.solver = split ? "split" : "ceres";
   const double data_scale = 1.0 / (std::sqrt(static_cast<double>(n)) * diag);
   for (int round = 0; round < options.rounds; ++round) {
     const auto t0 = Clock::now();
-    // Samples grouped by the control points their basis rows involve (in insertion order), each
-    // group's block built and compressed on its own (in parallel).
-    std::vector<DataRow> rows(samples.size());
-    parallel_slices(samples.size(), options.threads, 2048, [&](int, std::size_t begin, std::size_t end) {
-      BasisRow row;
-      for (std::size_t k = begin; k < end; ++k) {
-        if (samples[k].face < 0) continue;
-        space.basis(samples[k].face, samples[k].barycentric, row);
-        rows[k].control = row.control;
-        rows[k].value = row.value;
-      }
-    });
-    std::unordered_map<std::vector<int>, std::size_t, VectorHash> group_of;
-    std::vector<DataGroup> groups;
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      if (samples[k].face < 0) continue;
-      const auto [it, inserted] = group_of.try_emplace(distinct_controls(rows[k].control), groups.size());
-      if (inserted) groups.push_back({it->first, {}, {}, {}});
-      groups[it->second].samples.push_back(static_cast<int>(k));
-    }
+    // Each group's block is built and compressed on its own (in parallel).
+    std::vector<DataRow> rows;
+    std::vector<DataGroup> groups = group_samples(space, samples, options.threads, rows);
     FitRound fr;
-    if (split) {
-      // spline/split_least_squares.h: K ⊗ I₃ from the point-distance part, the fairing and the
-      // ridge, conjugate gradients for the tangent form's normal rows.
-      std::vector<ScalarBlock> data_scalar(groups.size());
-      std::vector<CoupledBlock> data_coupled(groups.size());
-      parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
-        for (std::size_t g = begin; g < end; ++g)
-          build_split_data_block(samples, rows, options, data_scale, groups[g], data_scalar[g], data_coupled[g]);
-      });
-      rows = {};
-      std::vector<const ScalarBlock*> scalar;
-      std::vector<const CoupledBlock*> coupled;
-      for (const ScalarBlock& b : data_scalar) scalar.push_back(&b);
-      for (const ScalarBlock& b : fairing_scalar) scalar.push_back(&b);
-      for (const ScalarBlock& b : ridge_blocks) scalar.push_back(&b);
-      for (const CoupledBlock& b : data_coupled)
-        if (b.a.rows() > 0) coupled.push_back(&b);
-      SplitLeastSquaresOptions so;
-      so.threads = options.threads;
-      const SplitLeastSquaresResult sr =
-          solve_split_least_squares(space.n_control_points(), scalar, coupled, result.control, so);
-      if (!sr.converged) result.converged = false;
-      result.control = sr.solution;
-      fr.solver_report = sr.message;
-      fr.energy = sr.energy;
-    } else {
-      std::vector<std::array<double, 3>> blocks(result.control.size());
-      for (std::size_t i = 0; i < blocks.size(); ++i)
-        for (int xyz = 0; xyz < 3; ++xyz) blocks[i][static_cast<std::size_t>(xyz)] = result.control[i][xyz];
-      ceres::Problem problem;
-      for (auto& b : blocks) problem.AddParameterBlock(b.data(), 3);
-      auto add = [&](const std::vector<int>& distinct, Eigen::MatrixXd a, Eigen::VectorXd rhs) {
-        std::vector<double*> params;
-        for (int c : distinct) params.push_back(blocks[static_cast<std::size_t>(c)].data());
-        problem.AddResidualBlock(new LinearResidual(std::move(a), std::move(rhs), static_cast<int>(distinct.size())),
-                                 nullptr, params);
-      };
-      parallel_slices(groups.size(), options.threads, 64, [&](int, std::size_t begin, std::size_t end) {
-        for (std::size_t g = begin; g < end; ++g) build_data_block(samples, rows, options, data_scale, groups[g]);
-      });
-      rows = {};
-      for (DataGroup& g : groups) add(g.distinct, std::move(g.a), std::move(g.rhs));
-      for (const FairingBlock& fb : fairing) {
-        Eigen::MatrixXd a = fb.expanded();
-        const Eigen::Index r = a.rows();
-        add(fb.distinct, std::move(a), Eigen::VectorXd::Zero(r));
-      }
-      if (ridge > 0)  // √(μ/M)/diag (c_m − c⁰_m), three rows per control point
-        for (std::size_t m = 0; m < blocks.size(); ++m)
-          add({static_cast<int>(m)}, ridge * Eigen::MatrixXd::Identity(3, 3), ridge * initial_control[m]);
-      ceres::Solver::Options so;
-      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      so.initial_trust_region_radius = 1e16;
-      so.max_num_iterations = 10;
-      so.num_threads = options.threads;
-      so.logging_type = ceres::SILENT;
-      so.function_tolerance = 1e-14;
-      so.gradient_tolerance = 1e-16;
-      so.parameter_tolerance = 1e-14;
-      ceres::Solver::Summary summary;
-      // Ceres logs a rejected Levenberg–Marquardt step (a rank-deficient system without
-      // fairing) through glog whatever logging_type says; msp reports convergence itself, so
-      // only glog errors get through.
-      FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
-      ceres::Solve(so, &problem, &summary);
-      if (summary.termination_type == ceres::FAILURE)
-        throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
-      if (summary.termination_type != ceres::CONVERGENCE) result.converged = false;
-      for (std::size_t i = 0; i < blocks.size(); ++i)
-        result.control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
-      fr.solver_report = summary.BriefReport();
-      fr.energy = 2 * summary.final_cost;
-    }
+    const bool converged =
+        split ? solve_round_split(space, samples, rows, groups, fixed, data_scale, options, result.control, fr)
+              : solve_round_ceres(samples, rows, groups, fixed, data_scale, initial_control, options, round,
+                                  result.control, fr);
+    if (!converged) result.ok = false;
     fr.fit_seconds = seconds_since(t0);
-    std::vector<double> slice_sum2(static_cast<std::size_t>(options.threads), 0.0), slice_max(slice_sum2);
-    parallel_slices(samples.size(), options.threads, 2048, [&](int slice, std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k) {
-        const SplineSample& s = samples[k];
-        if (s.face < 0) continue;
-        const double d = (space.evaluate(result.control, s.face, s.barycentric).position - s.target).norm() / diag;
-        slice_sum2[static_cast<std::size_t>(slice)] += d * d;
-        slice_max[static_cast<std::size_t>(slice)] = std::max(slice_max[static_cast<std::size_t>(slice)], d);
-      }
-    });
-    double sum2 = 0;
-    for (std::size_t t = 0; t < slice_sum2.size(); ++t) sum2 += slice_sum2[t], fr.max_error = std::max(fr.max_error, slice_max[t]);
-    fr.rms_error = std::sqrt(sum2 / n);
-    fr.data_energy = sum2 / n;
-    // λ Σ w_t ∫ |D²s|², evaluated at the solution (the data term Ceres saw is the tangent form's
-    // for FitDistance::tangent, so it cannot be subtracted from Ceres's cost).
-    for (int f = 0; f < nf; ++f)
-      for (const FairingNode& node : nodes[static_cast<std::size_t>(f)]) {
-        Vec3 uu = Vec3::Zero(), uv = Vec3::Zero(), vv = Vec3::Zero();
-        for (std::size_t m = 0; m < node.control.size(); ++m) {
-          const Vec3& c = result.control[static_cast<std::size_t>(node.control[m])];
-          uu += node.uu[m] * c;
-          uv += node.uv[m] * c;
-          vv += node.vv[m] * c;
-        }
-        fr.fairing_energy += options.fairing * weight[static_cast<std::size_t>(f)] * node.weight *
-                             (uu.squaredNorm() + 2 * uv.squaredNorm() + vv.squaredNorm());
-      }
+    measure_round(space, result.control, samples, n, diag, ff, options, fr);
     if (round + 1 < options.rounds) {
       ParameterCorrectionOptions correction = options.correction;
       correction.threads = options.threads;
@@ -423,7 +473,7 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
   result.rms_error = result.rounds.back().rms_error;
   result.max_error = result.rounds.back().max_error;
   result.samples = std::move(samples);
-  if (!result.converged) result.message = "a least-squares solve stopped before convergence: " + result.rounds.back().solver_report;
+  if (!result.ok) result.message = "a least-squares solve stopped before convergence: " + result.rounds.back().solver_report;
   return result;
 }
 

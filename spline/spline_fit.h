@@ -90,7 +90,7 @@ struct SplineFitResult {
   std::vector<SplineSample> samples;  //!< with their final (corrected) parameters
   std::vector<FitRound> rounds;
   double rms_error = 0, max_error = 0;  //!< of the final spline over the samples, relative to diag
-  bool converged = false;               //!< every solve ended in convergence
+  bool ok = false;                      //!< every solve ended in convergence
   std::string solver;                   //!< the solver that ran: "ceres" or "split"
   std::string message;
 };

@@ -157,7 +157,7 @@ SplitLeastSquaresResult solve_split_least_squares(int n, const std::vector<const
   const Matrix3 residual = rhs - apply_h(x);
   result.relative_residual = rhs_norm > 0 ? residual.norm() / rhs_norm : residual.norm();
   result.iteration_seconds = seconds_since(t);
-  result.converged = std::isfinite(result.relative_residual) && result.relative_residual <= 10 * options.tolerance;
+  result.ok = std::isfinite(result.relative_residual) && result.relative_residual <= 10 * options.tolerance;
   for (const ScalarBlock* b : scalar) {
     Eigen::MatrixXd xb(b->points.size(), 3);
     for (std::size_t j = 0; j < b->points.size(); ++j) xb.row(static_cast<Eigen::Index>(j)) = x.row(b->points[j]);

@@ -44,7 +44,7 @@ struct SplitLeastSquaresResult {
   int iterations = 0;              //!< conjugate-gradient iterations (0 without coupled blocks)
   double relative_residual = 0;    //!< ‖H X − B‖ / ‖B‖ at the solution, recomputed
   double energy = 0;               //!< the minimised sum of squares at the solution
-  bool converged = false;
+  bool ok = false;  //!< the relative residual reached the tolerance (within a factor 10)
   double assembly_seconds = 0, factor_seconds = 0, iteration_seconds = 0;
   std::string message;  //!< a one-line report
 };

@@ -68,7 +68,7 @@ TEST(SplineDomain, FineTorusTo500Vertices) {
   const TriangleMesh scan = test::make_torus(120, 60);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 500});
   expect_domain_of(scan, d);
-  EXPECT_TRUE(d.reached_target) << d.message;
+  EXPECT_TRUE(d.ok) << d.message;
   EXPECT_FALSE(d.unchanged);
   EXPECT_EQ(d.mesh.n_vertices(), 500u);
   EXPECT_EQ(d.mesh.n_faces(), 1000u);  // chi = 0: F = 2 V
@@ -91,7 +91,7 @@ TEST(SplineDomain, EightKeepsGenusTwo) {
   const TriangleMesh scan = read_mesh(test::data_path("eight.off")).mesh;
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 400});
   expect_domain_of(scan, d);
-  EXPECT_TRUE(d.reached_target) << d.message;
+  EXPECT_TRUE(d.ok) << d.message;
   EXPECT_EQ(d.mesh.n_vertices(), 400u);
   EXPECT_EQ(compute_topology(d.mesh).genus, 2);
   const double dist = max_scan_distance(scan, d.mesh);
@@ -105,7 +105,7 @@ TEST(SplineDomain, VoxelGenusTwoSurface) {
   const int target = static_cast<int>(scan.n_vertices()) / 2;
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = target});
   expect_domain_of(scan, d);
-  EXPECT_TRUE(d.reached_target) << d.message;
+  EXPECT_TRUE(d.ok) << d.message;
   print("voxel genus 2", d, max_scan_distance(scan, d.mesh));
   EXPECT_EQ(compute_topology(d.mesh).genus, 2);
 }
@@ -116,7 +116,7 @@ TEST(SplineDomain, DiskKeepsItsRim) {
   const TriangleMesh scan = test::make_disk(20, 64);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 100});
   expect_domain_of(scan, d);
-  EXPECT_TRUE(d.reached_target) << d.message;
+  EXPECT_TRUE(d.ok) << d.message;
   EXPECT_EQ(d.boundary_loops, 1u);
   const double dist = max_scan_distance(scan, d.mesh);
   print("disk", d, dist);
@@ -167,7 +167,7 @@ TEST(SplineDomain, CylinderKeepsTwoBoundaryLoops) {
   const TriangleMesh scan = test::make_cylinder(64, 32);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 200});
   expect_domain_of(scan, d);
-  EXPECT_TRUE(d.reached_target) << d.message;
+  EXPECT_TRUE(d.ok) << d.message;
   EXPECT_EQ(d.boundary_loops, 2u);
   const double dist = max_scan_distance(scan, d.mesh);
   print("cylinder", d, dist);
@@ -178,7 +178,7 @@ TEST(SplineDomain, SmallInputComesBackUnchanged) {
   const TriangleMesh scan = test::make_torus(12, 6);
   const SplineDomain d = decimate_to_domain(scan);  // target 2000 > 72 vertices
   EXPECT_TRUE(d.unchanged);
-  EXPECT_TRUE(d.reached_target);
+  EXPECT_TRUE(d.ok);
   EXPECT_EQ(d.mesh.points, scan.points);
   EXPECT_EQ(d.mesh.triangles, scan.triangles);
   EXPECT_EQ(d.stats.collapses, 0u);
@@ -192,7 +192,7 @@ TEST(SplineDomain, UnreachableTargetIsReported) {
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 7});
   expect_domain_of(scan, d);
   print("torus to 7", d, max_scan_distance(scan, d.mesh));
-  EXPECT_FALSE(d.reached_target);
+  EXPECT_FALSE(d.ok);
   EXPECT_GT(d.mesh.n_vertices(), 7u);
   EXPECT_NE(d.message.find("stopped at " + std::to_string(d.mesh.n_vertices())), std::string::npos) << d.message;
 }

@@ -72,7 +72,7 @@ TEST(SplineFit, ReproducesAQuadraticSurfaceExactly) {
   o.fairing = 0;  // the thin-plate energy of a quadratic is not zero
   o.rounds = 2;
   const SplineFitResult r = fit_spline(*s.space, s.start, samples, s.area, 2.0, o);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.rms_error, 1e-12);
   EXPECT_LT(r.max_error, 1e-10);
   // Off the samples too.
@@ -111,7 +111,7 @@ TEST(SplineFit, TorusOfRevolutionWithParameterCorrection) {
   SplineFitOptions o;
   o.rounds = 4;
   const SplineFitResult r = fit_spline(*s.space, s.start, samples, s.area, 2 * std::sqrt(2.7 * 2.7 * 2 + 0.7 * 0.7), o);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.rounds.size(), 4u);
   for (std::size_t k = 0; k < r.rounds.size(); ++k)
     std::printf("round %zu: rms %.3e max %.3e fairing %.3e moved %d\n", k, r.rounds[k].rms_error, r.rounds[k].max_error,
@@ -145,7 +145,7 @@ TEST(SplineFit, TangentDistanceFits) {
   o.distance = FitDistance::tangent;
   o.rounds = 3;
   const SplineFitResult r = fit_spline(*s.space, s.start, torus_samples(s, 2.0, 0.7, 8), s.area, 6.0, o);
-  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.ok);
   std::printf("tangent distance: rms %.3e max %.3e\n", r.rms_error, r.max_error);
   EXPECT_LT(r.rms_error, 2e-4);  // measured 6.5e-5 (24×12 domain, 3 rounds)
 }
@@ -165,7 +165,7 @@ TEST(SplineFit, SplitSolveMatchesCeres) {
     const SplineFitResult ceres = fit_spline(*s.space, s.start, samples, s.area, 6.0, o);
     o.solver = FitSolver::split;
     const SplineFitResult split = fit_spline(*s.space, s.start, samples, s.area, 6.0, o);
-    ASSERT_TRUE(ceres.converged && split.converged) << ceres.message << split.message;
+    ASSERT_TRUE(ceres.ok && split.ok) << ceres.message << split.message;
     // The controls are determined only up to the weak fairing (λ = 1e-12) in some directions;
     // the surface at the data and the energy are what the least squares fixes.
     double worst = 0;

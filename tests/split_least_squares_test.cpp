@@ -89,7 +89,7 @@ double max_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 TEST(SplitLeastSquares, DecoupledProblemIsOneCholesky) {
   const Problem p = random_problem(60, 0, 0, 1);
   const SplitLeastSquaresResult r = solve_split_least_squares(p.n, p.scalar_ptr(), {}, std::vector<Vec3>(60, Vec3::Zero()));
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.iterations, 0);
   EXPECT_LT(max_difference(r.solution, dense_solution(p)), 1e-12);
 }
@@ -100,7 +100,7 @@ TEST(SplitLeastSquares, CoupledProblemMatchesTheDenseSolve) {
     const SplitLeastSquaresResult r =
         solve_split_least_squares(p.n, p.scalar_ptr(), p.coupled_ptr(), std::vector<Vec3>(80, Vec3::Ones()));
     std::printf("coupling %.1f: %s\n", coupling, r.message.c_str());
-    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_TRUE(r.ok) << r.message;
     EXPECT_GT(r.iterations, 0);
     EXPECT_LT(r.relative_residual, 1e-10);
     EXPECT_LT(max_difference(r.solution, dense_solution(p)), 1e-9);

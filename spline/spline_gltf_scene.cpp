@@ -1,14 +1,15 @@
-#include "apps/fit_export.h"
+#include "msp/spline/spline_gltf_scene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 #include <tuple>
 
+#include "msp/core/errors.h"
 #include "msp/spline/dms_space.h"
-#include "msp/spline/triangle_bvh.h"
 
-namespace msp::cli {
+namespace msp {
 
 Eigen::Vector3d deviation_colour(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -42,9 +43,12 @@ void append_dms_control_net(const DmsSpace& space, std::vector<std::array<int, 2
 }
 }  // namespace
 
-GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, const FitExportOptions& options,
-                         double* uv_scale_out) {
+GltfScene spline_gltf_scene(const ScanFitResult& fit, const SplineGltfOptions& options, double* uv_scale_out) {
+  if (!fit.spline) throw InvalidInput("spline_gltf_scene: the fit has no spline (" + fit.message + ")");
   const SplineTessellation& t = fit.surface;
+  if (fit.output_vertex_deviation.size() != t.mesh.n_vertices())
+    throw InvalidInput("spline_gltf_scene: " + std::to_string(fit.output_vertex_deviation.size()) +
+                       " deviations for " + std::to_string(t.mesh.n_vertices()) + " surface vertices");
   // One checkerboard image (8 squares) per 8 mean domain edges of the central chart.
   const IntrinsicTriangulation& tri = fit.spline->triangulation();
   double edge_sum = 0;
@@ -52,11 +56,9 @@ GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, con
   const double uv_scale = 1.0 / (8.0 * edge_sum / std::max(1, tri.n_edges()));
   if (uv_scale_out) *uv_scale_out = uv_scale;
 
-  const TriangleBvh scan_bvh(scan);
   GltfScene scene;
   scene.name = "spline";
   std::map<std::tuple<int, double, double>, int> vertex_of;
-  std::vector<double> deviation(t.mesh.n_vertices(), -1.0);
   for (std::size_t k = 0; k < t.mesh.triangles.size(); ++k) {
     Triangle out{};
     for (int c = 0; c < 3; ++c) {
@@ -76,8 +78,7 @@ GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, con
         }
         scene.normals.push_back(n);
         scene.texcoord0.push_back(uv);
-        double& d = deviation[static_cast<std::size_t>(v)];
-        if (d < 0) d = scan_bvh.closest_point(t.mesh.points[static_cast<std::size_t>(v)]).distance / fit.diagonal;
+        const double d = fit.output_vertex_deviation[static_cast<std::size_t>(v)];
         scene.colours.push_back(deviation_colour(d / options.colour_max));
       }
       out[static_cast<std::size_t>(c)] = it->second;
@@ -113,4 +114,4 @@ GltfScene fit_gltf_scene(const ScanFitResult& fit, const TriangleMesh& scan, con
   return scene;
 }
 
-}  // namespace msp::cli
+}  // namespace msp
