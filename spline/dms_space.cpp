@@ -120,10 +120,8 @@ void DmsSpace::build_clouds(const DmsOptions& options) {
   face_knots_.assign(nf, {});
   // Boundary vertices: the placement of dms_space.h, "Domain boundary" — on the two boundary rays
   // at a reflex corner (θ_v ≥ π), on the exterior bisector at a convex one (θ_v < π), at
-  // distinct distances in (ρ/2, ρ]. Measured on skull_low (DMS, 600-vertex domain): the rays at
-  // the hole loop took the hole points' max error from 2.9 % to 0.81 %; the bisector took
-  // demosthenes (open) from 12 % to 0.10 %. The splines lose smoothness only on knot lines that
-  // meet the domain at v itself.
+  // distinct distances in (ρ/2, ρ]. The splines lose smoothness only on knot lines that meet the
+  // domain at v itself.
   auto make_cloud = [&](int v) {
     cloud_[v].assign(static_cast<std::size_t>(g), Vec2::Zero());
     const double theta = 2 * std::numbers::pi * kGolden * v;
@@ -237,7 +235,7 @@ void DmsSpace::build_lifts() {
     // sharing a vertex with F can be non-zero on F. A second ring, kept by a box test, added
     // faces unfolded around the hole (whose cone angle is 2π(2g−1)) that overlap F in the
     // development but not on the surface: their functions appeared on one side of an edge
-    // only, a C¹ jump of 0.8 at edges from hole-loop vertices on eight.off.
+    // only (C¹ jumps at edges from hole-loop vertices).
   }
 }
 
@@ -302,9 +300,9 @@ std::vector<FairingNode> DmsSpace::fairing_nodes(int face) const {
   // the cell at the corner is at most ρ_v / 2 across (k ≥ 2), the other three children of each
   // split being nodes, at most three times (corner cells 1/(8k) of the face across, 1/64 at
   // k = 8): where the DMS condition has shrunk a cloud far below that, deeper nodes weigh
-  // second derivatives of order 1/ρ² and the normal equations lose their accuracy (fertility at
-  // 6000 control points with twelve levels: a Ceres solve that did not converge). The price of
-  // the grading: DmsOptions::graded_fairing.
+  // second derivatives of order 1/ρ² and the normal equations lose their accuracy (a Ceres solve
+  // that did not converge with twelve levels). The price of the grading:
+  // DmsOptions::graded_fairing.
   const std::array<int, 3> hs = tri_->face_halfedges(face);
   auto graded = [&](int c, const Bary& p0, const Bary& p1, const Bary& p2, double fraction) {
     const std::array<Eigen::Vector2d, 3>& uv = face_frame_[face];

@@ -1,5 +1,5 @@
 #pragma once
-//! Manifold triangular B-splines (issue 7): the DMS spline space of Dahmen, Micchelli, Seidel,
+//! Manifold triangular B-splines: the DMS spline space of Dahmen, Micchelli, Seidel,
 //! "Blossoming begets B-spline bases built better by B-patches", Math. Comp. 59 (1992), on the
 //! flat metric's triangulation, evaluated as in Fong & Seidel, "An implementation of triangular
 //! B-spline surfaces over arbitrary triangulations", CAGD 10 (1993), and made manifold as in
@@ -45,9 +45,7 @@
 //! point is zero. Sets that have lost a whole cloud hug an edge; they are skipped when their
 //! knots lie strictly (beyond a rounding margin) on one side of the line through the point
 //! parallel to that edge, else SimplexSplineMemo evaluates them (greedy W, bitmask memo). A
-//! lift whose knot box misses the point is skipped. Measured by bench/spline_eval_bench.cpp
-//! (msp_bench_spline_eval): n = 3 costs ≈ 1.5–2 µs per point, 5–9× Powell–Sabin's basis row,
-//! ~11 functions per point.
+//! lift whose knot box misses the point is skipped (timings: bench/spline_eval_bench.cpp).
 //!
 //! Domain boundary. Faces outside the domain (atlas.excluded_face: the singular vertex's star;
 //! the mesh boundary) carry no basis functions. The domain's functions still sum to one up to
@@ -65,12 +63,10 @@
 //!     of the line vw, and a fan of ghost triangles filling v's exterior (each spanning less
 //!     than π, one ghost vertex on the bisector) has its knots in cones of v that miss the
 //!     domain sector.
-//! Measured (tests/dms_space_test.cpp): |Σ N − 1| ≤ 3e-14 on every face of a disk (circular
-//! clouds: up to 0.63 on its boundary faces) and ≤ 5e-13 on a jittered annulus with both kinds
-//! of corner, where ℓ₁ⁿ + 0.7 ℓ₂ⁿ is reproduced to 2e-13 on every face, n = 2..5. The splines
-//! lose smoothness on the knot lines through the collinear knots, which meet the domain only at
-//! v. On eight.off faces near the excluded star show |Σ N − 1| up to 2.6e-10 (faces none of
-//! whose lifts touches a boundary vertex: ~5e-13).
+//! tests/dms_space_test.cpp checks the partition of unity and the reproduction of polynomials
+//! up to the boundary of a disk and of an annulus with both kinds of corner, n = 2..5. The
+//! splines lose smoothness on the knot lines through the collinear knots, which meet the domain
+//! only at v.
 //!
 //! Controls: (n+1)(n+2)/2 per domain face, index offset(face) + index(β) (multi_indices()
 //! order). initial_controls: the paper's uniform subdivision c_β^I = (β0 p_i + β1 p_j + β2 p_k)/n.
@@ -95,15 +91,15 @@ struct DmsOptions {
   static constexpr int max_degree = 5;  //!< the evaluator's tables are sized for it
   int degree = 3;               //!< n, 1 ≤ n ≤ 5 (3(n+1) ≤ 18 knots per triangle)
   double cloud_fraction = 0.15; //!< ρ_i / smallest inradius of i's star faces, in (0, 0.5]
-  int fairing_grid = 8;         //!< k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (4 left modes that oscillate between the nodes unfaired: controls of 1000 diagonals on an underdetermined torus fit; 8: 4)
+  //! k: k² midpoint nodes per face, 1 ≤ k ≤ 64 (too few leave modes that oscillate between the
+  //! nodes unfaired, where the data do not determine the controls).
+  int fairing_grid = 8;
   //! Grade the grid's corner cells towards the corners down to ρ_v / 2, at most three 1-to-4
   //! splits (DmsSpace::fairing_nodes).
   //! It holds down the bends within the knot clouds, where the plain grid has no node and a scan
-  //! rarely a point (output surface to scan at 6000 control points, README: up to 85 % of the
-  //! diagonal with the grid, ≤ 1.9 % graded outside holes; skull_low at a 600-vertex domain: 25 %
-  //! → 1.4 %). The price: a node within ρ_v of v sees the functions of all of v's star, so every
-  //! star becomes one dense block of the normal equations (kitten.nv40k at 40,000 control
-  //! points: 188 s and 5.8 GB against 28 s and 1 GB).
+  //! rarely a point (the surface overshoots there otherwise). The price: a node within ρ_v of v
+  //! sees the functions of all of v's star, so every star becomes one dense block of the normal
+  //! equations (several times the fit's time and memory on large domains).
   bool graded_fairing = true;
   bool is_valid(std::string* why = nullptr) const;
 };

@@ -1,5 +1,5 @@
 #pragma once
-//! Closing the singular hole of a manifold spline (issue 6): the spline domain excludes the
+//! Closing the singular hole of a manifold spline: the spline domain excludes the
 //! singular vertex v*'s star (Gu, He, Jin, Luo, Qin, Yau, "Manifold splines with a single
 //! extraordinary point", 2008, §5: the surface is the spline over M \ star(v*) plus a patch
 //! that fills the hole). msp fills it with one patch per hole edge, cubic Hermite toward the apex, G¹
@@ -34,12 +34,11 @@
 //! (HoleDirection::chart_linear), has d'(t) ∋ J'(t) D: the spline's second derivative times
 //! |D|. Near the cone of a genus ≥ 2 metric (angle 2π(2g−1)) the chart's conformal factor
 //! changes fast and |D| is several chart edge lengths, so that term dominates ∂S/∂t and folds
-//! the patch: on data/eight.off with tangent-plane control points (tests/hole_fill_test.cpp)
-//! 1012 of 3060 interior samples have normals against N, the normal flipping at the PS point R
-//! of each seam edge. The default HoleDirection::tangent_projection projects the straight 3D
-//! blend of the two end vectors onto the spline's tangent plane, chart-free: no such sample on
-//! eight.off (where the patches still meet at creases of up to 172°: the hole is a hexagon
-//! with sharp corners), the largest normal jump between patches 15.8° on a sphere instead of 57°.
+//! the patch: a third of the interior samples can have normals against N, the normal flipping
+//! at the PS point R of each seam edge (tests/hole_fill_test.cpp). The default
+//! HoleDirection::tangent_projection projects the straight 3D blend of the two end vectors onto
+//! the spline's tangent plane, chart-free: no such flips, though the patches still meet at
+//! creases where the hole loop has sharp corners.
 //!
 //! J along the seam is affine on each of the two sub-segments (each lies in one mini-triangle of
 //! the 6-split, where s is quadratic), so J(t) is interpolated exactly from J at a, R and b, and

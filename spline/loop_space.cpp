@@ -110,23 +110,20 @@ struct LoopSpace::Impl {
   // Evaluates the basis at (face, β); fills row, and uu/uv/vv when given (uv_corners frame).
   void evaluate(int face, const Eigen::Vector3d& bary, BasisRow& row, std::vector<double>* uu,
                 std::vector<double>* uv, std::vector<double>* vv) const;
+  // The construction's steps: face frames, refinement and patch table (returns the stencils of
+  // the refined and local points), every patch expanded into base control vertices.
+  void build_face_frames(const TriangleMesh& domain);
+  std::unique_ptr<const Far::StencilTableReal<double>> build_patch_table(const TriangleMesh& domain);
+  void expand_patches(const Far::StencilTableReal<double>* combined);
 };
 
-LoopSpace::LoopSpace(const TriangleMesh& domain, const LoopOptions& options) {
-  std::string why;
-  if (!options.is_valid(&why)) throw InvalidInput("Loop space options: " + why);
-  // from_mesh validates the mesh (repeated vertices, non-manifold edges and vertices,
-  // orientation, unreferenced vertices, zero-length edges), naming the element.
-  impl_ = std::make_unique<Impl>(domain, options);
-  Impl& m = *impl_;
-  m.n_vertices = static_cast<int>(domain.n_vertices());
-  const IntrinsicTriangulation& T = m.triangulation;
+void LoopSpace::Impl::build_face_frames(const TriangleMesh& domain) {
+  const IntrinsicTriangulation& T = triangulation;
   const int nf = T.n_faces();
-
   // Face frames. from_mesh numbers faces and corners as the mesh does: face_halfedges(f)[c]
   // starts at triangles[f][c] (checked here, since the ptex parameters rely on it).
-  m.corners.resize(static_cast<std::size_t>(nf));
-  m.grad_map.resize(static_cast<std::size_t>(nf));
+  corners.resize(static_cast<std::size_t>(nf));
+  grad_map.resize(static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
     const auto h = T.face_halfedges(f);
     for (int c = 0; c < 3; ++c) {
@@ -140,57 +137,63 @@ LoopSpace::LoopSpace(const TriangleMesh& domain, const LoopOptions& options) {
     const double y2 = b * b - x * x;
     if (!(y2 > 0)) throw InvalidInput("Loop space: face " + std::to_string(f) + " is degenerate (zero area)");
     const double y = std::sqrt(y2);
-    m.corners[static_cast<std::size_t>(f)] = {Eigen::Vector2d(0, 0), Eigen::Vector2d(a, 0), Eigen::Vector2d(x, y)};
+    corners[static_cast<std::size_t>(f)] = {Eigen::Vector2d(0, 0), Eigen::Vector2d(a, 0), Eigen::Vector2d(x, y)};
     // (u, v) = J (s, t) with J = [q1 − q0, q2 − q0] = [[a, x], [0, y]]; ∇_uv = J^{-T} ∇_st.
     Eigen::Matrix2d K;
     K << 1 / a, 0, -x / (a * y), 1 / y;
-    m.grad_map[static_cast<std::size_t>(f)] = K;
+    grad_map[static_cast<std::size_t>(f)] = K;
   }
+}
 
+std::unique_ptr<const Far::StencilTableReal<double>> LoopSpace::Impl::build_patch_table(const TriangleMesh& domain) {
   // Refinement and patches (OpenSubdiv far_tutorial_5/6: adaptive refinement with options
   // matching the patch table's, stencils for all refined levels, local end-cap points appended).
-  m.base_refiner = make_refiner(domain);
-  m.refiner = make_refiner(domain);
+  base_refiner = make_refiner(domain);
+  refiner = make_refiner(domain);
   Far::PatchTableFactory::Options patch_options(static_cast<unsigned>(options.isolation_level));
   patch_options.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
   patch_options.SetPatchPrecision<double>();
   patch_options.generateLegacySharpCornerPatches = false;  // smooth corners as Sdc defines them
   patch_options.generateVaryingTables = false;
-  m.refiner->RefineAdaptive(patch_options.GetRefineAdaptiveOptions());
-  m.patch_table.reset(Far::PatchTableFactory::Create(*m.refiner, patch_options));
-  if (!m.patch_table) throw InvalidInput("Loop space: OpenSubdiv built no patch table for the domain mesh");
-  m.patch_map = std::make_unique<Far::PatchMap>(*m.patch_table);
+  refiner->RefineAdaptive(patch_options.GetRefineAdaptiveOptions());
+  patch_table.reset(Far::PatchTableFactory::Create(*refiner, patch_options));
+  if (!patch_table) throw InvalidInput("Loop space: OpenSubdiv built no patch table for the domain mesh");
+  patch_map = std::make_unique<Far::PatchMap>(*patch_table);
 
   Far::StencilTableFactoryReal<double>::Options stencil_options;
   stencil_options.generateOffsets = true;
   stencil_options.generateIntermediateLevels = true;
   stencil_options.factorizeIntermediateLevels = true;
   std::unique_ptr<const Far::StencilTableReal<double>> stencils(
-      Far::StencilTableFactoryReal<double>::Create(*m.refiner, stencil_options));
+      Far::StencilTableFactoryReal<double>::Create(*refiner, stencil_options));
   // Double precision: the local points only through their stencil table (toolchain.md: the
   // double ComputeLocalPointValues path returns garbage).
-  const Far::StencilTableReal<double>* local = m.patch_table->GetLocalPointStencilTable<double>();
+  const Far::StencilTableReal<double>* local = patch_table->GetLocalPointStencilTable<double>();
   std::unique_ptr<const Far::StencilTableReal<double>> combined;
   if (local && local->GetNumStencils() > 0) {
     if (stencils && stencils->GetNumStencils() > 0) {
-      combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(*m.refiner, stencils.get(), local, true));
+      combined.reset(Far::StencilTableFactoryReal<double>::AppendLocalPointStencilTable(*refiner, stencils.get(), local, true));
     } else {
       combined.reset(new Far::StencilTableReal<double>(*local));  // no refined levels: local points are on the base
     }
   } else {
     combined = std::move(stencils);
   }
-  const int n_base = m.refiner->GetLevel(0).GetNumVertices();
+  return combined;
+}
+
+void LoopSpace::Impl::expand_patches(const Far::StencilTableReal<double>* combined) {
+  const int n_base = refiner->GetLevel(0).GetNumVertices();
   const int n_stencils = combined ? combined->GetNumStencils() : 0;
 
   // Expand every patch into base control vertices once.
-  m.patches.resize(static_cast<std::size_t>(m.patch_table->GetNumPatchesTotal()));
+  patches.resize(static_cast<std::size_t>(patch_table->GetNumPatchesTotal()));
   int absolute = 0;
-  std::vector<int> slot(static_cast<std::size_t>(m.n_vertices), -1);
-  for (int a = 0; a < m.patch_table->GetNumPatchArrays(); ++a) {
-    for (int p = 0; p < m.patch_table->GetNumPatches(a); ++p, ++absolute) {
-      const Far::ConstIndexArray cvs = m.patch_table->GetPatchVertices(a, p);
-      PatchExpansion& e = m.patches[static_cast<std::size_t>(absolute)];
+  std::vector<int> slot(static_cast<std::size_t>(n_vertices), -1);
+  for (int a = 0; a < patch_table->GetNumPatchArrays(); ++a) {
+    for (int p = 0; p < patch_table->GetNumPatches(a); ++p, ++absolute) {
+      const Far::ConstIndexArray cvs = patch_table->GetPatchVertices(a, p);
+      PatchExpansion& e = patches[static_cast<std::size_t>(absolute)];
       e.n_points = cvs.size();
       if (e.n_points > kMaxPatchPoints) throw InvalidInput("Loop space: a patch with " + std::to_string(e.n_points) + " points");
       std::vector<std::tuple<int, int, double>> triples;  // (patch point, base vertex, weight)
@@ -220,6 +223,19 @@ LoopSpace::LoopSpace(const TriangleMesh& domain, const LoopOptions& options) {
       for (int v : e.support) slot[static_cast<std::size_t>(v)] = -1;
     }
   }
+}
+
+LoopSpace::LoopSpace(const TriangleMesh& domain, const LoopOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InvalidInput("Loop space options: " + why);
+  // from_mesh validates the mesh (repeated vertices, non-manifold edges and vertices,
+  // orientation, unreferenced vertices, zero-length edges), naming the element.
+  impl_ = std::make_unique<Impl>(domain, options);
+  Impl& m = *impl_;
+  m.n_vertices = static_cast<int>(domain.n_vertices());
+  m.build_face_frames(domain);
+  const std::unique_ptr<const Far::StencilTableReal<double>> combined = m.build_patch_table(domain);
+  m.expand_patches(combined.get());
 }
 
 LoopSpace::~LoopSpace() = default;

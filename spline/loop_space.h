@@ -1,5 +1,5 @@
 #pragma once
-//! The Loop subdivision limit surface on the domain mesh (issue 7): msp's baseline against its
+//! The Loop subdivision limit surface on the domain mesh: msp's baseline against its
 //! atlas splines — "a Loop subdivision limit surface on the same domain mesh, its control
 //! vertices fitted to the scan by least squares through OpenSubdiv's limit stencils".
 //!
@@ -47,8 +47,8 @@ struct LoopOptions {
   //! L the Gregory end caps cover triangles of parameter size 2^-L at each extraordinary
   //! vertex; each level adds about 3·valence box-spline patches per extraordinary vertex.
   //! (PatchTableFactory's own default is 10.) 4 keeps the approximated part to 1/16 of an edge
-  //! at a moderate cost: on the 20k-face kitten (many extraordinary vertices) levels 2/3/4 give
-  //! 75k/102k/130k patches built in 1.3/2.1/3.2 s; the time per point hardly changes.
+  //! at a moderate cost (the patch count grows with each level; the time per point hardly
+  //! changes).
   int isolation_level = 4;
   //! Thin-plate quadrature of fairing_nodes(): each face is split into n² congruent
   //! subtriangles (edges in n parts) and each subtriangle contributes its centroid with its

@@ -1,5 +1,5 @@
 #pragma once
-//! Parameter correction (issue 6, item 4): moving each scan point's parameter to its foot point
+//! Parameter correction: moving each scan point's parameter to its foot point
 //! on the current spline, so that the next least-squares fit measures distances rather than
 //! parametric offsets (Hoschek 1988, "Intrinsic parametrization for approximation"; the
 //! standard point-projection step of Wang–Pottmann–Liu 2006). Gauss–Newton on |s(u) − p|² in

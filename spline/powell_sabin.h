@@ -1,5 +1,5 @@
 #pragma once
-//! Manifold Powell–Sabin splines on an affine atlas (issue 6, item 2): C¹ piecewise quadratic
+//! Manifold Powell–Sabin splines on an affine atlas: C¹ piecewise quadratic
 //! surfaces s: M \ star(v*) → ℝ³ over the triangulation of a flat metric, with the normalised
 //! B-spline basis of Dierckx, "On calculating normalized Powell-Sabin B-splines", CAGD 15
 //! (1997), and the manifold construction of Gu, He, Jin, Luo, Qin, Yau, "Manifold splines with

@@ -117,7 +117,7 @@ void build_atlas(ScanFitResult& r, BoundaryMode boundary, Progress* progress) {
 
 //! The metric and atlas stage of the atlas schemes. DMS needs every boundary vertex's domain angle
 //! below 2π (spline/dms_space.h). With all curvature on the boundary Σ_∂ θ_v = n_∂ π − 2πχ, so a
-//! surface of χ < 0 needs n_∂ > −2χ (eight.hole.off has 6 = −2χ, average exactly 2π), and the
+//! surface of χ < 0 needs n_∂ > −2χ (at n_∂ = −2χ the average is exactly 2π), and the
 //! free boundary concentrates the curvature at the scan's corners. So: split the domain's
 //! boundary edges (spline/spline_domain.h) until n_∂ ≥ −4χ and spread 2πχ evenly over the
 //! boundary vertices (BoundaryMode::fixed: θ_v = π − 2πχ/n_∂, at most 1.5π). Returns false, with

@@ -1,6 +1,6 @@
 #pragma once
-//! The main job (issue 6): a scanned mesh in, a fitted manifold spline surface out (Powell–Sabin by
-//! default; DMS triangular B-splines and the Loop baseline of issue 7 through the same driver).
+//! The main job: a scanned mesh in, a fitted manifold spline surface out (Powell–Sabin by
+//! default; DMS triangular B-splines and the Loop baseline through the same driver).
 //! scan → domain (spline/spline_domain.h: quadric decimation keeping the topology) → flat
 //! metric and affine atlas of the domain (atlas/flat/flat_atlas.h) → Powell–Sabin space
 //! (spline/powell_sabin.h) → every scan vertex projected onto the domain (spline/
@@ -29,7 +29,7 @@ namespace msp {
 
 class Progress;
 
-//! The spline scheme of the fit (issue 7). Powell–Sabin and DMS live on the flat metric's affine
+//! The spline scheme of the fit. Powell–Sabin and DMS live on the flat metric's affine
 //! atlas of the domain (the singular star excluded, then filled); Loop is the OpenSubdiv baseline
 //! on the domain mesh itself (its control vertices; no atlas, no hole).
 enum class SplineScheme { powell_sabin, dms, loop };
@@ -45,23 +45,20 @@ struct ScanFitOptions {
   int degree = 3;              //!< of the DMS scheme (2..5); Powell–Sabin is 2, Loop 4
   DmsOptions dms;              //!< the DMS space's other options (its degree is `degree`)
   //! SplineFitOptions::control_ridge for the DMS scheme (fit.control_ridge for the others): 1e-8
-  //! keeps the controls within a few diagonals next to the hole (skull_low: 2.4 instead of 1000)
-  //! and changes the rms on kitten and the torus by < 1 %.
+  //! keeps the controls within a few diagonals next to the hole and hardly changes the rms.
   double dms_control_ridge = 1e-8;
   int domain_vertices = 2000;  //!< target of the decimation
-  //! If > 0, the domain is sized for about this many control points (domain_vertices_for, after
-  //! a first decimation has told the Euler characteristic) and domain_vertices is ignored: the
-  //! schemes' comparison at equal control-point counts.
+  //! If > 0, the domain is sized for about this many control points (domain_vertices_for with
+  //! the scan's Euler characteristic) and domain_vertices is ignored: the schemes' comparison at
+  //! equal control-point counts.
   int control_points = 0;
   SplineFitOptions fit;
   //! The singular hole's patches (spline/hole_fill.h). chart_linear measured best on fitted
-  //! splines at the default domain size (README, "The singular hole"): 0 flipped seam samples on
-  //! eight, skull_low and spot, where tangent_projection flips on spot and skull_low.
+  //! splines at the default domain size (fewer flipped seam samples than tangent_projection).
   HoleFillOptions hole{HoleDirection::chart_linear, 16};
-  //! The alternative fill of issue 7: the Loop limit surface of a refined control mesh around the
-  //! hole fitted to the spline (spline/subdivision_hole_fill.h). Off by default: its seam is only
-  //! approximately C⁰/G¹ (hole_gap 3.8e-4, 4.7° on eight.off) where the Hermite fill's is exact,
-  //! though it is smooth inside (README, "The singular hole").
+  //! The alternative fill: the Loop limit surface of a refined control mesh around the hole
+  //! fitted to the spline (spline/subdivision_hole_fill.h). Off by default: its seam is only
+  //! approximately C⁰/G¹ where the Hermite fill's is exact, though it is smooth inside.
   bool subdivision_hole_fill = false;
   int tessellation = 8;        //!< subdivisions per domain edge of the output surface
   //! Compare with the piecewise-linear mesh of equal degrees of freedom (decimate the scan to

@@ -64,6 +64,7 @@ struct DomainFaces {
   std::vector<Vec3> normal;  //!< per face: unit normal (zero if not usable)
   std::size_t skipped = 0;
   double mean_edge_length = 0;  //!< over the sides of the usable faces
+  double diagonal = 0;          //!< of the domain's bounding box
   Csr vertex_faces;
 };
 
@@ -72,6 +73,7 @@ DomainFaces prepare_domain(const TriangleMesh& domain) {
   DomainFaces d;
   const std::size_t nf = domain.n_faces();
   const double diag = bounding_box_diagonal(domain);
+  d.diagonal = diag;
   const double min_area = tolerance::degenerate_face_area * diag * diag;
   d.usable.assign(nf, 0);
   d.normal.assign(nf, Vec3::Zero());
@@ -107,7 +109,7 @@ struct ScanNeighbourhood {
   Csr neighbours;            //!< per vertex: the vertices sharing an edge with it
 };
 
-ScanNeighbourhood prepare_scan(const TriangleMesh& scan) {
+ScanNeighbourhood scan_neighbourhood(const TriangleMesh& scan) {
   ScanNeighbourhood s;
   s.normal.assign(scan.n_vertices(), Vec3::Zero());
   std::vector<std::pair<int, int>> edges;
@@ -202,6 +204,104 @@ bool ScanProjectionOptions::is_valid(std::string* why) const {
   return w.empty();
 }
 
+namespace {
+
+//! Whether a scan point with normal n may land on face f: a usable face within the normal angle.
+struct FaceTest {
+  const DomainFaces& dom;
+  bool normal_test;
+  double cos_max;
+  bool operator()(int f, const Vec3& n) const {
+    if (!dom.usable[static_cast<std::size_t>(f)]) return false;
+    return !normal_test || n.isZero() || dom.normal[static_cast<std::size_t>(f)].dot(n) > cos_max;
+  }
+};
+
+//! The consistency pass (see the file comment), on the first pass's faces in out.points.
+void consistency_pass(const TriangleMesh& scan, const TriangleMesh& domain, const DomainFaces& dom,
+                      const ScanNeighbourhood& sn, const FaceTest& passes, int rings, ScanParameterization& out) {
+  const std::size_t nv = scan.n_vertices();
+  const std::vector<Vec3>& normal = sn.normal;
+  const Csr& neighbours = sn.neighbours;
+  const Csr& vertex_faces = dom.vertex_faces;
+  FaceRings ring(domain, vertex_faces);
+  std::vector<ScanPoint> result = out.points;
+  std::vector<int> source, far;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const int f = out.points[v].face;
+    if (f < 0) continue;
+    const Triangle& tf = domain.triangles[static_cast<std::size_t>(f)];
+    // Neighbours near f without a search: the same face, or (rings >= 1) a face sharing a vertex.
+    int near = 0;
+    far.clear();
+    for (const int* u = neighbours.begin(static_cast<int>(v)); u != neighbours.end(static_cast<int>(v)); ++u) {
+      const int g = out.points[static_cast<std::size_t>(*u)].face;
+      if (g < 0) continue;
+      if (g == f || (rings >= 1 && share_vertex(tf, domain.triangles[static_cast<std::size_t>(g)])))
+        ++near;
+      else
+        far.push_back(g);
+    }
+    if (far.empty()) continue;
+    if (rings >= 2) {
+      source.assign(1, f);
+      ring.within(source, rings);
+      const auto n_far = static_cast<int>(far.size());
+      far.erase(std::remove_if(far.begin(), far.end(), [&](int g) { return ring.marked(g); }), far.end());
+      near += n_far - static_cast<int>(far.size());
+    }
+    if (static_cast<int>(far.size()) <= near) continue;
+    // Flagged: the majority of its placed neighbours is far. Project again, onto the faces
+    // within the rings of those neighbours' faces (f is not among them: it is far from each).
+    ++out.flagged;
+    std::sort(far.begin(), far.end());
+    far.erase(std::unique(far.begin(), far.end()), far.end());
+    ScanPoint best;
+    best.status = ScanPointStatus::inconsistent;
+    for (int g : ring.within(far, rings)) {
+      if (!passes(g, normal[v])) continue;
+      const Triangle& t = domain.triangles[static_cast<std::size_t>(g)];
+      const ClosestPoint c = closest_point_on_triangle(scan.points[v], domain.points[static_cast<std::size_t>(t[0])],
+                                                       domain.points[static_cast<std::size_t>(t[1])],
+                                                       domain.points[static_cast<std::size_t>(t[2])]);
+      if (c.distance <= out.max_distance && c.distance < best.distance) {
+        best.face = g;
+        best.barycentric = c.barycentric;
+        best.distance = c.distance;
+        best.status = ScanPointStatus::reprojected;
+      }
+    }
+    result[v] = best;
+  }
+  out.points = std::move(result);
+}
+
+//! The counts and relative distances of the result (diag: the domain's bounding-box diagonal).
+void summarise(ScanParameterization& out, const std::vector<char>& excluded_face, double diag) {
+  double sum2 = 0;
+  for (ScanPoint& p : out.points) {
+    if (p.is_placed()) {
+      ++out.placed;
+      p.in_excluded_face = !excluded_face.empty() && excluded_face[static_cast<std::size_t>(p.face)];
+      out.in_excluded += p.in_excluded_face;
+      out.reprojected += p.status == ScanPointStatus::reprojected;
+      out.max_relative_distance = std::max(out.max_relative_distance, p.distance);
+      sum2 += p.distance * p.distance;
+    } else {
+      ++out.unplaced;
+      out.too_far += p.status == ScanPointStatus::too_far;
+      out.normal_test_failed += p.status == ScanPointStatus::normal_test_failed;
+      out.inconsistent += p.status == ScanPointStatus::inconsistent;
+    }
+  }
+  if (out.placed > 0 && diag > 0) {
+    out.max_relative_distance /= diag;
+    out.rms_relative_distance = std::sqrt(sum2 / static_cast<double>(out.placed)) / diag;
+  }
+}
+
+}  // namespace
+
 ScanParameterization project_scan_onto_domain(const TriangleMesh& scan, const TriangleMesh& domain,
                                               const ScanProjectionOptions& options) {
   const auto start = Clock::now();
@@ -217,23 +317,15 @@ ScanParameterization project_scan_onto_domain(const TriangleMesh& scan, const Tr
   out.skipped_domain_faces = dom.skipped;
   out.mean_edge_length = dom.mean_edge_length;
   out.max_distance = options.max_distance_factor * out.mean_edge_length;
-  const double diag = bounding_box_diagonal(domain);
   const std::vector<char>& usable = dom.usable;
-  const std::vector<Vec3>& face_normal = dom.normal;
-  const Csr& vertex_faces = dom.vertex_faces;
   const TriangleBvh bvh(domain);
 
   const std::size_t nv = scan.n_vertices();
-  const ScanNeighbourhood sn = prepare_scan(scan);
+  const ScanNeighbourhood sn = scan_neighbourhood(scan);
   const std::vector<Vec3>& normal = sn.normal;
-  const Csr& neighbours = sn.neighbours;
 
   const bool normal_test = options.max_normal_angle_deg < 180;
-  const double cos_max = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
-  auto passes = [&](int f, const Vec3& n) {
-    if (!usable[static_cast<std::size_t>(f)]) return false;
-    return !normal_test || n.isZero() || face_normal[static_cast<std::size_t>(f)].dot(n) > cos_max;
-  };
+  const FaceTest passes{dom, normal_test, std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0)};
   out.timings.setup = seconds_since(start);
 
   // First pass.
@@ -261,81 +353,11 @@ ScanParameterization project_scan_onto_domain(const TriangleMesh& scan, const Tr
 
   // Consistency pass, on the first pass's faces.
   t0 = Clock::now();
-  if (options.consistency_pass) {
-    const int rings = options.max_ring_distance;
-    FaceRings ring(domain, vertex_faces);
-    std::vector<ScanPoint> result = out.points;
-    std::vector<int> source, far;
-    for (std::size_t v = 0; v < nv; ++v) {
-      const int f = out.points[v].face;
-      if (f < 0) continue;
-      const Triangle& tf = domain.triangles[static_cast<std::size_t>(f)];
-      // Neighbours near f without a search: the same face, or (rings >= 1) a face sharing a vertex.
-      int near = 0;
-      far.clear();
-      for (const int* u = neighbours.begin(static_cast<int>(v)); u != neighbours.end(static_cast<int>(v)); ++u) {
-        const int g = out.points[static_cast<std::size_t>(*u)].face;
-        if (g < 0) continue;
-        if (g == f || (rings >= 1 && share_vertex(tf, domain.triangles[static_cast<std::size_t>(g)])))
-          ++near;
-        else
-          far.push_back(g);
-      }
-      if (far.empty()) continue;
-      if (rings >= 2) {
-        source.assign(1, f);
-        ring.within(source, rings);
-        const auto n_far = static_cast<int>(far.size());
-        far.erase(std::remove_if(far.begin(), far.end(), [&](int g) { return ring.marked(g); }), far.end());
-        near += n_far - static_cast<int>(far.size());
-      }
-      if (static_cast<int>(far.size()) <= near) continue;
-      // Flagged: the majority of its placed neighbours is far. Project again, onto the faces
-      // within the rings of those neighbours' faces (f is not among them: it is far from each).
-      ++out.flagged;
-      std::sort(far.begin(), far.end());
-      far.erase(std::unique(far.begin(), far.end()), far.end());
-      ScanPoint best;
-      best.status = ScanPointStatus::inconsistent;
-      for (int g : ring.within(far, rings)) {
-        if (!passes(g, normal[v])) continue;
-        const Triangle& t = domain.triangles[static_cast<std::size_t>(g)];
-        const ClosestPoint c = closest_point_on_triangle(scan.points[v], domain.points[static_cast<std::size_t>(t[0])],
-                                                         domain.points[static_cast<std::size_t>(t[1])],
-                                                         domain.points[static_cast<std::size_t>(t[2])]);
-        if (c.distance <= out.max_distance && c.distance < best.distance) {
-          best.face = g;
-          best.barycentric = c.barycentric;
-          best.distance = c.distance;
-          best.status = ScanPointStatus::reprojected;
-        }
-      }
-      result[v] = best;
-    }
-    out.points = std::move(result);
-  }
+  if (options.consistency_pass)
+    consistency_pass(scan, domain, dom, sn, passes, options.max_ring_distance, out);
   out.timings.consistency = seconds_since(t0);
 
-  double sum2 = 0;
-  for (ScanPoint& p : out.points) {
-    if (p.is_placed()) {
-      ++out.placed;
-      p.in_excluded_face = !options.excluded_face.empty() && options.excluded_face[static_cast<std::size_t>(p.face)];
-      out.in_excluded += p.in_excluded_face;
-      out.reprojected += p.status == ScanPointStatus::reprojected;
-      out.max_relative_distance = std::max(out.max_relative_distance, p.distance);
-      sum2 += p.distance * p.distance;
-    } else {
-      ++out.unplaced;
-      out.too_far += p.status == ScanPointStatus::too_far;
-      out.normal_test_failed += p.status == ScanPointStatus::normal_test_failed;
-      out.inconsistent += p.status == ScanPointStatus::inconsistent;
-    }
-  }
-  if (out.placed > 0 && diag > 0) {
-    out.max_relative_distance /= diag;
-    out.rms_relative_distance = std::sqrt(sum2 / static_cast<double>(out.placed)) / diag;
-  }
+  summarise(out, options.excluded_face, dom.diagonal);
   out.timings.total = seconds_since(start);
   return out;
 }

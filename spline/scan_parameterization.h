@@ -1,5 +1,5 @@
 #pragma once
-//! Parameterise a scan over its spline domain (issue 6): every scan vertex gets a domain face and
+//! Parameterise a scan over its spline domain: every scan vertex gets a domain face and
 //! barycentric coordinates, by a projection that is robust where plain closest-point projection
 //! is not.
 //!

@@ -1,6 +1,6 @@
 #pragma once
-//! Bivariate simplex splines (issue 7: the building block of the DMS triangular B-splines,
-//! spline/dms_space.h).
+//! Bivariate simplex splines, the building block of the DMS triangular B-splines
+//! (spline/dms_space.h).
 //!
 //! For a multiset V of m + 1 = n + 3 knots in ℝ² (not all collinear) the simplex spline
 //! M(·|V) is the density of the projection of an (m)-simplex onto the plane; it is a piecewise

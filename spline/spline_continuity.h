@@ -1,6 +1,6 @@
 #pragma once
-//! Measured continuity of a spline (Powell–Sabin, DMS, Loop) across the edges of its domain (issue 6,
-//! `c1_max_jump`): at sample points along every edge with a domain face on each side — cut
+//! Measured continuity of a spline (Powell–Sabin, DMS, Loop) across the edges of its domain (the
+//! report's `c1_max_jump`): at sample points along every edge with a domain face on each side — cut
 //! edges included — the spline is evaluated from both faces in one chart holding both (the home
 //! chart of an end point, where the edge is glued), and the jumps of the position, of the
 //! Jacobian ∂s/∂(u, v) and of the unit normal are recorded. A C¹ spline has all three at

@@ -104,7 +104,7 @@ SplineDomain decimate_to_domain(const PreparedScan& scan, const DomainOptions& o
 //! gets twice the vertices on the same polygon; the new vertices have scan_vertex −1. A flat
 //! metric with all curvature on the boundary has Σ_∂ θ_v = n_∂ π − 2πχ, so a surface of χ < 0
 //! needs n_∂ > −2χ boundary vertices before every θ_v can be below 2π (what the DMS scheme
-//! needs, spline/dms_space.h): eight.hole.off (genus 2, one loop) has 6 = −2χ. Updates the stats'
+//! needs, spline/dms_space.h); a genus-2 surface with one hexagonal hole has exactly −2χ. Updates the stats'
 //! vertex and face counts and min angle. \return the number of edges split.
 int split_boundary_edges(SplineDomain& domain);
 

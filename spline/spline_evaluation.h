@@ -1,5 +1,5 @@
 #pragma once
-//! Evaluating a Powell–Sabin spline (issue 6, item 3) in bulk and at chart coordinates: batch
+//! Evaluating a Powell–Sabin spline in bulk and at chart coordinates: batch
 //! evaluation at (face, barycentric) parameters, split over threads, and point location in an
 //! atlas chart — (chart, u, v) → (face, barycentric) — by a uniform bucket grid over the chart's
 //! faces, so that s(chart, u, v) costs O(1) on average.

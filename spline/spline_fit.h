@@ -1,6 +1,6 @@
 #pragma once
 //! Least-squares fitting of a spline (any SplineSpace: Powell–Sabin, DMS, Loop) to scan points
-//! with Ceres or the split solver (issue 6, item 4; issue 7 shares it between the schemes).
+//! with Ceres or the split solver (one driver for every scheme).
 //!
 //! Unknowns: the control points (for Ceres one parameter block of three numbers each).
 //! Energy, dimensionless (diag = the scan's bounding-box diagonal):
@@ -42,21 +42,17 @@ enum class FitSolver {
   ceres,      //!< Ceres, sparse normal Cholesky on 3-vectors (the coupled 3n × 3n system)
   //! spline/split_least_squares.h: the n × n part that acts on x, y, z alike factored once by
   //! CHOLMOD, conjugate gradients for the tangent form's coupling. DMS couples whole vertex stars
-  //! (graded fairing): Ceres took 148 s of fit for the 200k-vertex benchmark at 40k control
-  //! points, the split solver 29 s (README, "Fit solvers").
+  //! (graded fairing), where it is several times faster than Ceres.
   split,
 };
 
 struct SplineFitOptions {
   //! λ (dimensionless, see above). Thin-plate energy in conformal chart coordinates also
   //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
-  //! quickly (kitten, 2000-vertex domain, point distance, 3 rounds: rms 1.02e-4 at λ = 0,
-  //! 1.03e-4 at 1e-12, 1.09e-4 at 1e-11, 1.42e-4 at 1e-10); without it the normal equations can
-  //! be singular where a vertex has no data (Ceres then damps; the split solver stops with a
-  //! SolverError). README, "Fairing".
+  //! quickly above the default; without it the normal equations can be singular where a vertex
+  //! has no data (Ceres then damps; the split solver stops with a SolverError).
   double fairing = 1e-12;
-  //! The tangent form converges in fewer rounds (README: spline / linear rms 0.42–0.98 on the
-  //! dense shared scans against 0.70–1.15 with point distances, both 5 rounds).
+  //! The tangent form converges in fewer rounds than the point distance.
   FitDistance distance = FitDistance::tangent;
   double tangent_weight = 0.1;  //!< α of the tangent form
   int rounds = 5;               //!< fits; a parameter correction between consecutive ones

@@ -2,7 +2,7 @@
 //! What the fitting driver (spline/spline_fit.h), the parameter correction, the tessellation and
 //! the measurements need of a spline scheme, so that Powell–Sabin splines (spline/
 //! powell_sabin.h), manifold triangular B-splines (spline/dms_space.h) and Loop limit surfaces
-//! (spline/loop_space.h) share one pipeline (issue 7: "add a scheme, do not copy the pipeline").
+//! (spline/loop_space.h) share one pipeline: a new scheme implements this interface, the pipeline stays one.
 //!
 //! A space is a linear map from control points c_m ∈ ℝ³ to a surface over the faces of a domain
 //! triangulation: s(f, β) = Σ_m N_m(f, β) c_m, β barycentric coordinates of face f. Derivatives

@@ -1,6 +1,6 @@
 #pragma once
 //! A fitted spline (and its hole patches) as tensor-product Bézier patches for STEP export
-//! (io/step_writer.h; issue 7, item 3): exact for Powell–Sabin, an interpolation with its
+//! (io/step_writer.h): exact for Powell–Sabin, an interpolation with its
 //! measured error for DMS.
 //!
 //! Spline: each domain face gives six patches of degree (2, 2), one per mini-triangle of the
@@ -35,9 +35,8 @@ struct SplineStepOptions {
   //! pieces are not polynomial on the faces (DMS: polynomial on the cells of its knot lines).
   int approximate_degree_face = 6;
   //! Each such face is first split uniformly into k² sub-triangles (k = approximate_subdivision),
-  //! one patch each. Kitten, 300-vertex DMS domain: max error 1.2e-2 of the diagonal at k = 1 and
-  //! 1.8e-2 at k = 4 (16× the faces, 90 s of sewing): the fitted DMS surface bends within the
-  //! knot clouds' radius around each vertex, a scale neither resolves (README, "Schemes").
+  //! one patch each. A larger k hardly helps and multiplies the faces to sew: the fitted DMS
+  //! surface bends within the knot clouds' radius around each vertex, a scale neither resolves.
   int approximate_subdivision = 1;
   bool is_valid(std::string* why = nullptr) const;
 };

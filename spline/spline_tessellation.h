@@ -1,7 +1,7 @@
 #pragma once
 //! Uniform tessellation of a spline (spline/spline_space.h: Powell–Sabin, DMS, Loop), with the hole fill of
-//! spline/hole_fill.h when one is given, into one triangle mesh with exact normals (issue 6:
-//! the surface written to glTF and compared with the scan).
+//! spline/hole_fill.h when one is given, into one triangle mesh with exact normals (the
+//! surface written to glTF and compared with the scan).
 //!
 //! Every domain face is split on the barycentric grid i + j + k = K into K² triangles (corner
 //! order of the face, so the output keeps the domain's orientation). Grid points are shared:

@@ -53,6 +53,41 @@ Matrix3 coupled_product(const std::vector<const CoupledBlock*>& coupled, const M
 
 double dot(const Matrix3& a, const Matrix3& b) { return (a.array() * b.array()).sum(); }
 
+//! K = Σ Aᵀ A over the scalar blocks (lower triangle, into k) and their right-hand side Σ Aᵀ rhs
+//! (returned), assembled in slices.
+Matrix3 scalar_normal_equations(int n, const std::vector<const ScalarBlock*>& scalar, int threads,
+                                Eigen::SparseMatrix<double>& k) {
+  const int slices = slice_count(scalar.size(), threads, 256);
+  std::vector<std::vector<Eigen::Triplet<double>>> triplets(static_cast<std::size_t>(slices));
+  std::vector<Matrix3> rhs_part(static_cast<std::size_t>(slices), Matrix3::Zero(n, 3));
+  parallel_slices(scalar.size(), threads, 256, [&](int s, std::size_t begin, std::size_t end) {
+    auto& out = triplets[static_cast<std::size_t>(s)];
+    for (std::size_t g = begin; g < end; ++g) {
+      const ScalarBlock& b = *scalar[g];
+      const Eigen::MatrixXd gram = b.a.transpose() * b.a;
+      const Eigen::MatrixXd atb = b.a.transpose() * b.rhs;
+      for (Eigen::Index j = 0; j < gram.cols(); ++j) {
+        rhs_part[static_cast<std::size_t>(s)].row(b.points[static_cast<std::size_t>(j)]) += atb.row(j);
+        for (Eigen::Index i = 0; i < gram.rows(); ++i) {
+          const int r = b.points[static_cast<std::size_t>(i)], c = b.points[static_cast<std::size_t>(j)];
+          if (r >= c && gram(i, j) != 0) out.emplace_back(r, c, gram(i, j));
+        }
+      }
+    }
+  });
+  {
+    std::vector<Eigen::Triplet<double>> all;
+    std::size_t total = 0;
+    for (const auto& v : triplets) total += v.size();
+    all.reserve(total);
+    for (auto& v : triplets) all.insert(all.end(), v.begin(), v.end()), v = {};
+    k.setFromTriplets(all.begin(), all.end());
+  }
+  Matrix3 rhs = rhs_part[0];
+  for (std::size_t s = 1; s < rhs_part.size(); ++s) rhs += rhs_part[s];
+  return rhs;
+}
+
 }  // namespace
 
 bool SplitLeastSquaresOptions::is_valid(std::string* why) const {
@@ -84,36 +119,8 @@ SplitLeastSquaresResult solve_split_least_squares(int n, const std::vector<const
   auto t = Clock::now();
 
   // K = Σ Aᵀ A (lower triangle) and the right-hand side B = Σ Aᵀ rhs (+ the coupled Aᵀ b).
-  const int slices = slice_count(scalar.size(), options.threads, 256);
-  std::vector<std::vector<Eigen::Triplet<double>>> triplets(static_cast<std::size_t>(slices));
-  std::vector<Matrix3> rhs_part(static_cast<std::size_t>(slices), Matrix3::Zero(n, 3));
-  parallel_slices(scalar.size(), options.threads, 256, [&](int s, std::size_t begin, std::size_t end) {
-    auto& out = triplets[static_cast<std::size_t>(s)];
-    for (std::size_t g = begin; g < end; ++g) {
-      const ScalarBlock& b = *scalar[g];
-      const Eigen::MatrixXd gram = b.a.transpose() * b.a;
-      const Eigen::MatrixXd atb = b.a.transpose() * b.rhs;
-      for (Eigen::Index j = 0; j < gram.cols(); ++j) {
-        rhs_part[static_cast<std::size_t>(s)].row(b.points[static_cast<std::size_t>(j)]) += atb.row(j);
-        for (Eigen::Index i = 0; i < gram.rows(); ++i) {
-          const int r = b.points[static_cast<std::size_t>(i)], c = b.points[static_cast<std::size_t>(j)];
-          if (r >= c && gram(i, j) != 0) out.emplace_back(r, c, gram(i, j));
-        }
-      }
-    }
-  });
   Eigen::SparseMatrix<double> k(n, n);
-  {
-    std::vector<Eigen::Triplet<double>> all;
-    std::size_t total = 0;
-    for (const auto& v : triplets) total += v.size();
-    all.reserve(total);
-    for (auto& v : triplets) all.insert(all.end(), v.begin(), v.end()), v = {};
-    k.setFromTriplets(all.begin(), all.end());
-  }
-  Matrix3 rhs = rhs_part[0];
-  for (std::size_t s = 1; s < rhs_part.size(); ++s) rhs += rhs_part[s];
-  rhs_part = {};
+  Matrix3 rhs = scalar_normal_equations(n, scalar, options.threads, k);
   for (const CoupledBlock* b : coupled) scatter_add(rhs, b->points, b->a.transpose() * b->rhs);
   result.assembly_seconds = seconds_since(t);
 

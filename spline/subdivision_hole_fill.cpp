@@ -138,6 +138,46 @@ struct LocalMesh {
   std::vector<int> star_face;     // local face of patch i
 };
 
+//! Every directed edge of the local mesh once, and the two sides of an edge neighbours in the
+//! triangulation too (a double edge of the triangulation would otherwise be glued).
+void check_adjacency(const LocalMesh& L, const IntrinsicTriangulation& T, const HoleBoundary& hole, const std::string& name) {
+  constexpr int kApexEdge = INT_MIN;
+  std::map<std::pair<int, int>, int> directed;  // (u, v) → halfedge h ≥ 0, seam −1−i, or kApexEdge
+  for (std::size_t lf = 0; lf < L.mesh.triangles.size(); ++lf) {
+    const Triangle& t = L.mesh.triangles[lf];
+    const int f = L.domain_face[lf];
+    const std::array<int, 3> hs = f >= 0 ? T.face_halfedges(f) : std::array<int, 3>{};
+    for (int c = 0; c < 3; ++c) {
+      const int u = t[at(c)], v = t[at((c + 1) % 3)];
+      const int id = f >= 0 ? hs[at(c)] : (c == 1 ? -1 - static_cast<int>(lf) : kApexEdge);
+      if (!directed.emplace(std::make_pair(u, v), id).second)
+        throw InvalidInput(name + "the edge from vertex " + str(L.local_vertex[at(u)]) + " to " +
+                           str(L.local_vertex[at(v)]) + " appears twice in the same direction (-1: the apex)");
+    }
+  }
+  for (const auto& [uv, id] : directed) {
+    if (uv.first > uv.second) continue;
+    const auto rev = directed.find({uv.second, uv.first});
+    if (rev == directed.end()) continue;
+    const int g = rev->second;
+    bool ok = false;
+    if (id == kApexEdge || g == kApexEdge) {
+      ok = id == kApexEdge && g == kApexEdge;
+    } else if (id >= 0 && g >= 0) {
+      ok = T.twin(id) == g;
+    } else if (id < 0 && g >= 0) {
+      ok = hole.edges[at(-1 - id)].halfedge == g;
+    } else if (id >= 0 && g < 0) {
+      ok = hole.edges[at(-1 - g)].halfedge == id;
+    }
+    if (!ok)
+      throw InvalidInput(name + "vertices " + str(L.local_vertex[at(uv.first)]) + " and " +
+                         str(L.local_vertex[at(uv.second)]) +
+                         " are joined by two different edges of the triangulation (a double edge) or a hole edge "
+                         "meets a domain edge that is not its own");
+  }
+}
+
 LocalMesh build_local_mesh(const SplineSpace& space, const HoleBoundary& hole, const std::vector<Vec3>& points,
                            int rings) {
   const IntrinsicTriangulation& T = space.triangulation();
@@ -203,43 +243,7 @@ LocalMesh build_local_mesh(const SplineSpace& space, const HoleBoundary& hole, c
       }
     frontier = std::move(next);
   }
-  // Adjacency: every directed edge once, and the two sides of an edge must be neighbours in the
-  // triangulation too (a double edge of the triangulation would otherwise be glued).
-  constexpr int kApexEdge = INT_MIN;
-  std::map<std::pair<int, int>, int> directed;  // (u, v) → halfedge h ≥ 0, seam −1−i, or kApexEdge
-  for (std::size_t lf = 0; lf < L.mesh.triangles.size(); ++lf) {
-    const Triangle& t = L.mesh.triangles[lf];
-    const int f = L.domain_face[lf];
-    const std::array<int, 3> hs = f >= 0 ? T.face_halfedges(f) : std::array<int, 3>{};
-    for (int c = 0; c < 3; ++c) {
-      const int u = t[at(c)], v = t[at((c + 1) % 3)];
-      const int id = f >= 0 ? hs[at(c)] : (c == 1 ? -1 - static_cast<int>(lf) : kApexEdge);
-      if (!directed.emplace(std::make_pair(u, v), id).second)
-        throw InvalidInput(name + "the edge from vertex " + str(L.local_vertex[at(u)]) + " to " +
-                           str(L.local_vertex[at(v)]) + " appears twice in the same direction (-1: the apex)");
-    }
-  }
-  for (const auto& [uv, id] : directed) {
-    if (uv.first > uv.second) continue;
-    const auto rev = directed.find({uv.second, uv.first});
-    if (rev == directed.end()) continue;
-    const int g = rev->second;
-    bool ok = false;
-    if (id == kApexEdge || g == kApexEdge) {
-      ok = id == kApexEdge && g == kApexEdge;
-    } else if (id >= 0 && g >= 0) {
-      ok = T.twin(id) == g;
-    } else if (id < 0 && g >= 0) {
-      ok = hole.edges[at(-1 - id)].halfedge == g;
-    } else if (id >= 0 && g < 0) {
-      ok = hole.edges[at(-1 - g)].halfedge == id;
-    }
-    if (!ok)
-      throw InvalidInput(name + "vertices " + str(L.local_vertex[at(uv.first)]) + " and " +
-                         str(L.local_vertex[at(uv.second)]) +
-                         " are joined by two different edges of the triangulation (a double edge) or a hole edge "
-                         "meets a domain edge that is not its own");
-  }
+  check_adjacency(L, T, hole, name);
   return L;
 }
 
@@ -292,6 +296,180 @@ const SubdivisionHoleSurface* subdivision_surface(const HoleFill& fill) {
   return dynamic_cast<const SubdivisionHoleSurface*>(fill.surface.get());
 }
 
+namespace {
+
+//! The least-squares fit of step 3 on the refined local control mesh, and its measurements.
+class LocalFit {
+ public:
+  using Located = SubdivisionHoleSurface::Located;
+  LocalFit(const SplineSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole, const HoleFill& target,
+           const LocalMesh& L, const LoopSpace& loop, int n_vertices, const SubdivisionHoleFillOptions& options,
+           double diag)
+      : space_(space), control_(control), hole_(hole), target_(target), L_(L), loop_(loop), options_(options),
+        diag_(diag), nv_(n_vertices), n_(target.n_patches()), d_(options.face_lattice),
+        apex_(locate(L.star_face[0], Eigen::Vector3d(1, 0, 0))) {}
+  //! Solves (a)–(d), with the direction target at direction_weight; returns the number of rows.
+  int solve(double direction_weight, std::vector<Vec3>& fitted, double& residual_rms) const;
+  //! A seam sample whose limit normal opposes the spline's.
+  bool folds(const std::vector<Vec3>& fitted) const;
+  //! The report's distances (a)–(c) of the fitted surface.
+  void measure(const std::vector<Vec3>& fitted, SubdivisionFitReport& rep) const;
+
+ private:
+  Located locate(int lf, const Eigen::Vector3d& b) const { return SubdivisionHoleSurface::locate(lf, b, options_.refinement); }
+  Eigen::Vector3d lattice(int i, int j) const {
+    return Eigen::Vector3d(double(d_ - i - j) / d_, double(i) / d_, double(j) / d_);
+  }
+  void face_rows(System& sys) const;
+  void seam_rows(System& sys, double direction_weight) const;
+
+  const SplineSpace& space_;
+  const std::vector<Vec3>& control_;
+  const HoleBoundary& hole_;
+  const HoleFill& target_;
+  const LocalMesh& L_;
+  const LoopSpace& loop_;
+  const SubdivisionHoleFillOptions& options_;
+  double diag_;
+  int nv_;    // vertices of the refined local mesh
+  int n_, d_;  // patches, face lattice
+  Located apex_;
+};
+
+void LocalFit::face_rows(System& sys) const {  // (a)
+  BasisRow row;
+  for (int lf = 0; lf < static_cast<int>(L_.mesh.n_faces()); ++lf) {
+    const int f = L_.domain_face[at(lf)];
+    if (f < 0) continue;
+    const double w = (L_.ring[at(lf)] == options_.rings && options_.rings > 1 ? options_.outer_ring_weight : 1.0) / diag_;
+    if (!(w > 0)) continue;
+    for (int i = 0; i <= d_; ++i)
+      for (int j = 0; i + j <= d_; ++j) {
+        const Eigen::Vector3d b = lattice(i, j);
+        const Located l = locate(lf, b);
+        loop_.basis(l.face, l.barycentric, row);
+        sys.position(row, space_.evaluate(control_, f, b).position, w);
+      }
+  }
+}
+
+void LocalFit::seam_rows(System& sys, double direction_weight) const {  // (b)
+  BasisRow row;
+  std::vector<double> coef;
+  for (int i = 0; i < n_; ++i) {
+    const HoleEdge& e = hole_.edges[at(i)];
+    for (int k = 0; k <= options_.seam_samples; ++k) {
+      const double t = double(k) / options_.seam_samples;
+      const SplinePoint sp = space_.evaluate(control_, e.face, edge_barycentric(e.corner, t));
+      const Located l = locate(L_.star_face[at(i)], star_barycentric(t, 0));
+      loop_.basis(l.face, l.barycentric, row);
+      sys.position(row, sp.position, options_.seam_weight / diag_);
+      const Vec2 x_r = uv_direction(loop_.uv_corners(l.face), l.scale * star_barycentric_r(t, 0));
+      coef.resize(row.size());
+      for (std::size_t m = 0; m < row.size(); ++m) coef[m] = row.du[m] * x_r.x() + row.dv[m] * x_r.y();
+      const double reach = std::max((hole_.apex - sp.position).norm(), 1e-12 * diag_);
+      if (options_.normal_weight > 0 && sp.normal.norm() > 0)
+        sys.normal_component(row.control, coef, sp.normal, options_.normal_weight / reach);
+      if (direction_weight > 0) {  // ∂S/∂r ≈ d(t), the Hermite fill's (into the hole)
+        Vec3 d_t;
+        target_.evaluate(i, t, 0, nullptr, &d_t);
+        sys.vector(row.control, coef, d_t, direction_weight / reach);
+      }
+    }
+  }
+}
+
+int LocalFit::solve(double direction_weight, std::vector<Vec3>& fitted, double& residual_rms) const {
+  System sys;
+  face_rows(sys);
+  seam_rows(sys, direction_weight);
+  if (options_.apex_weight > 0) {  // (c)
+    BasisRow row;
+    loop_.basis(apex_.face, apex_.barycentric, row);
+    sys.position(row, hole_.apex, options_.apex_weight / diag_);
+  }
+  if (options_.smoothing > 0) {  // (d)
+    for (int lf = 0; lf < loop_.n_faces(); ++lf)
+      for (const FairingNode& node : loop_.fairing_nodes(lf)) {
+        const double s = std::sqrt(options_.smoothing * node.weight);
+        sys.zero(node.control, node.uu, s);
+        sys.zero(node.control, node.uv, s * std::numbers::sqrt2);
+        sys.zero(node.control, node.vv, s);
+      }
+  }
+  const int nv = nv_;
+  const int n_rows = static_cast<int>(sys.rhs.size());
+  const int n_unknowns = 3 * nv;
+  Eigen::SparseMatrix<double> A(n_rows, n_unknowns);
+  A.setFromTriplets(sys.triplets.begin(), sys.triplets.end());
+  const Eigen::Map<const Eigen::VectorXd> y(sys.rhs.data(), n_rows);
+  const Eigen::SparseMatrix<double> N = A.transpose() * A;
+  const Eigen::VectorXd rhs = A.transpose() * y;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
+  if (solver.info() != Eigen::Success)
+    throw InvalidInput("build_subdivision_hole_fill: the least-squares system is singular (" + str(n_rows) + " rows, " +
+                       str(n_unknowns) + " unknowns)");
+  const Eigen::VectorXd x = solver.solve(rhs);
+  if (solver.info() != Eigen::Success || !x.allFinite())
+    throw InvalidInput("build_subdivision_hole_fill: the least-squares solve failed");
+  fitted.assign(at(nv), Vec3::Zero());
+  for (int m = 0; m < nv; ++m) fitted[at(m)] = x.segment<3>(3 * m);
+  residual_rms = std::sqrt((A * x - y).squaredNorm() / std::max(n_rows, 1));
+  return n_rows;
+}
+
+bool LocalFit::folds(const std::vector<Vec3>& fitted) const {
+  for (int i = 0; i < n_; ++i)
+    for (int k = 0; k <= options_.seam_samples; ++k) {
+      const double t = double(k) / options_.seam_samples;
+      const HoleEdge& e = hole_.edges[at(i)];
+      const Located l = locate(L_.star_face[at(i)], star_barycentric(t, 0));
+      if (!(loop_.evaluate(fitted, l.face, l.barycentric)
+                .normal.dot(space_.evaluate(control_, e.face, edge_barycentric(e.corner, t)).normal) > 0))
+        return true;
+    }
+  return false;
+}
+
+void LocalFit::measure(const std::vector<Vec3>& fitted, SubdivisionFitReport& rep) const {
+  double sum = 0;
+  int count = 0;
+  for (int lf = 0; lf < static_cast<int>(L_.mesh.n_faces()); ++lf) {
+    const int f = L_.domain_face[at(lf)];
+    if (f < 0) continue;
+    for (int i = 0; i <= d_; ++i)
+      for (int j = 0; i + j <= d_; ++j) {
+        const Eigen::Vector3d b = lattice(i, j);
+        const Located l = locate(lf, b);
+        const double g =
+            (loop_.evaluate(fitted, l.face, l.barycentric).position - space_.evaluate(control_, f, b).position).norm() /
+            diag_;
+        sum += g * g, ++count;
+        if (L_.ring[at(lf)] < options_.rings || options_.rings == 1) rep.inner_face_max = std::max(rep.inner_face_max, g);
+        rep.face_max = std::max(rep.face_max, g);
+      }
+  }
+  rep.face_rms = std::sqrt(sum / std::max(count, 1));
+  sum = 0, count = 0;
+  for (int i = 0; i < n_; ++i) {
+    const HoleEdge& e = hole_.edges[at(i)];
+    for (int k = 0; k <= options_.seam_samples; ++k) {
+      const double t = double(k) / options_.seam_samples;
+      const SplinePoint sp = space_.evaluate(control_, e.face, edge_barycentric(e.corner, t));
+      const Located l = locate(L_.star_face[at(i)], star_barycentric(t, 0));
+      const SplinePoint lp = loop_.evaluate(fitted, l.face, l.barycentric);
+      const double g = (lp.position - sp.position).norm() / diag_;
+      sum += g * g, ++count;
+      rep.seam_max = std::max(rep.seam_max, g);
+      rep.seam_normal_max_deg = std::max(rep.seam_normal_max_deg, angle_deg(lp.normal, sp.normal));
+    }
+  }
+  rep.seam_rms = std::sqrt(sum / std::max(count, 1));
+  rep.apex_gap = (loop_.evaluate(fitted, apex_.face, apex_.barycentric).position - hole_.apex).norm() / diag_;
+}
+
+}  // namespace
+
 HoleFill build_subdivision_hole_fill(const SplineSpace& space, const std::vector<Vec3>& control,
                                      const HoleBoundary& hole, const std::vector<Vec3>& points,
                                      const SubdivisionHoleFillOptions& options) {
@@ -326,159 +504,35 @@ HoleFill build_subdivision_hole_fill(const SplineSpace& space, const std::vector
     throw InvalidInput(std::string("build_subdivision_hole_fill: no Loop surface on the local control mesh: ") +
                        e.what());
   }
-  const int R = options.refinement;
   const int nv = static_cast<int>(refined.n_vertices());
-  const int nf = static_cast<int>(L.mesh.n_faces());  // coarse local faces
-  const int n = fill.n_patches();
-  using Located = SubdivisionHoleSurface::Located;
-  auto locate = [&](int lf, const Eigen::Vector3d& b) { return SubdivisionHoleSurface::locate(lf, b, R); };
-  const int d = options.face_lattice;
-  auto lattice = [&](int i, int j) { return Eigen::Vector3d(double(d - i - j) / d, double(i) / d, double(j) / d); };
 
-  // ---- the least-squares system (step 3), with or without the direction target ----
-  const Located apex = locate(L.star_face[0], Eigen::Vector3d(1, 0, 0));
-  auto solve = [&](double direction_weight, std::vector<Vec3>& fitted, double& residual_rms, int& rows) {
-    System sys;
-    BasisRow row;
-    for (int lf = 0; lf < nf; ++lf) {  // (a)
-      const int f = L.domain_face[at(lf)];
-      if (f < 0) continue;
-      const double w = (L.ring[at(lf)] == options.rings && options.rings > 1 ? options.outer_ring_weight : 1.0) / diag;
-      if (!(w > 0)) continue;
-      for (int i = 0; i <= d; ++i)
-        for (int j = 0; i + j <= d; ++j) {
-          const Eigen::Vector3d b = lattice(i, j);
-          const Located l = locate(lf, b);
-          loop->basis(l.face, l.barycentric, row);
-          sys.position(row, space.evaluate(control, f, b).position, w);
-        }
-    }
-    std::vector<double> coef;
-    for (int i = 0; i < n; ++i) {  // (b)
-      const HoleEdge& e = hole.edges[at(i)];
-      for (int k = 0; k <= options.seam_samples; ++k) {
-        const double t = double(k) / options.seam_samples;
-        const SplinePoint sp = space.evaluate(control, e.face, edge_barycentric(e.corner, t));
-        const Located l = locate(L.star_face[at(i)], star_barycentric(t, 0));
-        loop->basis(l.face, l.barycentric, row);
-        sys.position(row, sp.position, options.seam_weight / diag);
-        const Vec2 x_r = uv_direction(loop->uv_corners(l.face), l.scale * star_barycentric_r(t, 0));
-        coef.resize(row.size());
-        for (std::size_t m = 0; m < row.size(); ++m) coef[m] = row.du[m] * x_r.x() + row.dv[m] * x_r.y();
-        const double reach = std::max((hole.apex - sp.position).norm(), 1e-12 * diag);
-        if (options.normal_weight > 0 && sp.normal.norm() > 0)
-          sys.normal_component(row.control, coef, sp.normal, options.normal_weight / reach);
-        if (direction_weight > 0) {  // ∂S/∂r ≈ d(t), the Hermite fill's (into the hole)
-          Vec3 d_t;
-          target.evaluate(i, t, 0, nullptr, &d_t);
-          sys.vector(row.control, coef, d_t, direction_weight / reach);
-        }
-      }
-    }
-    if (options.apex_weight > 0) {  // (c)
-      loop->basis(apex.face, apex.barycentric, row);
-      sys.position(row, hole.apex, options.apex_weight / diag);
-    }
-    if (options.smoothing > 0) {  // (d)
-      for (int lf = 0; lf < loop->n_faces(); ++lf)
-        for (const FairingNode& node : loop->fairing_nodes(lf)) {
-          const double s = std::sqrt(options.smoothing * node.weight);
-          sys.zero(node.control, node.uu, s);
-          sys.zero(node.control, node.uv, s * std::numbers::sqrt2);
-          sys.zero(node.control, node.vv, s);
-        }
-    }
-    const int n_rows = static_cast<int>(sys.rhs.size());
-    const int n_unknowns = 3 * nv;
-    Eigen::SparseMatrix<double> A(n_rows, n_unknowns);
-    A.setFromTriplets(sys.triplets.begin(), sys.triplets.end());
-    const Eigen::Map<const Eigen::VectorXd> y(sys.rhs.data(), n_rows);
-    const Eigen::SparseMatrix<double> N = A.transpose() * A;
-    const Eigen::VectorXd rhs = A.transpose() * y;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
-    if (solver.info() != Eigen::Success)
-      throw InvalidInput("build_subdivision_hole_fill: the least-squares system is singular (" + str(n_rows) +
-                         " rows, " + str(n_unknowns) + " unknowns)");
-    const Eigen::VectorXd x = solver.solve(rhs);
-    if (solver.info() != Eigen::Success || !x.allFinite())
-      throw InvalidInput("build_subdivision_hole_fill: the least-squares solve failed");
-    fitted.assign(at(nv), Vec3::Zero());
-    for (int m = 0; m < nv; ++m) fitted[at(m)] = x.segment<3>(3 * m);
-    residual_rms = std::sqrt((A * x - y).squaredNorm() / std::max(n_rows, 1));
-    rows = n_rows;
-  };
-  auto folds = [&](const std::vector<Vec3>& fitted) {  // a seam sample whose limit normal opposes the spline's
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k <= options.seam_samples; ++k) {
-        const double t = double(k) / options.seam_samples;
-        const HoleEdge& e = hole.edges[at(i)];
-        const Located l = locate(L.star_face[at(i)], star_barycentric(t, 0));
-        if (!(loop->evaluate(fitted, l.face, l.barycentric)
-                  .normal.dot(space.evaluate(control, e.face, edge_barycentric(e.corner, t)).normal) > 0))
-          return true;
-      }
-    return false;
-  };
+  // ---- the least-squares system (step 3), the direction target added where the seam folds ----
+  const LocalFit local_fit(space, control, hole, target, L, *loop, nv, options, diag);
   std::vector<Vec3> fitted;
   double residual_rms = 0;
-  int n_rows = 0;
   double used = 0;
-  solve(0, fitted, residual_rms, n_rows);
-  if (options.direction_weight > 0 && folds(fitted)) {
+  int n_rows = local_fit.solve(0, fitted, residual_rms);
+  if (options.direction_weight > 0 && local_fit.folds(fitted)) {
     used = options.direction_weight;
-    solve(used, fitted, residual_rms, n_rows);
+    n_rows = local_fit.solve(used, fitted, residual_rms);
   }
-  const int n_unknowns = 3 * nv;
 
   // ---- the report ----
   SubdivisionFitReport rep;
   rep.n_vertices = nv;
   rep.n_faces = loop->n_faces();
-  rep.n_star_faces = n;
+  rep.n_star_faces = fill.n_patches();
   rep.n_rows = n_rows;
-  rep.n_unknowns = n_unknowns;
+  rep.n_unknowns = 3 * nv;
   rep.residual_rms = residual_rms;
   rep.direction_weight = used;
-  double sum = 0;
-  int count = 0;
-  for (int lf = 0; lf < nf; ++lf) {
-    const int f = L.domain_face[at(lf)];
-    if (f < 0) continue;
-    for (int i = 0; i <= d; ++i)
-      for (int j = 0; i + j <= d; ++j) {
-        const Eigen::Vector3d b = lattice(i, j);
-        const Located l = locate(lf, b);
-        const double g =
-            (loop->evaluate(fitted, l.face, l.barycentric).position - space.evaluate(control, f, b).position).norm() /
-            diag;
-        sum += g * g, ++count;
-        if (L.ring[at(lf)] < options.rings || options.rings == 1) rep.inner_face_max = std::max(rep.inner_face_max, g);
-        rep.face_max = std::max(rep.face_max, g);
-      }
-  }
-  rep.face_rms = std::sqrt(sum / std::max(count, 1));
-  sum = 0, count = 0;
-  for (int i = 0; i < n; ++i) {
-    const HoleEdge& e = hole.edges[at(i)];
-    for (int k = 0; k <= options.seam_samples; ++k) {
-      const double t = double(k) / options.seam_samples;
-      const SplinePoint sp = space.evaluate(control, e.face, edge_barycentric(e.corner, t));
-      const Located l = locate(L.star_face[at(i)], star_barycentric(t, 0));
-      const SplinePoint lp = loop->evaluate(fitted, l.face, l.barycentric);
-      const double g = (lp.position - sp.position).norm() / diag;
-      sum += g * g, ++count;
-      rep.seam_max = std::max(rep.seam_max, g);
-      rep.seam_normal_max_deg = std::max(rep.seam_normal_max_deg, angle_deg(lp.normal, sp.normal));
-    }
-  }
-  rep.seam_rms = std::sqrt(sum / std::max(count, 1));
-  rep.apex_gap = (loop->evaluate(fitted, apex.face, apex.barycentric).position - hole.apex).norm() / diag;
+  local_fit.measure(fitted, rep);
   rep.seconds = seconds_since(start);
 
   std::vector<int> local_vertex = L.local_vertex;
   local_vertex.resize(at(nv), -1);
-  fill.surface = std::make_shared<const SubdivisionHoleSurface>(std::move(loop), std::move(fitted), L.star_face, R,
-                                                                std::move(local_vertex), rep);
+  fill.surface = std::make_shared<const SubdivisionHoleSurface>(std::move(loop), std::move(fitted), L.star_face,
+                                                                options.refinement, std::move(local_vertex), rep);
   measure_hole_fill(fill, space, control, options.samples);
   fill.seconds = seconds_since(start);
   return fill;

@@ -1,9 +1,9 @@
 #pragma once
-//! An alternative fill of the singular hole (issue 7, item 2b, `--hole-fill subdivision`): the
+//! An alternative fill of the singular hole (`msp fit --hole-fill subdivision`): the
 //! Loop subdivision limit surface of a small control mesh around the singular vertex, fitted to
 //! the spline by linear least squares. Where the Hermite fill of spline/hole_fill.h is G¹ with
-//! the spline exactly but meets its own patches only C⁰ (creases of up to 170° between patches
-//! on data/eight.off), this fill is one smooth surface: its patches are the limit surface on the
+//! the spline exactly but meets its own patches only C⁰ (creases between patches where the hole
+//! loop has sharp corners), this fill is one smooth surface: its patches are the limit surface on the
 //! faces of v*'s star, so adjacent patches share their edge exactly and are C¹ across it (Loop,
 //! "Smooth subdivision surfaces based on triangles", MSc thesis, Utah 1987; evaluated through
 //! OpenSubdiv's patch table, exact box splines away from the extraordinary vertices, Stam,
@@ -67,11 +67,8 @@
 //! to rounding): C⁰ and C¹ between adjacent patches away from P* (OpenSubdiv's Gregory end caps
 //! approximate the limit in the 2^-isolation_level neighbourhoods of the extraordinary vertices;
 //! they share their boundary curves but are only approximately tangent-continuous there).
-//!
-//! Measured (tests/subdivision_hole_fill_test.cpp, tangent-plane PS splines, defaults; Hermite =
-//! build_hole_fill's default tangent_projection): data/eight.off hole_gap 3.8e-4, seam normal
-//! jump 4.7°, internal normal jump 4e-10° (Hermite: 0, 0, 172°), 0.9 s; a 24×12 sphere 1.4e-3,
-//! 2.5°, 3e-11° (Hermite: 0, 0, 15.7°), 1.2 s.
+//! tests/subdivision_hole_fill_test.cpp compares the seam and the internal normal jumps with the
+//! Hermite fill's.
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,8 +83,7 @@ struct SubdivisionHoleFillOptions {
   int rings = 3;  //!< rings of domain faces around the hole loop (≥ 1)
   //! 1-to-4 splits of the local mesh before the fit (see 2.): 4^refinement control faces per
   //! domain face. 0 leaves one control point per vertex, too few to follow the spline (3 per
-  //! vertex, quadratic pieces): on data/eight.off refinement 0/1/2/3 gave hole_gap
-  //! 3.4e-3/1.1e-3/3.8e-4/2.3e-4 of the diagonal in 0.03/0.1/0.9/5 s.
+  //! vertex, quadratic pieces); each level shrinks hole_gap and multiplies the time.
   int refinement = 2;
   int face_lattice = 8;      //!< samples per face: the (d+1)(d+2)/2 points of the degree-d lattice (≥ 1)
   int seam_samples = 16;     //!< seam samples per hole edge: t = k / seam_samples, k = 0..seam_samples (≥ 1)

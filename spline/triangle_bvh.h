@@ -1,6 +1,6 @@
 #pragma once
 //! Axis-aligned bounding-box tree over the triangles of a TriangleMesh, with exact closest-point
-//! queries (issue 6: projecting scan points onto the spline domain, measuring fitting distances).
+//! queries (projecting scan points onto the spline domain, measuring fitting distances).
 //!
 //! Build: top-down, each node split at the median face centroid along the longest axis of its
 //! centroids' box (std::nth_element, O(n log n)), leaves of at most TriangleBvhOptions::leaf_size

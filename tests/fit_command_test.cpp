@@ -63,7 +63,7 @@ TEST(FitCommand, GenusTwoClosesTheSingularHole) {
   test::expect_valid_gltf({glb});
 }
 
-// The other schemes through the same command and report (issue 7).
+// The other schemes through the same command and report.
 TEST(FitCommand, DmsAndLoopSchemes) {
   test::ScratchDir dir;
   fs::path glb;
