@@ -1,7 +1,6 @@
 #include "msp/spline/dms_space.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>

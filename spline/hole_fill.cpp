@@ -342,6 +342,22 @@ Vec2 hole_direction(const Vec2& edge, double theta, const SplinePoint& sp, const
   return delta * (reach / along);
 }
 
+//! Adds the spline's normals at samples + 1 points of the face's side from corner c
+//! (edge_barycentric) to sum, one by one.
+void add_seam_normals(Vec3& sum, const SplineSpace& space, const std::vector<Vec3>& control, int face, int c,
+                      int samples) {
+  for (int k = 0; k <= samples; ++k) sum += space.evaluate(control, face, edge_barycentric(c, double(k) / samples)).normal;
+}
+
+//! N from the spline normals summed along the seam (n patches), then the measurements.
+void finish_hole_fill(HoleFill& fill, const Vec3& normal_sum, int n, const SplineSpace& space,
+                      const std::vector<Vec3>& control, int samples) {
+  if (!(normal_sum.norm() > 1e-9 * n * (samples + 1)))
+    throw InvalidInput("build_hole_fill: the spline normals along the seam cancel; no apex normal");
+  fill.apex_normal = normal_sum.normalized();
+  measure_hole_fill(fill, space, control, samples);
+}
+
 }  // namespace
 
 HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>& control, const HoleBoundary& hole,
@@ -400,15 +416,10 @@ HoleFill build_hole_fill(const PowellSabinSpace& space, const std::vector<Vec3>&
     p.direction_b = carried(p.loop_b, e.vertex_b);
     p.tangent_a = p.jacobian[0] * p.direction_a;
     p.tangent_b = p.jacobian[2] * p.direction_b;
-    for (int k = 0; k <= options.samples; ++k)
-      normal_sum += space.evaluate(control, e.face, edge_barycentric(c, double(k) / options.samples)).normal;
+    add_seam_normals(normal_sum, space, control, e.face, c, options.samples);
     fill.patches.push_back(p);
   }
-  if (!(normal_sum.norm() > 1e-9 * n * (options.samples + 1)))
-    throw InvalidInput("build_hole_fill: the spline normals along the seam cancel; no apex normal");
-  fill.apex_normal = normal_sum.normalized();
-
-  measure_hole_fill(fill, space, control, options.samples);
+  finish_hole_fill(fill, normal_sum, n, space, control, options.samples);
   fill.seconds = seconds_since(start);
   return fill;
 }
@@ -496,14 +507,10 @@ HoleFill build_hole_fill(const SplineSpace& space, const std::vector<Vec3>& cont
     p.direction_b = fan_rotation(space, next.halfedge, e.halfedge) * fill.home_direction[static_cast<std::size_t>(p.loop_b)];
     p.tangent_a = p.jacobian[0] * p.direction_a;
     p.tangent_b = p.jacobian[2] * p.direction_b;
-    for (int k = 0; k <= options.samples; ++k)
-      normal_sum += space.evaluate(control, e.face, edge_barycentric(c, double(k) / options.samples)).normal;
+    add_seam_normals(normal_sum, space, control, e.face, c, options.samples);
     fill.patches.push_back(p);
   }
-  if (!(normal_sum.norm() > 1e-9 * n * (options.samples + 1)))
-    throw InvalidInput("build_hole_fill: the spline normals along the seam cancel; no apex normal");
-  fill.apex_normal = normal_sum.normalized();
-  measure_hole_fill(fill, space, control, options.samples);
+  finish_hole_fill(fill, normal_sum, n, space, control, options.samples);
   fill.seconds = seconds_since(start);
   return fill;
 }

@@ -1,7 +1,6 @@
 #include "msp/spline/powell_sabin.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>

@@ -5,6 +5,24 @@
 #include <numbers>
 
 namespace msp {
+namespace {
+
+//! The jumps between the two sides' evaluations at a point of edge e, jg g's Jacobian carried
+//! into f's frame; diag: the control points' bounding-box diagonal.
+void record_jumps(const SplinePoint& sf, const SplinePoint& sg, const Eigen::Matrix<double, 3, 2>& jg, double diag,
+                  int e, ContinuityReport& r) {
+  r.max_position_jump = std::max(r.max_position_jump, (sf.position - sg.position).norm() / diag);
+  Eigen::Matrix<double, 3, 2> jf;
+  jf << sf.du, sf.dv;
+  const double scale = std::max(jf.norm(), jg.norm());
+  const double jump = scale > 0 ? (jf - jg).norm() / scale : 0.0;
+  if (jump > r.max_jacobian_jump) r.max_jacobian_jump = jump, r.worst_edge = e;
+  const double cosine = std::clamp(sf.normal.dot(sg.normal), -1.0, 1.0);
+  const double angle = std::atan2(sf.normal.cross(sg.normal).norm(), cosine) * 180 / std::numbers::pi;
+  r.max_normal_jump_deg = std::max(r.max_normal_jump_deg, angle);
+}
+
+}  // namespace
 
 ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::vector<Vec3>& control,
                                     const std::vector<char>& is_cut_edge, const ContinuityOptions& options) {
@@ -36,16 +54,9 @@ ContinuityReport measure_continuity(const PowellSabinSpace& space, const std::ve
       bg[j] = p, bg[(j + 1) % 3] = 1 - p;  // tail(t) = head(h)
       const SplinePoint sf = space.evaluate_in_star(control, hf, bf);
       const SplinePoint sg = space.evaluate_in_star(control, hg, bg);
-      r.max_position_jump = std::max(r.max_position_jump, (sf.position - sg.position).norm() / diag);
-      Eigen::Matrix<double, 3, 2> jf, jg;
-      jf << sf.du, sf.dv;
+      Eigen::Matrix<double, 3, 2> jg;
       jg << sg.du, sg.dv;
-      const double scale = std::max(jf.norm(), jg.norm());
-      const double jump = scale > 0 ? (jf - jg).norm() / scale : 0.0;
-      if (jump > r.max_jacobian_jump) r.max_jacobian_jump = jump, r.worst_edge = e;
-      const double cosine = std::clamp(sf.normal.dot(sg.normal), -1.0, 1.0);
-      const double angle = std::atan2(sf.normal.cross(sg.normal).norm(), cosine) * 180 / std::numbers::pi;
-      r.max_normal_jump_deg = std::max(r.max_normal_jump_deg, angle);
+      record_jumps(sf, sg, jg, diag, e, r);
     }
   }
   return r;
@@ -79,17 +90,10 @@ ContinuityReport measure_continuity(const SplineSpace& space, const std::vector<
       bg[j] = p, bg[(j + 1) % 3] = 1 - p;
       const SplinePoint sf = space.evaluate(control, f, bf);
       const SplinePoint sg = space.evaluate(control, g, bg);
-      r.max_position_jump = std::max(r.max_position_jump, (sf.position - sg.position).norm() / diag);
-      Eigen::Matrix<double, 3, 2> jf, jg;
-      jf << sf.du, sf.dv;
+      Eigen::Matrix<double, 3, 2> jg;
       jg << sg.du, sg.dv;
       jg = jg * rot;  // ds = J_g (R d_f)
-      const double scale = std::max(jf.norm(), jg.norm());
-      const double jump = scale > 0 ? (jf - jg).norm() / scale : 0.0;
-      if (jump > r.max_jacobian_jump) r.max_jacobian_jump = jump, r.worst_edge = e;
-      const double cosine = std::clamp(sf.normal.dot(sg.normal), -1.0, 1.0);
-      const double a = std::atan2(sf.normal.cross(sg.normal).norm(), cosine) * 180 / std::numbers::pi;
-      r.max_normal_jump_deg = std::max(r.max_normal_jump_deg, a);
+      record_jumps(sf, sg, jg, diag, e, r);
     }
   }
   return r;

@@ -2,16 +2,15 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 #include "msp/spline/bezier_conversion.h"
 
 namespace msp {
 
 namespace {
-using Clock = std::chrono::steady_clock;
 
 //! Bernstein–Vandermonde matrix V(i, k) = B^n_k(x_i) at uniform nodes x_i = i / n.
 Eigen::MatrixXd bernstein_vandermonde(int n) {
@@ -92,6 +91,15 @@ SplineStepPatches start_patches(const SplineSpace& space, const std::vector<Vec3
   return out;
 }
 
+//! The spline patches are in: the hole patches after them, the counts and the time.
+void finish_patches(const HoleFill& fill, const SplineStepOptions& options, Clock::time_point start,
+                    SplineStepPatches& out) {
+  out.spline_patches = static_cast<int>(out.patches.size());
+  append_hole_patches(fill, options, out);
+  out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
+  out.seconds = seconds_since(start);
+}
+
 }  // namespace
 
 bool SplineStepOptions::is_valid(std::string* why) const {
@@ -144,11 +152,7 @@ SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::
       out.source.push_back(src);
     }
   }
-  out.spline_patches = static_cast<int>(out.patches.size());
-
-  append_hole_patches(fill, options, out);
-  out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
-  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  finish_patches(fill, options, start, out);
   return out;
 }
 
@@ -208,10 +212,7 @@ SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vecto
       out.source.push_back(src);
     }
   }
-  out.spline_patches = static_cast<int>(out.patches.size());
-  append_hole_patches(fill, options, out);
-  out.hole_patches = static_cast<int>(out.patches.size()) - out.spline_patches;
-  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  finish_patches(fill, options, start, out);
   return out;
 }
 

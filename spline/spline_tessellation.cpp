@@ -113,6 +113,24 @@ class Tessellator {
       out.max_shared_gap = std::max(out.max_shared_gap, (out.mesh.points[static_cast<std::size_t>(slot)] - p).norm() / diag_);
     return slot;
   }
+  //! The K² grid cells of the face or patch whose grid points are in local_, with the chart
+  //! coordinates uv_at(j, k) at grid point (j, k).
+  template <class UvAt>
+  void add_cells(int face, int patch, UvAt&& uv_at) {
+    for (const auto& cell : cells_) {
+      Triangle t;
+      std::array<Vec2, 3> uv;
+      for (int c = 0; c < 3; ++c) {
+        const int j = cell[static_cast<std::size_t>(c)][0], k = cell[static_cast<std::size_t>(c)][1];
+        t[static_cast<std::size_t>(c)] = local_[static_cast<std::size_t>(grid_index(K_, j, k))];
+        uv[static_cast<std::size_t>(c)] = uv_at(j, k);
+      }
+      out.mesh.triangles.push_back(t);
+      out.corner_uv.push_back(uv);
+      out.triangle_face.push_back(face);
+      out.triangle_patch.push_back(patch);
+    }
+  }
   int hole_vertex(const HoleFill& hole, int p, int j, int k, std::vector<int>& at_ray, int& apex);
   //! Chart coordinates of patch p's (face's) frame → chart 0 of the atlas.
   Eigen::Matrix3d patch_to_central(const HolePatch& patch, int p, const ChartAtlas& uv_atlas) const;
@@ -156,19 +174,9 @@ void Tessellator::spline_face(int f, const ChartAtlas* uv_atlas) {
         id = add_vertex(sp.position, sp.normal, s);
       }
     }
-  for (const auto& cell : cells_) {
-    Triangle t;
-    std::array<Vec2, 3> uv;
-    for (int c = 0; c < 3; ++c) {
-      const int j = cell[static_cast<std::size_t>(c)][0], k = cell[static_cast<std::size_t>(c)][1];
-      t[static_cast<std::size_t>(c)] = local_[static_cast<std::size_t>(grid_index(K, j, k))];
-      uv[static_cast<std::size_t>(c)] = (double(K - j - k) * uv0[0] + double(j) * uv0[1] + double(k) * uv0[2]) / K;
-    }
-    out.mesh.triangles.push_back(t);
-    out.corner_uv.push_back(uv);
-    out.triangle_face.push_back(f);
-    out.triangle_patch.push_back(-1);
-  }
+  add_cells(f, -1, [&](int j, int k) {
+    return Vec2((double(K - j - k) * uv0[0] + double(j) * uv0[1] + double(k) * uv0[2]) / K);
+  });
 }
 
 Eigen::Matrix3d Tessellator::patch_to_central(const HolePatch& patch, int p, const ChartAtlas& uv_atlas) const {
@@ -229,20 +237,10 @@ void Tessellator::hole_patch(const HoleFill& hole, int p, const ChartAtlas& uv_a
   const Eigen::Matrix3d to_central = patch_to_central(patch, p, uv_atlas);
   for (int k = 0; k <= K; ++k)
     for (int j = 0; j + k <= K; ++j) local_[static_cast<std::size_t>(grid_index(K, j, k))] = hole_vertex(hole, p, j, k, at_ray, apex);
-  for (const auto& cell : cells_) {
-    Triangle t;
-    std::array<Vec2, 3> uv;
-    for (int c = 0; c < 3; ++c) {
-      const int j = cell[static_cast<std::size_t>(c)][0], k = cell[static_cast<std::size_t>(c)][1];
-      t[static_cast<std::size_t>(c)] = local_[static_cast<std::size_t>(grid_index(K, j, k))];
-      const double tt = k < K ? double(j) / (K - k) : 0.5;
-      uv[static_cast<std::size_t>(c)] = apply_motion(to_central, hole.chart_uv(p, tt, double(k) / K));
-    }
-    out.mesh.triangles.push_back(t);
-    out.corner_uv.push_back(uv);
-    out.triangle_face.push_back(-1);
-    out.triangle_patch.push_back(p);
-  }
+  add_cells(-1, p, [&](int j, int k) {
+    const double tt = k < K ? double(j) / (K - k) : 0.5;
+    return apply_motion(to_central, hole.chart_uv(p, tt, double(k) / K));
+  });
 }
 
 }  // namespace

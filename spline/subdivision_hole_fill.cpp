@@ -321,6 +321,18 @@ class LocalFit {
     return Eigen::Vector3d(double(d_ - i - j) / d_, double(i) / d_, double(j) / d_);
   }
   void face_rows(System& sys) const;
+  //! visit(i, t, spline point, its place in the refined mesh) at every seam sample of patch i.
+  template <class Visit>
+  void for_each_seam_sample(Visit&& visit) const {
+    for (int i = 0; i < n_; ++i) {
+      const HoleEdge& e = hole_.edges[at(i)];
+      for (int k = 0; k <= options_.seam_samples; ++k) {
+        const double t = double(k) / options_.seam_samples;
+        const SplinePoint sp = space_.evaluate(control_, e.face, edge_barycentric(e.corner, t));
+        visit(i, t, sp, locate(L_.star_face[at(i)], star_barycentric(t, 0)));
+      }
+    }
+  }
   void seam_rows(System& sys, double direction_weight) const;
 
   const SplineSpace& space_;
@@ -356,27 +368,21 @@ void LocalFit::face_rows(System& sys) const {  // (a)
 void LocalFit::seam_rows(System& sys, double direction_weight) const {  // (b)
   BasisRow row;
   std::vector<double> coef;
-  for (int i = 0; i < n_; ++i) {
-    const HoleEdge& e = hole_.edges[at(i)];
-    for (int k = 0; k <= options_.seam_samples; ++k) {
-      const double t = double(k) / options_.seam_samples;
-      const SplinePoint sp = space_.evaluate(control_, e.face, edge_barycentric(e.corner, t));
-      const Located l = locate(L_.star_face[at(i)], star_barycentric(t, 0));
-      loop_.basis(l.face, l.barycentric, row);
-      sys.position(row, sp.position, options_.seam_weight / diag_);
-      const Vec2 x_r = uv_direction(loop_.uv_corners(l.face), l.scale * star_barycentric_r(t, 0));
-      coef.resize(row.size());
-      for (std::size_t m = 0; m < row.size(); ++m) coef[m] = row.du[m] * x_r.x() + row.dv[m] * x_r.y();
-      const double reach = std::max((hole_.apex - sp.position).norm(), 1e-12 * diag_);
-      if (options_.normal_weight > 0 && sp.normal.norm() > 0)
-        sys.normal_component(row.control, coef, sp.normal, options_.normal_weight / reach);
-      if (direction_weight > 0) {  // ∂S/∂r ≈ d(t), the Hermite fill's (into the hole)
-        Vec3 d_t;
-        target_.evaluate(i, t, 0, nullptr, &d_t);
-        sys.vector(row.control, coef, d_t, direction_weight / reach);
-      }
+  for_each_seam_sample([&](int i, double t, const SplinePoint& sp, const Located& l) {
+    loop_.basis(l.face, l.barycentric, row);
+    sys.position(row, sp.position, options_.seam_weight / diag_);
+    const Vec2 x_r = uv_direction(loop_.uv_corners(l.face), l.scale * star_barycentric_r(t, 0));
+    coef.resize(row.size());
+    for (std::size_t m = 0; m < row.size(); ++m) coef[m] = row.du[m] * x_r.x() + row.dv[m] * x_r.y();
+    const double reach = std::max((hole_.apex - sp.position).norm(), 1e-12 * diag_);
+    if (options_.normal_weight > 0 && sp.normal.norm() > 0)
+      sys.normal_component(row.control, coef, sp.normal, options_.normal_weight / reach);
+    if (direction_weight > 0) {  // ∂S/∂r ≈ d(t), the Hermite fill's (into the hole)
+      Vec3 d_t;
+      target_.evaluate(i, t, 0, nullptr, &d_t);
+      sys.vector(row.control, coef, d_t, direction_weight / reach);
     }
-  }
+  });
 }
 
 int LocalFit::solve(double direction_weight, std::vector<Vec3>& fitted, double& residual_rms) const {
@@ -451,19 +457,13 @@ void LocalFit::measure(const std::vector<Vec3>& fitted, SubdivisionFitReport& re
   }
   rep.face_rms = std::sqrt(sum / std::max(count, 1));
   sum = 0, count = 0;
-  for (int i = 0; i < n_; ++i) {
-    const HoleEdge& e = hole_.edges[at(i)];
-    for (int k = 0; k <= options_.seam_samples; ++k) {
-      const double t = double(k) / options_.seam_samples;
-      const SplinePoint sp = space_.evaluate(control_, e.face, edge_barycentric(e.corner, t));
-      const Located l = locate(L_.star_face[at(i)], star_barycentric(t, 0));
-      const SplinePoint lp = loop_.evaluate(fitted, l.face, l.barycentric);
-      const double g = (lp.position - sp.position).norm() / diag_;
-      sum += g * g, ++count;
-      rep.seam_max = std::max(rep.seam_max, g);
-      rep.seam_normal_max_deg = std::max(rep.seam_normal_max_deg, angle_deg(lp.normal, sp.normal));
-    }
-  }
+  for_each_seam_sample([&](int, double, const SplinePoint& sp, const Located& l) {
+    const SplinePoint lp = loop_.evaluate(fitted, l.face, l.barycentric);
+    const double g = (lp.position - sp.position).norm() / diag_;
+    sum += g * g, ++count;
+    rep.seam_max = std::max(rep.seam_max, g);
+    rep.seam_normal_max_deg = std::max(rep.seam_normal_max_deg, angle_deg(lp.normal, sp.normal));
+  });
   rep.seam_rms = std::sqrt(sum / std::max(count, 1));
   rep.apex_gap = (loop_.evaluate(fitted, apex_.face, apex_.barycentric).position - hole_.apex).norm() / diag_;
 }
