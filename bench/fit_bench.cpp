@@ -85,6 +85,10 @@ int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme s
     ratio.push_back(t.total / t.domain);
     last = std::move(R);
   }
+  if (!last.spline) {  // the metric failed: fit_scan stopped after the atlas
+    std::fprintf(stderr, "%s: %s\n", c.name.c_str(), last.message.c_str());
+    return 1;
+  }
   std::printf("| %s | %s | %zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | **%.2f** | %.1f | %.1e | %.1e | "
               "%.0e | %.0f |\n",
               c.name.c_str(), last.scheme.c_str(), scan.n_vertices(), last.spline->n_control_points(), median(domain), median(atlas),
