@@ -7,11 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
 #include "msp/core/repair.h"
+#include "msp/spline/spline_gltf_scene.h"
 #include "test_support.h"
 
 namespace msp {
@@ -58,6 +60,35 @@ TEST(ScanFit, Genus3WhenTheSharedCorpusIsPresent) {
   const std::string path = (test::shared_mesh_dir() / "3holes.off").string();
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
   expect_targets(fit_path(path));
+}
+
+// The glTF scene of a fit (spline/spline_gltf_scene.h): one triangle per output triangle, a
+// colour per vertex from the fit's own output deviations, the Powell–Sabin triangle of every
+// domain vertex in the control net; a fit without a spline is refused.
+TEST(ScanFit, GltfSceneOfAFit) {
+  ScanFitOptions o;
+  o.domain_vertices = 300;
+  o.baseline = false;
+  const ScanFitResult r = fit_scan(read_mesh(test::data_path("torus.obj")).mesh, o);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_EQ(r.output_vertex_deviation.size(), r.surface.mesh.n_vertices());
+  EXPECT_EQ(*std::max_element(r.output_vertex_deviation.begin(), r.output_vertex_deviation.end()),
+            r.output_max_deviation);
+  SplineGltfOptions go;
+  go.checkerboard = true;
+  double uv_scale = 0;
+  const GltfScene scene = spline_gltf_scene(r, go, &uv_scale);
+  EXPECT_GT(uv_scale, 0);
+  EXPECT_EQ(scene.triangles.size(), r.surface.mesh.n_faces());
+  EXPECT_GE(scene.positions.size(), r.surface.mesh.n_vertices());  // split where the chart's uvs jump
+  EXPECT_EQ(scene.colours.size(), scene.positions.size());
+  EXPECT_EQ(scene.normals.size(), scene.positions.size());
+  EXPECT_EQ(scene.texcoord0.size(), scene.positions.size());
+  EXPECT_TRUE(scene.checkerboard.has_value());
+  ASSERT_EQ(scene.lines.size(), 1u);
+  ASSERT_NE(r.powell_sabin, nullptr);
+  EXPECT_EQ(scene.lines[0].segments.size(), 3u * static_cast<std::size_t>(r.powell_sabin->n_domain_vertices()));
+  EXPECT_THROW(spline_gltf_scene(ScanFitResult{}), InvalidInput);
 }
 
 // At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
