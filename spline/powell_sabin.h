@@ -1,5 +1,5 @@
 #pragma once
-//! Manifold Powell–Sabin splines on an affine atlas (issue 6, item 2): C¹ piecewise quadratic
+//! Manifold Powell–Sabin splines on an affine atlas: C¹ piecewise quadratic
 //! surfaces s: M \ star(v*) → ℝ³ over the triangulation of a flat metric, with the normalised
 //! B-spline basis of Dierckx, "On calculating normalized Powell-Sabin B-splines", CAGD 15
 //! (1997), and the manifold construction of Gu, He, Jin, Luo, Qin, Yau, "Manifold splines with
@@ -51,6 +51,7 @@
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "msp/core/triangle_mesh.h"
 #include "msp/spline/spline_space.h"
+#include "msp/spline/star_frames.h"
 
 namespace msp {
 
@@ -172,15 +173,9 @@ class PowellSabinSpace final : public SplineSpace {
   int n_domain_faces_ = 0;
   std::vector<int> domain_vertex_, vertex_slot_, home_chart_, assembly_chart_;
   std::vector<std::vector<int>> out_;  // outgoing halfedges per vertex
-  struct StarMotion {  // face frame → star frame of the halfedge's tail: x ↦ rotation x + translation
-    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
-    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-    bool valid = false;
-  };
   std::vector<StarMotion> star_motion_;  // per halfedge
   std::vector<std::array<Eigen::Vector2d, 3>> face_frame_, star_ps_triangle_;
   std::vector<Eigen::Matrix2d> chart_rotation_;  // face frame → assembly chart (linear part)
-  void develop_stars();
   Eigen::Matrix3d star_to_home_chart(int v) const;
   std::vector<std::array<Eigen::Vector2d, 3>> ps_triangle_;
   std::vector<Eigen::Vector3d> incenter_;

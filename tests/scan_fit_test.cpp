@@ -1,5 +1,5 @@
 // The whole fitting pipeline (spline/scan_fit.h) on the bundled scans and, when present, the
-// shared corpus: issue 6's accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
+// shared corpus: the fit's accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
 // diagonal at the default domain size), C¹ across every domain edge, a G¹ seam around the
 // singular hole, a watertight output, and the comparison with the piecewise-linear mesh of the
 // same number of degrees of freedom.
@@ -7,11 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
 #include "msp/core/repair.h"
+#include "msp/spline/spline_gltf_scene.h"
 #include "test_support.h"
 
 namespace msp {
@@ -60,6 +62,35 @@ TEST(ScanFit, Genus3WhenTheSharedCorpusIsPresent) {
   expect_targets(fit_path(path));
 }
 
+// The glTF scene of a fit (spline/spline_gltf_scene.h): one triangle per output triangle, a
+// colour per vertex from the fit's own output deviations, the Powell–Sabin triangle of every
+// domain vertex in the control net; a fit without a spline is refused.
+TEST(ScanFit, GltfSceneOfAFit) {
+  ScanFitOptions o;
+  o.domain_vertices = 300;
+  o.baseline = false;
+  const ScanFitResult r = fit_scan(read_mesh(test::data_path("torus.obj")).mesh, o);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_EQ(r.output_vertex_deviation.size(), r.surface.mesh.n_vertices());
+  EXPECT_EQ(*std::max_element(r.output_vertex_deviation.begin(), r.output_vertex_deviation.end()),
+            r.output_max_deviation);
+  SplineGltfOptions go;
+  go.checkerboard = true;
+  double uv_scale = 0;
+  const GltfScene scene = spline_gltf_scene(r, go, &uv_scale);
+  EXPECT_GT(uv_scale, 0);
+  EXPECT_EQ(scene.triangles.size(), r.surface.mesh.n_faces());
+  EXPECT_GE(scene.positions.size(), r.surface.mesh.n_vertices());  // split where the chart's uvs jump
+  EXPECT_EQ(scene.colours.size(), scene.positions.size());
+  EXPECT_EQ(scene.normals.size(), scene.positions.size());
+  EXPECT_EQ(scene.texcoord0.size(), scene.positions.size());
+  EXPECT_TRUE(scene.checkerboard.has_value());
+  ASSERT_EQ(scene.lines.size(), 1u);
+  ASSERT_NE(r.powell_sabin, nullptr);
+  EXPECT_EQ(scene.lines[0].segments.size(), 3u * static_cast<std::size_t>(r.powell_sabin->n_domain_vertices()));
+  EXPECT_THROW(spline_gltf_scene(ScanFitResult{}), InvalidInput);
+}
+
 // At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
 // the piecewise-linear mesh on a smooth scan: kitten, 10k vertices, spline/linear rms 0.60 measured.
 TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
@@ -70,7 +101,7 @@ TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
 }
 
-// ---- the other schemes of issue 7, through the same pipeline ----
+// ---- the other schemes, through the same pipeline ----
 
 ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
   ScanFitOptions o;
@@ -81,7 +112,7 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 
 //! DMS (degree 3, C²) on a 600-vertex domain (about 12k control points): the spline part meets
 //! the accuracy targets, C¹ (in fact C²) holds across every domain edge to the rounding of the
-//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. Issue 6's rms/max
+//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. The accuracy targets' rms/max
 //! over all points (hole points included) are asserted where DMS meets them — the torus and
 //! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
 //! not on spot, where the Hermite fill of the large removed star misses 1 % (hole max 1.02 % on
@@ -129,7 +160,7 @@ TEST(ScanFitDms, Genus2Skull) {
 TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, dms_options()), false); }
 
 // Open scans: every boundary corner of a convex domain angle has its cloud on the exterior
-// bisector, so the basis is a partition of unity up to the boundary and DMS meets issue 6's
+// bisector, so the basis is a partition of unity up to the boundary and DMS meets the accuracy
 // targets there too (demosthenes: max 12 % with circular clouds; plane_holes, 27 loops: C¹ jump
 // 1e-3 in the boundary band).
 TEST(ScanFitDms, OpenScans) {
@@ -139,7 +170,7 @@ TEST(ScanFitDms, OpenScans) {
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_GT(r.atlas.metric.boundary_loops, 0);
     EXPECT_EQ(r.points_unplaced, 0);
-    EXPECT_LE(r.rms_error, 1e-3);  // issue 6's targets (measured 1.4e-4 / 5.3e-5)
+    EXPECT_LE(r.rms_error, 1e-3);  // the accuracy targets
     EXPECT_LE(r.max_error, 1e-2);  // (measured 1.0e-3 / 9.7e-4)
     // C² in theory; the recurrence's rounding near the collinear bisector knots (measured 3.2e-8
     // on plane_holes, ≤ 1e-8 on closed meshes).
