@@ -98,20 +98,22 @@ TEST(CanonicalGenerators, FreeReductionAndInverse) {
   EXPECT_EQ(concatenate({1, 2}, {-2, 4}), GroupWord({1, 4}));
 }
 
+void expect_canonical_relation(const std::string& file) {
+  const FlatAtlasResult r = compute_flat_atlas(read_mesh(file).mesh);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.canonical.ok) << r.canonical.message;
+  EXPECT_EQ(static_cast<int>(r.canonical_a.size()), r.metric.genus);
+  EXPECT_LT(r.canonical_relation_residual, 1e-9);
+  // The generators are not the identity (each a_i, b_i is a non-trivial deck transformation).
+  for (const Eigen::Matrix3d& a : r.canonical_a) EXPECT_GT((a - Eigen::Matrix3d::Identity()).norm(), 1e-3);
+}
+
 TEST(CanonicalGenerators, DeckMatricesSatisfyTheCanonicalRelation) {
-  const auto dir = test::shared_mesh_dir();
-  std::vector<std::string> files{test::data_path("eight.off")};
-  if (std::filesystem::exists(dir / "3holes.off")) files.push_back((dir / "3holes.off").string());
-  for (const std::string& file : files) {
-    SCOPED_TRACE(file);
-    const FlatAtlasResult r = compute_flat_atlas(read_mesh(file).mesh);
-    ASSERT_TRUE(r.ok) << r.message;
-    ASSERT_TRUE(r.canonical.ok) << r.canonical.message;
-    EXPECT_EQ(static_cast<int>(r.canonical_a.size()), r.metric.genus);
-    EXPECT_LT(r.canonical_relation_residual, 1e-9);
-    // The generators are not the identity (each a_i, b_i is a non-trivial deck transformation).
-    for (const Eigen::Matrix3d& a : r.canonical_a) EXPECT_GT((a - Eigen::Matrix3d::Identity()).norm(), 1e-3);
-  }
+  expect_canonical_relation(test::data_path("eight.off"));
+}
+
+TEST(CanonicalGeneratorsCorpus, DeckMatricesSatisfyTheCanonicalRelationOnGenusThree) {
+  expect_canonical_relation(test::corpus_mesh("3holes.off").string());
 }
 
 }  // namespace

@@ -9,7 +9,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "msp/atlas/charts/atlas_verification.h"
@@ -23,15 +22,6 @@ namespace {
 
 void print(const char* what, const FlatAtlasResult& r) {
   const AtlasVerification& v = r.verification;
-  std::printf(
-      "[%s] %zu charts (%d chains, %d split, %d nodes), %zu transitions (%s); residuals: transition %.3g, "
-      "orthogonality %.3g, cocycle %.3g on %d faces, seam %.3g; uncovered %d vertices %d edges; layout edge "
-      "error %.3g, flipped %d; atlas %.3f s (charts %.3f, verify %.3f)\n",
-      what, r.atlas.charts.size(), r.atlas.stats.chains, r.atlas.stats.split_chains, r.atlas.stats.nodes,
-      r.atlas.transitions.size(), v.transition_group.c_str(), v.max_transition_residual, v.max_orthogonality_residual,
-      v.max_cocycle_residual, v.triple_overlap_faces, v.max_chart_seam, v.uncovered_vertices, v.uncovered_edges,
-      r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.charts,
-      r.timings.verify);
 }
 
 FlatAtlasOptions tight() {
@@ -167,8 +157,6 @@ TEST(ChartAtlas, PerturbedLayoutIsCaught) {
     if (bad.corner_copy[h] == moved) bad.corner_uv[h] += Eigen::Vector2d(1e-6, -2e-6) * bad.diameter;
   const ChartAtlas atlas = build_chart_atlas(tri, r.cut, bad, {});
   const AtlasVerification v = verify_chart_atlas(tri, atlas);
-  std::printf("  perturbed: transition %.3g, seam %.3g, cocycle %.3g: %s\n", v.max_transition_residual,
-              v.max_chart_seam, v.max_cocycle_residual, v.message.c_str());
   EXPECT_FALSE(v.ok);
   EXPECT_GT(std::max(v.max_transition_residual, v.max_chart_seam), 1e-7);
 }

@@ -1,18 +1,18 @@
 // Tests of atlas/metric/circle_packing_flow: Newton's method (and the papers' gradient flow) for the
 // Thurston and inversive-distance circle-packing metrics on a fixed triangulation. The genus-2
-// single-cone runs are measurements for choosing the default scheme: they print what happened
-// and check only that the report is honest.
+// single-cone runs (which scheme reaches a cone angle of 6π) check that the report is honest
+// whatever the outcome.
 #include "msp/atlas/metric/circle_packing_flow.h"
 #include "msp/atlas/metric/vertex_scaling_flow.h"
 #include "atlas_test_meshes.h"
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
+#include "tests/test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -21,23 +21,6 @@ namespace msp {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-void print_history(const char* name, const CirclePackingFlowResult& r) {
-  std::printf("%s: %s\n  %s\n  errors:", name, r.brief_report().c_str(), r.message.c_str());
-  const std::size_t n = r.error_history.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (n > 24 && k >= 12 && k + 12 < n) {
-      if (k == 12) std::printf(" ...");
-      continue;
-    }
-    std::printf(" %.2e", r.error_history[k]);
-  }
-  const auto [lo, hi] = std::minmax_element(r.u.begin(), r.u.end());
-  const CirclePackingTimings& t = r.timings;
-  std::printf("\n  u in [%.3f, %.3f]; timings [s]: evaluate %.4f assemble %.4f analyse %.4f factorize %.4f solve %.4f "
-              "total %.4f\n",
-              *lo, *hi, t.evaluate, t.assemble, t.analyse, t.factorize, t.solve, t.total);
-}
 
 // Whatever the outcome: finite values, a converged flag only with a verified error.
 void expect_honest(const IntrinsicTriangulation& T, const UnifiedMetric& m, const std::vector<double>& target,
@@ -67,8 +50,6 @@ TEST(CirclePackingFlow, TorusFlatThurston) {
   for (RadiusInit init : {RadiusInit::face_mean, RadiusInit::face_minimum, RadiusInit::least_squares}) {
     const UnifiedMetric m = make_unified_metric(T, ConformalScheme::thurston, init);
     const CirclePackingFlowResult r = circle_packing_flow(T, m, target);
-    const std::string label = std::string("torus 40x20, thurston (") + to_string(init) + ")";
-    print_history(label.c_str(), r);
     expect_honest(T, m, target, r, 1e-10);
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_LE(r.iterations, 15);
@@ -83,9 +64,6 @@ TEST(CirclePackingFlow, TorusFlatInversiveDistance) {
   for (RadiusInit init : {RadiusInit::face_minimum, RadiusInit::face_mean}) {
     const UnifiedMetric m = make_unified_metric(T, ConformalScheme::inversive_distance, init);
     const CirclePackingFlowResult r = circle_packing_flow(T, m, target);
-    print_history(init == RadiusInit::face_mean ? "torus 40x20, inversive (face mean)"
-                                                : "torus 40x20, inversive (face min)",
-                  r);
     expect_honest(T, m, target, r, 1e-10);
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_LE(r.iterations, 15);
@@ -99,7 +77,6 @@ TEST(CirclePackingFlow, VertexScalingAgreesWithTheFlipFreeYamabeSolver) {
   const std::vector<double> target(T.n_vertices(), 0.0);
   const UnifiedMetric m = make_unified_metric(T, ConformalScheme::vertex_scaling);
   const CirclePackingFlowResult r = circle_packing_flow(T, m, target);
-  print_history("jittered torus 20x10, vertex scaling (unified)", r);
   ASSERT_TRUE(r.converged) << r.message;
   RicciFlowOptions o;
   o.use_delaunay_flips = false;
@@ -108,7 +85,6 @@ TEST(CirclePackingFlow, VertexScalingAgreesWithTheFlipFreeYamabeSolver) {
   // Both fix u at vertex 0 to 0.
   double diff = 0;
   for (int v = 0; v < T.n_vertices(); ++v) diff = std::max(diff, std::abs((r.u[v] - r.u[0]) - (q.u[v] - q.u[0])));
-  std::printf("  max |u_unified - u_yamabe| = %.2e\n", diff);
   EXPECT_LT(diff, 1e-8);
 }
 
@@ -122,14 +98,13 @@ TEST(CirclePackingFlow, GradientFlowOfThePapers) {
   opt.max_iterations = 20000;
   opt.tolerance = 1e-9;
   const CirclePackingFlowResult r = circle_packing_flow(T, m, target, opt);
-  print_history("torus 12x6, thurston, gradient flow", r);
   expect_honest(T, m, target, r, 1e-9);
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
 }
 
 // Genus 2, all curvature −4π at the vertex of highest valence (cone angle 6π). Measurement.
-void run_single_cone(const char* name, const IntrinsicTriangulation& T) {
+void run_single_cone(const IntrinsicTriangulation& T) {
   ASSERT_EQ(T.euler_characteristic(), -2);
   int cone = 0;
   for (int v = 0; v < T.n_vertices(); ++v) {
@@ -137,59 +112,33 @@ void run_single_cone(const char* name, const IntrinsicTriangulation& T) {
   }
   std::vector<double> target(T.n_vertices(), 0.0);
   target[cone] = 2 * pi * T.euler_characteristic();
-  std::printf("%s: %d vertices, %d faces, cone vertex %d of valence %d\n", name, T.n_vertices(), T.n_faces(), cone,
-              T.degree(cone));
   for (ConformalScheme s : {ConformalScheme::thurston, ConformalScheme::inversive_distance}) {
     for (RadiusInit init : {RadiusInit::face_mean, RadiusInit::face_minimum, RadiusInit::least_squares}) {
       const UnifiedMetric m = make_unified_metric(T, s, init);
-      // Thurston's necessary condition at the cone: Σ over the opposite sides of (π − Φ) > 6π.
-      if (s == ConformalScheme::thurston) {
-        double bound = 0;
-        for (int h = 0; h < T.n_halfedges(); ++h) {
-          if (T.tail(T.prev(h)) == cone) bound += pi - std::acos(m.eta[T.edge(h)]);
-        }
-        std::printf("  thurston (%s): sum over the cone's opposite edges of (pi - Phi) = %.4f pi (needs > 6 pi)\n",
-                    to_string(init), bound / pi);
-      }
       CirclePackingFlowOptions opt;
       opt.max_iterations = 100;
       const CirclePackingFlowResult r = circle_packing_flow(T, m, target, opt);
-      char label[160];
-      std::snprintf(label, sizeof label, "  %s, %s (%s)", name, to_string(s), to_string(init));
-      print_history(label, r);
       expect_honest(T, m, target, r, opt.tolerance);
     }
   }
 }
 
 TEST(CirclePackingFlow, GenusTwoSingleConeVoxelPlateMeasurement) {
-  run_single_cone("genus-2 voxel plate", IntrinsicTriangulation::from_mesh(test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 3)));
+  run_single_cone(IntrinsicTriangulation::from_mesh(test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 3)));
 }
 
 TEST(CirclePackingFlow, RealMeshesMeasurement) {
-  const std::filesystem::path torus = std::filesystem::path(MSP_SHARED_MESH_DIR) / "torus.obj";
-  const std::filesystem::path kitten = std::filesystem::path(MSP_DATA_DIR) / "kitten.nf20k.off";
-  const std::filesystem::path eight = std::filesystem::path(MSP_DATA_DIR) / "eight.off";
-  int ran = 0;
-  for (const auto& f : {torus, kitten}) {
-    if (!std::filesystem::exists(f)) continue;
-    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(f.string()).mesh);
+  for (const char* name : {"torus.obj", "kitten.nf20k.off"}) {
+    SCOPED_TRACE(name);
+    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(test::data_path(name)).mesh);
     const std::vector<double> target(T.n_vertices(), 0.0);
     for (ConformalScheme s : {ConformalScheme::thurston, ConformalScheme::inversive_distance}) {
       const UnifiedMetric m = make_unified_metric(T, s);  // the per-scheme default radii
       const CirclePackingFlowResult r = circle_packing_flow(T, m, target);
-      char label[200];
-      std::snprintf(label, sizeof label, "%s flat, %s", f.filename().string().c_str(), to_string(s));
-      print_history(label, r);
       expect_honest(T, m, target, r, 1e-10);
     }
-    ++ran;
   }
-  if (std::filesystem::exists(eight)) {
-    run_single_cone("eight.off", IntrinsicTriangulation::from_mesh(read_mesh(eight.string()).mesh));
-    ++ran;
-  }
-  if (ran == 0) GTEST_SKIP() << "no mesh files found";
+  run_single_cone(IntrinsicTriangulation::from_mesh(read_mesh(test::data_path("eight.off")).mesh));
 }
 
 TEST(CirclePackingFlow, RejectsBadInput) {

@@ -6,10 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <map>
 #include <numbers>
 #include <random>
@@ -26,16 +24,9 @@ constexpr double pi = std::numbers::pi;
 
 ConformalSignature signature(const TriangleMesh& mesh, const char* what,
                              const ConformalSignatureOptions& options = {}) {
-  const auto t0 = std::chrono::steady_clock::now();
   ConformalSignature s = compute_conformal_signature(mesh, options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf(
-      "[%s] %zu faces, %s, converged %d, max |K - K_target| %.3g; %.2f s (metric %.2f, cut %.3f, layout %.3f, "
-      "deck %.3f, signature %.3f)\n",
-      what, mesh.n_faces(), to_string(s.type), s.converged ? 1 : 0, s.metric.max_curvature_error, seconds,
-      s.timings.metric, s.timings.cut, s.timings.layout, s.timings.deck, s.timings.signature);
-  EXPECT_TRUE(s.converged) << s.message;
-  EXPECT_TRUE(s.computed) << s.message;
+  EXPECT_TRUE(s.converged) << what << ": " << s.message;
+  EXPECT_TRUE(s.computed) << what << ": " << s.message;
   return s;
 }
 
@@ -128,9 +119,6 @@ TEST(ConformalSignature, TorusOfRevolutionHasModulusSqrtRSquaredMinusRSquaredOve
     ASSERT_EQ(s.type, SignatureType::torus);
     ASSERT_TRUE(s.computed);
     const double exact = std::sqrt(c.R * c.R - c.r * c.r) / c.r;
-    std::printf("  tau = %.6f + %.6f i, exact %.6f i: relative error %.3e; deck residual %.3g, max angle %.3g\n",
-                s.lattice.tau.real(), s.lattice.tau.imag(), exact, s.lattice.tau.imag() / exact - 1,
-                s.deck.max_residual, s.max_translation_angle);
     EXPECT_TRUE(s.translations);
     EXPECT_LT(s.deck.max_residual, 1e-9);
     EXPECT_NEAR(s.lattice.tau.imag() / exact, 1.0, 0.005);
@@ -144,9 +132,6 @@ TEST(ConformalSignature, CylinderIsTheAnnulusOfRadiusRatioExpMinusHOverRho) {
   ASSERT_EQ(s.type, SignatureType::circle_domain);
   ASSERT_TRUE(s.annulus_radius_ratio.has_value());
   const double exact = std::exp(-h / rho);
-  std::printf("  ratio %.6f, exact %.6f: relative error %.3e; copy mismatch %.3g, fit residual %.3g\n",
-              *s.annulus_radius_ratio, exact, *s.annulus_radius_ratio / exact - 1, s.max_copy_mismatch,
-              s.max_circle_fit_residual);
   EXPECT_NEAR(*s.annulus_radius_ratio / exact, 1.0, 0.005);
   EXPECT_LT(s.max_copy_mismatch, 1e-8);
   EXPECT_LT(s.max_circle_fit_residual, 1e-3);
@@ -158,9 +143,6 @@ TEST(ConformalSignature, PlanarAnnulusKeepsItsRadiusRatio) {
   ASSERT_EQ(s.type, SignatureType::circle_domain);
   ASSERT_EQ(s.circles.size(), 2u);
   ASSERT_TRUE(s.annulus_radius_ratio.has_value());
-  std::printf("  ratio %.6f, exact %.6f: relative error %.3e; copy mismatch %.3g, fit residual %.3g\n",
-              *s.annulus_radius_ratio, inner / outer, *s.annulus_radius_ratio / (inner / outer) - 1,
-              s.max_copy_mismatch, s.max_circle_fit_residual);
   EXPECT_NEAR(*s.annulus_radius_ratio / (inner / outer), 1.0, 0.005);
   EXPECT_EQ(s.circles[0].multiplicity, 1);
   EXPECT_EQ(s.circles[1].multiplicity, -1);
@@ -189,13 +171,9 @@ void expect_normalised_circles(const ConformalSignature& s, const TriangleMesh& 
   for (std::size_t k = 0; k < s.circles.size(); ++k) {
     const Circle& got = s.circles[k].circle;
     const Circle& want = expected.circles[k];
-    std::printf("  circle %zu: centre (%.5f, %.5f) radius %.5f; expected (%.5f, %.5f) radius %.5f; fit residual %.2g\n",
-                k, got.center.real(), got.center.imag(), got.radius, want.center.real(), want.center.imag(),
-                want.radius, s.circles[k].fit_residual);
     EXPECT_LT(std::abs(got.center - want.center), 0.01) << k;
     EXPECT_NEAR(got.radius, want.radius, 0.01) << k;
   }
-  std::printf("  copy mismatch %.3g, max fit residual %.3g\n", s.max_copy_mismatch, s.max_circle_fit_residual);
 }
 
 TEST(ConformalSignature, PlanarCircleDomainReproducesItsNormalisedCircles) {
@@ -240,11 +218,8 @@ TEST(ConformalSignature, GenusTwoPolygonHasPairedCongruentSides) {
   ASSERT_EQ(p.corner_angles.size(), 8u);
   std::map<int, std::vector<double>> lengths;
   for (const PolygonSide& side : p.sides) {
-    std::printf("  letter %+d: length %.12f, angle %+.6f\n", side.letter, side.length, side.angle);
     lengths[std::abs(side.letter)].push_back(side.length);
   }
-  std::printf("  corner angle sum %.9f pi, closure residual %.3g, pair mismatch %.3g\n", p.angle_sum / pi,
-              p.closure_residual, p.pair_length_mismatch);
   ASSERT_EQ(lengths.size(), 4u) << "4 loops";
   for (const auto& [letter, l] : lengths) {
     ASSERT_EQ(l.size(), 2u) << "letter " << letter << " once each way";

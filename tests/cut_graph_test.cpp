@@ -8,10 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
-#include <iostream>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -189,9 +187,6 @@ TEST(CutGraph, ClosedGeneratedSurfaces) {
     // through the base (Erickson-Whittlesey greedy).
     for (std::size_t k = 1; k < cut.loops.size(); ++k) EXPECT_LE(cut.loop_length[k - 1], cut.loop_length[k]);
     EXPECT_NEAR(cut.loop_length[0], shortest_nonseparating_loop(tri, cut.base_vertex), 1e-9);
-    std::cout << c.name << ": " << tri.n_faces() << " faces, loop lengths";
-    for (double l : cut.loop_length) std::cout << ' ' << l;
-    std::cout << ", canonical " << cut.check.canonical << '\n';
   }
 }
 
@@ -231,26 +226,10 @@ TEST(CutGraph, FlippedFlowTriangulationOfEight) {
   ASSERT_TRUE(flat.converged) << flat.message;
   ASSERT_EQ(flat.singular_vertices.size(), 1u);
   const IntrinsicTriangulation& tri = flat.flow.triangulation;
-  int self_loops = 0, multi = 0;
-  {
-    std::vector<std::pair<int, int>> ends;
-    for (int e = 0; e < tri.n_edges(); ++e) {
-      const int h = tri.edge_halfedge(e);
-      const int a = std::min(tri.tail(h), tri.head(h)), b = std::max(tri.tail(h), tri.head(h));
-      if (a == b) ++self_loops;
-      ends.push_back({a, b});
-    }
-    std::sort(ends.begin(), ends.end());
-    for (std::size_t i = 1; i < ends.size(); ++i) multi += ends[i] == ends[i - 1] ? 1 : 0;
-  }
-  std::cout << "eight.off flipped: " << self_loops << " self-loop edges, " << multi << " repeated edges\n";
   const int base = flat.singular_vertices[0].vertex;
   const CutGraph cut = cut_of(tri, base);
   EXPECT_EQ(cut.base_vertex, base);
   expect_valid_cut(tri, cut, 2, 0);
-  std::cout << "loop lengths (flat metric):";
-  for (double l : cut.loop_length) std::cout << ' ' << l;
-  std::cout << ", canonical " << cut.check.canonical << '\n';
 }
 
 TEST(CutGraph, RandomlyFlippedDeltaComplex) {
@@ -260,17 +239,14 @@ TEST(CutGraph, RandomlyFlippedDeltaComplex) {
   std::uniform_int_distribution<int> pick(0, tri.n_edges() - 1);
   for (int i = 0; i < 3000; ++i) tri.flip(pick(rng), FlipKind::ptolemy);
   ASSERT_EQ(tri.check_invariants(), "");
-  int self_loops = 0, multi = 0;
+  int multi = 0;
   std::vector<std::pair<int, int>> ends;
   for (int e = 0; e < tri.n_edges(); ++e) {
     const int h = tri.edge_halfedge(e);
-    const int a = std::min(tri.tail(h), tri.head(h)), b = std::max(tri.tail(h), tri.head(h));
-    self_loops += a == b ? 1 : 0;
-    ends.push_back({a, b});
+    ends.push_back({std::min(tri.tail(h), tri.head(h)), std::max(tri.tail(h), tri.head(h))});
   }
   std::sort(ends.begin(), ends.end());
   for (std::size_t i = 1; i < ends.size(); ++i) multi += ends[i] == ends[i - 1] ? 1 : 0;
-  std::cout << "eight.off randomly flipped: " << self_loops << " self-loop edges, " << multi << " repeated edges\n";
   EXPECT_GT(multi, 0);
   for (int base : {0, 100, 500}) {
     SCOPED_TRACE(base);
@@ -351,15 +327,20 @@ TEST(CutGraph, CutOpenCountsAndErrors) {
   EXPECT_THROW(compute_cut_graph(IntrinsicTriangulation::from_mesh(two)), InvalidInput);
 }
 
+// The timing fields are filled (verification on by default, off on request); their values are
+// measured by msp_bench_atlas, not asserted here.
 TEST(CutGraph, Timings) {
   for (const char* name : {"kitten.nf20k.off", "skull_low_resolution.obj"}) {
     const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(data_mesh(name));
     const CutGraph cut = cut_of(tri);
     expect_valid_cut(tri, cut, name[0] == 'k' ? 1 : 2, 0);
-    std::cout << name << ": " << tri.n_faces() << " faces, cut graph " << cut.seconds * 1e3 << " ms, verification "
-              << cut.verify_seconds * 1e3 << " ms, " << cut.loops.size() << " loops, total cut length "
-              << cut.total_cut_length << '\n';
-    EXPECT_LT(cut.seconds, 1.0);
+    EXPECT_GT(cut.seconds, 0.0);
+    EXPECT_GT(cut.verify_seconds, 0.0);
+    CutGraphOptions unverified;
+    unverified.verify = false;
+    const CutGraph quick = compute_cut_graph(tri, unverified);
+    EXPECT_GT(quick.seconds, 0.0);
+    EXPECT_EQ(quick.verify_seconds, 0.0);
   }
 }
 

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -24,24 +23,6 @@ std::string word_string(const std::vector<int>& w) {
   std::string s;
   for (int x : w) s += (x > 0 ? "g" : "g^-") + std::to_string(std::abs(x) - 1) + " ";
   return s;
-}
-
-void print(const char* what, const DeckTransformations& d) {
-  std::printf("[%s] %zu loops, diameter %.6g, max residual %.3g, all translations %d\n", what, d.loops.size(),
-              d.diameter, d.max_residual, d.all_translations ? 1 : 0);
-  for (const DeckTransformation& g : d.loops)
-    std::printf(
-        "  loop %d: angle %+.15f rad (%+.6f deg), translation (%+.9f, %+.9f), %d edges fitted, residual %.3g; "
-        "count-1 edges %d residual %.3g\n",
-        g.loop, g.angle, g.angle * 180 / std::numbers::pi, g.translation.x(), g.translation.y(), g.fitted_edges,
-        g.residual, g.loop_count_one_edges, g.loop_count_one_residual);
-  std::printf("  boundary word: %s\n", word_string(d.boundary_word).c_str());
-  if (d.relation_checked)
-    std::printf("  relation %s= id: angle %.3g, residual %.3g; base cone angle %.12f (= %.12f pi)\n",
-                word_string(d.relation_word).c_str(), d.relation_angle, d.relation_residual, d.base_cone_angle,
-                d.base_cone_angle / std::numbers::pi);
-  else
-    std::printf("  relation not checked: %s\n", d.relation_message.c_str());
 }
 
 TEST(DeckTransformations, FitRecoversAKnownMotion) {
@@ -62,9 +43,7 @@ TEST(DeckTransformations, FlatTorusTranslationsSpanTheLattice) {
   ASSERT_TRUE(cut.check.ok) << cut.check.message;
   const PlanarLayout L = layout_cut_disk(tri, cut.is_cut_edge);
   ASSERT_TRUE(L.is_disk);
-  std::printf("  layout edge error %.3g, flipped %d\n", L.max_relative_edge_error, L.flipped_triangles);
   const DeckTransformations d = compute_deck_transformations(tri, cut, L);
-  print("torus 40x20", d);
   ASSERT_EQ(d.loops.size(), 2u);
   for (const DeckTransformation& g : d.loops) {
     EXPECT_TRUE(g.applicable);
@@ -75,7 +54,6 @@ TEST(DeckTransformations, FlatTorusTranslationsSpanTheLattice) {
   EXPECT_TRUE(d.all_translations);
   const Eigen::Vector2d a = d.loops[0].translation, b = d.loops[1].translation;
   const double det = a.x() * b.y() - a.y() * b.x(), area = tri.total_area();
-  std::printf("  |det[t1 t2]| %.12f, area %.12f, ratio - 1 = %.3g\n", std::abs(det), area, std::abs(det) / area - 1);
   EXPECT_GT(std::abs(det), 1e-6 * a.norm() * b.norm()) << "translations are linearly independent";
   EXPECT_NEAR(std::abs(det) / area, 1.0, 1e-9);
   ASSERT_TRUE(d.relation_checked) << d.relation_message;
@@ -94,10 +72,7 @@ TEST(DeckTransformations, GenusTwoOneConeGeneratorsAreRigidAndSatisfyTheRelation
   ASSERT_TRUE(cut.check.ok) << cut.check.message;
   const PlanarLayout L = layout_cut_disk(tri, cut.is_cut_edge);
   ASSERT_TRUE(L.is_disk);
-  std::printf("  layout edge error %.3g, flipped %d, canonical word %d\n", L.max_relative_edge_error,
-              L.flipped_triangles, cut.check.canonical ? 1 : 0);
   const DeckTransformations d = compute_deck_transformations(tri, cut, L);
-  print("eight.off", d);
   ASSERT_EQ(d.loops.size(), 4u);
   for (const DeckTransformation& g : d.loops) {
     EXPECT_TRUE(g.applicable);

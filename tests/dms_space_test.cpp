@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <random>
@@ -150,10 +149,6 @@ TEST(DmsSpace, PlanarDiskUnityPositivityAndPolynomialReproduction) {
     EXPECT_EQ(s.n_control_points(), s.n_domain_faces() * (n + 1) * (n + 2) / 2);
     EXPECT_GT(s.min_knot_determinant_ratio(), 0.0);
     const UnityStats st = measure_unity(s, n <= 3 ? 6 : 2, 11 + n);
-    std::printf("n=%d: unity error %.2e (interior faces, %d points), Σ∇N %.2e, min N %.2e, boundary band %.2e, "
-                "min d/2A %.3f, max rho %.3g\n",
-                n, st.worst_interior, st.points, st.worst_gradient, st.most_negative, st.worst_band,
-                s.min_knot_determinant_ratio(), s.max_cloud_radius());
     EXPECT_GT(st.points, 0);
     EXPECT_LT(st.worst_interior, 1e-12) << "n = " << n;
     EXPECT_LT(st.worst_gradient, 1e-11) << "n = " << n;
@@ -164,7 +159,6 @@ TEST(DmsSpace, PlanarDiskUnityPositivityAndPolynomialReproduction) {
     EXPECT_LT(st.worst_band, 1e-12) << "n = " << n;
 
     const auto [worst, worst_d] = reproduction_error(s, 100 + n);
-    std::printf("n=%d: reproduction error %.2e (value), %.2e (gradient)\n", n, worst, worst_d);
     EXPECT_LT(worst, 1e-10) << "n = " << n;
     EXPECT_LT(worst_d, 1e-9) << "n = " << n;
   }
@@ -185,9 +179,6 @@ TEST(DmsSpace, PlanarAnnulusUnityAndReproductionUpToBothBoundaries) {
       if (s.is_boundary_vertex(v)) ++(s.knot_cloud(v)[1].norm() > 0 && std::abs(s.knot_cloud(v)[1].y()) < 1e-15 ? reflex : convex);
     const UnityStats st = measure_unity(s, n <= 3 ? 6 : 2, 31 + n);
     const auto [worst, worst_d] = reproduction_error(s, 200 + n);
-    std::printf("annulus n=%d: %d convex / %d reflex boundary corners, unity error %.2e interior, %.2e band, min N %.2e, "
-                "reproduction %.2e (value) %.2e (gradient)\n",
-                n, convex, reflex, st.worst_interior, st.worst_band, st.most_negative, worst, worst_d);
     EXPECT_GT(convex, 0);
     EXPECT_GT(reflex, 0);
     EXPECT_LT(st.worst_interior, 1e-12) << "n = " << n;
@@ -263,9 +254,6 @@ TEST(DmsSpace, SmoothnessAcrossAKnotLineInsideAFace) {
     // to h/10); a discontinuous one by O(1) (ratio ≈ 1).
     const double h = 1e-5 * s.uv_corners(face)[1].norm();
     const std::array<double, 3> j = jumps(s, face, x, nu, h), jt = jumps(s, face, x, nu, h / 10);
-    std::printf("n=%d: relative jumps across a knot segment at h=%.1e (h/10): value %.2e (%.2e) gradient %.2e (%.2e) "
-                "Hessian %.2e (%.2e)\n",
-                n, h, j[0], jt[0], j[1], jt[1], j[2], jt[2]);
     for (int d = 0; d < 3; ++d) {
       if (d < 2 || n >= 3) {  // C^{n−1}: value and gradient always, the Hessian for n ≥ 3
         EXPECT_LT(j[d], 0.1) << "n = " << n << ", derivative order " << d;
@@ -339,8 +327,6 @@ TEST(DmsSpace, ChartIndependenceAndUnityOnATorus) {
   int count = 0;
   const std::array<double, 2> worst = chart_disagreement(s, 200, 3, &count);
   const UnityStats st = measure_unity(s, 3, 5);
-  std::printf("torus: chart disagreement %.2e on edges, %.2e at vertices (%d points), unity error %.2e (%d points, no boundary), min N %.2e\n",
-              worst[0], worst[1], count, st.worst_interior, st.points, st.most_negative);
   EXPECT_GT(count, 50);
   EXPECT_LT(worst[0], 1e-12);
   EXPECT_LT(worst[1], 1e-13);
@@ -356,9 +342,6 @@ TEST(DmsSpace, ChartIndependenceOnGenusTwo) {
   int count = 0;
   const std::array<double, 2> worst = chart_disagreement(s, 200, 7, &count);
   const UnityStats st = measure_unity(s, 2, 9);
-  std::printf("eight: chart disagreement %.2e on edges, %.2e at vertices (%d points), unity error %.2e on interior faces, %.2e in the band "
-              "at the excluded star\n",
-              worst[0], worst[1], count, st.worst_interior, st.worst_band);
   EXPECT_GT(count, 50);
   EXPECT_LT(worst[0], 1e-12);
   EXPECT_LT(worst[1], 1e-13);
@@ -388,7 +371,6 @@ TEST(DmsSpace, UnityAtVerticesAndOnEdges) {
         on_edge = std::max(on_edge, std::abs(s.evaluate(one, f, b).position.x() - 1));
       }
     }
-    std::printf("%s: unity error %.2e at vertices, %.2e on edges (%d faces)\n", mesh, at_vertex, on_edge, faces);
     EXPECT_GT(faces, 100);
     EXPECT_LT(at_vertex, 1e-10);
     EXPECT_LT(on_edge, 1e-10);
@@ -437,7 +419,6 @@ TEST(DmsSpace, EvaluatorMatchesTheSimplexSplineRecurrence) {
         }
       }
     }
-    std::printf("n=%d: evaluator vs recurrence, worst relative difference %.2e (%d functions)\n", n, worst, compared);
     EXPECT_GT(compared, 100);
     EXPECT_LT(worst, 1e-11) << "n = " << n;
   }

@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "msp/io/read_mesh.h"
@@ -20,9 +19,8 @@
 namespace msp {
 namespace {
 
-TEST(FlatAtlas, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
-  const auto dir = test::shared_mesh_dir();
-  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+TEST(FlatAtlasCorpus, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
+  const auto dir = test::corpus_dir();
   int verified = 0, precision_limited = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
@@ -34,12 +32,6 @@ TEST(FlatAtlas, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
     const FlatAtlasResult r = compute_flat_atlas(mesh);
     ASSERT_TRUE(r.metric.converged) << r.metric.message;
     const AtlasVerification& v = r.verification;
-    std::printf("%-26s genus %d, b %d: %2zu charts, %3zu transitions (%s); transition %.2g, orthogonality %.2g, "
-                "cocycle %.2g, seam %.2g, layout %.2g, flipped %d, relation %.2g, canonical %.2g; floor %.2g; %s\n",
-                name.c_str(), r.metric.genus, r.metric.boundary_loops, r.atlas.charts.size(), r.atlas.transitions.size(),
-                v.transition_group.c_str(), v.max_transition_residual, v.max_orthogonality_residual,
-                v.max_cocycle_residual, v.max_chart_seam, r.layout.max_relative_edge_error, r.layout.flipped_triangles,
-                r.deck.relation_residual, r.canonical_relation_residual, v.precision_floor, r.ok ? "ok" : r.message.c_str());
     EXPECT_EQ(v.uncovered_vertices, 0);
     EXPECT_EQ(v.uncovered_edges, 0);
     if (v.precision_floor <= 1e-10) {
@@ -69,7 +61,6 @@ TEST(FlatAtlas, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
       EXPECT_LT(v.max_cocycle_residual, 1e4 * v.precision_floor);
     }
   }
-  std::printf("%d verified to 1e-9, %d limited by double precision\n", verified, precision_limited);
   EXPECT_EQ(verified, 14);
   EXPECT_EQ(precision_limited, 3);
 }

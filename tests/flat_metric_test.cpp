@@ -133,7 +133,6 @@ TEST(FlatMetric, CylinderUniformFlatMetricIsTheAnalyticAnnulus) {
   // Measured: 4.3e-4 at 5k faces, 1.08e-4 at 20k, 2.7e-5 at 80k (and the same on a staggered,
   // near-equilateral triangulation): second-order convergence to the analytic modulus.
   const double coarse = cylinder_modulus_error(100, 25), fine = cylinder_modulus_error(200, 50);
-  std::printf("cylinder modulus relative error: %.3e (5k faces), %.3e (20k faces), ratio %.2f\n", coarse, fine, coarse / fine);
   EXPECT_LT(std::abs(fine), 1.2e-4) << "0.01% of the modulus at 20k faces";
   EXPECT_GT(coarse / fine, 3.5) << "error falls as h^2";
   EXPECT_LT(coarse / fine, 4.5);
@@ -157,8 +156,6 @@ TEST(FlatMetric, HighGenusSingleConeAndTheDynamicRange) {
     const FlatMetricResult r = flat(test::make_genus_surface(g));
     ASSERT_EQ(r.singular_vertices.size(), 1u);
     expect_flat_except_cones(r);
-    std::printf("genus %d: %zu faces, conformal scale spans %.2f orders of magnitude, %d iterations\n", g,
-                r.mesh.n_faces(), (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.total_iterations);
   }
 }
 
@@ -175,19 +172,15 @@ TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
       if (!r.converged) {
         EXPECT_FALSE(r.message.empty());
       }
-      std::printf("genus %d: converged %d, max error %.2e, %.2f orders of magnitude\n", g, r.converged,
-                  r.max_curvature_error, (r.log_scale_max - r.log_scale_min) / std::log(10.0));
     } catch (const SolverError& e) {
-      std::printf("genus %d: SolverError: %s\n", g, e.what());
     }
   }
 }
 
-TEST(FlatMetric, EverySharedMeshConverges) {
+TEST(FlatMetricCorpus, EverySharedMeshConverges) {
   // The default flat metric of every mesh of the shared corpus (repaired where the manifest
   // lists repairable defects); the non-manifold beetle is refused.
-  const auto dir = test::shared_mesh_dir();
-  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+  const auto dir = test::corpus_dir();
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() == ".md") continue;
@@ -209,9 +202,8 @@ TEST(FlatMetric, EverySharedMeshConverges) {
   EXPECT_EQ(checked, 19);
 }
 
-TEST(FlatMetric, EverySharedOpenMeshInTheFixedAndCircleModes) {
-  const auto dir = test::shared_mesh_dir();
-  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+TEST(FlatMetricCorpus, EverySharedOpenMeshInTheFixedAndCircleModes) {
+  const auto dir = test::corpus_dir();
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() == ".md" || entry.path().filename() == "beetle.obj") continue;

@@ -12,7 +12,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "msp/atlas/topology/cut_graph.h"
@@ -46,20 +45,6 @@ Pipeline run(const TriangleMesh& mesh) {
   p.layout = layout_hyperbolic_disk(p.tri, p.flow.edge_lengths, p.cut.is_cut_edge);
   p.group = compute_fuchsian_group(p.tri, p.flow.edge_lengths, p.cut, p.layout);
   return p;
-}
-
-void print(const std::string& name, const Pipeline& p) {
-  const FuchsianGroup& G = p.group;
-  std::printf("%-26s genus %d, %d faces: layout max r %.2f (edge error %.1e); side residual %.2e, relation %.2e, "
-              "SL(2,R) relation %.2e (sign %+d), consistency %.2e; group %.4f s\n  |tr| of the side pairings:",
-              name.c_str(), p.cut.genus, p.tri.n_faces(), p.layout.max_distance_from_origin,
-              p.layout.max_relative_edge_error, G.max_side_residual, G.relation_residual, G.sl2r_relation_residual,
-              G.sl2r_relation_sign, G.holonomies.consistency_residual, G.timings.total);
-  for (const FuchsianGenerator& g : G.generators) std::printf(" %.10g", g.element.trace);
-  std::printf("\n  |tr| of alpha_i, beta_i:");
-  for (std::size_t i = 0; i < G.alpha.size(); ++i) std::printf(" %.10g %.10g", G.alpha[i].trace, G.beta[i].trace);
-  std::printf("\n  %s\n", G.ok ? "ok" : G.message.c_str());
-
 }
 
 //! Hyperbolic length of cut loop k under the flow's metric.
@@ -113,23 +98,15 @@ void expect_verified(const Pipeline& p) {
   }
 }
 
-TEST(FuchsianGroup, CommittedAndSharedGenusTwoAndThree) {
-  const std::vector<std::filesystem::path> files{std::filesystem::path(MSP_DATA_DIR) / "eight.off",
-                                                 std::filesystem::path(MSP_DATA_DIR) / "skull_low_resolution.obj",
-                                                 test::shared_mesh_dir() / "3holes.off"};
-  int tested = 0;
-  for (const auto& f : files) {
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
-    SCOPED_TRACE(f.filename().string());
-    const Pipeline p = run(read_mesh(f.string()).mesh);
-    print(f.filename().string(), p);
-    expect_verified(p);
-    ++tested;
+TEST(FuchsianGroup, CommittedGenusTwo) {
+  for (const char* name : {"eight.off", "skull_low_resolution.obj"}) {
+    SCOPED_TRACE(name);
+    expect_verified(run(read_mesh(test::data_path(name)).mesh));
   }
-  EXPECT_GE(tested, 2);
+}
+
+TEST(FuchsianGroupCorpus, GenusThree) {
+  expect_verified(run(read_mesh(test::corpus_mesh("3holes.off").string()).mesh));
 }
 
 TEST(FuchsianGroup, TranslationLengthsInvariantUnderRotationAndScale) {
@@ -146,7 +123,6 @@ TEST(FuchsianGroup, TranslationLengthsInvariantUnderRotationAndScale) {
     const double la = a.group.generators[k].element.translation_length, lb = b.group.generators[k].element.translation_length;
     worst = std::max(worst, std::abs(la / lb - 1));
   }
-  std::printf("max relative change of a translation length: %.2e\n", worst);
   EXPECT_LT(worst, 1e-9);
 }
 
@@ -171,21 +147,13 @@ TEST(FuchsianGroup, RejectsSurfacesWithoutHyperbolicStructureAndReportsBoundary)
   EXPECT_THROW(compute_fuchsian_group(T, T.edge_lengths(), tc, L), InvalidInput);
 }
 
-// fertility (genus 4), botijo (genus 5): measured, to show where double precision ends.
-TEST(FuchsianGroup, HighGenusPrecision) {
+// fertility (genus 4), botijo (genus 5): where double precision ends.
+TEST(FuchsianGroupCorpus, HighGenusPrecision) {
   for (const char* name : {"fertility.off", "botijo.off"}) {
-    const std::filesystem::path f = test::shared_mesh_dir() / name;
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
+    const std::filesystem::path f = test::corpus_mesh(name);
     SCOPED_TRACE(name);
     const Pipeline p = run(read_mesh(f.string()).mesh);
-    if (!p.flow.converged) {
-      std::printf("%s: flow did not converge: %s\n", name, p.flow.message.c_str());
-      continue;
-    }
-    print(name, p);
+    ASSERT_TRUE(p.flow.converged) << p.flow.message;
     ASSERT_TRUE(p.group.applicable) << p.group.message;
     EXPECT_TRUE(p.group.all_hyperbolic);
   }

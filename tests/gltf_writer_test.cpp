@@ -12,10 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iostream>
 #include <sys/wait.h>
 
 namespace msp {

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -53,11 +52,6 @@ HoleFill expect_good_fill(const Setup& s, const HoleBoundary& hole, const char* 
   EXPECT_LT(fill.internal_gap, 1e-12) << name;
   EXPECT_GT(fill.internal_normal_jump_deg, 0.01) << name;  // only C⁰ between patches
   EXPECT_EQ(fill.samples_against_apex_normal, 0) << name;  // no fold inside the patches
-  std::printf(
-      "%s: %d patches, hole_gap %.2e, hole_normal_jump %.2e deg, flipped %d, internal gap %.2e, internal "
-      "normal jump %.2f deg, %d samples against N, %.3f s\n",
-      name, fill.n_patches(), fill.hole_gap, fill.hole_normal_jump_deg, fill.flipped, fill.internal_gap,
-      fill.internal_normal_jump_deg, fill.samples_against_apex_normal, fill.seconds);
 
   // D_a against the brief's rule: the bisector of the two hole edges' perpendiculars into the hole.
   const int n = fill.n_patches();
@@ -100,8 +94,6 @@ HoleFill expect_good_fill(const Setup& s, const HoleBoundary& hole, const char* 
   EXPECT_LT(apex_tangent, 1e-12) << name;
   EXPECT_LT(worst_dt, 1e-7) << name;
   EXPECT_LT(worst_dr, 1e-7) << name;
-  std::printf("%s: bisector %.1e, apex gap %.1e, apex tangent %.1e, derivative errors dt %.1e dr %.1e\n", name,
-              worst_bisector, apex_gap, apex_tangent, worst_dt, worst_dr);
   return fill;
 }
 
@@ -131,8 +123,6 @@ TEST(HoleFill, GenusTwoFillsTheExcludedStar) {
   EXPECT_LT(folded.hole_gap, 1e-12);
   EXPECT_LT(folded.hole_normal_jump_deg, 1e-6);  // still G¹ with the spline along the seam
   EXPECT_GT(folded.samples_against_apex_normal, 0);
-  std::printf("eight.off chart_linear: %d samples against N, internal normal jump %.1f deg\n",
-              folded.samples_against_apex_normal, folded.internal_normal_jump_deg);
 }
 
 void expect_genus_zero(TriangleMesh mesh, const char* name, const HoleFillOptions& options = {}) {
@@ -149,7 +139,6 @@ void expect_genus_zero(TriangleMesh mesh, const char* name, const HoleFillOption
   for (const HoleEdge& e : hole.edges) seen.insert(s->atlas.metric.input_vertex[e.vertex_a]);
   EXPECT_EQ(seen.size(), hole.edges.size());
   const HoleFill fill = expect_good_fill(*s, hole, name, options);
-  std::printf("%s: min seam spline normal . N = %.3f\n", name, min_seam_normal(*s, fill));
 }
 
 TEST(HoleFill, GenusZeroFillsTheRemovedStarOfASphere) {

@@ -8,7 +8,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "msp/atlas/charts/rigid_motion.h"
@@ -74,8 +73,6 @@ TEST(HomographyFit, RecoversRandomHomographiesExactly) {
       worst_here = std::max(worst_here, fit.max_error / size);
     }
   }
-  std::printf("exact data: max relative matrix error %.3g, max point error / size %.3g at the origin, %.3g off it\n",
-              worst_matrix, worst_error, worst_offset_error);
   EXPECT_LT(worst_error, 1e-12);
   // Off the origin (|centre| / size up to 100) the world-space matrix's own evaluation cancels
   // to about ε (|centre| / size)²: the targets, computed with the true matrix, carry as much.
@@ -105,9 +102,6 @@ TEST(HomographyFit, NoiseGivesErrorsAtTheNoiseLevel) {
     const HomographyFit fit = fit_homography(p, q);
     // rms |H p − q| of the optimum: σ √(2 − 8/N) per point for 2N equations and 8 unknowns.
     const double expected = sigma * std::sqrt(2.0 - 8.0 / 400.0);
-    if (trial == 0)
-      std::printf("noise sigma %.1g: rms %.4g (expected %.4g), DLT rms %.4g, %d iterations, condition %.3g\n", sigma,
-                  fit.rms_error, expected, fit.dlt_rms_error, fit.iterations, fit.condition);
     EXPECT_TRUE(fit.converged);
     EXPECT_NEAR(fit.rms_error, expected, 0.1 * expected);
     EXPECT_LE(fit.rms_error, fit.dlt_rms_error * (1 + 1e-12));
@@ -125,7 +119,6 @@ TEST(HomographyFit, RejectsDegenerateInput) {
       fit_homography(p, mapped(h, p));
       ADD_FAILURE() << what << ": no exception";
     } catch (const InvalidInput& e) {
-      std::printf("  %s: %s\n", what, e.what());
     }
   };
   expect_invalid({{0, 0}, {1, 0}, {0, 1}}, "three points");

@@ -7,7 +7,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -53,16 +52,6 @@ std::vector<double> generator_lengths(const HyperbolicAtlasResult& r) {
   std::vector<double> l;
   for (const FuchsianGenerator& g : r.group.generators) l.push_back(g.element.translation_length);
   return l;
-}
-
-std::string coordinate_list(const HyperbolicAtlasResult& r) {
-  std::string out;
-  char buf[64];
-  for (const LengthCoordinate& c : r.coordinates.coordinates) {
-    std::snprintf(buf, sizeof buf, "%s%s %.6f", out.empty() ? "" : ", ", c.word.name.c_str(), c.length);
-    out += buf;
-  }
-  return out;
 }
 
 HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
@@ -117,15 +106,6 @@ void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, do
     ++matched;
   }
   EXPECT_GT(matched, 0);
-  std::printf("%s (%s): %d faces, area %.12f (target %.12f), layout %.2e, max r %.2f, side %.2e, relation %.2e "
-              "(canonical %.2e), projective %.2e, affine fit %.2e, systole %.6f, length coordinates (error estimate "
-              "%.1e) %s, %.2f s%s%s\n",
-              name, to_string(r.metric.scheme), r.faces, r.flow.hyperbolic_area, area,
-              r.layout.max_relative_edge_error, r.layout.max_distance_from_origin, r.group.max_side_residual,
-              r.group.relation_residual, r.group.canonical_relation_residual, r.verification.max_transition_residual,
-              r.verification.max_affine_fit_residual, r.spectrum.systole, r.coordinates.max_error_estimate,
-              coordinate_list(r).c_str(), r.timings.total,
-              r.teichmuller_message.empty() ? "" : "; ", r.teichmuller_message.c_str());
 }
 
 TEST(HyperbolicAtlas, EightIsVerifiedEndToEnd) {
@@ -156,9 +136,8 @@ TEST(HyperbolicAtlas, SkullLowResolutionIsVerifiedEndToEnd) {
     expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "skull_low_resolution.obj", 1e-8);
 }
 
-TEST(HyperbolicAtlas, GenusThreeIsVerifiedEndToEnd) {
-  const auto path = test::shared_mesh_dir() / "3holes.off";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+TEST(HyperbolicAtlasCorpus, GenusThreeIsVerifiedEndToEnd) {
+  const auto path = test::corpus_mesh("3holes.off");
   const TriangleMesh mesh = read_mesh(path.string()).mesh;
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling})
     expect_verified_closed(compute_hyperbolic_atlas(mesh, scheme(s)), "3holes.off", 1e-8);
@@ -210,10 +189,6 @@ TEST(HyperbolicAtlas, GluedRegularOctagonIsTheBolzaSurface) {
   EXPECT_NEAR(r.spectrum.systole, systole, 1e-9 * systole);
   EXPECT_EQ(r.spectrum.systole_multiplicity, 12);
   EXPECT_NEAR(r.flow.hyperbolic_area, 4 * std::numbers::pi, 1e-8 * 4 * std::numbers::pi);
-  std::printf("glued octagon, %d faces: traces", r.faces);
-  for (const FuchsianGenerator& g : r.group.generators) std::printf(" %.12f", g.element.trace);
-  std::printf(" (exact %.12f), systole %.12f x%d (exact %.12f)\n", trace, r.spectrum.systole, r.spectrum.systole_multiplicity,
-              systole);
 }
 
 TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
@@ -241,8 +216,6 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k)
     worst = std::max(worst, std::abs(a.spectrum.lengths[k] / b.spectrum.lengths[k] - 1));
-  std::printf("eight.off %d faces vs %d faces: spectrum distance %.3e, worst length ratio %.3e, systole %.6f vs %.6f\n",
-              a.faces, b.faces, d, worst, a.spectrum.systole, b.spectrum.systole);
   EXPECT_LT(worst, 0.01);
 }
 
@@ -252,9 +225,8 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
 // (a coarser remesh of the scan, not a refinement) gives a spectrum within 1.5%; refining the
 // twin itself 4× moves its lengths by 0.1%, so the rest is the remesh's geometry, not the
 // discretisation.
-TEST(HyperbolicAtlas, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
-  const auto path = test::shared_mesh_dir() / "skull.obj";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
+  const auto path = test::corpus_mesh("skull.obj");
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(read_mesh(path.string()).mesh);
   EXPECT_EQ(r.start_triangulation, HyperbolicStart::intrinsic_delaunay);
   EXPECT_GT(r.delaunay_flips, 0u);
@@ -265,9 +237,6 @@ TEST(HyperbolicAtlas, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   const double d = length_spectrum_distance(r.spectrum, low.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
-  std::printf("skull.obj (%d faces, %zu flips) vs skull_low_resolution.obj: spectrum distance %.3e, worst length ratio "
-              "%.3e, systole %.6f vs %.6f\n",
-              r.faces, r.delaunay_flips, d, worst, r.spectrum.systole, low.spectrum.systole);
   EXPECT_LT(d, 0.01);  // the bound for two resolutions of a shared model (measured 3.0e-3)
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
 }
@@ -314,11 +283,6 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_THROW(develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word,
                                        LoopSide::right),
                InvalidInput);  // the boundary loop has no right side
-  std::printf("eight.hole.off: boundary length %.15f, its holonomy's translation length %.15f, cut-disk word %.2e\n",
-              g.boundary_length[0], g.boundary_translation_length[0], g.relation_residual);
-  std::printf("eight.hole.off: area %.12f (target %.12f), layout %.2e, projective atlas residual %.2e (%s)\n",
-              r.flow.hyperbolic_area, area, r.layout.max_relative_edge_error, r.verification.max_transition_residual,
-              r.message.c_str());
 }
 
 // lionstatue.obj (genus 3, one boundary loop) has a boundary vertex in one face only, where no
@@ -326,9 +290,8 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
 // 10π). Its metric then spans edges from ~1e-20 to 0.14 (conformal factors e^−41 in the thin
 // parts): beyond what a development in long double can place, and the layout says so — the
 // limit measured in the README, not a pass.
-TEST(HyperbolicAtlas, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
-  const auto path = test::shared_mesh_dir() / "lionstatue.obj";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
+TEST(HyperbolicAtlasCorpus, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
+  const auto path = test::corpus_mesh("lionstatue.obj");
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(repair_mesh(read_mesh(path.string()).mesh).mesh);
   EXPECT_GE(r.ear_flips, 1u);
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
@@ -336,8 +299,6 @@ TEST(HyperbolicAtlas, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.layout.ok);
   EXPECT_NE(r.message.find("layout"), std::string::npos) << r.message;
-  std::printf("lionstatue.obj: %zu ear flips, converged in %d iterations, %s\n", r.ear_flips, r.flow.iterations,
-              r.message.c_str());
 }
 
 TEST(HyperbolicAtlas, NonNegativeEulerCharacteristicIsRefused) {

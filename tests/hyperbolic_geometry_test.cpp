@@ -10,7 +10,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -76,8 +75,6 @@ TEST(HyperbolicGeometry, DistanceClosedForms) {
       const double exact = 2 * std::asinh(std::sinh(R) * std::sin(phi / 2));
       const double d = hyperbolic_distance(p, q);
       const double naive = std::acosh(-minkowski_dot(p, q));
-      std::printf("R %4.1f phi %.0e: d %.17g, relative error %.1e (acosh form %.1e)\n", R, phi, d,
-                  std::abs(d / exact - 1), std::abs(naive / exact - 1));
       EXPECT_LT(std::abs(d / exact - 1), 64 * eps * std::exp(R) / std::min(1.0, exact)) << R << " " << phi;
       const Vector3ld pl = p.cast<long double>(), ql = q.cast<long double>();
       EXPECT_NEAR(static_cast<double>(hyperbolic_distance_ld(pl, ql)), d, 64 * eps * std::exp(R));

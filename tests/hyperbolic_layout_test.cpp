@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -100,13 +99,6 @@ Uniformized uniformize(const std::filesystem::path& file) {
   return {std::move(T), std::move(r)};
 }
 
-void print(const std::string& name, const IntrinsicTriangulation& T, const HyperbolicLayout& L) {
-  std::printf("%-26s %6d faces: edge error %.2e, flipped %d, closure %.2e, max r %.2f, min 1-|z| %.2e, "
-              "glue %.3f s, total %.3f s\n",
-              name.c_str(), T.n_faces(), L.max_relative_edge_error, L.flipped_triangles, L.max_closure_mismatch,
-              L.max_distance_from_origin, L.min_one_minus_radius, L.timings.glue, L.timings.total);
-}
-
 // Every edge is the side of a face placed from two placed copies, at its exact length from
 // them; only a copy that was already there can be off, by at most the closure mismatch. So the
 // edge error is the closure error, seen through the shortest edge (plus rounding, ≤ 1e-13).
@@ -115,36 +107,27 @@ void expect_error_is_closure(const Uniformized& U, const HyperbolicLayout& L) {
   EXPECT_LE(L.max_relative_edge_error, L.max_closure_mismatch / min_l + 1e-13) << "shortest edge " << min_l;
 }
 
-// eight.off (genus 2, committed) and 3holes.off (genus 3, shared): the uniformization metric
-// to 1e-12 develops with every edge to 1e-9 and no flip.
-TEST(HyperbolicLayout, UniformizedGenusTwoAndThree) {
-  std::vector<std::filesystem::path> files{std::filesystem::path(MSP_DATA_DIR) / "eight.off",
-                                           test::shared_mesh_dir() / "3holes.off"};
-  int tested = 0;
-  for (const auto& f : files) {
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
-    SCOPED_TRACE(f.filename().string());
-    const Uniformized U = uniformize(f);
-    ASSERT_TRUE(U.flow.converged) << U.flow.message;
-    const CutGraph cut = compute_cut_graph(U.tri);
-    const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
-    print(f.filename().string(), U.tri, L);
-    EXPECT_TRUE(L.ok) << L.message;
-    EXPECT_TRUE(L.is_disk);
-    EXPECT_EQ(L.flipped_triangles, 0);
-    EXPECT_LT(L.max_relative_edge_error, 1e-9);
-    // A curvature error of 1e-12 per vertex rotates each closure by at most that much, times the
-    // domain's extent (r ≤ 20 here): well below 1e-9.
-    EXPECT_LT(L.max_closure_mismatch, 1e-9);
-    EXPECT_EQ(static_cast<int>(L.face_order.size()), U.tri.n_faces());
-    expect_error_is_closure(U, L);
-    ++tested;
-  }
-  EXPECT_GE(tested, 1);
+// eight.off (genus 2, data/) and 3holes.off (genus 3, corpus): the uniformization metric to
+// 1e-12 develops with every edge to 1e-9 and no flip.
+void expect_uniformized_layout(const std::filesystem::path& f) {
+  const Uniformized U = uniformize(f);
+  ASSERT_TRUE(U.flow.converged) << U.flow.message;
+  const CutGraph cut = compute_cut_graph(U.tri);
+  const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
+  EXPECT_TRUE(L.ok) << L.message;
+  EXPECT_TRUE(L.is_disk);
+  EXPECT_EQ(L.flipped_triangles, 0);
+  EXPECT_LT(L.max_relative_edge_error, 1e-9);
+  // A curvature error of 1e-12 per vertex rotates each closure by at most that much, times the
+  // domain's extent (r ≤ 20 here): well below 1e-9.
+  EXPECT_LT(L.max_closure_mismatch, 1e-9);
+  EXPECT_EQ(static_cast<int>(L.face_order.size()), U.tri.n_faces());
+  expect_error_is_closure(U, L);
 }
+
+TEST(HyperbolicLayout, UniformizedGenusTwo) { expect_uniformized_layout(test::data_path("eight.off")); }
+
+TEST(HyperbolicLayoutCorpus, UniformizedGenusThree) { expect_uniformized_layout(test::corpus_mesh("3holes.off")); }
 
 // Measurement on fertility (genus 4) and botijo (genus 5): how far out the domain goes and what
 // is left of the precision there. Measured (circle packing to 1e-12, which reaches 5e-15):
@@ -154,20 +137,13 @@ TEST(HyperbolicLayout, UniformizedGenusTwoAndThree) {
 // sinh r ≈ 4e4 away, and the shortest edges see that closure error relative to their length.
 // Asserted: no flip, the closure within 1e-9 (15× the measured one) and the edge error
 // explained by it (expect_error_is_closure).
-TEST(HyperbolicLayout, HighGenusPrecision) {
+TEST(HyperbolicLayoutCorpus, HighGenusPrecision) {
   for (const char* name : {"fertility.off", "botijo.off"}) {
-    const std::filesystem::path f = test::shared_mesh_dir() / name;
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
     SCOPED_TRACE(name);
-    const Uniformized U = uniformize(f);
-    std::printf("%s: %s\n", name, U.flow.brief_report().c_str());
-    if (!U.flow.converged) continue;
+    const Uniformized U = uniformize(test::corpus_mesh(name));
+    ASSERT_TRUE(U.flow.converged) << U.flow.message;
     const CutGraph cut = compute_cut_graph(U.tri);
     const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
-    print(name, U.tri, L);
     EXPECT_EQ(L.flipped_triangles, 0);
     EXPECT_LT(L.max_closure_mismatch, 1e-9);
     expect_error_is_closure(U, L);

@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -37,14 +36,6 @@ IntrinsicTriangulation eight() {
 // Genus 3 voxel plate, every unit square split 2 x 2.
 IntrinsicTriangulation genus3() {
   return IntrinsicTriangulation::from_mesh(test::voxel_plate(7, 3, {{1, 1}, {3, 1}, {5, 1}}, 2));
-}
-
-void print_history(const std::string& name, const HyperbolicFlowResult& r, int chi) {
-  std::printf("%s: %s\n  %s\n  errors:", name.c_str(), r.brief_report().c_str(), r.message.c_str());
-  for (double e : r.error_history) std::printf(" %.2e", e);
-  const HyperbolicFlowTimings& t = r.timings;
-  std::printf("\n  area %.15f, -2 pi chi %.15f, diff %.2e; timings [s]: evaluate %.4f factorize %.4f total %.4f\n",
-              r.hyperbolic_area, -2 * pi * chi, r.hyperbolic_area + 2 * pi * chi, t.evaluate, t.factorize, t.total);
 }
 
 // Whatever the outcome: finite values, converged only with a verified error.
@@ -104,8 +95,6 @@ void check_jacobian(const IntrinsicTriangulation& T, const HyperbolicMetric& m, 
   // Symmetric, positive definite (no kernel in hyperbolic geometry).
   EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));
-  std::printf("%s: n = %d, dK/du eigenvalues in [%.3e, %.3e], max |FD - H| = %.2e\n", to_string(m.scheme), n,
-              eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff(), worst);
   EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
 }
 
@@ -132,18 +121,14 @@ TEST(HyperbolicMetric, CirclePackingLengthsAgainstCosineLaw) {
   std::vector<double> u = m.u0;
   for (double& x : u) x = std::min(x + U(rng), -1e-3);
   const std::vector<double> l = hyperbolic_edge_lengths(T, m, u);
-  double worst = 0, max_rel_dev = 0;
-  const std::vector<double> l0 = hyperbolic_edge_lengths(T, m, m.u0);
+  double worst = 0;
   for (int e = 0; e < T.n_edges(); ++e) {
     const int h = T.edge_halfedge(e);
     const double gi = 2 * std::atanh(std::exp(u[T.tail(h)])), gj = 2 * std::atanh(std::exp(u[T.head(h)]));
     const double c = std::cosh(gi) * std::cosh(gj) + std::sinh(gi) * std::sinh(gj) * m.eta[e];
     worst = std::max(worst, std::abs(l[e] - std::acosh(c)) / l[e]);
-    max_rel_dev = std::max(max_rel_dev, std::abs(l0[e] / (2.0 * T.length(e)) - 1.0));
   }
   EXPECT_LT(worst, 1e-10);
-  // The clamped start metric only approximates the input (Algorithm 1's "as much as possible").
-  std::printf("eight.off scale 2: start circle packing vs input lengths, max relative deviation %.3f\n", max_rel_dev);
   for (double c : m.eta) EXPECT_TRUE(c >= 0.0 && c <= 1.0);
 }
 
@@ -161,15 +146,16 @@ TEST(HyperbolicMetric, EuclideanLimitMatchesEuclideanCirclePacking) {
     const std::vector<double> Kh = evaluate_hyperbolic(T, m, m.u0, false).curvature;
     double worst = 0;
     for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(Kh[v] - Ke[v]));
-    std::printf("scale %g: max |K_hyperbolic - K_euclidean| at the start = %.3e\n", scale, worst);
     EXPECT_LT(worst, previous * 0.05);  // falls like scale²
     previous = worst;
   }
   EXPECT_LT(previous, 1e-5);
 }
 
-// A target no triangulation-fixed metric can reach easily: one cone of angle 2π + 10 on
-// eight.off. Whatever happens must be reported honestly and stop within the budget.
+// A target no triangulation-fixed metric reaches: one cone of angle 2π + 10 on eight.off. Each
+// scheme must stop unconverged for its own reason, say so, and stay within the budget: circle
+// packing with solver_failed (∂K/∂u not positive definite, no LU fallback), vertex scaling by
+// spending its 60 iterations.
 TEST(HyperbolicMetric, ExtremeTargetIsReportedHonestly) {
   const IntrinsicTriangulation T = eight();
   std::vector<double> target(T.n_vertices(), 0.0);
@@ -179,12 +165,13 @@ TEST(HyperbolicMetric, ExtremeTargetIsReportedHonestly) {
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
     const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, opt);
-    std::printf("eight.off, cone 2pi+10, %s: %s\n", to_string(s), r.brief_report().c_str());
     expect_honest(T, m, target, r, opt.tolerance);
     EXPECT_LE(r.iterations, opt.max_iterations);
-    if (r.converged) {
-      EXPECT_NEAR(r.hyperbolic_area, r.target_area, T.n_vertices() * opt.tolerance + 1e-10);
-    }
+    EXPECT_FALSE(r.converged) << to_string(s);
+    const HyperbolicFlowStop expected =
+        s == HyperbolicScheme::circle_packing ? HyperbolicFlowStop::solver_failed : HyperbolicFlowStop::max_iterations;
+    EXPECT_EQ(r.stop, expected) << to_string(s) << ": " << r.message;
+    EXPECT_FALSE(r.message.empty()) << to_string(s);
   }
 }
 
@@ -201,10 +188,7 @@ TEST(HyperbolicMetric, CirclePackingEight) {
   const std::vector<double> target(T.n_vertices(), 0.0);
   for (double scale : {uniformization_length_scale(T), 1.0}) {
     const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, scale);
-    std::printf("eight.off scale %.4f: %d cos Phi clamped to 1, %d to 0 of %d edges\n", scale, m.n_clamped_low,
-                m.n_clamped_high, T.n_edges());
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-    print_history("eight.off circle packing, scale " + std::to_string(scale), r, T.euler_characteristic());
     expect_honest(T, m, target, r, 1e-12);
     expect_uniformized(T, r);
     expect_quadratic(r, 50.0);
@@ -218,7 +202,6 @@ TEST(HyperbolicMetric, CirclePackingGenus3) {
   const std::vector<double> target(T.n_vertices(), 0.0);
   const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::circle_packing, uniformization_length_scale(T));
   const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-  print_history("genus-3 plate circle packing", r, T.euler_characteristic());
   expect_honest(T, m, target, r, 1e-12);
   expect_uniformized(T, r);
   expect_quadratic(r, 50.0);
@@ -232,9 +215,7 @@ TEST(HyperbolicMetric, VertexScaling) {
     const std::vector<double> target(T.n_vertices(), 0.0);
     const HyperbolicMetric m = make_hyperbolic_metric(T, HyperbolicScheme::vertex_scaling, uniformization_length_scale(T));
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-    print_history(plate ? "genus-3 plate vertex scaling" : "eight.off vertex scaling", r, T.euler_characteristic());
     expect_honest(T, m, target, r, 1e-12);
-    if (!r.converged) continue;  // no flips: a triangle inequality may block it (reported)
     expect_uniformized(T, r);
     expect_quadratic(r, 50.0);
   }
@@ -252,8 +233,6 @@ TEST(HyperbolicMetric, GradientFlowAgrees) {
   opt.tolerance = 1e-9;
   opt.max_iterations = 20000;
   const HyperbolicFlowResult grad = hyperbolic_flow(T, m, target, opt);
-  std::printf("genus-2 coarse: newton %d iterations, gradient %d iterations (%s)\n", newton.iterations,
-              grad.iterations, grad.message.c_str());
   ASSERT_TRUE(newton.converged);
   ASSERT_TRUE(grad.converged) << grad.message;
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(grad.u[v], newton.u[v], 1e-7);
@@ -284,7 +263,6 @@ TEST(HyperbolicMetric, GeodesicBoundary) {
   for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
     const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
-    print_history(std::string("eight.hole.off ") + to_string(s), r, T.euler_characteristic());
     expect_honest(T, m, target, r, 1e-12);
     expect_uniformized(T, r);
   }
@@ -350,7 +328,7 @@ std::vector<double> curvature_from_lengths(const IntrinsicTriangulation& T, cons
   return K;
 }
 
-// Quadratic-convergence bounds of the shared-mesh runs: C in e_{k+1} ≤ C e_k² over the steps with
+// Quadratic-convergence bounds of the real-mesh runs: C in e_{k+1} ≤ C e_k² over the steps with
 // e_k < 0.1 (quadratic_convergence). Measured (printed per run): at most 22.3 on the closed meshes
 // and eight.hole.off (botijo.off, vertex scaling), 102 / 174 on lionstatue.obj (circle packing /
 // vertex scaling: its skinny triangles make ∂K/∂u ill-conditioned, so the constant is larger,
@@ -370,11 +348,6 @@ void expect_uniformization(const std::string& name, const IntrinsicTriangulation
     const HyperbolicMetric m = make_hyperbolic_metric(T, s, uniformization_length_scale(T));
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
     const ConvergenceRate q = quadratic_convergence(r.error_history);
-    print_history(name + " (" + std::to_string(T.n_faces()) + " faces, chi " + std::to_string(T.euler_characteristic()) +
-                      (T.has_boundary() ? ", boundary" : "") + ") " + to_string(s),
-                  r, T.euler_characteristic());
-    std::printf("  quadratic: max e_{k+1}/e_k^2 = %.2f over %d steps; relative area error %.2e\n", q.constant, q.steps,
-                std::abs(r.hyperbolic_area - area) / area);
     expect_honest(T, m, target, r, 1e-12);
     ASSERT_TRUE(r.converged) << name << " " << to_string(s) << ": " << r.message;
     EXPECT_EQ(r.n_degenerate_faces, 0);
@@ -383,72 +356,61 @@ void expect_uniformization(const std::string& name, const IntrinsicTriangulation
     EXPECT_LT(std::abs(r.hyperbolic_area - area), 1e-8 * area) << name << " " << to_string(s);
     const std::vector<double> K = curvature_from_lengths(T, r.edge_lengths);
     double worst_inside = 0, worst_boundary = 0;
-    int n_boundary = 0;
     for (int v = 0; v < T.n_vertices(); ++v) {
-      if (T.is_boundary_vertex(v)) {
-        worst_boundary = std::max(worst_boundary, std::abs(K[v]));
-        ++n_boundary;
-      } else {
-        worst_inside = std::max(worst_inside, std::abs(K[v]));
-      }
+      double& worst = T.is_boundary_vertex(v) ? worst_boundary : worst_inside;
+      worst = std::max(worst, std::abs(K[v]));
     }
-    std::printf("  from the lengths: max |K| inside %.2e, max |geodesic curvature| at %d boundary vertices %.2e\n",
-                worst_inside, n_boundary, worst_boundary);
     EXPECT_LT(worst_inside, 1e-10) << name;
     EXPECT_LT(worst_boundary, 1e-10) << name;
   }
 }
 
-// Every closed shared mesh with χ < 0 (skipped where ../shared is absent). skull.obj (100k faces)
-// is left to msp_bench_hyperbolic: with it the test would take ~10 s more.
-TEST(HyperbolicMetric, SharedClosedMeshesAreUniformized) {
-  const std::filesystem::path dir = test::shared_mesh_dir();
-  int ran = 0;
-  for (const char* name : {"eight.off", "skull_low_resolution.obj", "3holes.off", "fertility.off", "botijo.off"}) {
-    const std::filesystem::path f = dir / name;
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
-    const IntrinsicTriangulation T = load_shared(f);
+// The closed meshes with χ < 0: eight.off and skull_low_resolution.obj (data/), and the corpus's
+// genus 3–5 meshes. skull.obj (100k faces) is left to msp_bench_hyperbolic (~10 s more).
+TEST(HyperbolicMetric, CommittedClosedMeshesAreUniformized) {
+  for (const char* name : {"eight.off", "skull_low_resolution.obj"}) {
+    const IntrinsicTriangulation T = load_shared(test::data_path(name));
     ASSERT_FALSE(T.has_boundary()) << name;
     expect_uniformization(name, T);
-    ++ran;
   }
-  if (ran == 0) GTEST_SKIP() << "no shared mesh found in " << dir;
 }
 
-// Open shared meshes with χ < 0, K̄ ≡ 0 everywhere: geodesic boundary (geodesic curvature
-// π − Σθ = 0 at every boundary vertex, solved directly, no double cover), and Gauss–Bonnet
-// with a geodesic boundary: area = −2πχ.
-TEST(HyperbolicMetric, SharedOpenMeshesGetGeodesicBoundary) {
-  const std::filesystem::path dir = test::shared_mesh_dir();
-  int ran = 0;
-  for (const char* name : {"eight.hole.off", "lionstatue.obj"}) {
-    const std::filesystem::path f = dir / name;
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not found, skipped\n", f.string().c_str());
-      continue;
-    }
-    TriangleMesh mesh = repair_mesh(read_mesh(f.string()).mesh).mesh;
-    TriangleMesh refined = mesh;
-    const int ears = split_boundary_ears(refined);
-    std::printf("%s: %d boundary vertices in one face only\n", name, ears);
-    if (ears > 0) {  // K̄ = 0 is unreachable there: refused up front, not left to stall
-      const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(mesh);
-      const std::vector<double> target(T.n_vertices(), 0.0);
-      for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
-        EXPECT_THROW(hyperbolic_flow(T, make_hyperbolic_metric(T, s, uniformization_length_scale(T)), target),
-                     InvalidInput);
-      }
-    }
-    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(refined);
-    ASSERT_TRUE(T.has_boundary()) << name;
-    expect_uniformization(std::string(name) + (ears > 0 ? " (ears split)" : ""), T,
-                          std::string(name) == "lionstatue.obj" ? lionstatue_C : shared_mesh_C);
-    ++ran;
+TEST(HyperbolicMetricCorpus, SharedClosedMeshesAreUniformized) {
+  for (const char* name : {"3holes.off", "fertility.off", "botijo.off"}) {
+    const IntrinsicTriangulation T = load_shared(test::corpus_mesh(name));
+    ASSERT_FALSE(T.has_boundary()) << name;
+    expect_uniformization(name, T);
   }
-  if (ran == 0) GTEST_SKIP() << "no shared mesh found in " << dir;
+}
+
+// Open meshes with χ < 0, K̄ ≡ 0 everywhere: geodesic boundary (geodesic curvature π − Σθ = 0 at
+// every boundary vertex, solved directly, no double cover), and Gauss–Bonnet with a geodesic
+// boundary: area = −2πχ. A boundary vertex in one face only makes K̄ = 0 unreachable: refused up
+// front; the mesh with those ears split is uniformized.
+void expect_geodesic_boundary(const std::filesystem::path& f, double C) {
+  const std::string name = f.filename().string();
+  TriangleMesh mesh = repair_mesh(read_mesh(f.string()).mesh).mesh;
+  TriangleMesh refined = mesh;
+  const int ears = split_boundary_ears(refined);
+  if (ears > 0) {
+    const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(mesh);
+    const std::vector<double> target(T.n_vertices(), 0.0);
+    for (HyperbolicScheme s : {HyperbolicScheme::circle_packing, HyperbolicScheme::vertex_scaling}) {
+      EXPECT_THROW(hyperbolic_flow(T, make_hyperbolic_metric(T, s, uniformization_length_scale(T)), target),
+                   InvalidInput);
+    }
+  }
+  const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(refined);
+  ASSERT_TRUE(T.has_boundary()) << name;
+  expect_uniformization(name + (ears > 0 ? " (ears split)" : ""), T, C);
+}
+
+TEST(HyperbolicMetric, CommittedOpenMeshGetsGeodesicBoundary) {
+  expect_geodesic_boundary(test::data_path("eight.hole.off"), shared_mesh_C);
+}
+
+TEST(HyperbolicMetricCorpus, SharedOpenMeshGetsGeodesicBoundary) {
+  expect_geodesic_boundary(test::corpus_mesh("lionstatue.obj"), lionstatue_C);
 }
 
 // Rotating and uniformly scaling the input changes no final hyperbolic length (beyond 1e-9
@@ -470,7 +432,6 @@ TEST(HyperbolicMetric, InvariantUnderRotationAndScaling) {
     double worst = 0;
     for (int e = 0; e < A.n_edges(); ++e)
       worst = std::max(worst, std::abs(a.edge_lengths[e] - b.edge_lengths[e]) / a.edge_lengths[e]);
-    std::printf("eight.off, rotated and scaled by 3.7, %s: max relative length change %.2e\n", to_string(s), worst);
     EXPECT_LT(worst, 1e-9) << to_string(s);
   }
 }

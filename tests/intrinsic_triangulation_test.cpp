@@ -157,7 +157,6 @@ TEST(IntrinsicTriangulation, EuclideanFlipsKeepTheMetric) {
   EXPECT_EQ(T.n_degenerate_faces(), 0);
   const std::vector<double> after = T.angle_sums();
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(after[v], before[v], 1e-12) << "vertex " << v;
-  std::printf("euclidean flip to Delaunay: %zu flips on %d edges\n", st.flips, T.n_edges());
 }
 
 TEST(IntrinsicTriangulation, PtolemyFlipIsAnInvolutionAndMatchesEuclideanOnCyclicQuads) {
@@ -211,7 +210,6 @@ TEST(IntrinsicTriangulation, PtolemyFlipToDelaunayOnADeltaComplex) {
   EXPECT_NEAR(total, -4 * pi, 1e-11);
   int loops = 0;
   for (int e = 0; e < T.n_edges(); ++e) loops += T.tail(T.edge_halfedge(e)) == T.head(T.edge_halfedge(e));
-  std::printf("ptolemy flip to Delaunay on the octagon: %zu flips, %d loops\n", st.flips, loops);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 // charts in the domain's frame miss 1e-9 (README, "Where double precision ends").
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "msp/atlas/charts/atlas_verification.h"
@@ -76,13 +75,6 @@ void expect_charts_in_own_frames(const Case& c, const char* name) {
   }
   const AtlasVerification v = verify_chart_atlas(tri, a);
   const AtlasVerification vg = verify_chart_atlas(tri, c.global);
-  std::printf("[%s] %d charts re-developed, max chart radius %.3f, closure %.2e; edge length error %.2e, face motion "
-              "%.2e, transition %.2e (hyperbolic distance), Lorentz defect %.2e; verification: transition %.2e "
-              "(domain frame %.2e), cocycle %.2e (%.2e), seam %.2e (%.2e); %.3f s\n",
-              name, c.frames.stats.redeveloped_charts, c.frames.stats.max_chart_radius,
-              c.frames.stats.max_closure_mismatch, edge, motion, transition, lorentz, v.max_transition_residual,
-              vg.max_transition_residual, v.max_cocycle_residual, vg.max_cocycle_residual, v.max_chart_seam,
-              vg.max_chart_seam, c.frames.stats.seconds);
   EXPECT_EQ(c.frames.stats.redeveloped_charts, static_cast<int>(a.charts.size()) - 1);
   EXPECT_LT(c.frames.stats.max_chart_radius, 3.0);  // around the origin, wherever the chart lies
   EXPECT_LT(c.frames.stats.max_closure_mismatch, 1e-11);
@@ -104,9 +96,8 @@ TEST(KleinChartFrames, GenusTwoChartsAreIsometricDevelopmentsAroundTheOrigin) {
   expect_charts_in_own_frames(make_case(test::data_path("eight.off")), "eight.off");
 }
 
-TEST(KleinChartFrames, GenusThreeMeetsTheTolerance) {
-  const auto mesh = test::shared_mesh_dir() / "3holes.off";
-  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "shared corpus not present at " << mesh;
+TEST(KleinChartFramesCorpus, GenusThreeMeetsTheTolerance) {
+  const auto mesh = test::corpus_mesh("3holes.off");
   expect_charts_in_own_frames(make_case(mesh), "3holes.off");
 }
 

@@ -9,10 +9,8 @@
 
 #include <Eigen/Dense>
 
-#include <chrono>
 #include <cmath>
 #include <complex>
-#include <iostream>
 #include <numbers>
 #include <random>
 
@@ -146,14 +144,7 @@ TEST(LengthSpectrum, BolzaSurface) {
   // The octagon relation holds to 1e-12 (in bolza_canonical); the canonical words are longer
   // products (entries up to ~1e3), whose relation holds to 1e-10.
   EXPECT_LT(relation(g), 1e-10);
-  const auto t0 = std::chrono::steady_clock::now();
   const LengthSpectrum s = length_spectrum(g);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "Bolza: " << secs << " s, tiles " << s.tiles << ", domain sides " << s.domain_sides << " radius "
-            << s.domain_radius << ", certified up to " << s.certified_bound << "\n";
-  for (const ClosedGeodesic& c : s.geodesics)
-    std::cout << "  l = " << c.length << " x" << c.multiplicity << " (" << c.multiplicity_estimate << ") "
-              << word_to_string(c.word) << "\n";
   ASSERT_TRUE(s.complete) << s.message;
   EXPECT_EQ(s.genus, 2);
   EXPECT_LT(s.domain_area_error, 1e-8 * 4 * kPi);
@@ -232,15 +223,7 @@ TEST(LengthSpectrum, RegularSurfacesOfGenusThreeAndFive) {
   for (int genus : {3, 5}) {
     const std::vector<Mat2> g = regular_canonical(genus);
     EXPECT_LT(relation(g), 1e-9);
-    const auto t0 = std::chrono::steady_clock::now();
     const LengthSpectrum s = length_spectrum(g);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "genus " << genus << ": " << secs << " s (domain " << s.seconds_domain << " s, enumeration "
-              << s.seconds_enumeration << " s), tiles " << s.tiles << ", sides " << s.domain_sides << ", radius "
-              << s.domain_radius << ", certified up to " << s.certified_bound << ", systole " << s.systole << " x"
-              << s.systole_multiplicity << ", 20th " << (s.lengths.empty() ? 0.0 : s.lengths.back()) << "\n";
-    for (const ClosedGeodesic& c : s.geodesics)
-      if (!c.multiplicity_certified) std::cout << "  uncertified: l = " << c.length << " estimate " << c.multiplicity_estimate << "\n";
     ASSERT_TRUE(s.complete) << s.message;
     EXPECT_TRUE(s.multiplicities_certified);
     EXPECT_LT(s.domain_area_error, 1e-8 * 4 * kPi * (genus - 1));

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
 #include "msp/atlas/hyperbolic/loop_holonomy.h"
@@ -52,7 +51,6 @@ TEST(LoopHolonomy, BoundaryWordIsTheIdentityAndBothSidesAgree) {
     for (int s : r.cut.loops[k]) length += r.flow.edge_lengths[static_cast<std::size_t>(r.triangulation.edge(s))];
     EXPECT_LE(2 * std::acosh(std::abs(static_cast<double>(L.loop[k].trace())) / 2), length);
   }
-  std::printf("eight.off: H_W residual %.2Le (left) %.2Le (right)\n", L.boundary_word_residual, R.boundary_word_residual);
 }
 
 TEST(LoopHolonomy, DevelopingIsAHomomorphism) {

@@ -11,7 +11,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 namespace msp {
@@ -60,8 +59,6 @@ void check_partition_of_unity(const TriangleMesh& mesh, const char* name) {
     err_grad = std::max({err_grad, std::abs(su), std::abs(sv)});
     err_second = std::max({err_second, std::abs(s2), std::abs(s3), std::abs(s4)});
   }
-  std::printf("[%s] %d patches; partition of unity: |ΣN−1| %.2e, |Σ∂N| %.2e, |Σ∂²N| %.2e\n", name,
-              space.n_patches(), err_value, err_grad, err_second);
   EXPECT_LT(err_value, 1e-12);
   EXPECT_LT(err_grad, 1e-12 * 1e2);  // derivative weights scale with 1/edge length
   EXPECT_LT(err_second, 1e-8);
@@ -118,8 +115,6 @@ TEST(LoopSpace, ReproducesPlanes) {
       off_tangent = std::max({off_tangent, std::abs(p.du.dot(n)) / p.du.norm(), std::abs(p.dv.dot(n)) / p.dv.norm()});
       off_second = std::max(off_second, std::abs(suu.dot(n)));
     }
-    std::printf("plane reproduction: distance %.2e, tangent angle %.2e, normal part of ∂² %.2e\n", off_plane,
-                off_tangent, off_second);
     EXPECT_LT(off_plane, 1e-12);
     EXPECT_LT(off_tangent, 1e-12);
     EXPECT_LT(off_second, 1e-8);
@@ -151,8 +146,6 @@ TEST(LoopSpace, CornersAreVertexLimitPoints) {
         ++(regular ? n_regular : n_extraordinary);
       }
     }
-    std::printf("vertex limits: regular %.2e (%d corners), extraordinary %.2e (%d corners)\n", err_regular, n_regular,
-                err_extraordinary, n_extraordinary);
     EXPECT_GT(n_extraordinary, 0);
     EXPECT_GT(n_regular, 0);
     EXPECT_LT(err_regular, 1e-12);
@@ -232,7 +225,6 @@ TEST(LoopSpace, DerivativesMatchFiniteDifferences) {
     err2 = std::max({err2, (fd_uu - s_uu).norm() / scale2, (fd_uv - s_uv).norm() / scale2,
                      (fd_vv - s_vv).norm() / scale2});
   }
-  std::printf("finite differences: first derivatives %.2e, second %.2e (relative)\n", err1, err2);
   EXPECT_LT(err1, 1e-6);
   EXPECT_LT(err2, 1e-4);
   }
@@ -273,7 +265,6 @@ TEST(LoopSpace, C1AcrossEdges) {
         jump_angle = std::max(jump_angle, std::atan2(pf.normal.cross(pg.normal).norm(), pf.normal.dot(pg.normal)));
       }
     }
-    std::printf("across edges: position jump %.2e, normal angle %.2e rad\n", jump_position, jump_angle);
     EXPECT_LT(jump_position, 1e-12);
     EXPECT_LT(jump_angle, 1e-8);
   }
@@ -306,8 +297,6 @@ TEST(LoopSpace, IsolationLevelsAndAllRegularMesh) {
       bary[corner] = 1;
       err_corner = std::max(err_corner, (space.evaluate(c.mesh.points, f, bary).position - limit[c.mesh.triangles[f][corner]]).norm());
     }
-    std::printf("isolation level %d: %d patches, |ΣN−1| %.2e, corner vs limit %.2e\n", c.level, space.n_patches(),
-                err_unity, err_corner);
     EXPECT_LT(err_unity, 1e-12);
     EXPECT_LT(err_corner, 1e-12);
   }
@@ -372,8 +361,6 @@ TEST(LoopSpace, TimesManyBasisEvaluations) {
   const auto t3 = std::chrono::steady_clock::now();
   const double build = std::chrono::duration<double>(t1 - t0).count();
   const double eval = std::chrono::duration<double>(t3 - t2).count();
-  std::printf("eight.off (%zu faces): build %.3f s, %d basis rows in %.3f s (%.2f µs each, %.1f entries)\n",
-              mesh.n_faces(), build, n, eval, 1e6 * eval / n, double(entries) / n);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

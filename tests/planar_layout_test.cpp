@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -27,8 +26,6 @@ IntrinsicTriangulation flat_triangulation(const TriangleMesh& mesh, double toler
   if (tolerance > 0) o.flow.tolerance = tolerance;
   const FlatMetricResult r = compute_flat_metric(mesh, o);
   EXPECT_TRUE(r.converged) << r.message;
-  std::printf("  flat metric: %d iterations, max curvature error %.3g (tolerance %.3g)\n", r.total_iterations,
-              r.max_curvature_error, o.flow.tolerance);
   return r.flow.triangulation;
 }
 
@@ -121,13 +118,6 @@ void expect_corners_agree(const IntrinsicTriangulation& tri, const std::vector<c
 }
 
 void print(const char* what, const PlanarLayout& L) {
-  std::printf(
-      "[%s] faces %zu copies %zu chi %d: edge error %.3g (glue %.3g, polish %s), corner mismatch %.3g, "
-      "flipped %d; time slice %.4f order %.4f glue %.4f polish %.4f total %.4f s\n",
-      what, L.face_order.size(), L.copy_uv.size(), L.euler_characteristic, L.max_relative_edge_error,
-      L.glue_max_relative_edge_error, L.polish_accepted ? "kept" : (L.polish_run ? "rejected" : "off"),
-      L.max_corner_mismatch, L.flipped_triangles, L.timings.slice, L.timings.order, L.timings.glue, L.timings.polish,
-      L.timings.total);
 }
 
 TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
@@ -156,7 +146,6 @@ TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
         const double d3 = (mesh.points[a] - mesh.points[b]).norm(), d2 = (uv[a] - uv[b]).norm();
         worst = std::max(worst, std::abs(d2 - d3) / 3.0);
       }
-    std::printf("  disk congruence: max |d_uv − d_xyz| / diameter = %.3g\n", worst);
     EXPECT_LT(worst, 1e-12);
   }
 }
@@ -184,8 +173,6 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
       spread = std::max(spread, (*it - t).norm() / diam);
     }
   }
-  std::printf("  [%s] deck translations: %zu classes, spread %.3g, rotation residual %.3g (relative to diameter)\n",
-              what, classes.size(), spread, rotation_residual);
   EXPECT_LT(rotation_residual, 1e-9);
   EXPECT_LT(spread, 1e-9);
   ASSERT_LE(classes.size(), 7u) << "0, ±a, ±b, ±(a±b) at most";
@@ -208,8 +195,6 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
     integer_residual = std::max(integer_residual, (k - k.array().round().matrix()).cwiseAbs().maxCoeff());
   }
   const double area = tri.total_area(), covolume = std::abs(cross2(a, b));
-  std::printf("  [%s] lattice |a| %.6f |b| %.6f, integer residual %.3g, covolume / area − 1 = %.3g\n", what, a.norm(),
-              b.norm(), integer_residual, covolume / area - 1);
   EXPECT_LT(integer_residual, 1e-9);
   EXPECT_NEAR(covolume / area, 1.0, 1e-9);
 }
@@ -282,7 +267,6 @@ TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
   const FlatMetricResult r = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_EQ(r.singular_vertices.size(), 1u);
-  std::printf("  flat metric: max curvature error %.3g\n", r.max_curvature_error);
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   const std::vector<double> k = tri.curvatures();
   const int cone = static_cast<int>(std::min_element(k.begin(), k.end()) - k.begin());

@@ -191,8 +191,6 @@ void expect_chart_independence(const Fixture& fx, int min_charts_tested) {
   EXPECT_LT(vertex_charts, 1e-12);
   EXPECT_LT(atlas_charts, 1e-12);
   EXPECT_LT(worst_normal, 1e-10);
-  std::printf("chart independence: vertex charts %.2e, %d atlas face/chart pairs %.2e, normal %.2e; atlas vs vertex "
-              "charts %.2e\n", vertex_charts, pairs, atlas_charts, worst_normal, atlas_vs_vertex);
 }
 
 TEST(PowellSabinSpace, TorusChartIndependence) {

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <cstdio>
 #include <random>
 
 #include "msp/atlas/charts/chart_atlas.h"
@@ -141,13 +140,6 @@ TEST(ProjectiveAtlas, IsTheFlatAtlasConjugatedByAHomography) {
   for (std::size_t t = 0; t < v.transitions.size(); ++t)
     if (flat.transitions[t].kind != TransitionKind::identity && v.transitions[t].fit_determined)
       min_affine = std::min(min_affine, v.transitions[t].affine_fit_residual);
-  std::printf("[eight.off under P] %zu charts, %zu transitions (%d projective, %d identity; %d fits underdetermined); "
-              "coordinates vs P(flat) %.3g, transitions vs P phi P^-1 %.3g; verification: transition %.3g, cocycle "
-              "%.3g on %d faces, seam %.3g, affine fit max %.3g / min %.3g, group %s, floor %.3g; %.3f s\n",
-              atlas.charts.size(), atlas.transitions.size(), projective, identity, v.underdetermined_fits,
-              worst_coordinates, worst_transition, v.max_transition_residual, v.max_cocycle_residual,
-              v.triple_overlap_faces, v.max_chart_seam, v.max_affine_fit_residual, min_affine,
-              v.transition_group.c_str(), v.precision_floor, v.seconds);
   EXPECT_LT(worst_coordinates, 1e-11);
   EXPECT_LT(worst_transition, 1e-9);
   EXPECT_GT(projective, 0);
@@ -205,7 +197,6 @@ TEST(ProjectiveAtlas, RigidModelWithExplicitFitterAgreesWithTheDefault) {
     worst = std::max(worst, (atlas.transitions[t].matrix - f.flat.atlas.transitions[t].matrix).norm() /
                                 std::max(1.0, f.flat.atlas.layout_diameter));
   }
-  std::printf("rigid model, walk-ordered fitter vs default: max transition difference %.3g\n", worst);
   EXPECT_LT(worst, 1e-12);
   EXPECT_TRUE(verify_chart_atlas(tri, atlas).ok);
 }
@@ -277,7 +268,6 @@ TEST(ProjectiveAtlas, KleinIsometryFitterRecoversLorentzMatrices) {
       worst_points = std::max(worst_points, (apply_motion(fitted, pairs_from[i]) - pairs_to[i]).norm());
     EXPECT_LT(lorentz_defect(fitted), 1e-12);
   }
-  std::printf("Klein isometry fitter: max relative matrix error %.3g, max point error %.3g\n", worst, worst_points);
   EXPECT_LT(worst, 1e-11);
   EXPECT_LT(worst_points, 1e-12);
   EXPECT_THROW(fit_klein_isometry({{0.1, 0}, {1.2, 0}}, {{0.1, 0}, {0.2, 0}}), InvalidInput);
@@ -333,15 +323,6 @@ TEST(ProjectiveAtlas, KleinAtlasOfTheUniformizedGenusTwoSurface) {
     lorentz = std::max(lorentz, lorentz_defect(t.matrix) / t.matrix.squaredNorm());
     if (t.kind == TransitionKind::projective) ++projective;
   }
-  std::printf("[eight.off, Klein model] layout edge error %.3g, max r %.2f; %zu charts (%d chains, %d split, %d nodes), "
-              "%zu transitions (%d projective, %d fits underdetermined); residuals: transition %.3g, cocycle %.3g on "
-              "%d faces, seam %.3g, relative Lorentz defect %.3g; affine fit max %.3g; group %s; uncovered %d/%d; floor %.3g; "
-              "%s\n",
-              development.max_relative_edge_error, development.max_distance_from_origin, atlas.charts.size(),
-              atlas.stats.chains, atlas.stats.split_chains, atlas.stats.nodes, atlas.transitions.size(), projective,
-              v.underdetermined_fits, v.max_transition_residual, v.max_cocycle_residual, v.triple_overlap_faces,
-              v.max_chart_seam, lorentz, v.max_affine_fit_residual, v.transition_group.c_str(), v.uncovered_vertices,
-              v.uncovered_edges, v.precision_floor, v.ok ? "ok" : v.message.c_str());
   EXPECT_TRUE(v.ok) << v.message;
   EXPECT_EQ(v.transition_group, "projective");
   EXPECT_GT(projective, 0);

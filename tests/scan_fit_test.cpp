@@ -21,12 +21,6 @@ ScanFitResult fit_path(const std::string& path, bool repair = false, const ScanF
   TriangleMesh scan = read_mesh(path).mesh;
   if (repair) scan = repair_mesh(scan).mesh;
   ScanFitResult r = fit_scan(scan, options);
-  std::printf("%s, %s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
-              "seam %.1e deg, baseline %d vertices rms %.2e, %.1f s\n",
-              std::filesystem::path(path).filename().c_str(), r.scheme.c_str(), r.scan_points, r.atlas.metric.genus,
-              r.spline->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
-              r.continuity.max_jacobian_jump, r.hole_fill.hole_normal_jump_deg, r.baseline_vertices,
-              r.baseline_rms_error, r.timings.total);
   return r;
 }
 
@@ -54,9 +48,8 @@ TEST(ScanFit, OpenScanDemosthenes) {
   expect_targets(r);
   EXPECT_EQ(r.output_boundary_loops, 1);
 }
-TEST(ScanFit, Genus3WhenTheSharedCorpusIsPresent) {
-  const std::string path = (test::shared_mesh_dir() / "3holes.off").string();
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+TEST(ScanFitCorpus, Genus3) {
+  const std::string path = test::corpus_mesh("3holes.off").string();
   expect_targets(fit_path(path));
 }
 
@@ -166,9 +159,6 @@ TEST(ScanFitDms, GenusTwoWithFewBoundaryVertices) {
   EXPECT_LT(r.continuity.max_jacobian_jump, 1e-6);
   EXPECT_LT(r.output_max_deviation, 2e-2);
   EXPECT_TRUE(r.watertight);
-  std::printf("eight.hole, DMS: %d boundary splits, %d control points; rms %.3g max %.3g, C1 %.2g, output max %.3g\n",
-              r.domain_boundary_splits, r.spline->n_control_points(), r.rms_error, r.max_error,
-              r.continuity.max_jacobian_jump, r.output_max_deviation);
 }
 
 // Where control points outnumber the scan's points (skull_low at a 600-vertex domain: 12,040 for
@@ -183,8 +173,6 @@ TEST(ScanFitDms, GradedFairingHoldsDownTheOvershoot) {
   expect_dms_targets(r, true);
   EXPECT_GT(r.spline->n_control_points(), r.scan_points);
   EXPECT_LT(r.output_max_deviation, 2e-2);
-  std::printf("skull_low, DMS graded fairing: output surface to scan max %.3g, rms %.3g; data rms %.3g, max %.3g\n",
-              r.output_max_deviation, r.output_rms_deviation, r.rms_error, r.max_error);
 }
 
 TEST(ScanFitDms, RefusesABadDegree) {
@@ -226,8 +214,6 @@ TEST(ScanFit, SubdivisionHoleFillOnEight) {
   EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 10.0);
   EXPECT_LT(r.hole_fill.internal_normal_jump_deg, 1e-6);
   EXPECT_LE(r.max_error, 1e-2);
-  std::printf("eight, subdivision fill: seam gap %.2e, seam normal jump %.2f deg, between patches %.1e deg, hole max %.2e\n",
-              r.hole_fill.hole_gap, r.hole_fill.hole_normal_jump_deg, r.hole_fill.internal_normal_jump_deg, r.hole_max_error);
 }
 
 TEST(ScanFit, DomainSizedForAControlPointCount) {

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <random>
 #include <string>
 
@@ -76,11 +75,6 @@ void expect_valid_points(const TriangleMesh& scan, const TriangleMesh& domain, c
 }
 
 void print(const char* what, const ScanParameterization& r) {
-  std::printf(
-      "  %s: %zu placed, %zu unplaced (%zu too far, %zu normal test, %zu inconsistent), %zu flagged, %zu "
-      "reprojected; max distance %.3g, rms %.3g of the diagonal; %.3f s (first pass %.3f s)\n",
-      what, r.placed, r.unplaced, r.too_far, r.normal_test_failed, r.inconsistent, r.flagged, r.reprojected,
-      r.max_relative_distance, r.rms_relative_distance, r.timings.total, r.timings.first_pass);
 }
 
 TEST(ScanParameterization, FineTorusOntoCoarseTorus) {
@@ -164,10 +158,6 @@ TEST(ScanParameterization, NormalTestKeepsThinSheetsApart) {
   const ScanParameterization both = project_scan_onto_domain(scan, domain);
   const SheetCount wa = wrong_sheets(scan, sheet, domain, a), wb = wrong_sheets(scan, sheet, domain, b),
                    wc = wrong_sheets(scan, sheet, domain, c), wd = wrong_sheets(scan, sheet, domain, both);
-  std::printf(
-      "  thin plate, %d noisy vertices on the wrong sheet: plain closest point %d, normal test %d, "
-      "consistency pass only %d (%zu reprojected), both %d\n",
-      wa.noisy, wa.wrong, wb.wrong, wc.wrong, c.reprojected, wd.wrong);
   for (const auto* r : {&a, &b, &c, &both}) expect_valid_points(scan, domain, *r);
   // Noise beyond the mid-plane, (0.8 - 0.5) / 1.6 = 18.75 % of the noisy vertices, puts them nearer
   // the other sheet: measured 1099 of 5890.

@@ -85,9 +85,8 @@ std::vector<Expected> parse_manifest(const std::filesystem::path& manifest) {
   return rows;
 }
 
-TEST(SharedMeshes, EveryManifestRowMatches) {
-  const auto dir = test::shared_mesh_dir();
-  if (!std::filesystem::exists(dir / "MANIFEST.md")) GTEST_SKIP() << "shared corpus not present at " << dir;
+TEST(SharedMeshesCorpus, EveryManifestRowMatches) {
+  const auto dir = test::corpus_dir();
   const auto rows = parse_manifest(dir / "MANIFEST.md");
   std::size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir))

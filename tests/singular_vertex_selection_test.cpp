@@ -52,7 +52,6 @@ TEST(SingularVertexSelection, ChoiceIsNoWorseThanTheMedianCandidate) {
     const auto [lo, hi] = std::minmax_element(f.u.begin(), f.u.end());
     actual.push_back(*hi - *lo);
     if (c.vertex == choice.vertex) chosen = *hi - *lo;
-    std::printf("candidate %5d: predicted range %.3f, actual %.3f\n", c.vertex, c.predicted_log_area_range, *hi - *lo);
   }
   std::vector<double> sorted = actual;
   std::sort(sorted.begin(), sorted.end());

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "msp/core/errors.h"
@@ -56,12 +55,6 @@ void expect_domain_of(const TriangleMesh& scan, const SplineDomain& d) {
 }
 
 void print(const char* what, const SplineDomain& d, double distance) {
-  std::printf(
-      "  %s: %zu -> %zu vertices (%zu collapses) in %.3f s; max distance %.4g of the diagonal; "
-      "min angle %.2f deg; max aspect %.2f; max quadric error %.3g%s%s\n",
-      what, d.stats.vertices_before, d.stats.vertices_after, d.stats.collapses, d.stats.seconds, distance,
-      d.stats.min_angle_deg, d.stats.max_aspect_ratio, d.stats.max_quadric_error, d.message.empty() ? "" : "; ",
-      d.message.c_str());
 }
 
 TEST(SplineDomain, FineTorusTo500Vertices) {
@@ -76,8 +69,6 @@ TEST(SplineDomain, FineTorusTo500Vertices) {
   const double dist = max_scan_distance(scan, d.mesh);
   const double ratio = volume(d.mesh) / volume(scan);
   print("torus 120x60", d, dist);
-  std::printf("  volume ratio %.5f; the scan's min angle %.2f deg\n", ratio,
-              decimate_to_domain(scan, {.target_vertices = 7200}).stats.min_angle_deg);
   EXPECT_LT(dist, 0.006);                    // measured 0.0050 of the diagonal
   EXPECT_GT(d.stats.min_angle_deg, 12.0);    // measured 12.23 (the scan's: 27.42)
   EXPECT_LT(d.stats.max_aspect_ratio, 5.0);  // measured 4.98 (the option's bound is 5)

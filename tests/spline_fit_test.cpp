@@ -113,9 +113,6 @@ TEST(SplineFit, TorusOfRevolutionWithParameterCorrection) {
   const SplineFitResult r = fit_spline(*s.space, s.start, samples, s.area, 2 * std::sqrt(2.7 * 2.7 * 2 + 0.7 * 0.7), o);
   EXPECT_TRUE(r.converged) << r.message;
   ASSERT_EQ(r.rounds.size(), 4u);
-  for (std::size_t k = 0; k < r.rounds.size(); ++k)
-    std::printf("round %zu: rms %.3e max %.3e fairing %.3e moved %d\n", k, r.rounds[k].rms_error, r.rounds[k].max_error,
-                r.rounds[k].fairing_energy, r.rounds[k].correction.moved);
   // Parameter correction lowers the error (the samples' parameters start off their foot points):
   // measured rms 4.0e-4 → 2.3e-5 of the diagonal, max 1.3e-3 → 9.8e-5 (32×16 domain, λ = 1e-11).
   EXPECT_LT(r.rounds.back().rms_error, 0.2 * r.rounds.front().rms_error);
@@ -146,7 +143,6 @@ TEST(SplineFit, TangentDistanceFits) {
   o.rounds = 3;
   const SplineFitResult r = fit_spline(*s.space, s.start, torus_samples(s, 2.0, 0.7, 8), s.area, 6.0, o);
   EXPECT_TRUE(r.converged);
-  std::printf("tangent distance: rms %.3e max %.3e\n", r.rms_error, r.max_error);
   EXPECT_LT(r.rms_error, 2e-4);  // measured 6.5e-5 (24×12 domain, 3 rounds)
 }
 
@@ -173,8 +169,6 @@ TEST(SplineFit, SplitSolveMatchesCeres) {
       worst = std::max(worst, (s.space->evaluate(ceres.control, sm.face, sm.barycentric).position -
                                s.space->evaluate(split.control, sm.face, sm.barycentric).position).norm() / 6.0);
     const double e_ceres = ceres.rounds[0].energy, e_split = split.rounds[0].energy;
-    std::printf("%s: split vs Ceres: surface %.2e of the diagonal, energy %.15e vs %.15e; %s\n",
-                distance == FitDistance::point ? "point" : "tangent", worst, e_split, e_ceres, split.rounds[0].solver_report.c_str());
     // Measured (tangent): energies equal to 3e-15 relative, surfaces to 1.9e-10 of the diagonal
     // (α = 0.1 leaves tangential slides cheap), 17 CG iterations.
     EXPECT_LT(worst, 1e-9);

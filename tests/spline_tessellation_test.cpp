@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <numbers>
 
@@ -150,10 +149,6 @@ TEST(SplineTessellation, TorusIsWatertightWithExactCounts) {
   EXPECT_GT(uv.split_vertices, 0);
   EXPECT_GT(uv.split, 0.1 * diameter);  // a torus's cut copies differ by a period
   const double off_cut = uv.fixed, on_cut_max = uv.split;
-  std::printf(
-      "torus K=8: %zu vertices, %zu triangles, normal agreement %.3f deg, unit %.1e, shared gap %.1e, "
-      "uv spread off cut %.1e / on cut %.2f (diameter %.2f), %.3f s\n",
-      t.mesh.n_vertices(), t.mesh.n_faces(), angle, unit, t.max_shared_gap, off_cut, on_cut_max, diameter, t.seconds);
 }
 
 TEST(SplineTessellation, OpenCylinderHasKBoundaryEdgesPerDomainBoundaryEdge) {
@@ -197,11 +192,6 @@ void expect_filled(const TriangleMesh& mesh, int euler, const char* name) {
   EXPECT_LT(normal_agreement(t, [](std::size_t) { return true; }).second, 1e-14);  // unit normals
   const UvSpread uv = uv_spread(*s, &fill, t);
   EXPECT_LT(uv.fixed, 1e-12 * s->atlas.atlas.charts[0].diameter) << name;
-  std::printf(
-      "%s K=%d: %zu vertices (%d in the hole), watertight %d, shared gap %.1e, uv spread %.1e off the cut "
-      "(%d vertices on it, spread %.2g; chart diameter %.3g), %.3f s\n",
-      name, K, t.mesh.n_vertices(), t.hole_vertices, t.watertight, t.max_shared_gap, uv.fixed, uv.split_vertices,
-      uv.split, s->atlas.atlas.charts[0].diameter, t.seconds);
 
   // Exact normals against the triangles' own: the gap must shrink as K grows (the discrete
   // normal is a first-order approximation; measured off the seam for K = 4, 8, 16, 32, 64:
@@ -223,8 +213,6 @@ void expect_filled(const TriangleMesh& mesh, int euler, const char* name) {
     in_hole[pass] = normal_agreement(u, [&](std::size_t v) { return u.source[v].patch >= 0; }).first;
   }
   EXPECT_LT(off_seam[1], off_seam[0] / 2) << name;
-  std::printf("%s normal agreement K=8 -> 32 (deg): off the seam %.2f -> %.2f, seam %.2f -> %.2f, hole %.2f -> %.2f\n",
-              name, off_seam[0], off_seam[1], seam[0], seam[1], in_hole[0], in_hole[1]);
 }
 
 TEST(SplineTessellation, GenusTwoWithTheHoleFilledIsWatertight) {

@@ -3,8 +3,6 @@ foreach(_t IN ITEMS triangle_bvh_test spline_domain_test scan_parameterization_t
   msp_add_test(${_t} ${_t}.cpp LIBS msp_spline)
 endforeach()
 msp_add_test(scan_fit_test scan_fit_test.cpp LIBS msp_spline)
-msp_add_test(fit_command_test fit_command_test.cpp)
-add_dependencies(fit_command_test msp)
+msp_add_test(fit_command_test fit_command_test.cpp CLI)
 # Reads the STEP file back through io/step_writer.h (OpenCASCADE's reader); skips without OCCT.
-msp_add_test(step_export_test step_export_test.cpp LIBS msp_spline msp_io)
-add_dependencies(step_export_test msp)
+msp_add_test(step_export_test step_export_test.cpp LIBS msp_spline msp_io CLI_TESTS StepExport.CommandWritesStep)

@@ -99,7 +99,6 @@ TEST(SplitLeastSquares, CoupledProblemMatchesTheDenseSolve) {
     const Problem p = random_problem(80, 60, coupling, 2);
     const SplitLeastSquaresResult r =
         solve_split_least_squares(p.n, p.scalar_ptr(), p.coupled_ptr(), std::vector<Vec3>(80, Vec3::Ones()));
-    std::printf("coupling %.1f: %s\n", coupling, r.message.c_str());
     EXPECT_TRUE(r.converged) << r.message;
     EXPECT_GT(r.iterations, 0);
     EXPECT_LT(r.relative_residual, 1e-10);

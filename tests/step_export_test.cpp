@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -103,13 +102,6 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
   EXPECT_LT(hole_error, 1e-9);
   EXPECT_LT(sp.hole_max_error, 1e-13);
   EXPECT_TRUE(sp.hole_exact);
-  std::printf(
-      "%s: %d faces (%d spline, %d hole), %d free edges, sewing tolerance %.2e (diagonal %.3g), %.2f MB; "
-      "%d points: spline %.1e, hole %.1e, poles %.1e of the diagonal; hole interpolation %.1e; "
-      "patches %.2f s, faces %.2f s, sewing %.2f s, writing %.2f s, reading %.2f s\n",
-      name.c_str(), w.faces, sp.spline_patches, sp.hole_patches, w.free_edges, w.sewing_tolerance, w.diagonal,
-      static_cast<double>(w.bytes) / 1e6, evaluated, spline_error, hole_error, pole_error, sp.hole_max_error,
-      sp.seconds, w.build_seconds, w.sew_seconds, w.write_seconds, read_s);
 }
 
 TEST(StepExport, Genus2EightRoundTrip) {
@@ -125,8 +117,6 @@ TEST(StepExport, Genus2EightRoundTrip) {
   const SplineStepPatches approx = spline_step_patches(*r.powell_sabin, r.fit.control, tp);
   EXPECT_FALSE(approx.hole_exact);
   EXPECT_GT(approx.hole_max_error, 0);
-  std::printf("eight, tangent_projection hole at degree (6, 3): max error %.2e of the diagonal\n",
-              approx.hole_max_error);
 }
 
 TEST(StepExport, TorusRoundTrip) {
@@ -189,8 +179,6 @@ TEST(StepExport, DmsIsInterpolatedAndMeasured) {
     const StepModel m = read_step_surfaces(dir / "dms.step");
     EXPECT_EQ(m.fails, 0);
     EXPECT_EQ(m.n_faces(), static_cast<int>(sp.patches.size()));
-    std::printf("%s, dms: %d faces, spline interpolation error %.2e, hole %.2e of the diagonal, %d free edges\n", mesh,
-                w.faces, sp.spline_max_error, sp.hole_max_error, w.free_edges);
   }
 }
 

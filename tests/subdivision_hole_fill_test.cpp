@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "msp/core/errors.h"
@@ -21,11 +20,6 @@ namespace {
 using Setup = test::SplineFixture;
 
 void print(const char* name, const char* kind, const HoleFill& f) {
-  std::printf(
-      "%s %-10s: %2d patches, hole_gap %.2e, hole_normal_jump %6.2f deg, flipped %d, internal_gap %.1e, "
-      "internal_normal_jump %8.2e deg, against N %d, %.3f s\n",
-      name, kind, f.n_patches(), f.hole_gap, f.hole_normal_jump_deg, f.flipped, f.internal_gap,
-      f.internal_normal_jump_deg, f.samples_against_apex_normal, f.seconds);
 }
 
 struct Bounds {
@@ -53,11 +47,6 @@ void expect_subdivision_fill(const Setup& s, const HoleBoundary& hole, const cha
   const SubdivisionFitReport& rep = surface->report();
   EXPECT_EQ(rep.n_star_faces, fill.n_patches());
   EXPECT_LT(rep.apex_gap, 2e-3) << name;  // measured 5e-4 (eight), 6e-4 (sphere)
-  std::printf(
-      "%s fit: %d vertices, %d faces, %d rows; face rms %.2e max %.2e, seam rms %.2e max %.2e, seam normal max "
-      "%.2f deg, apex gap %.2e, residual rms %.2e, direction weight %g, %.3f s\n",
-      name, rep.n_vertices, rep.n_faces, rep.n_rows, rep.face_rms, rep.face_max, rep.seam_rms, rep.seam_max,
-      rep.seam_normal_max_deg, rep.apex_gap, rep.residual_rms, rep.direction_weight, rep.seconds);
 
   // The chain rule: ∂S/∂t, ∂S/∂r against central differences.
   std::mt19937 rng(3);

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "msp/atlas/mesh/boundary_loops.h"
 #include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
@@ -64,9 +63,6 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   double nearest = 1e300;
   for (const ClosedGeodesic& g : whole.spectrum.geodesics) nearest = std::min(nearest, std::abs(g.length - boundary));
   EXPECT_LT(nearest, 1e-9 * boundary);
-  std::printf("eight.hole.off: double of genus %d, metric restriction %.1e (mirror %.1e), boundary %.12f in the "
-              "double's spectrum to %.1e\n",
-              whole.genus, worst, mirror, boundary, nearest);
   // The surface's own length coordinates (6g − 6 + 3r = 9, from its loop holonomies): each is a
   // closed curve in the surface, whose geodesic stays in it (geodesic boundary, convex), so
   // within the certified bound its length is a length of the double's spectrum — computed on

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <random>
 #include <set>
@@ -359,7 +358,19 @@ nlohmann::json load_json(const std::filesystem::path& path) {
 }
 
 std::string data_path(const std::string& name) { return std::string(MSP_DATA_DIR) + "/" + name; }
-std::filesystem::path shared_mesh_dir() { return MSP_SHARED_MESH_DIR; }
+std::filesystem::path corpus_dir() {
+  const std::filesystem::path dir = MSP_CORPUS_DIR;
+  if (dir.empty()) throw std::runtime_error("this build has no mesh corpus: configure with -DMSP_CORPUS_DIR=<dir>");
+  if (!std::filesystem::exists(dir / "MANIFEST.md"))
+    throw std::runtime_error("the mesh corpus MSP_CORPUS_DIR='" + dir.string() + "' holds no MANIFEST.md");
+  return dir;
+}
+
+std::filesystem::path corpus_mesh(const std::string& name) {
+  const std::filesystem::path file = corpus_dir() / name;
+  if (!std::filesystem::exists(file)) throw std::runtime_error("corpus mesh not found: " + file.string());
+  return file;
+}
 
 void expect_valid_gltf(const std::vector<std::filesystem::path>& files) {
   const std::filesystem::path node = MSP_NODE_EXECUTABLE, validator = MSP_GLTF_VALIDATOR_DIR;
@@ -378,7 +389,6 @@ void expect_valid_gltf(const std::vector<std::filesystem::path>& files) {
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
   const int status = pclose(pipe);
-  std::cout << output;  // the validator's report, errors and warnings included, in the test log
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "validate-gltf.js failed:\n" << output;
   for (const auto& f : files)
     EXPECT_NE(output.find(f.string() + ": numErrors 0, numWarnings 0,"), std::string::npos) << f;

@@ -78,6 +78,11 @@ nlohmann::json load_json(const std::filesystem::path& path);
 void expect_valid_gltf(const std::vector<std::filesystem::path>& files);
 
 std::string data_path(const std::string& name);         //!< file in data/
-std::filesystem::path shared_mesh_dir();                //!< ../shared/data/meshes (may not exist)
+//! The shared mesh corpus (MSP_CORPUS_DIR, docs/testing.md), read by the suites named *Corpus.
+//! \throw std::runtime_error when the build has no corpus or the folder holds no MANIFEST.md.
+std::filesystem::path corpus_dir();
+//! A file of the corpus. \throw std::runtime_error naming the file when it is missing: a corpus
+//! test fails, never skips, when its mesh is not there.
+std::filesystem::path corpus_mesh(const std::string& name);
 
 }  // namespace msp::test

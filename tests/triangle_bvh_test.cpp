@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -196,11 +195,6 @@ TEST(TriangleBvh, ThroughputOnALargeMesh) {
   double sum = 0;
   for (const Vec3& q : queries) sum += bvh.closest_point(q).distance;
   const auto t2 = std::chrono::steady_clock::now();
-  std::printf(
-      "  100k faces: build %.3f s (%d nodes, depth %d); 200k queries %.3f s (%.2f us each), mean distance %.3g\n",
-      std::chrono::duration<double>(t1 - t0).count(), bvh.stats().nodes, bvh.stats().depth,
-      std::chrono::duration<double>(t2 - t1).count(), 5.0 * std::chrono::duration<double>(t2 - t1).count(),
-      sum / static_cast<double>(queries.size()));
   for (int i = 0; i < 20; ++i)
     EXPECT_NEAR(bvh.closest_point(queries[static_cast<std::size_t>(i)]).distance,
                 brute_distance(m, queries[static_cast<std::size_t>(i)], [](int) { return true; }), 1e-12);

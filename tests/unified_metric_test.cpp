@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -58,12 +57,6 @@ JacobianCheck check_jacobian(const IntrinsicTriangulation& T, const UnifiedMetri
   return c;
 }
 
-void print(const char* name, const JacobianCheck& c) {
-  const Eigen::Index n = c.eigenvalues.size();
-  std::printf("%s: FD rel. error %.2e, asymmetry %.1e, row sums %.1e, eigenvalues %.3e %.3e ... %.3e\n", name,
-              c.fd_error, c.asymmetry, c.row_sum, c.eigenvalues[0], c.eigenvalues[1], c.eigenvalues[n - 1]);
-}
-
 // A jittered torus, so that no two triangles are alike, with a random conformal factor on top
 // of the scheme's u0 (away from the symmetric start).
 class UnifiedJacobian : public ::testing::Test {
@@ -77,7 +70,6 @@ TEST_F(UnifiedJacobian, ThurstonMatchesFiniteDifferencesAndIsPSD) {
     const UnifiedMetric m = make_unified_metric(T, ConformalScheme::thurston, init);
     for (double eta : m.eta) ASSERT_TRUE(eta >= 0.0 && eta <= 1.0);
     const JacobianCheck c = check_jacobian(T, m, plus(m.u0, du));
-    print(init == RadiusInit::face_mean ? "thurston (face mean)" : "thurston (face min)", c);
     EXPECT_LT(c.fd_error, 1e-6);
     EXPECT_LT(c.asymmetry, 1e-15);
     EXPECT_LT(c.row_sum, 1e-13);
@@ -92,18 +84,16 @@ TEST_F(UnifiedJacobian, InversiveDistanceMatchesFiniteDifferences) {
   for (RadiusInit init : {RadiusInit::face_mean, RadiusInit::face_minimum}) {
     const UnifiedMetric m = make_unified_metric(T, ConformalScheme::inversive_distance, init);
     const JacobianCheck c = check_jacobian(T, m, plus(m.u0, du));
-    print(init == RadiusInit::face_mean ? "inversive (face mean)" : "inversive (face min)", c);
     EXPECT_LT(c.fd_error, 1e-6);
     EXPECT_LT(c.asymmetry, 1e-15);
     EXPECT_LT(c.row_sum, 1e-13);
-    // Definiteness is measured (printed), not asserted: no theorem covers every u.
+    // Definiteness is not asserted: no theorem covers every u.
   }
 }
 
 TEST_F(UnifiedJacobian, VertexScalingIsTheCotanLaplacian) {
   const UnifiedMetric m = make_unified_metric(T, ConformalScheme::vertex_scaling);
   const JacobianCheck c = check_jacobian(T, m, du);
-  print("vertex scaling", c);
   EXPECT_LT(c.fd_error, 1e-6);
   EXPECT_LT(c.asymmetry, 1e-15);
   const double top = c.eigenvalues[c.eigenvalues.size() - 1];
@@ -116,7 +106,6 @@ TEST_F(UnifiedJacobian, VertexScalingIsTheCotanLaplacian) {
   const Eigen::MatrixXd L = Eigen::MatrixXd(vertex_scaling_hessian(S));
   const Eigen::MatrixXd J = Eigen::MatrixXd(unified_curvature_jacobian(T, m, du));
   const double diff = (L - J).norm() / L.norm();
-  std::printf("vertex scaling: |J - cotan Laplacian| / |L| = %.2e\n", diff);
   EXPECT_LT(diff, 1e-13);
   const std::vector<double> K = evaluate_unified(T, m, du, false).curvature, K_ref = S.curvatures();
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(K[v], K_ref[v], 1e-13);
@@ -128,7 +117,6 @@ TEST(UnifiedMetric, JacobianOnAMeshWithBoundary) {
                             ConformalScheme::vertex_scaling}) {
     const UnifiedMetric m = make_unified_metric(T, s);
     const JacobianCheck c = check_jacobian(T, m, plus(m.u0, test::random_vector(T.n_vertices(), 0.05, 2)));
-    print(to_string(s), c);
     EXPECT_LT(c.fd_error, 1e-6) << to_string(s);
     EXPECT_LT(c.row_sum, 1e-13) << to_string(s);
   }
@@ -151,19 +139,12 @@ LengthError length_error(const IntrinsicTriangulation& T, const UnifiedMetric& m
   return r;
 }
 
-void report_initial_metrics(const char* name, const IntrinsicTriangulation& T) {
-  std::printf("%s: %d vertices, %d faces\n", name, T.n_vertices(), T.n_faces());
+// The start metric of every radius rule: inversive distance and vertex scaling reproduce the
+// mesh's lengths (Thurston's, clamped, need not).
+void expect_initial_metrics(const char* name, const IntrinsicTriangulation& T) {
   for (RadiusInit init : {RadiusInit::face_mean, RadiusInit::face_minimum, RadiusInit::least_squares}) {
-    const UnifiedMetric th = make_unified_metric(T, ConformalScheme::thurston, init);
-    const LengthError et = length_error(T, th);
-    std::printf("  thurston  (%-13s): |l(u0)-l|/l max %.3e mean %.3e, l(u0)/l in [%.4f, %.4f], "
-                "clamped Phi=0: %d, Phi=pi/2: %d of %d edges\n",
-                to_string(init), et.max, et.mean, et.min_ratio, et.max_ratio, th.n_clamped_low, th.n_clamped_high,
-                T.n_edges());
-    const UnifiedMetric inv = make_unified_metric(T, ConformalScheme::inversive_distance, init);
-    const LengthError ei = length_error(T, inv);
-    const auto [lo, hi] = std::minmax_element(inv.eta.begin(), inv.eta.end());
-    std::printf("  inversive (%-13s): |l(u0)-l|/l max %.3e, I in [%.4f, %.4f]\n", to_string(init), ei.max, *lo, *hi);
+    EXPECT_NO_THROW(make_unified_metric(T, ConformalScheme::thurston, init)) << name;
+    const LengthError ei = length_error(T, make_unified_metric(T, ConformalScheme::inversive_distance, init));
     EXPECT_LT(ei.max, 1e-14) << name;
   }
   const LengthError ev = length_error(T, make_unified_metric(T, ConformalScheme::vertex_scaling));
@@ -172,29 +153,22 @@ void report_initial_metrics(const char* name, const IntrinsicTriangulation& T) {
 
 TEST(UnifiedMetric, InitialLengthsGeneratedTorus) {
   const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 40, 20));
-  report_initial_metrics("generated torus 40x20", T);
+  expect_initial_metrics("generated torus 40x20", T);
   // Thurston's metric is not the mesh's in general (the clamp acts), inversive distance is.
   const UnifiedMetric th = make_unified_metric(T, ConformalScheme::thurston, RadiusInit::face_mean);
   EXPECT_GT(length_error(T, th).max, 1e-3);
   const IntrinsicTriangulation J = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 20, 10, 0.1, 3));
-  report_initial_metrics("jittered torus 20x10", J);
+  expect_initial_metrics("jittered torus 20x10", J);
 }
 
 TEST(UnifiedMetric, InitialLengthsOnFileMeshes) {
-  const std::vector<std::filesystem::path> files = {std::filesystem::path(MSP_SHARED_MESH_DIR) / "torus.obj",
+  const std::vector<std::filesystem::path> files = {std::filesystem::path(MSP_DATA_DIR) / "torus.obj",
                                                     std::filesystem::path(MSP_DATA_DIR) / "kitten.nf20k.off",
                                                     std::filesystem::path(MSP_DATA_DIR) / "eight.off"};
-  int read = 0;
   for (const auto& f : files) {
-    if (!std::filesystem::exists(f)) {
-      std::printf("%s: not present, skipped\n", f.string().c_str());
-      continue;
-    }
     const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(read_mesh(f.string()).mesh);
-    report_initial_metrics(f.filename().string().c_str(), T);
-    ++read;
+    expect_initial_metrics(f.filename().string().c_str(), T);
   }
-  if (read == 0) GTEST_SKIP() << "no mesh files found";
 }
 
 TEST(UnifiedMetric, InversiveRadiiOfTheMinimumRuleKeepCirclesApart) {

@@ -51,7 +51,6 @@ void check_derivatives(IntrinsicTriangulation T, const std::vector<double>& u, c
   }
   const double grad_err = (g_fd - g_an).norm() / g_an.norm();
   const double hess_err = (H_fd - H).norm() / H.norm();
-  std::printf("%s: %d vertices, relative error gradient %.2e, Hessian %.2e\n", name, n, grad_err, hess_err);
   EXPECT_LT(grad_err, 1e-6) << name;
   EXPECT_LT(hess_err, 1e-6) << name;
   EXPECT_LT((H - H.transpose()).norm(), 1e-14 * H.norm()) << name;
@@ -110,8 +109,6 @@ TEST(VertexScalingEnergy, EnergyDifferencesAreAccurateToTheReportedRounding) {
   for (int i = 0; i < n; ++i) model.add(g0[i] * d[i]);
   model.add(0.5 * dv.dot(H * dv));
   const double bound = e0.energy_rounding + e1.energy_rounding;
-  std::printf("torus 160x80: E = %.17g, dE = %.6e, model %.6e, |difference| %.2e, reported rounding %.2e\n", e0.energy,
-              e1.energy - e0.energy, model.value(), std::abs(e1.energy - e0.energy - model.value()), bound);
   EXPECT_LT(std::abs(e1.energy - e0.energy - model.value()), bound);
   EXPECT_LT(bound, 1e-9 * std::abs(e0.energy));  // and the bound is not vacuous
 }

@@ -15,15 +15,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-void print_history(const char* name, const RicciFlowResult& r) {
-  std::printf("%s: %s\n  errors:", name, r.brief_report().c_str());
-  for (double e : r.error_history) std::printf(" %.2e", e);
-  const RicciFlowTimings& t = r.timings;
-  std::printf("\n  timings [s]: setup %.4f delaunay %.4f evaluate %.4f assemble %.4f analyse %.4f factorize %.4f "
-              "solve %.4f total %.4f; step halvings %d\n",
-              t.setup, t.delaunay, t.evaluate, t.assemble, t.analyse, t.factorize, t.solve, t.total, r.n_step_halvings);
-}
-
 // Quadratic convergence: once e_k is small, e_{k+1} ≤ C e_k² (ignoring steps into round-off).
 void expect_quadratic(const RicciFlowResult& r, double C) {
   int checked = 0;
@@ -51,7 +42,6 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 40, 20));
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  print_history("torus 40x20 (flips)", r);
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.iterations, 10);
   expect_quadratic(r, 10.0);
@@ -63,7 +53,6 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   RicciFlowOptions no_flips;
   no_flips.use_delaunay_flips = false;
   const RicciFlowResult q = vertex_scaling_flow(T, target, no_flips);
-  print_history("torus 40x20 (no flips)", q);
   ASSERT_TRUE(q.converged) << q.message;
   EXPECT_EQ(q.n_flips, 0u);
   EXPECT_EQ(q.n_analyses, 1);
@@ -79,7 +68,6 @@ TEST(RicciFlow, GradientFlowAlsoConverges) {
   opt.max_iterations = 20000;
   opt.tolerance = 1e-9;
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  std::printf("gradient flow, torus 12x6: %s\n", r.brief_report().c_str());
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
   expect_curvatures(r, target, 1e-9);
@@ -111,10 +99,6 @@ TEST(RicciFlow, GenusTwoSingleConeWithFlips) {
   std::vector<double> target(T.n_vertices(), 0.0);
   target[cone] = 2 * pi * T.euler_characteristic();  // −4π: cone angle 6π
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  print_history("genus-2 voxel plate, one cone", r);
-  std::printf("  %d faces, cone vertex %d: valence %d -> %d, u range [%.3f, %.3f]\n", T.n_faces(), cone,
-              T.degree(cone), r.triangulation.degree(cone), *std::min_element(r.u.begin(), r.u.end()),
-              *std::max_element(r.u.begin(), r.u.end()));
   ASSERT_TRUE(r.converged) << r.message;
   expect_curvatures(r, target, 1e-10);
   EXPECT_NEAR(r.triangulation.angle_sums()[cone], 6 * pi, 1e-10);
@@ -140,7 +124,6 @@ TEST(RicciFlow, GluedOctagonIsAlreadyTheSolution) {
   opt.initial_u = test::random_vector(S.n_vertices(), 1.0, 3);
   opt.gauge_vertex = 5;
   const RicciFlowResult q = vertex_scaling_flow(S, t2, opt);
-  print_history("subdivided octagon from random u", q);
   ASSERT_TRUE(q.converged) << q.message;
   EXPECT_GT(q.n_flips, 0u);
   for (double u : q.u) EXPECT_NEAR(u, q.u[5], 1e-9);
@@ -155,12 +138,10 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   // structure, which has other angles (GSC 2021, §2.4), so u = const would not be the answer.
   IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::grid_disk(12));
   const std::size_t euclidean_flips = T.flip_to_delaunay(FlipKind::euclidean).flips;
-  std::printf("disk: %zu Euclidean flips to make the input Delaunay\n", euclidean_flips);
   const std::vector<double> target = T.curvatures();
   RicciFlowOptions opt;
   opt.initial_u = test::random_vector(T.n_vertices(), 0.5, 5);
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  print_history("disk, fixed boundary curvature", r);
   ASSERT_TRUE(r.converged) << r.message;
   for (double u : r.u) EXPECT_NEAR(u, r.u[0], 1e-9);
   expect_curvatures(r, target, 1e-10);
@@ -170,7 +151,6 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   for (int v = 0; v < T.n_vertices(); ++v) nb += T.is_boundary_vertex(v);
   for (int v = 0; v < T.n_vertices(); ++v) circle[v] = T.is_boundary_vertex(v) ? 2 * pi / nb : 0.0;
   const RicciFlowResult c = vertex_scaling_flow(T, circle);
-  print_history("disk, uniform boundary curvature", c);
   ASSERT_TRUE(c.converged) << c.message;
   expect_curvatures(c, circle, 1e-10);
 }
@@ -208,7 +188,6 @@ TEST(RicciFlow, TorusWith100kFacesConvergesBelowTheEnergyRounding) {
   const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 316, 158));
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  print_history("torus 316x158", r);
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.iterations, 3);
   EXPECT_EQ(r.n_step_halvings, 0);
@@ -301,7 +280,6 @@ TEST(RicciFlow, FlatDiskWithFixedBoundaryIsItsOwnSolution) {
     if (opt.fixed_vertices[v]) from_random.initial_u[v] = 0.0;
   }
   const RicciFlowResult q = vertex_scaling_flow(T, target, from_random);
-  print_history("flat disk, fixed boundary, random start", q);
   std::vector<double> zero(T.n_vertices(), 0.0);
   expect_free_boundary_solution(q, from_random, zero);
   for (double u : q.u) EXPECT_NEAR(u, 0.0, 1e-9);
@@ -317,7 +295,6 @@ TEST(RicciFlow, FreeBoundaryOnACurvedDisk) {
   RicciFlowOptions opt;
   opt.fixed_vertices = boundary_mask(T);
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  print_history("paraboloid cap, free boundary", r);
   expect_free_boundary_solution(r, opt, target);
   EXPECT_LE(r.iterations, 8);
 }
@@ -349,7 +326,6 @@ TEST(RicciFlow, FreeBoundaryOnACylinder) {
   RicciFlowOptions opt;
   opt.fixed_vertices = boundary_mask(T);
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  print_history("vase, both loops fixed", r);
   expect_free_boundary_solution(r, opt, target);
   // One loop fixed (z = 0), the other free with geodesic curvature 0 (a straight boundary).
   RicciFlowOptions one_loop;
@@ -357,7 +333,6 @@ TEST(RicciFlow, FreeBoundaryOnACylinder) {
   for (int v = 0; v < 40; ++v) one_loop.fixed_vertices[v] = 1;
   one_loop.initial_u = test::random_vector(T.n_vertices(), 0.2, 12);
   const RicciFlowResult q = vertex_scaling_flow(T, target, one_loop);
-  print_history("vase, bottom loop fixed at random u, top loop straight", q);
   expect_free_boundary_solution(q, one_loop, target);
 }
 
