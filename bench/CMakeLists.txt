@@ -1,33 +1,31 @@
-# Benchmarks (not part of ctest): run by hand, print markdown tables.
-# msp_bench_flow: the vertex-scaling Ricci flow per phase against one CHOLMOD factorisation.
-add_executable(msp_bench_flow flow_bench.cpp)
-target_include_directories(msp_bench_flow PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
-target_compile_definitions(msp_bench_flow PRIVATE
-  MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
-target_link_libraries(msp_bench_flow PRIVATE msp_atlas msp_io CHOLMOD::CHOLMOD msp_options)
+# Benchmarks (not part of ctest): run by hand, print markdown tables; --help lists the options.
+# The corpus meshes they read are found in MSP_CORPUS_DIR (cmake/MspCorpus.cmake) or --corpus DIR;
+# a selected case whose mesh is missing is an error (exit 2).
+include(${PROJECT_SOURCE_DIR}/cmake/MspCorpus.cmake)
 
-# msp_bench_atlas: the affine-atlas pipeline (cut, layout, deck, charts, verify) against the flow.
-add_executable(msp_bench_atlas atlas_bench.cpp)
-target_include_directories(msp_bench_atlas PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
-target_compile_definitions(msp_bench_atlas PRIVATE
-  MSP_BENCH_SKULL="${PROJECT_SOURCE_DIR}/../shared/data/meshes/skull.obj")
-target_link_libraries(msp_bench_atlas PRIVATE msp_atlas msp_io msp_options)
+# msp_add_bench(NAME source LIBS lib...)
+function(msp_add_bench name source)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
+  target_compile_definitions(${name} PRIVATE MSP_BENCH_CORPUS_DIR="${MSP_CORPUS_DIR}")
+  target_link_libraries(${name} PRIVATE ${B_LIBS} CLI11::CLI11 msp_options)
+endfunction()
+
+# msp_bench_flow: the vertex-scaling Ricci flow per phase against one CHOLMOD factorisation.
+msp_add_bench(msp_bench_flow flow_bench.cpp LIBS msp_atlas msp_io CHOLMOD::CHOLMOD)
+
+# msp_bench_atlas: the flat-atlas pipeline (cut, layout, deck, charts, verify) against the flow.
+msp_add_bench(msp_bench_atlas atlas_bench.cpp LIBS msp_atlas msp_io)
 
 # msp_bench_hyperbolic: the hyperbolic Ricci flow (both schemes) per phase against one CHOLMOD
 # analyse + factorize + solve of the same Hessian.
-add_executable(msp_bench_hyperbolic hyperbolic_bench.cpp)
-target_include_directories(msp_bench_hyperbolic PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # atlas_test_meshes.h
-target_compile_definitions(msp_bench_hyperbolic PRIVATE
-  MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-target_link_libraries(msp_bench_hyperbolic PRIVATE msp_atlas msp_io CHOLMOD::CHOLMOD msp_options)
+msp_add_bench(msp_bench_hyperbolic hyperbolic_bench.cpp LIBS msp_atlas msp_io CHOLMOD::CHOLMOD)
 
 # msp_bench_fit: the whole scan fit (msp fit) per phase against the decimation of the same scan.
-add_executable(msp_bench_fit fit_bench.cpp)
-target_compile_definitions(msp_bench_fit PRIVATE MSP_BENCH_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-target_link_libraries(msp_bench_fit PRIVATE msp_spline msp_atlas msp_io msp_options)
+msp_add_bench(msp_bench_fit fit_bench.cpp LIBS msp_spline msp_atlas msp_io)
 
 # msp_bench_spline_eval: the cost of a basis row and of a surface point per scheme (Powell–Sabin,
 # DMS of degree 2..5, Loop) on the repository's eight.off and torus.obj; DMS as a multiple of PS.
-add_executable(msp_bench_spline_eval spline_eval_bench.cpp)
+msp_add_bench(msp_bench_spline_eval spline_eval_bench.cpp LIBS msp_spline msp_atlas msp_io)
 target_compile_definitions(msp_bench_spline_eval PRIVATE MSP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(msp_bench_spline_eval PRIVATE msp_spline msp_atlas msp_io msp_options)

@@ -1,12 +1,12 @@
 // msp_bench_atlas: times the affine-atlas pipeline (atlas/flat/flat_atlas.h) stage by stage on
-// generated meshes (and the shared skull mesh when present): the flat metric, then the cut
+// generated meshes and the corpus's skull.obj: the flat metric, then the cut
 // graph, the layout (gluing and polish separately), the deck transformations, the charts and the
-// verification. The reference is the flow's own time in the same run: issue 4's target is
+// verification. The reference is the flow's own time in the same run: the flat atlas's target is
 // "cut graph + layout + atlas + verification under 1 s for 100k faces, well below the flow".
 // The accuracy columns (ok, layout edge error, transition residual) are there so that a fast but
 // wrong result cannot look good. Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_atlas [--repeat N] [--case SUBSTRING] [--skull PATH] [--large]
+//   msp_bench_atlas [--repeat N] [--case SUBSTRING] [--corpus DIR] [--skull PATH] [--large]  (--help)
 //
 // Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
 // the child) is the peak of that case alone.
@@ -82,34 +82,21 @@ int run_case(const Case& c, int repeat) {
 int main(int argc, char** argv) {
   int repeat = 3;
   bool large = false;
-  std::string filter, skull = MSP_BENCH_SKULL;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--large") {
-      large = true;
-    } else if (a == "--case" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--skull" && i + 1 < argc) {
-      skull = argv[++i];
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--repeat N] [--case SUBSTRING] [--skull PATH] [--large]\n"
-                   "  --repeat N   runs per case (default 3); times are medians\n"
-                   "  --case S     only cases whose name contains S\n"
-                   "  --skull P    the skull mesh (default %s)\n"
-                   "  --large      add a 1M-face torus\n",
-                   argv[0], MSP_BENCH_SKULL);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  std::string filter, corpus, skull;
+  CLI::App app{"msp_bench_atlas: the flat-atlas pipeline (cut, layout, deck, charts, verify) against the flow"};
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--case", filter, "only cases whose name contains this");
+  msp::bench::add_corpus_option(app, corpus);
+  app.add_option("--skull", skull, "the skull mesh (default: skull.obj in the corpus)");
+  app.add_flag("--large", large, "add a 1M-face torus");
+  CLI11_PARSE(app, argc, argv);
+  if (skull.empty()) skull = (std::filesystem::path(corpus) / "skull.obj").string();
+  if (!msp::bench::mesh_present("skull.obj, one cone", filter, skull)) return 2;
   std::vector<Case> cases;
   // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split 32 x 32: 102400 faces; the
   // flat metric puts one cone of angle 6π at one vertex.
   cases.push_back({"genus-2 plate, one cone", [] { return msp::test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, 32); }});
-  const bool have_skull = std::filesystem::exists(skull);
-  if (have_skull) cases.push_back({"skull.obj, one cone", [skull] { return msp::read_mesh(skull).mesh; }});
+  cases.push_back({"skull.obj, one cone", [skull] { return msp::read_mesh(skull).mesh; }});
   std::vector<std::array<int, 2>> tori{{316, 158}};
   if (large) tori.push_back({1000, 500});
   for (const auto& nm : tori) {
@@ -125,8 +112,6 @@ int main(int argc, char** argv) {
       "iterations); transition = max transition residual of the verification; RSS = peak of the case's "
       "process.\n\n",
       repeat);
-  if (!have_skull && (filter.empty() || std::string("skull.obj, one cone").find(filter) != std::string::npos))
-    std::printf("(skull.obj row skipped: %s not found)\n\n", skull.c_str());
   std::printf(
       "| case | faces | ok | flow | cut | layout | glue | polish | deck | charts | verify | atlas | "
       "atlas/flow | edge error | transition | peak RSS MiB |\n");

@@ -1,12 +1,12 @@
 // msp_bench_fit: times the whole scan fit (spline/scan_fit.h, what `msp fit` runs) phase by
 // phase on dense scans: a generated noisy torus of revolution (200k vertices by default — the
-// size issue 7 names for its 60 s target) and, when present, the shared corpus's kitten
+// scan size of the fit's 60 s target) and the corpus's kitten
 // (40k vertices) and skull (50k). The reference measured in the same run is the decimation
 // (OpenMesh's quadric decimater, a standard library operation on the same scan): every phase is
 // also given as a multiple of it. The accuracy columns are there so that a fast but wrong run
 // cannot look good. Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_fit [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme S] [--grid-fairing]
+//   msp_bench_fit [--repeat N] [--case SUBSTRING] [--corpus DIR] [--domain-vertices N] [--scheme S] [--grid-fairing]
 //                 [--solver automatic|ceres|split]
 //
 // Every case runs in its own child process (fork), so "peak RSS" is that case's alone.
@@ -17,6 +17,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -99,47 +100,31 @@ int run_case(const Case& c, int repeat, int domain_vertices, msp::SplineScheme s
 
 int main(int argc, char** argv) {
   int repeat = 3, domain_vertices = 2000;
-  std::string filter, dir = MSP_BENCH_MESH_DIR;
+  std::string filter, dir;
   msp::SplineScheme scheme = msp::SplineScheme::powell_sabin;
   bool grid_fairing = false;
   msp::FitSolver solver = msp::FitSolver::automatic;
   std::string solver_name = "automatic";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--case" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--mesh-dir" && i + 1 < argc) {
-      dir = argv[++i];
-    } else if (a == "--domain-vertices" && i + 1 < argc) {
-      domain_vertices = std::atoi(argv[++i]);
-    } else if (a == "--grid-fairing") {
-      grid_fairing = true;
-    } else if (a == "--solver" && i + 1 < argc) {
-      solver_name = argv[++i];
-      if (solver_name != "automatic" && solver_name != "ceres" && solver_name != "split") {
-        std::fprintf(stderr, "--solver: automatic, ceres or split, not %s\n", solver_name.c_str());
-        return 2;
-      }
-      solver = solver_name == "ceres" ? msp::FitSolver::ceres : solver_name == "split" ? msp::FitSolver::split : msp::FitSolver::automatic;
-    } else if (a == "--scheme" && i + 1 < argc) {
-      const std::string v = argv[++i];
-      if (v != "powell-sabin" && v != "dms" && v != "loop") {
-        std::fprintf(stderr, "--scheme: powell-sabin, dms or loop, not %s\n", v.c_str());
-        return 2;
-      }
-      scheme = v == "dms" ? msp::SplineScheme::dms : v == "loop" ? msp::SplineScheme::loop : msp::SplineScheme::powell_sabin;
-    } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--case SUBSTRING] [--mesh-dir DIR] [--domain-vertices N] [--scheme powell-sabin|dms|loop] [--grid-fairing] [--solver automatic|ceres|split]\n", argv[0]);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  const std::map<std::string, msp::SplineScheme> schemes{
+      {"powell-sabin", msp::SplineScheme::powell_sabin}, {"dms", msp::SplineScheme::dms}, {"loop", msp::SplineScheme::loop}};
+  const std::map<std::string, msp::FitSolver> solvers{
+      {"automatic", msp::FitSolver::automatic}, {"ceres", msp::FitSolver::ceres}, {"split", msp::FitSolver::split}};
+  CLI::App app{"msp_bench_fit: the whole scan fit (msp fit) per phase against the decimation of the same scan"};
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--case", filter, "only cases whose name contains this");
+  msp::bench::add_corpus_option(app, dir);
+  app.add_option("--domain-vertices", domain_vertices, "vertices of the spline domain")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--scheme", scheme, "powell-sabin (default), dms or loop")->transform(CLI::CheckedTransformer(schemes));
+  app.add_flag("--grid-fairing", grid_fairing, "DMS: grid fairing");
+  app.add_option("--solver", solver_name, "automatic, ceres or split")->check(CLI::IsMember({"automatic", "ceres", "split"}))->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  solver = solvers.at(solver_name);
   std::vector<Case> cases;
   cases.push_back({"noisy torus 500x400", [] { return noisy_torus(500, 400, 1e-3); }});
   for (const char* name : {"kitten.nv40k.off", "skull.obj"}) {
     const std::string path = (std::filesystem::path(dir) / name).string();
-    if (std::filesystem::exists(path)) cases.push_back({name, [path] { return msp::read_mesh(path).mesh; }});
+    if (!msp::bench::mesh_present(name, filter, path)) return 2;
+    cases.push_back({name, [path] { return msp::read_mesh(path).mesh; }});
   }
   std::printf("fit_scan with default options but no baseline%s, solver %s, domain %d vertices; times in s, median of %d; ×decim = "
               "total / decimation in the same run (median); rms / max relative to the bounding-box diagonal; C1 = max "

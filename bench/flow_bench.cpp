@@ -1,9 +1,9 @@
 // msp_bench_flow: times the vertex-scaling Ricci flow (atlas/metric/vertex_scaling_flow.h) phase by phase on
-// generated meshes (and the shared skull mesh when present) and compares the total with one
+// generated meshes and the corpus's skull.obj (not with --quick) and compares the total with one
 // CHOLMOD analyse + factorise + solve of the same mesh's cotan Laplacian, measured in the same
-// process. Prints a markdown table. Not a test: run it by hand (issue 3, "Performance").
+// process. Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_flow [--repeat N] [--quick] [--case SUBSTRING] [--verbose] [--skull PATH] [--orderings]
+//   msp_bench_flow [--repeat N] [--quick] [--case SUBSTRING] [--verbose] [--corpus DIR] [--skull PATH] [--orderings]
 //
 // Every case runs in its own child process (fork), so that "peak RSS" (getrusage ru_maxrss of
 // the child) is the peak of that case alone: mesh generation, flow and reference together.
@@ -160,32 +160,18 @@ int run_case(const Case& c, int repeat, bool verbose) {
 int main(int argc, char** argv) {
   int repeat = 3;
   bool quick = false, verbose = false, orderings = false;
-  std::string filter, skull = MSP_BENCH_SKULL;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--quick") {
-      quick = true;
-    } else if (a == "--orderings") {
-      orderings = true;
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (a == "--case" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--skull" && i + 1 < argc) {
-      skull = argv[++i];
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--repeat N] [--quick] [--case SUBSTRING] [--verbose] [--skull PATH] [--orderings]\n"
-                   "  --repeat N   runs per case (default 3); times are medians\n"
-                   "  --quick      small meshes only (~10k faces)\n"
-                   "  --case S     only cases whose name contains S\n"
-                   "  --orderings  instead of the flow: CHOLMOD orderings on each case's cotan Laplacian\n",
-                   argv[0]);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  std::string filter, corpus, skull;
+  CLI::App app{"msp_bench_flow: the vertex-scaling Ricci flow per phase against one CHOLMOD factorisation"};
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--quick", quick, "small meshes only (~10k faces)");
+  app.add_option("--case", filter, "only cases whose name contains this");
+  app.add_flag("--verbose", verbose, "error history per run on stderr");
+  app.add_flag("--orderings", orderings, "instead of the flow: CHOLMOD orderings on each case's cotan Laplacian");
+  msp::bench::add_corpus_option(app, corpus);
+  app.add_option("--skull", skull, "the skull mesh (default: skull.obj in the corpus)");
+  CLI11_PARSE(app, argc, argv);
+  if (skull.empty()) skull = (std::filesystem::path(corpus) / "skull.obj").string();
+  if (!quick && !msp::bench::mesh_present("skull.obj, one cone", filter, skull)) return 2;
   using msp::IntrinsicTriangulation;
   std::vector<Case> cases;
   // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split s x s: 100 s² faces.
@@ -194,7 +180,7 @@ int main(int argc, char** argv) {
                      T = IntrinsicTriangulation::from_mesh(msp::test::voxel_plate(5, 3, {{1, 1}, {3, 1}}, s));
                      one_cone(T, k);
                    }});
-  if (!quick && std::filesystem::exists(skull)) {
+  if (!quick) {
     cases.push_back({"skull.obj, one cone", [skull](IntrinsicTriangulation& T, std::vector<double>& k) {
                        T = IntrinsicTriangulation::from_mesh(msp::read_mesh(skull).mesh);
                        one_cone(T, k);

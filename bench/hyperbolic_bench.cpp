@@ -1,13 +1,13 @@
 // msp_bench_hyperbolic: times the hyperbolic pipeline (atlas/hyperbolic/hyperbolic_atlas.h: the Ricci flow
 // of atlas/hyperbolic/hyperbolic_metric.h with the shared Newton driver, cut, layout, Fuchsian group, Klein
-// charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (issue 5's benchmark size) and the shared
-// skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) when present. The
+// charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (the hyperbolic atlas's benchmark size) and the shared
+// skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) of the corpus. The
 // reference is one CHOLMOD supernodal analyse + factorize + solve of the same Hessian (∂K/∂u at
 // the start, the flow's pattern), measured in the same process. The accuracy columns (iterations,
 // max error, area error against −2πχ) are there so that a fast but wrong result cannot look good.
 // Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--meshes DIR]
+//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--corpus DIR] [--verbose]
 //
 // Every case (mesh × scheme) runs in its own child process (fork), so that "peak RSS" (getrusage
 // ru_maxrss of the child) is the peak of that case alone: mesh, flow and reference together.
@@ -124,31 +124,15 @@ int run_case(const Case& c, int repeat, bool verbose) {
 int main(int argc, char** argv) {
   int repeat = 3;
   bool verbose = false;
-  std::string filter, meshes = MSP_BENCH_MESH_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (a == "--case" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--meshes" && i + 1 < argc) {
-      meshes = argv[++i];
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--repeat N] [--case SUBSTRING] [--meshes DIR] [--verbose]\n"
-                   "  --repeat N   runs per case (default 3); times are medians\n"
-                   "  --case S     only cases whose name contains S (e.g. skull, or vertex scaling)\n"
-                   "  --meshes D   the shared meshes (default %s)\n"
-                   "  --verbose    error history per run on stderr\n",
-                   argv[0], MSP_BENCH_MESH_DIR);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  std::string filter, meshes;
+  CLI::App app{"msp_bench_hyperbolic: the hyperbolic atlas (both schemes) per phase against one CHOLMOD solve"};
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--case", filter, "only cases whose name contains this (e.g. skull, or vertex scaling)");
+  msp::bench::add_corpus_option(app, meshes);
+  app.add_flag("--verbose", verbose, "error history per run on stderr");
+  CLI11_PARSE(app, argc, argv);
   using msp::IntrinsicTriangulation;
   std::vector<Case> cases;
-  std::vector<std::string> missing;
   for (msp::HyperbolicScheme s : {msp::HyperbolicScheme::circle_packing, msp::HyperbolicScheme::vertex_scaling}) {
     const std::string suffix = std::string(", ") + to_string(s);
     // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split 32 x 32: 102400 faces.
@@ -157,10 +141,7 @@ int main(int argc, char** argv) {
                      }});
     for (const char* file : {"skull.obj", "botijo.off"}) {
       const std::filesystem::path f = std::filesystem::path(meshes) / file;
-      if (!std::filesystem::exists(f)) {
-        if (s == msp::HyperbolicScheme::circle_packing) missing.push_back(f.string());
-        continue;
-      }
+      if (!msp::bench::mesh_present(std::string(file) + suffix, filter, f)) return 2;
       cases.push_back({std::string(file) + suffix, file, s,
                        [f] { return IntrinsicTriangulation::from_mesh(msp::read_mesh(f.string()).mesh); }});
     }
@@ -170,10 +151,9 @@ int main(int argc, char** argv) {
               "charts + verification; times in s, median of %d; ok = the whole result verified; area error = |A - "
               "(-2 pi chi)| / (-2 pi chi); relation = the group's vertex-cycle residual in SL(2,R); evaluate / "
               "linear = the flow's curvature evaluations and CHOLMOD analyse+factorize+solve; metric+layout+group "
-              "= issue 5's benchmark (metric, cut, layout, group); reference = one CHOLMOD analyse+factorize+solve "
+              "= the hyperbolic atlas's benchmark (metric, cut, layout, group); reference = one CHOLMOD analyse+factorize+solve "
               "of dK/du at the start; RSS = peak of the case's process.\n\n",
               repeat);
-  for (const std::string& m : missing) std::printf("(%s not found: its rows are skipped)\n\n", m.c_str());
   std::printf("| case | scheme | faces | ok | iters | max err | area err | relation | evaluate | linear | metric | cut | "
               "layout | group | metric+layout+group | charts+verify | total | reference | (m+l+g)/ref | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");

@@ -5,7 +5,7 @@
 // reference), DMS triangular B-splines of degree 2..5, and the Loop limit surface. The DMS and
 // Powell–Sabin spaces share the flat atlas's triangulation, so they are evaluated at the same
 // random (face, barycentric) points of the domain; Loop lives on the mesh's own faces and gets
-// its own points. Issue 7 requires the DMS cost per point to be within 10× Powell–Sabin's: the
+// its own points. The DMS cost per point is required to be within 10× Powell–Sabin's: the
 // ×PS column (median over the repetitions of the ratio measured in the same repetition, the
 // schemes interleaved) is the machine-independent number. Not a test: run it by hand.
 //
@@ -181,30 +181,25 @@ int run_mesh(const std::string& path, int n_points, int repeat) {
 int main(int argc, char** argv) {
   int n_points = 200000, repeat = 5;
   std::string filter, dir = MSP_BENCH_DATA_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--points" && i + 1 < argc) {
-      n_points = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--mesh" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--data-dir" && i + 1 < argc) {
-      dir = argv[++i];
-    } else {
-      std::fprintf(stderr, "usage: %s [--points N] [--repeat N] [--mesh SUBSTRING] [--data-dir DIR]\n", argv[0]);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  CLI::App app{"msp_bench_spline_eval: the cost of a basis row and of a surface point per spline scheme"};
+  app.add_option("--points", n_points, "random domain points per repetition")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "repetitions; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--mesh", filter, "only meshes whose path contains this");
+  app.add_option("--data-dir", dir, "the folder of eight.off and torus.obj")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
   struct Case {
     std::string name;
   };
   std::vector<Case> cases;
-  for (const char* name : {"eight.off", "torus.obj"}) cases.push_back({(std::filesystem::path(dir) / name).string()});
+  for (const char* name : {"eight.off", "torus.obj"}) {
+    const std::filesystem::path path = std::filesystem::path(dir) / name;
+    if (!msp::bench::mesh_present(path.string(), filter, path)) return 2;
+    cases.push_back({path.string()});
+  }
   std::printf("SplineSpace::basis (values + first derivatives of the non-vanishing basis functions) and ::evaluate "
               "(position, derivatives, normal) at %d random points of the domain faces, ns per point, median of %d "
               "repetitions (the schemes interleaved in blocks of 25000 points); ×PS = the ratio to Powell–Sabin measured in the same repetition (median): "
-              "the machine-independent number (issue 7: DMS within 10×). Loop on the mesh's own faces (its own "
+              "the machine-independent number (required: DMS within 10×). Loop on the mesh's own faces (its own "
               "points). Construction in s. Every mesh runs in its own child process.\n\n",
               n_points, repeat);
   std::printf("| mesh | scheme | degree | functions per point | basis ns/point | basis ×PS | evaluate ns/point | "

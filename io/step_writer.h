@@ -1,6 +1,6 @@
 #pragma once
 //! STEP (ISO 10303-21, AP214) export of tensor-product Bézier patches through OpenCASCADE
-//! (issue 7, item 3), and a reader for tests. OpenCASCADE stays inside io/step_writer.cpp: the
+//! (a CAD exchange format for the fitted surface), and a reader for tests. OpenCASCADE stays inside io/step_writer.cpp: the
 //! interface has msp's plain types only. Without OpenCASCADE (CMake option MSP_WITH_OCCT=OFF or
 //! the library absent) the functions exist and throw IOError saying STEP support was not built.
 //!

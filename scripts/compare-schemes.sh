@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The schemes side by side at equal control-point counts (issue 7): for each mesh, `msp fit
+# The schemes side by side at equal control-point counts (Powell–Sabin, DMS, Loop): for each mesh, `msp fit
 # --scheme S --control-points N` for powell-sabin, dms (degree 3) and loop, and one markdown row
 # per mesh and scheme with the errors (relative to the bounding-box diagonal; "output max": the
 # output surface's farthest vertex from the scan, which catches overshoots), the continuity

@@ -37,7 +37,7 @@ $msp fit data/kitten.nf20k.off -q -o "$tmp/kitten-fit.glb" --no-control-net --ch
 render "$tmp/kitten-fit.glb" "$out/fit-kitten-torus.png"
 $msp fit data/eight.off -q -o "$tmp/eight-fit.glb" --domain-vertices 300 --colour-max 0.01
 render "$tmp/eight-fit.glb" "$out/fit-eight-control-net.png"
-# The other schemes of issue 7: DMS triangular B-splines and the Loop (OpenSubdiv) baseline.
+# The other schemes: DMS triangular B-splines and the Loop (OpenSubdiv) baseline.
 $msp fit data/kitten.nf20k.off -q -o "$tmp/kitten-dms.glb" --scheme dms --control-points 6000 --no-control-net --colour-max 0.002
 render "$tmp/kitten-dms.glb" "$out/fit-kitten-dms.png"
 $msp fit data/skull_low_resolution.obj -q -o "$tmp/skull-dms.glb" --scheme dms --domain-vertices 600 --grid-fairing --no-control-net --colour-max 0.002

@@ -1,4 +1,4 @@
-// Tests of `msp atlas`: the report keys of the issue with values that check themselves (rigid
+// Tests of `msp atlas`: the report keys (docs/cli.md) with values that check themselves (rigid
 // transitions to 1e-9, 3×3 deck matrices satisfying the relation), the glTF and SVG outputs (the
 // glTF read back and passed through the Khronos glTF-Validator), and bad input: a clear error,
 // a non-zero exit code and no output written.

@@ -1,4 +1,4 @@
-// Tests of `msp fit`: the report keys of the issue with values that check themselves (C¹ to
+// Tests of `msp fit`: the report keys (docs/cli.md) with values that check themselves (C¹ to
 // 1e-9, the hole's seam, watertightness, errors relative to the diagonal), the glTF (read back by
 // the Khronos glTF-Validator), and bad input: a clear error, a non-zero exit code, no output.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ nlohmann::json fit(const test::ScratchDir& dir, const std::string& mesh, const s
   return test::load_json(json);
 }
 
-void expect_issue_keys(const nlohmann::json& j) {
+void expect_report_keys(const nlohmann::json& j) {
   for (const char* key : {"scheme", "domain_vertices", "control_points", "rms_error", "max_error", "points_unplaced",
                           "c1_max_jump", "hole_gap", "hole_normal_jump_deg", "watertight", "timings_s", "rounds",
                           "baseline", "degrees_of_freedom"})
@@ -38,7 +38,7 @@ TEST(FitCommand, TorusHasNoHoleAndIsWatertight) {
   test::ScratchDir dir;
   fs::path glb;
   const nlohmann::json j = fit(dir, "torus.obj", "--domain-vertices 300", &glb);
-  expect_issue_keys(j);
+  expect_report_keys(j);
   EXPECT_TRUE(j["ok"].get<bool>()) << j["message"];
   EXPECT_FALSE(j["hole"].get<bool>());
   EXPECT_TRUE(j["hole_gap"].is_null());
@@ -53,7 +53,7 @@ TEST(FitCommand, GenusTwoClosesTheSingularHole) {
   test::ScratchDir dir;
   fs::path glb;
   const nlohmann::json j = fit(dir, "eight.off", "--checker", &glb);
-  expect_issue_keys(j);
+  expect_report_keys(j);
   EXPECT_TRUE(j["hole"].get<bool>());
   EXPECT_GE(j["hole_patches"].get<int>(), 8);  // v*'s star is refined to valence ≥ 4g
   EXPECT_LT(j["hole_gap"].get<double>(), 1e-12);
@@ -63,7 +63,7 @@ TEST(FitCommand, GenusTwoClosesTheSingularHole) {
   test::expect_valid_gltf({glb});
 }
 
-// The other schemes through the same command and report (issue 7).
+// The other schemes (DMS, Loop) through the same command and report.
 TEST(FitCommand, DmsAndLoopSchemes) {
   test::ScratchDir dir;
   fs::path glb;

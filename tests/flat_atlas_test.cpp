@@ -1,4 +1,4 @@
-// Tests of atlas/flat/flat_atlas (the whole issue-4 pipeline) on every shared mesh of genus ≥ 1 and
+// Tests of atlas/flat/flat_atlas (flat metric, cut graph, layout, deck transformations, charts, verification) on every shared mesh of genus ≥ 1 and
 // every open one: transitions rigid to 1e-9, cocycle 1e-9, no flipped triangles, deck relation
 // 1e-8 — wherever double precision can hold 1e-9 on the metric's dynamic range. Where it cannot
 // (precision_floor, the ε·diameter error of the global frame relative to the smallest chart, is

@@ -60,8 +60,8 @@ HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
   return o;
 }
 
-//! Everything issue 5 asks of a closed mesh (the relation bound is the caller's; the issue's is
-//! 1e-8), and r.ok: the chart seams and cocycles below 1e-9 too (charts in their own frames).
+//! Everything the hyperbolic atlas must meet on a closed mesh (the relation bound is the caller's;
+//! the requirement's is 1e-8), and r.ok: the chart seams and cocycles below 1e-9 too (charts in their own frames).
 void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, double relation_bound) {
   SCOPED_TRACE(name);
   ASSERT_TRUE(r.flow.converged) << r.flow.message;
@@ -160,12 +160,12 @@ std::vector<int> octagon_side_loop(const IntrinsicTriangulation& tri, int side, 
   return loop;
 }
 
-// Ground truth (issue 5): the regular Euclidean octagon with opposite sides glued has an
+// Ground truth: the regular Euclidean octagon with opposite sides glued has an
 // automorphism of order 8 (the rotation by π/4 about its centre), and the only genus-2 Riemann
 // surface with one is the Bolza surface. Its uniformization, cut along the octagon's sides,
 // must give the regular octagon group: every side pairing with |tr| = 2(1 + √2) (translation
 // length 2 acosh(1 + √2)), the systole 2 acosh(1 + √2) with multiplicity 12, area 4π; the four
-// sides are exchanged by the rotation, so their lengths agree. The issue allows 1% for the
+// sides are exchanged by the rotation, so their lengths agree. The requirement allows 1% for the
 // discretisation; but the subdivided octagon keeps the order-8 symmetry exactly, so its discrete
 // conformal structure is the Bolza surface itself for any subdivision, and 1e-9 is asserted
 // (measured: all 12 printed digits).
@@ -207,7 +207,7 @@ TEST(HyperbolicAtlas, RotatingAndScalingChangesNoLength) {
 }
 
 // The same polyhedral surface at 4× the faces has the same conformal structure up to
-// discretisation: the marking-independent length spectrum must agree to 1% (issue 5).
+// discretisation: the marking-independent length spectrum must agree to 1%.
 TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
   const TriangleMesh mesh = data_mesh("eight.off");
   const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(midpoint_refined(mesh));
@@ -237,7 +237,7 @@ TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   const double d = length_spectrum_distance(r.spectrum, low.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
-  EXPECT_LT(d, 0.01);  // the issue's bound for two resolutions of a shared model (measured 3.0e-3)
+  EXPECT_LT(d, 0.01);  // the required bound for two resolutions of a shared model (measured 3.0e-3)
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
 }
 

@@ -1,4 +1,4 @@
-// Tests of `msp hyperbolic` and `msp teichmuller`: the report keys of issue 5 with values that
+// Tests of `msp hyperbolic` and `msp teichmuller`: the report keys (docs/cli.md) with values that
 // check themselves (SL(2,R) generators with det 1 and |tr| > 2 whose traces give the reported
 // lengths, projective transitions to 1e-9, a large affine misfit), the glTF with two UV sets
 // through the Khronos glTF-Validator, the Poincaré-disk picture, the distance matrix of

@@ -2,7 +2,7 @@
 // frames. Checked against the metric itself (every chart edge has its hyperbolic length), the
 // input atlas (same charts, faces and overlaps; face motions carry the fundamental domain's copy
 // onto the chart), the isometry group (transitions are Lorentz matrices carrying one chart's
-// corners onto the other's), and the verification of issue 5 (homography fits to 1e-9), on the
+// corners onto the other's), and the atlas verification (homography fits to 1e-9), on the
 // genus-2 "eight" and — where the shared corpus is present — the genus-3 3holes.off, whose
 // charts in the domain's frame miss 1e-9 (README, "Where double precision ends").
 #include <gtest/gtest.h>

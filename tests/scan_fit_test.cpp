@@ -1,5 +1,5 @@
 // The whole fitting pipeline (spline/scan_fit.h) on the bundled scans and, when present, the
-// shared corpus: issue 6's accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
+// corpus: the scan-fit accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
 // diagonal at the default domain size), C¹ across every domain edge, a G¹ seam around the
 // singular hole, a watertight output, and the comparison with the piecewise-linear mesh of the
 // same number of degrees of freedom.
@@ -63,7 +63,7 @@ TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
 }
 
-// ---- the other schemes of issue 7, through the same pipeline ----
+// ---- the other schemes (DMS triangular B-splines, Loop subdivision), through the same pipeline ----
 
 ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
   ScanFitOptions o;
@@ -74,7 +74,7 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 
 //! DMS (degree 3, C²) on a 600-vertex domain (about 12k control points): the spline part meets
 //! the accuracy targets, C¹ (in fact C²) holds across every domain edge to the rounding of the
-//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. Issue 6's rms/max
+//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. The targets' rms/max
 //! over all points (hole points included) are asserted where DMS meets them — the torus and
 //! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
 //! not on spot, where the Hermite fill of the large removed star misses 1 % (hole max 1.02 % on
@@ -122,7 +122,7 @@ TEST(ScanFitDms, Genus2Skull) {
 TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot.obj"), false, dms_options()), false); }
 
 // Open scans: every boundary corner of a convex domain angle has its cloud on the exterior
-// bisector, so the basis is a partition of unity up to the boundary and DMS meets issue 6's
+// bisector, so the basis is a partition of unity up to the boundary and DMS meets the accuracy
 // targets there too (demosthenes: max 12 % with circular clouds; plane_holes, 27 loops: C¹ jump
 // 1e-3 in the boundary band).
 TEST(ScanFitDms, OpenScans) {
@@ -132,7 +132,7 @@ TEST(ScanFitDms, OpenScans) {
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_GT(r.atlas.metric.boundary_loops, 0);
     EXPECT_EQ(r.points_unplaced, 0);
-    EXPECT_LE(r.rms_error, 1e-3);  // issue 6's targets (measured 1.4e-4 / 5.3e-5)
+    EXPECT_LE(r.rms_error, 1e-3);  // the accuracy targets (measured 1.4e-4 / 5.3e-5)
     EXPECT_LE(r.max_error, 1e-2);  // (measured 1.0e-3 / 9.7e-4)
     // C² in theory; the recurrence's rounding near the collinear bisector knots (measured 3.2e-8
     // on plane_holes, ≤ 1e-8 on closed meshes).
