@@ -20,10 +20,6 @@
 namespace msp {
 namespace {
 
-void print(const char* what, const FlatAtlasResult& r) {
-  const AtlasVerification& v = r.verification;
-}
-
 FlatAtlasOptions tight() {
   FlatAtlasOptions o;
   o.metric.flow.tolerance = 1e-12;
@@ -66,7 +62,6 @@ void expect_lookup_consistent(const ChartAtlas& atlas) {
 
 TEST(ChartAtlas, FlatTorusTransitionsAreLatticeTranslations) {
   const FlatAtlasResult r = compute_flat_atlas(test::make_torus(48, 20), tight());
-  print("torus", r);
   expect_verified(r);
   EXPECT_EQ(r.verification.transition_group, "translation");
   ASSERT_TRUE(r.deck.all_translations);
@@ -112,7 +107,6 @@ bool is_short_word(const Eigen::Matrix3d& m, const std::vector<Eigen::Matrix3d>&
 
 TEST(ChartAtlas, GenusTwoOneConeTransitionsAreRigidWordsInTheDeckGroup) {
   const FlatAtlasResult r = compute_flat_atlas(read_mesh(test::data_path("eight.off")).mesh, tight());
-  print("eight.off", r);
   expect_verified(r);
   EXPECT_EQ(r.verification.transition_group, "rigid");
   EXPECT_EQ(r.atlas.singular_vertex, r.base_vertex);
@@ -136,7 +130,6 @@ TEST(ChartAtlas, GenusTwoOneConeTransitionsAreRigidWordsInTheDeckGroup) {
 TEST(ChartAtlas, OpenSurfaceHasRigidTransitions) {
   // Cylinder (two boundary loops), free boundary: the cut joins the two boundaries.
   const FlatAtlasResult r = compute_flat_atlas(test::make_cylinder(40, 12), tight());
-  print("cylinder", r);
   expect_verified(r);
   EXPECT_NE(r.verification.transition_group, "affine");
   EXPECT_GE(r.atlas.charts.size(), 2u);

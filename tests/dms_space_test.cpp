@@ -1,7 +1,6 @@
 // Manifold triangular B-splines (spline/dms_space.h): partition of unity and non-negativity,
 // reproduction of the polynomials of degree n through the blossom, C^{n−1} across a knot line
 // inside a face, chart independence on a torus and on a genus-2 mesh, option validation.
-// Measured numbers are printed (RecordProperty and stdout); the assertions use the stated bounds.
 #include "msp/spline/dms_space.h"
 
 #include <gtest/gtest.h>
@@ -44,8 +43,7 @@ Eigen::Vector3d random_barycentric(std::mt19937& rng) {
 //! A face none of whose lifts (the triangles that may contribute on it) has a corner on the
 //! domain boundary: outside the boundary band. (Checking the face's own corners only is not
 //! enough: a small face next to a boundary-adjacent one is within reach of the boundary
-//! vertices' clouds, where the excluded faces' missing functions leave |Σ N − 1| up to 2.6e-10
-//! on eight.off — measured; that was the "unexplained" defect.)
+//! vertices' clouds, where the excluded faces' missing functions leave |Σ N − 1| > 0.)
 bool interior_face(const DmsSpace& s, int f) {
   if (!s.in_domain(f)) return false;
   const IntrinsicTriangulation& tri = s.triangulation();

@@ -1,10 +1,10 @@
-// Tests of atlas/flat/flat_atlas (flat metric, cut graph, layout, deck transformations, charts, verification) on every shared mesh of genus ≥ 1 and
-// every open one: transitions rigid to 1e-9, cocycle 1e-9, no flipped triangles, deck relation
+// Tests of atlas/flat/flat_atlas (flat metric, cut graph, layout, deck transformations, charts,
+// verification) on every corpus mesh of genus ≥ 1 and every open one: transitions rigid to 1e-9, cocycle 1e-9, no flipped triangles, deck relation
 // 1e-8 — wherever double precision can hold 1e-9 on the metric's dynamic range. Where it cannot
 // (precision_floor, the ε·diameter error of the global frame relative to the smallest chart, is
 // above 1e-10: fertility, genus 4, and botijo, genus 5, with one cone; lionstatue, genus 3 with
-// all curvature on its one boundary, whose edges span 20 orders of magnitude), the atlas must say so (ok = false) and its residuals must be explained by the
-// floor, not larger: a bug would show as residuals far above it.
+// all curvature on its one boundary, whose edges span 20 orders of magnitude), the atlas must say so (ok = false)
+// and its residuals must be explained by the floor, not larger: a bug would show as residuals far above it.
 #include "msp/atlas/flat/flat_atlas.h"
 
 #include <gtest/gtest.h>

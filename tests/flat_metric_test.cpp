@@ -130,8 +130,7 @@ TEST(FlatMetric, NewtonConvergesQuadratically) {
 }
 
 TEST(FlatMetric, CylinderUniformFlatMetricIsTheAnalyticAnnulus) {
-  // Measured: 4.3e-4 at 5k faces, 1.08e-4 at 20k, 2.7e-5 at 80k (and the same on a staggered,
-  // near-equilateral triangulation): second-order convergence to the analytic modulus.
+  // Second-order convergence to the analytic modulus.
   const double coarse = cylinder_modulus_error(100, 25), fine = cylinder_modulus_error(200, 50);
   EXPECT_LT(std::abs(fine), 1.2e-4) << "0.01% of the modulus at 20k faces";
   EXPECT_GT(coarse / fine, 3.5) << "error falls as h^2";
@@ -160,9 +159,8 @@ TEST(FlatMetric, HighGenusSingleConeAndTheDynamicRange) {
 }
 
 TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
-  // Measured on these plates: genus 12 stalls near 7e-9, genus 16 near 4e-6 (energy rounding
-  // blocks the line search); genus 24 exceeds the flip cap. Whatever happens, the result must
-  // say so: never a "converged" above the tolerance, never a non-finite number.
+  // Energy rounding blocks the line search at high genus, or the flip cap is reached. Whatever
+  // happens, the result must say so: never a "converged" above the tolerance, never a non-finite number.
   for (int g : {12, 16, 24}) {
     SCOPED_TRACE("genus " + std::to_string(g));
     try {

@@ -57,8 +57,7 @@ double loop_length(const Pipeline& p, int k) {
 // What holds to double precision. NOT asserted: the relation Π [α_i, β_i] = I multiplied out
 // from the canonical generators (sl2r_relation_residual): the canonical words are products of
 // up to 16 loops whose axes lie far from the base point (entries ~1e7 on 3holes), and the
-// commutators lose the fourth power of that to rounding even in long double (measured 3e-10 on
-// eight, 1e-6 on skull, 1e4 on 3holes). The relation holds exactly in the free group; what is
+// commutators lose the fourth power of that to rounding even in long double. The relation holds exactly in the free group; what is
 // asserted is H_W = ±I for the cut-disk word in the loop holonomies developed along the loops
 // (developed_relation_residual), and the two sides' developments agreeing.
 void expect_verified(const Pipeline& p) {

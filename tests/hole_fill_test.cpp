@@ -114,9 +114,8 @@ TEST(HoleFill, GenusTwoFillsTheExcludedStar) {
   }
   EXPECT_EQ(static_cast<int>(hole.edges.size()), s->atlas.atlas.stats.excluded_faces);  // a simple star
   const HoleFill fill = expect_good_fill(*s, hole, "eight.off");
-  EXPECT_GT(min_seam_normal(*s, fill), 0.9);  // measured 0.970: the spline is not folded at the seam
-  // The chart-linear d(t) (HoleDirection) folds here, next to the cone of angle 6π: measured
-  // 1012 interior samples against N, an internal normal jump of 179°.
+  EXPECT_GT(min_seam_normal(*s, fill), 0.9);  // the spline is not folded at the seam
+  // The chart-linear d(t) (HoleDirection) folds here, next to the cone of angle 6π.
   HoleFillOptions chart_linear;
   chart_linear.direction = HoleDirection::chart_linear;
   const HoleFill folded = build_hole_fill(*s->space, s->control, hole, chart_linear);
@@ -142,12 +141,11 @@ void expect_genus_zero(TriangleMesh mesh, const char* name, const HoleFillOption
 }
 
 TEST(HoleFill, GenusZeroFillsTheRemovedStarOfASphere) {
-  expect_genus_zero(test::make_sphere(24, 12), "sphere");  // min seam normal · N measured 0.366
+  expect_genus_zero(test::make_sphere(24, 12), "sphere");
 }
 
-// The tangent-plane spline of spot folds along one seam edge (min seam normal · N measured
-// −0.734: the flattened sphere is most distorted at the hole). tangent_projection follows ℝ³
-// and reports 5 flipped seam samples there; chart_linear follows the chart and stays
+// The tangent-plane spline of spot folds along one seam edge (the flattened sphere is most
+// distorted at the hole). tangent_projection follows ℝ³ and reports flipped seam samples there; chart_linear follows the chart and stays
 // consistently oriented with the spline, so spot is filled with it.
 TEST(HoleFill, GenusZeroFillsTheRemovedStarOfSpot) {
   HoleFillOptions options;

@@ -167,8 +167,7 @@ std::vector<int> octagon_side_loop(const IntrinsicTriangulation& tri, int side, 
 // length 2 acosh(1 + √2)), the systole 2 acosh(1 + √2) with multiplicity 12, area 4π; the four
 // sides are exchanged by the rotation, so their lengths agree. The requirement allows 1% for the
 // discretisation; but the subdivided octagon keeps the order-8 symmetry exactly, so its discrete
-// conformal structure is the Bolza surface itself for any subdivision, and 1e-9 is asserted
-// (measured: all 12 printed digits).
+// conformal structure is the Bolza surface itself for any subdivision, and 1e-9 is asserted.
 TEST(HyperbolicAtlas, GluedRegularOctagonIsTheBolzaSurface) {
   const int levels = 6;  // 8 · 4⁶ = 32768 faces
   IntrinsicTriangulation tri = test::glued_octagon();
@@ -237,7 +236,7 @@ TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   const double d = length_spectrum_distance(r.spectrum, low.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
-  EXPECT_LT(d, 0.01);  // the required bound for two resolutions of a shared model (measured 3.0e-3)
+  EXPECT_LT(d, 0.01);  // the required bound for two resolutions of one model
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
 }
 
@@ -288,8 +287,8 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
 // lionstatue.obj (genus 3, one boundary loop) has a boundary vertex in one face only, where no
 // geodesic boundary exists; flipping the edge opposite it lets the flow converge (area −2πχ =
 // 10π). Its metric then spans edges from ~1e-20 to 0.14 (conformal factors e^−41 in the thin
-// parts): beyond what a development in long double can place, and the layout says so — the
-// limit measured in the README, not a pass.
+// parts): beyond what a development in long double can place, and the layout says so — a
+// limit reported, not a pass.
 TEST(HyperbolicAtlasCorpus, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
   const auto path = test::corpus_mesh("lionstatue.obj");
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(repair_mesh(read_mesh(path.string()).mesh).mesh);

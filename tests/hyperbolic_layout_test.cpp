@@ -129,14 +129,12 @@ TEST(HyperbolicLayout, UniformizedGenusTwo) { expect_uniformized_layout(test::da
 
 TEST(HyperbolicLayoutCorpus, UniformizedGenusThree) { expect_uniformized_layout(test::corpus_mesh("3holes.off")); }
 
-// Measurement on fertility (genus 4) and botijo (genus 5): how far out the domain goes and what
-// is left of the precision there. Measured (circle packing to 1e-12, which reaches 5e-15):
-// fertility r 7.1, closure 4.8e-13, edge error 4.5e-12; botijo (82k faces) r 11.3, closure
-// 6.6e-11, edge error 2.9e-9 — above the 1e-9 layout tolerance: the double-precision lengths'
-// own curvature error (~1e-15 per vertex) rotates the development about points up to
-// sinh r ≈ 4e4 away, and the shortest edges see that closure error relative to their length.
-// Asserted: no flip, the closure within 1e-9 (15× the measured one) and the edge error
-// explained by it (expect_error_is_closure).
+// fertility (genus 4) and botijo (genus 5): how far out the domain goes and what is left of the
+// precision there. botijo's edge error is above the 1e-9 layout tolerance: the double-precision
+// lengths' own curvature error (~1e-15 per vertex) rotates the development about points up to
+// sinh r away, and the shortest edges see that closure error relative to their length.
+// Asserted: no flip, the closure within 1e-9 and the edge error explained by it
+// (expect_error_is_closure).
 TEST(HyperbolicLayoutCorpus, HighGenusPrecision) {
   for (const char* name : {"fertility.off", "botijo.off"}) {
     SCOPED_TRACE(name);

@@ -329,10 +329,8 @@ std::vector<double> curvature_from_lengths(const IntrinsicTriangulation& T, cons
 }
 
 // Quadratic-convergence bounds of the real-mesh runs: C in e_{k+1} ≤ C e_k² over the steps with
-// e_k < 0.1 (quadratic_convergence). Measured (printed per run): at most 22.3 on the closed meshes
-// and eight.hole.off (botijo.off, vertex scaling), 102 / 174 on lionstatue.obj (circle packing /
-// vertex scaling: its skinny triangles make ∂K/∂u ill-conditioned, so the constant is larger,
-// the order is not). Linear convergence e_{k+1} = ρ e_k would give ρ/e_k: ≥ 1e4 for ρ ≥ 0.01 once
+// e_k < 0.1 (quadratic_convergence). lionstatue.obj's skinny triangles make ∂K/∂u ill-conditioned:
+// its constant is larger, the order is not. Linear convergence e_{k+1} = ρ e_k would give ρ/e_k: ≥ 1e4 for ρ ≥ 0.01 once
 // e_k < 1e-6, so both bounds still tell the two apart.
 constexpr double shared_mesh_C = 50.0;
 constexpr double lionstatue_C = 500.0;

@@ -117,9 +117,6 @@ void expect_corners_agree(const IntrinsicTriangulation& tri, const std::vector<c
   }
 }
 
-void print(const char* what, const PlanarLayout& L) {
-}
-
 TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
   const TriangleMesh mesh = test::make_disk(12, 40, 1.5);
   const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(mesh);
@@ -129,7 +126,6 @@ TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
     PlanarLayoutOptions o;
     o.polish = polish;
     const PlanarLayout L = layout_cut_disk(tri, cut, o);
-    print("disk", L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.copy_uv.size(), mesh.n_vertices()) << "no interior cut: one copy per vertex";
@@ -203,7 +199,6 @@ TEST(PlanarLayout, FlatTorusDualTreeCut) {
   const IntrinsicTriangulation tri = flat_triangulation(test::make_torus(40, 20));
   const std::vector<char> cut = dual_tree_cut(tri);
   const PlanarLayout L = layout_cut_disk(tri, cut);
-  print("torus 40x20, dual-tree cut", L);
   EXPECT_TRUE(L.ok) << L.message;
   EXPECT_TRUE(L.is_disk);
   EXPECT_EQ(L.flipped_triangles, 0);
@@ -220,7 +215,6 @@ TEST(PlanarLayout, FlatTorusTreeCotreeCut) {
   const IntrinsicTriangulation tri = flat_triangulation(test::make_torus(40, 20), 1e-13);
   const std::vector<char> cut = tree_cotree_cut(tri);
   const PlanarLayout L = layout_cut_disk(tri, cut);
-  print("torus 40x20, pruned tree-cotree cut, flow to 1e-13", L);
   EXPECT_TRUE(L.ok) << L.message;
   EXPECT_TRUE(L.is_disk);
   EXPECT_LT(L.copy_uv.size(), static_cast<std::size_t>(tri.n_vertices()) + 100) << "most vertices off the cut";
@@ -238,8 +232,6 @@ TEST(PlanarLayout, PolishSpreadsTheClosureErrorOfADefaultToleranceMetric) {
   o.polish = false;
   const PlanarLayout glued = layout_cut_disk(tri, cut, o);
   const PlanarLayout polished = layout_cut_disk(tri, cut);
-  print("torus 40x20, tree-cotree cut, default flow tolerance, no polish", glued);
-  print("torus 40x20, tree-cotree cut, default flow tolerance, polish", polished);
   EXPECT_FALSE(glued.polish_run);
   EXPECT_TRUE(polished.polish_accepted);
   EXPECT_EQ(polished.flipped_triangles, 0);
@@ -254,7 +246,6 @@ TEST(PlanarLayout, KittenTorus) {
     const std::vector<char> cut = cotree ? tree_cotree_cut(tri) : dual_tree_cut(tri);
     const char* what = cotree ? "kitten, tree-cotree cut" : "kitten, dual-tree cut";
     const PlanarLayout L = layout_cut_disk(tri, cut);
-    print(what, L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.flipped_triangles, 0);
@@ -279,7 +270,6 @@ TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
     for (int h = 0; h < tri.n_halfedges(); ++h) cone_on_cut |= tri.tail(h) == cone && cut[tri.edge(h)] != 0;
     ASSERT_TRUE(cone_on_cut);
     const PlanarLayout L = layout_cut_disk(tri, cut);
-    print(cotree ? "eight, tree-cotree cut" : "eight, dual-tree cut", L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.flipped_triangles, 0);

@@ -154,14 +154,14 @@ TEST(PowellSabinSpace, PlanarDiskBasisAndQuadraticReproduction) {
       worst = std::max(worst, (sp.position - Vec3(uv.x(), uv.y(), f(uv))).norm());
       worst_d = std::max(worst_d, (sp.du - Vec3(1, 0, grad(uv).x())).norm() + (sp.dv - Vec3(0, 1, grad(uv).y())).norm());
     }
-  EXPECT_LT(worst, 1e-13);   // measured ~3e-16
-  EXPECT_LT(worst_d, 1e-11); // measured ~1e-14 (derivatives on mini-triangles of size ~0.02)
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_LT(worst_d, 1e-11); // derivatives on mini-triangles of size ~0.02
 }
 
 // (a) In the charts of the patch's three vertices (their star frames, PS triangles carried by
 // the rigid transitions between them) against the face's own frame. (b) In every atlas chart
 // containing the face, against the first one: the atlas charts share the layout's coordinates,
-// whose own error (3.9e-12 of the diameter on eight.off) is measured separately against (a).
+// whose own error is checked separately against (a).
 void expect_chart_independence(const Fixture& fx, int min_charts_tested) {
   const PowellSabinSpace& s = *fx.space;
   const std::vector<Vec3> control = random_controls(s, 17);

@@ -54,7 +54,7 @@ TEST(ScanFitCorpus, Genus3) {
 }
 
 // At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
-// the piecewise-linear mesh on a smooth scan: kitten, 10k vertices, spline/linear rms 0.60 measured.
+// the piecewise-linear mesh on a smooth scan (kitten, 10k vertices).
 TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   const ScanFitResult r = fit_path(test::data_path("kitten.nf20k.off"));
   expect_targets(r);
@@ -76,9 +76,8 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 //! the accuracy targets, C¹ (in fact C²) holds across every domain edge to the rounding of the
 //! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. The targets' rms/max
 //! over all points (hole points included) are asserted where DMS meets them — the torus and
-//! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
-//! not on spot, where the Hermite fill of the large removed star misses 1 % (hole max 1.02 % on
-//! 13 hole points; its spline part meets the targets; README, "Schemes").
+//! skull_low (with the hole loop's clouds on its boundary edges) — not on spot, where the Hermite
+//! fill of the large removed star misses 1 % (its spline part meets the targets).
 void expect_dms_targets(const ScanFitResult& r, bool whole_targets) {
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.scheme, "dms");
@@ -123,8 +122,8 @@ TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot
 
 // Open scans: every boundary corner of a convex domain angle has its cloud on the exterior
 // bisector, so the basis is a partition of unity up to the boundary and DMS meets the accuracy
-// targets there too (demosthenes: max 12 % with circular clouds; plane_holes, 27 loops: C¹ jump
-// 1e-3 in the boundary band).
+// targets there too (circular clouds would not: the max error and the C¹ jump in the boundary
+// band grow).
 TEST(ScanFitDms, OpenScans) {
   for (const char* mesh : {"demosthenes-low-res.obj", "plane_holes.obj"}) {
     SCOPED_TRACE(mesh);
@@ -132,10 +131,9 @@ TEST(ScanFitDms, OpenScans) {
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_GT(r.atlas.metric.boundary_loops, 0);
     EXPECT_EQ(r.points_unplaced, 0);
-    EXPECT_LE(r.rms_error, 1e-3);  // the accuracy targets (measured 1.4e-4 / 5.3e-5)
-    EXPECT_LE(r.max_error, 1e-2);  // (measured 1.0e-3 / 9.7e-4)
-    // C² in theory; the recurrence's rounding near the collinear bisector knots (measured 3.2e-8
-    // on plane_holes, ≤ 1e-8 on closed meshes).
+    EXPECT_LE(r.rms_error, 1e-3);  // the accuracy targets
+    EXPECT_LE(r.max_error, 1e-2);
+    // C² in theory; the recurrence rounds near the collinear bisector knots.
     EXPECT_LT(r.continuity.max_jacobian_jump, 1e-7);
     EXPECT_TRUE(r.watertight);
   }

@@ -74,13 +74,9 @@ void expect_valid_points(const TriangleMesh& scan, const TriangleMesh& domain, c
   }
 }
 
-void print(const char* what, const ScanParameterization& r) {
-}
-
 TEST(ScanParameterization, FineTorusOntoCoarseTorus) {
   const TriangleMesh scan = test::make_torus(120, 60), domain = test::make_torus(40, 20);
   const ScanParameterization r = project_scan_onto_domain(scan, domain);
-  print("torus 120x60 onto 40x20", r);
   expect_valid_points(scan, domain, r);
   EXPECT_EQ(r.placed, scan.n_vertices());
   EXPECT_EQ(r.flagged, 0u);
@@ -89,8 +85,8 @@ TEST(ScanParameterization, FineTorusOntoCoarseTorus) {
   // the two chord sagittas (around the tube and, at the outer equator, around the axis) away.
   const double pi = std::acos(-1.0);
   const double sagittas = 0.7 * (1 - std::cos(pi / 20)) + 2.7 * (1 - std::cos(pi / 40));
-  EXPECT_LT(r.max_relative_distance, sagittas / bounding_box_diagonal(domain));  // measured 0.00192 < 0.00218
-  EXPECT_LT(r.rms_relative_distance, 0.0011);                                    // measured 0.00097
+  EXPECT_LT(r.max_relative_distance, sagittas / bounding_box_diagonal(domain));
+  EXPECT_LT(r.rms_relative_distance, 0.0011);
   // On a smooth surface the tests change nothing: every point is on its nearest face.
   const TriangleBvh bvh(domain);
   for (std::size_t v = 0; v < scan.n_vertices(); ++v)
@@ -101,10 +97,9 @@ TEST(ScanParameterization, FineTorusOntoItsDecimation) {
   const TriangleMesh scan = test::make_torus(120, 60);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 500});
   const ScanParameterization r = project_scan_onto_domain(scan, d.mesh);
-  print("torus 120x60 onto its 500-vertex decimation", r);
   expect_valid_points(scan, d.mesh, r);
   EXPECT_EQ(r.placed, scan.n_vertices());
-  EXPECT_LT(r.max_relative_distance, 0.006);  // measured 0.0050 (as in spline_domain_test)
+  EXPECT_LT(r.max_relative_distance, 0.006);
   // Domain vertices are scan vertices: those project at distance 0.
   for (int v : d.scan_vertex) EXPECT_EQ(r.points[static_cast<std::size_t>(v)].distance, 0.0);
 }
@@ -160,12 +155,12 @@ TEST(ScanParameterization, NormalTestKeepsThinSheetsApart) {
                    wc = wrong_sheets(scan, sheet, domain, c), wd = wrong_sheets(scan, sheet, domain, both);
   for (const auto* r : {&a, &b, &c, &both}) expect_valid_points(scan, domain, *r);
   // Noise beyond the mid-plane, (0.8 - 0.5) / 1.6 = 18.75 % of the noisy vertices, puts them nearer
-  // the other sheet: measured 1099 of 5890.
+  // the other sheet.
   EXPECT_GT(wa.wrong, wa.noisy / 10);
   EXPECT_EQ(wb.wrong, 0);
   EXPECT_EQ(wd.wrong, 0);
-  // The consistency pass alone fixes isolated ones away from the rim (measured 484 left, 698
-  // reprojected); within 3 rings of the rim both sheets count as near.
+  // The consistency pass alone fixes isolated ones away from the rim; within 3 rings of the rim
+  // both sheets count as near.
   EXPECT_LT(wc.wrong, wa.wrong / 2);
 }
 
@@ -188,7 +183,6 @@ TEST(ScanParameterization, ConsistencyPassReprojectsAnOutlier) {
   EXPECT_NEAR(first.points[outlier].distance, 0.1 * thickness, 1e-15);
   o.consistency_pass = true;
   const ScanParameterization r = project_scan_onto_domain(scan, domain, o);
-  print("plate with an outlier", r);
   expect_valid_points(scan, domain, r);
   EXPECT_EQ(r.flagged, 1u);
   EXPECT_EQ(r.reprojected, 1u);
@@ -208,7 +202,6 @@ TEST(ScanParameterization, UnplacedPointsSayWhy) {
   scan.points.insert(scan.points.end(), {{2.7, 0, 0.01}, {2.7, 0.01, 0}, {2.7, -0.01, 0}});
   scan.triangles.push_back({n + 3, n + 4, n + 5});  // normal -x; the domain's there is +x
   const ScanParameterization r = project_scan_onto_domain(scan, domain);
-  print("torus with two stray triangles", r);
   expect_valid_points(scan, domain, r);
   EXPECT_EQ(r.unplaced, 6u);
   EXPECT_EQ(r.too_far, 3u);

@@ -54,9 +54,6 @@ void expect_domain_of(const TriangleMesh& scan, const SplineDomain& d) {
   EXPECT_EQ(d.stats.faces_after, d.mesh.n_faces());
 }
 
-void print(const char* what, const SplineDomain& d, double distance) {
-}
-
 TEST(SplineDomain, FineTorusTo500Vertices) {
   const TriangleMesh scan = test::make_torus(120, 60);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 500});
@@ -68,12 +65,10 @@ TEST(SplineDomain, FineTorusTo500Vertices) {
   EXPECT_EQ(d.boundary_loops, 0u);
   const double dist = max_scan_distance(scan, d.mesh);
   const double ratio = volume(d.mesh) / volume(scan);
-  print("torus 120x60", d, dist);
-  EXPECT_LT(dist, 0.006);                    // measured 0.0050 of the diagonal
-  EXPECT_GT(d.stats.min_angle_deg, 12.0);    // measured 12.23 (the scan's: 27.42)
-  EXPECT_LT(d.stats.max_aspect_ratio, 5.0);  // measured 4.98 (the option's bound is 5)
-  // Oriented like the scan: the enclosed volume keeps its sign, shrinking by the chords
-  // (measured 0.9772).
+  EXPECT_LT(dist, 0.006);
+  EXPECT_GT(d.stats.min_angle_deg, 12.0);
+  EXPECT_LT(d.stats.max_aspect_ratio, 5.0);  // the option's bound is 5
+  // Oriented like the scan: the enclosed volume keeps its sign, shrinking by the chords.
   EXPECT_GT(ratio, 0.97);
   EXPECT_LT(ratio, 1.0);
 }
@@ -86,9 +81,8 @@ TEST(SplineDomain, EightKeepsGenusTwo) {
   EXPECT_EQ(d.mesh.n_vertices(), 400u);
   EXPECT_EQ(compute_topology(d.mesh).genus, 2);
   const double dist = max_scan_distance(scan, d.mesh);
-  print("eight", d, dist);
-  EXPECT_LT(dist, 0.009);                  // measured 0.0082 of the diagonal
-  EXPECT_GT(d.stats.min_angle_deg, 12.0);  // measured 12.63
+  EXPECT_LT(dist, 0.009);
+  EXPECT_GT(d.stats.min_angle_deg, 12.0);
 }
 
 TEST(SplineDomain, VoxelGenusTwoSurface) {
@@ -97,7 +91,6 @@ TEST(SplineDomain, VoxelGenusTwoSurface) {
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = target});
   expect_domain_of(scan, d);
   EXPECT_TRUE(d.reached_target) << d.message;
-  print("voxel genus 2", d, max_scan_distance(scan, d.mesh));
   EXPECT_EQ(compute_topology(d.mesh).genus, 2);
 }
 
@@ -110,19 +103,17 @@ TEST(SplineDomain, DiskKeepsItsRim) {
   EXPECT_TRUE(d.reached_target) << d.message;
   EXPECT_EQ(d.boundary_loops, 1u);
   const double dist = max_scan_distance(scan, d.mesh);
-  print("disk", d, dist);
-  // Measured 0.0017 (a 32-gon's sagitta over the diagonal): the bound holds by construction, the
-  // scan's interior vertices lie inside the domain.
+  // The bound holds by construction (a 32-gon's sagitta over the diagonal): the scan's interior
+  // vertices lie inside the domain.
   EXPECT_LE(dist, DomainOptions{}.max_boundary_deviation);
-  EXPECT_GT(d.stats.min_angle_deg, 15.0);  // measured 15.85
-  // Without the boundary constraint the rim is cut more (measured 0.0068 of the diagonal).
+  EXPECT_GT(d.stats.min_angle_deg, 15.0);
+  // Without the boundary constraint the rim is cut more.
   DomainOptions free;
   free.target_vertices = 100;
   free.max_boundary_deviation = HUGE_VAL;
   const SplineDomain f = decimate_to_domain(scan, free);
   expect_domain_of(scan, f);
   const double free_dist = max_scan_distance(scan, f.mesh);
-  print("disk, boundary unconstrained", f, free_dist);
   EXPECT_GT(free_dist, 2 * DomainOptions{}.max_boundary_deviation);
 }
 
@@ -161,8 +152,7 @@ TEST(SplineDomain, CylinderKeepsTwoBoundaryLoops) {
   EXPECT_TRUE(d.reached_target) << d.message;
   EXPECT_EQ(d.boundary_loops, 2u);
   const double dist = max_scan_distance(scan, d.mesh);
-  print("cylinder", d, dist);
-  EXPECT_LT(dist, 0.006);  // measured 0.0055 of the diagonal
+  EXPECT_LT(dist, 0.006);
 }
 
 TEST(SplineDomain, SmallInputComesBackUnchanged) {
@@ -182,7 +172,6 @@ TEST(SplineDomain, UnreachableTargetIsReported) {
   const TriangleMesh scan = test::make_torus(40, 20);
   const SplineDomain d = decimate_to_domain(scan, {.target_vertices = 7});
   expect_domain_of(scan, d);
-  print("torus to 7", d, max_scan_distance(scan, d.mesh));
   EXPECT_FALSE(d.reached_target);
   EXPECT_GT(d.mesh.n_vertices(), 7u);
   EXPECT_NE(d.message.find("stopped at " + std::to_string(d.mesh.n_vertices())), std::string::npos) << d.message;

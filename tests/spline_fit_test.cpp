@@ -113,8 +113,7 @@ TEST(SplineFit, TorusOfRevolutionWithParameterCorrection) {
   const SplineFitResult r = fit_spline(*s.space, s.start, samples, s.area, 2 * std::sqrt(2.7 * 2.7 * 2 + 0.7 * 0.7), o);
   EXPECT_TRUE(r.converged) << r.message;
   ASSERT_EQ(r.rounds.size(), 4u);
-  // Parameter correction lowers the error (the samples' parameters start off their foot points):
-  // measured rms 4.0e-4 → 2.3e-5 of the diagonal, max 1.3e-3 → 9.8e-5 (32×16 domain, λ = 1e-11).
+  // Parameter correction lowers the error (the samples' parameters start off their foot points).
   EXPECT_LT(r.rounds.back().rms_error, 0.2 * r.rounds.front().rms_error);
   EXPECT_LT(r.rms_error, 5e-5);
   EXPECT_LT(r.max_error, 2e-4);
@@ -143,7 +142,7 @@ TEST(SplineFit, TangentDistanceFits) {
   o.rounds = 3;
   const SplineFitResult r = fit_spline(*s.space, s.start, torus_samples(s, 2.0, 0.7, 8), s.area, 6.0, o);
   EXPECT_TRUE(r.converged);
-  EXPECT_LT(r.rms_error, 2e-4);  // measured 6.5e-5 (24×12 domain, 3 rounds)
+  EXPECT_LT(r.rms_error, 2e-4);
 }
 
 TEST(SplineFit, SplitSolveMatchesCeres) {
@@ -169,8 +168,7 @@ TEST(SplineFit, SplitSolveMatchesCeres) {
       worst = std::max(worst, (s.space->evaluate(ceres.control, sm.face, sm.barycentric).position -
                                s.space->evaluate(split.control, sm.face, sm.barycentric).position).norm() / 6.0);
     const double e_ceres = ceres.rounds[0].energy, e_split = split.rounds[0].energy;
-    // Measured (tangent): energies equal to 3e-15 relative, surfaces to 1.9e-10 of the diagonal
-    // (α = 0.1 leaves tangential slides cheap), 17 CG iterations.
+    // α = 0.1 leaves tangential slides cheap: the surfaces agree less closely than the energies.
     EXPECT_LT(worst, 1e-9);
     EXPECT_NEAR(e_split, e_ceres, 1e-12 * e_ceres);
   }

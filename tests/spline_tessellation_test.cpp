@@ -194,9 +194,8 @@ void expect_filled(const TriangleMesh& mesh, int euler, const char* name) {
   EXPECT_LT(uv.fixed, 1e-12 * s->atlas.atlas.charts[0].diameter) << name;
 
   // Exact normals against the triangles' own: the gap must shrink as K grows (the discrete
-  // normal is a first-order approximation; measured off the seam for K = 4, 8, 16, 32, 64:
-  // eight.off 13.6, 7.2, 3.8, 1.9, 0.96 deg, sphere 10.6, 7.9, 5.9, 3.4, 2.1 deg — the tangent-plane
-  // spline curves sharply next to the hole). Measured on spline vertices off the seam (a seam
+  // normal is a first-order approximation; the tangent-plane spline curves sharply next to the
+  // hole). Checked on spline vertices off the seam (a seam
   // vertex's hole triangles bend away from the tangent plane faster than a coarse K resolves)
   // and, for information, on the seam and in the hole.
   std::array<double, 2> off_seam{}, seam{}, in_hole{};

@@ -155,8 +155,7 @@ TEST(StepExport, CommandWritesStep) {
 // DMS pieces are polynomial on the cells of their knot segments, not on the faces: each face is
 // interpolated (degree 6) and marked approximate with its measured error; the patches share their
 // edge nodes, so the shell sews with no free edge, and the file reads back without failures. The
-// error is measured and printed, not bounded: 1.2e-2 of the diagonal on the kitten, where the
-// fitted surface bends within the knot clouds' radius around each vertex, a scale a degree-6
+// error is reported, not bounded: the fitted surface bends within the knot clouds' radius around each vertex, a scale a degree-6
 // patch per face does not resolve (spline/spline_step_export.h, README "Schemes").
 TEST(StepExport, DmsIsInterpolatedAndMeasured) {
   if (!step_support_available()) GTEST_SKIP() << "built without OpenCASCADE";

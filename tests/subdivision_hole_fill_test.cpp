@@ -19,9 +19,6 @@ namespace {
 
 using Setup = test::SplineFixture;
 
-void print(const char* name, const char* kind, const HoleFill& f) {
-}
-
 struct Bounds {
   double hole_gap;          // relative to the diagonal
   double normal_jump_deg;   // along the seam
@@ -46,7 +43,7 @@ void expect_subdivision_fill(const Setup& s, const HoleBoundary& hole, const cha
 
   const SubdivisionFitReport& rep = surface->report();
   EXPECT_EQ(rep.n_star_faces, fill.n_patches());
-  EXPECT_LT(rep.apex_gap, 2e-3) << name;  // measured 5e-4 (eight), 6e-4 (sphere)
+  EXPECT_LT(rep.apex_gap, 2e-3) << name;
 
   // The chain rule: ∂S/∂t, ∂S/∂r against central differences.
   std::mt19937 rng(3);
@@ -69,20 +66,16 @@ void expect_subdivision_fill(const Setup& s, const HoleBoundary& hole, const cha
   const Vec3 n = fill.normal(0, 0.5, 0.5);
   EXPECT_GT(n.dot(fill.apex_normal), 0) << name;
 
-  print(name, "subdivision", fill);
   HoleFillOptions chart_linear;
   chart_linear.direction = HoleDirection::chart_linear;
-  print(name, "hermite", build_hole_fill(*s.space, s.control, hole));
-  print(name, "hermite-cl", build_hole_fill(*s.space, s.control, hole, chart_linear));
 }
 
 TEST(SubdivisionHoleFill, GenusTwoEight) {
   const auto s = test::build_spline_fixture(read_mesh(test::data_path("eight.off")).mesh);
   const HoleBoundary hole = find_hole_boundary(s->atlas, s->input);
   ASSERT_FALSE(hole.empty());
-  // Measured: hole_gap 3.8e-4, seam normal jump 4.7°, 12 of 3060 interior samples against N
-  // (a slight saddle near two corners of the hexagonal hole; the Hermite fill has 0 there but
-  // creases of 172° between its patches), fitted without the direction target (no fold).
+  // A slight saddle near two corners of the hexagonal hole (the Hermite fill has none there but
+  // creases between its patches); fitted without the direction target (no fold).
   expect_subdivision_fill(*s, hole, "eight.off", {1e-3, 10, 30});
 }
 
@@ -92,8 +85,7 @@ TEST(SubdivisionHoleFill, GenusZeroSphere) {
   ASSERT_TRUE(hole.star_removed);
   // The tangent-plane spline has a near-crease along the seam here (its normal turns by ~30°
   // within 1/16 of the face depth), which a Loop surface cannot follow: without the direction
-  // target the fit folds at the seam (every seam normal reversed), with it (second solve)
-  // measured hole_gap 1.4e-3, seam normal jump 2.5°, no sample against N.
+  // target the fit folds at the seam (every seam normal reversed), with it (second solve) not.
   expect_subdivision_fill(*s, hole, "sphere", {3e-3, 10, 0});
 }
 
