@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   bool large = false;
   std::string filter, corpus, skull;
   CLI::App app{"msp_bench_atlas: the flat-atlas pipeline (cut, layout, deck, charts, verify) against the flow"};
-  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--case", filter, "only cases whose name contains this");
   msp::bench::add_corpus_option(app, corpus);
   app.add_option("--skull", skull, "the skull mesh (default: skull.obj in the corpus)");

@@ -110,10 +110,10 @@ int main(int argc, char** argv) {
   const std::map<std::string, msp::FitSolver> solvers{
       {"automatic", msp::FitSolver::automatic}, {"ceres", msp::FitSolver::ceres}, {"split", msp::FitSolver::split}};
   CLI::App app{"msp_bench_fit: the whole scan fit (msp fit) per phase against the decimation of the same scan"};
-  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--case", filter, "only cases whose name contains this");
   msp::bench::add_corpus_option(app, dir);
-  app.add_option("--domain-vertices", domain_vertices, "vertices of the spline domain")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--domain-vertices", domain_vertices, "vertices of the spline domain")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--scheme", scheme, "powell-sabin (default), dms or loop")->transform(CLI::CheckedTransformer(schemes));
   app.add_flag("--grid-fairing", grid_fairing, "DMS: grid fairing");
   app.add_option("--solver", solver_name, "automatic, ceres or split")->check(CLI::IsMember({"automatic", "ceres", "split"}))->capture_default_str();

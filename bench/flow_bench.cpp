@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   bool quick = false, verbose = false, orderings = false;
   std::string filter, corpus, skull;
   CLI::App app{"msp_bench_flow: the vertex-scaling Ricci flow per phase against one CHOLMOD factorisation"};
-  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_flag("--quick", quick, "small meshes only (~10k faces)");
   app.add_option("--case", filter, "only cases whose name contains this");
   app.add_flag("--verbose", verbose, "error history per run on stderr");

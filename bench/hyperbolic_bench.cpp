@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   std::string filter, meshes;
   CLI::App app{"msp_bench_hyperbolic: the hyperbolic atlas (both schemes) per phase against one CHOLMOD solve"};
-  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--case", filter, "only cases whose name contains this (e.g. skull, or vertex scaling)");
   msp::bench::add_corpus_option(app, meshes);
   app.add_flag("--verbose", verbose, "error history per run on stderr");

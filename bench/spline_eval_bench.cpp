@@ -182,8 +182,8 @@ int main(int argc, char** argv) {
   int n_points = 200000, repeat = 5;
   std::string filter, dir = MSP_BENCH_DATA_DIR;
   CLI::App app{"msp_bench_spline_eval: the cost of a basis row and of a surface point per spline scheme"};
-  app.add_option("--points", n_points, "random domain points per repetition")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--repeat", repeat, "repetitions; times are medians")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--points", n_points, "random domain points per repetition")->check(CLI::Range(1, 1000000000))->capture_default_str();
+  app.add_option("--repeat", repeat, "repetitions; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--mesh", filter, "only meshes whose path contains this");
   app.add_option("--data-dir", dir, "the folder of eight.off and torus.obj")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

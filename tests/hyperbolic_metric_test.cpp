@@ -364,7 +364,7 @@ void expect_uniformization(const std::string& name, const IntrinsicTriangulation
 }
 
 // The closed meshes with χ < 0: eight.off and skull_low_resolution.obj (data/), and the corpus's
-// genus 3–5 meshes. skull.obj (100k faces) is left to msp_bench_hyperbolic (~10 s more).
+// genus 3–5 meshes. skull.obj (100k faces) is left to msp_bench_hyperbolic.
 TEST(HyperbolicMetric, CommittedClosedMeshesAreUniformized) {
   for (const char* name : {"eight.off", "skull_low_resolution.obj"}) {
     const IntrinsicTriangulation T = load_shared(test::data_path(name));
