@@ -7,7 +7,7 @@
 // max error, area error against −2πχ) are there so that a fast but wrong result cannot look good.
 // Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--corpus DIR] [--verbose]
+//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--corpus DIR] [--verbose] [--spectrum]
 //
 // Every case (mesh × scheme) runs in its own child process (fork), so that "peak RSS" (getrusage
 // ru_maxrss of the child) is the peak of that case alone: mesh, flow and reference together.
@@ -119,17 +119,42 @@ int run_case(const Case& c, int repeat, bool verbose) {
   return last.flow.converged ? 0 : 1;
 }
 
+// --spectrum: the length spectrum of the case's side pairings (compute_hyperbolic_atlas with
+// compute_spectrum), once per repetition; the Dirichlet domain and the enumeration timed apart.
+int run_spectrum_case(const Case& c, int repeat) {
+  const msp::IntrinsicTriangulation T = c.build();
+  msp::HyperbolicAtlasOptions opt;
+  opt.scheme = c.scheme;
+  std::vector<double> domain, enumeration;
+  msp::HyperbolicAtlasResult last;
+  for (int r = 0; r < repeat; ++r) {
+    msp::HyperbolicAtlasResult R = msp::compute_hyperbolic_atlas(T, opt);
+    domain.push_back(R.spectrum.seconds_domain);
+    enumeration.push_back(R.spectrum.seconds_enumeration);
+    last = std::move(R);
+  }
+  const msp::LengthSpectrum& s = last.spectrum;
+  std::printf("| %s | %s | %d | %d | %s | %.3f | %.3f | %zu | %d | %.2f | %.3f | %.6f x%d | %.6f |\n", c.mesh.c_str(),
+              to_string(c.scheme), T.n_faces(), s.genus, s.complete ? "yes" : "no", median(domain),
+              median(enumeration), s.tiles, s.domain_sides, s.domain_radius, s.certified_bound, s.systole,
+              s.systole_multiplicity, s.lengths.empty() ? 0.0 : s.lengths.back());
+  if (!s.complete) std::fprintf(stderr, "%s: %s\n", c.name.c_str(), s.message.c_str());
+  std::fflush(stdout);
+  return last.spectrum_computed && s.complete ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 3;
-  bool verbose = false;
+  bool verbose = false, spectrum = false;
   std::string filter, meshes;
   CLI::App app{"msp_bench_hyperbolic: the hyperbolic atlas (both schemes) per phase against one CHOLMOD solve"};
   app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
   app.add_option("--case", filter, "only cases whose name contains this (e.g. skull, or vertex scaling)");
   msp::bench::add_corpus_option(app, meshes);
   app.add_flag("--verbose", verbose, "error history per run on stderr");
+  app.add_flag("--spectrum", spectrum, "instead: the length spectrum of each case's side pairings");
   CLI11_PARSE(app, argc, argv);
   using msp::IntrinsicTriangulation;
   std::vector<Case> cases;
@@ -145,6 +170,16 @@ int main(int argc, char** argv) {
       cases.push_back({std::string(file) + suffix, file, s,
                        [f] { return IntrinsicTriangulation::from_mesh(msp::read_mesh(f.string()).mesh); }});
     }
+  }
+  if (spectrum) {
+    std::printf("length_spectrum of the side pairings of compute_hyperbolic_atlas; times in s, median of %d; domain "
+                "= the Dirichlet domain, enumeration = the closed geodesics up to the certified bound; tiles, "
+                "sides and radius of the last round's domain; last = the longest of the descriptor's lengths.\n\n",
+                repeat);
+    std::printf("| case | scheme | faces | genus | complete | domain | enumeration | tiles | sides | radius | certified "
+                "bound | systole | last |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::fflush(stdout);
+    return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_spectrum_case(c, repeat); });
   }
   std::printf("compute_hyperbolic_atlas without the length spectrum: hyperbolic Ricci flow, K-bar = 0, to max|K| < "
               "1e-12 (Newton, CHOLMOD, the shared driver), cut graph, Poincare-disk layout, Fuchsian group, Klein "

@@ -19,12 +19,6 @@
 namespace msp {
 namespace {
 
-std::string word_string(const std::vector<int>& w) {
-  std::string s;
-  for (int x : w) s += (x > 0 ? "g" : "g^-") + std::to_string(std::abs(x) - 1) + " ";
-  return s;
-}
-
 TEST(DeckTransformations, FitRecoversAKnownMotion) {
   Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
   const double t = 2.3;

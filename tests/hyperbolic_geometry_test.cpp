@@ -74,7 +74,6 @@ TEST(HyperbolicGeometry, DistanceClosedForms) {
       const Eigen::Vector3d p = polar_point(R, 0.3), q = polar_point(R, 0.3 + phi);
       const double exact = 2 * std::asinh(std::sinh(R) * std::sin(phi / 2));
       const double d = hyperbolic_distance(p, q);
-      const double naive = std::acosh(-minkowski_dot(p, q));
       EXPECT_LT(std::abs(d / exact - 1), 64 * eps * std::exp(R) / std::min(1.0, exact)) << R << " " << phi;
       const Vector3ld pl = p.cast<long double>(), ql = q.cast<long double>();
       EXPECT_NEAR(static_cast<double>(hyperbolic_distance_ld(pl, ql)), d, 64 * eps * std::exp(R));

@@ -169,6 +169,7 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
       spread = std::max(spread, (*it - t).norm() / diam);
     }
   }
+  SCOPED_TRACE(what);
   EXPECT_LT(rotation_residual, 1e-9);
   EXPECT_LT(spread, 1e-9);
   ASSERT_LE(classes.size(), 7u) << "0, ±a, ±b, ±(a±b) at most";

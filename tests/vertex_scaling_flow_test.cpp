@@ -137,7 +137,7 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   // base point u = 0 of a non-Delaunay input is the Delaunay metric of its hyperbolic
   // structure, which has other angles (GSC 2021, §2.4), so u = const would not be the answer.
   IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::grid_disk(12));
-  const std::size_t euclidean_flips = T.flip_to_delaunay(FlipKind::euclidean).flips;
+  T.flip_to_delaunay(FlipKind::euclidean);
   const std::vector<double> target = T.curvatures();
   RicciFlowOptions opt;
   opt.initial_u = test::random_vector(T.n_vertices(), 0.5, 5);
