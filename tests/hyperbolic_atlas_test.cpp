@@ -211,7 +211,6 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
   const TriangleMesh mesh = data_mesh("eight.off");
   const HyperbolicAtlasResult a = compute_hyperbolic_atlas(mesh), b = compute_hyperbolic_atlas(midpoint_refined(mesh));
   ASSERT_TRUE(a.spectrum_computed && b.spectrum_computed) << a.teichmuller_message << " / " << b.teichmuller_message;
-  const double d = length_spectrum_distance(a.spectrum, b.spectrum, 20);
   double worst = 0;
   for (std::size_t k = 0; k < 20; ++k)
     worst = std::max(worst, std::abs(a.spectrum.lengths[k] / b.spectrum.lengths[k] - 1));

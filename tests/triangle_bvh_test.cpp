@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -179,25 +178,18 @@ TEST(TriangleBvh, RefusesBadInput) {
   EXPECT_THROW(TriangleBvh(test::make_sphere(8, 4), {.leaf_size = 0}), InvalidInput);
 }
 
-TEST(TriangleBvh, ThroughputOnALargeMesh) {
-  // Not a timed test: prints the build and query cost; checks a sample against brute force.
+// A 100k-face tree against brute force on a sample of noisy queries (the build and query cost is
+// measured by msp_bench_fit's "project" column, the scan projection through this tree).
+TEST(TriangleBvh, LargeMeshAgreesWithBruteForce) {
   const TriangleMesh m = test::make_torus(250, 200);  // 100,000 faces
-  const auto t0 = std::chrono::steady_clock::now();
   const TriangleBvh bvh(m);
-  const auto t1 = std::chrono::steady_clock::now();
   std::mt19937 rng(4);
   std::normal_distribution<double> noise(0.0, 0.01);
-  std::vector<Vec3> queries;
-  for (int i = 0; i < 200000; ++i) {
-    Vec3 p = m.points[static_cast<std::size_t>(i * 7919) % m.n_vertices()];
-    queries.push_back(p + Vec3(noise(rng), noise(rng), noise(rng)));
+  for (int i = 0; i < 20; ++i) {
+    const Vec3 p = m.points[static_cast<std::size_t>(i * 7919) % m.n_vertices()];
+    const Vec3 q = p + Vec3(noise(rng), noise(rng), noise(rng));
+    EXPECT_NEAR(bvh.closest_point(q).distance, brute_distance(m, q, [](int) { return true; }), 1e-12);
   }
-  double sum = 0;
-  for (const Vec3& q : queries) sum += bvh.closest_point(q).distance;
-  const auto t2 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 20; ++i)
-    EXPECT_NEAR(bvh.closest_point(queries[static_cast<std::size_t>(i)]).distance,
-                brute_distance(m, queries[static_cast<std::size_t>(i)], [](int) { return true; }), 1e-12);
 }
 
 }  // namespace
