@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -59,9 +58,9 @@ void check_partition_of_unity(const TriangleMesh& mesh, const char* name) {
     err_grad = std::max({err_grad, std::abs(su), std::abs(sv)});
     err_second = std::max({err_second, std::abs(s2), std::abs(s3), std::abs(s4)});
   }
-  EXPECT_LT(err_value, 1e-12);
-  EXPECT_LT(err_grad, 1e-12 * 1e2);  // derivative weights scale with 1/edge length
-  EXPECT_LT(err_second, 1e-8);
+  EXPECT_LT(err_value, 1e-12) << name;
+  EXPECT_LT(err_grad, 1e-12 * 1e2) << name;  // derivative weights scale with 1/edge length
+  EXPECT_LT(err_second, 1e-8) << name;
 }
 
 TEST(LoopSpace, InterfaceBasics) {
@@ -339,11 +338,11 @@ TEST(LoopSpace, RejectsBadMeshes) {
   EXPECT_THROW(LoopSpace(test::make_sphere(6, 4), bad), InvalidInput);
 }
 
-TEST(LoopSpace, TimesManyBasisEvaluations) {
+// Many basis rows at random points stay finite (their cost per point is msp_bench_spline_eval's
+// Loop row).
+TEST(LoopSpace, ManyBasisEvaluationsAreFinite) {
   const TriangleMesh mesh = eight();
-  const auto t0 = std::chrono::steady_clock::now();
   const LoopSpace space(mesh);
-  const auto t1 = std::chrono::steady_clock::now();
   std::mt19937 rng(1);
   std::uniform_int_distribution<int> face(0, space.n_faces() - 1);
   const int n = 100000;
@@ -351,16 +350,10 @@ TEST(LoopSpace, TimesManyBasisEvaluations) {
   for (auto& p : points) p = {face(rng), random_barycentric(rng)};
   BasisRow row;
   double sum = 0;
-  std::size_t entries = 0;
-  const auto t2 = std::chrono::steady_clock::now();
   for (const auto& [f, b] : points) {
     space.basis(f, b, row);
     sum += row.value[0];
-    entries += row.size();
   }
-  const auto t3 = std::chrono::steady_clock::now();
-  const double build = std::chrono::duration<double>(t1 - t0).count();
-  const double eval = std::chrono::duration<double>(t3 - t2).count();
   EXPECT_TRUE(std::isfinite(sum));
 }
 

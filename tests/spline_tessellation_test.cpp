@@ -148,7 +148,6 @@ TEST(SplineTessellation, TorusIsWatertightWithExactCounts) {
   EXPECT_LT(uv.fixed, 1e-12 * diameter);
   EXPECT_GT(uv.split_vertices, 0);
   EXPECT_GT(uv.split, 0.1 * diameter);  // a torus's cut copies differ by a period
-  const double off_cut = uv.fixed, on_cut_max = uv.split;
 }
 
 TEST(SplineTessellation, OpenCylinderHasKBoundaryEdgesPerDomainBoundaryEdge) {

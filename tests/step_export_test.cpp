@@ -5,7 +5,6 @@
 // `msp fit -o x.step` writes an ISO-10303-21 file. Skips only when msp was built without OCCT.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -43,9 +42,7 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
   EXPECT_EQ(sp.hole_patches, 2 * r.hole_fill.n_patches());
   const fs::path path = dir / (name + ".step");
   const StepWriteReport w = write_step(path, sp.patches);
-  const auto t = std::chrono::steady_clock::now();
   const StepModel m = read_step_surfaces(path);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   EXPECT_EQ(m.fails, 0);
   EXPECT_GE(m.roots, 1);
   EXPECT_EQ(m.n_faces(), static_cast<int>(sp.patches.size()));
