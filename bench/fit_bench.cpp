@@ -114,11 +114,13 @@ int main(int argc, char** argv) {
   app.add_option("--case", filter, "only cases whose name contains this");
   msp::bench::add_corpus_option(app, dir);
   app.add_option("--domain-vertices", domain_vertices, "vertices of the spline domain")->check(CLI::Range(1, 1000000000))->capture_default_str();
-  app.add_option("--scheme", scheme, "powell-sabin (default), dms or loop")->transform(CLI::CheckedTransformer(schemes));
+  std::string scheme_name = "powell-sabin";
+  app.add_option("--scheme", scheme_name, "powell-sabin, dms or loop")->check(CLI::IsMember({"powell-sabin", "dms", "loop"}))->capture_default_str();
   app.add_flag("--grid-fairing", grid_fairing, "DMS: grid fairing");
   app.add_option("--solver", solver_name, "automatic, ceres or split")->check(CLI::IsMember({"automatic", "ceres", "split"}))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   solver = solvers.at(solver_name);
+  scheme = schemes.at(scheme_name);
   std::vector<Case> cases;
   cases.push_back({"noisy torus 500x400", [] { return noisy_torus(500, 400, 1e-3); }});
   for (const char* name : {"kitten.nv40k.off", "skull.obj"}) {
