@@ -138,7 +138,12 @@ int run_spectrum_case(const Case& c, int repeat) {
               to_string(c.scheme), T.n_faces(), s.genus, s.complete ? "yes" : "no", median(domain),
               median(enumeration), s.tiles, s.domain_sides, s.domain_radius, s.certified_bound, s.systole,
               s.systole_multiplicity, s.lengths.empty() ? 0.0 : s.lengths.back());
-  if (!s.complete) std::fprintf(stderr, "%s: %s\n", c.name.c_str(), s.message.c_str());
+  if (!last.spectrum_computed) {
+    std::fprintf(stderr, "%s: no spectrum: %s\n", c.name.c_str(),
+                 last.teichmuller_message.empty() ? last.message.c_str() : last.teichmuller_message.c_str());
+  } else if (!s.complete) {
+    std::fprintf(stderr, "%s: %s\n", c.name.c_str(), s.message.c_str());
+  }
   std::fflush(stdout);
   return last.spectrum_computed && s.complete ? 0 : 1;
 }
