@@ -1,13 +1,13 @@
 // msp_bench_hyperbolic: times the hyperbolic pipeline (atlas/hyperbolic/hyperbolic_atlas.h: the Ricci flow
 // of atlas/hyperbolic/hyperbolic_metric.h with the shared Newton driver, cut, layout, Fuchsian group, Klein
-// charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (issue 5's benchmark size) and the shared
-// skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) when present. The
+// charts) phase by phase, both schemes, to max|K| < 1e-12 with K̄ ≡ 0, on a generated ~100k-face genus-2 plate (the hyperbolic atlas's benchmark size) and the shared
+// skull.obj (100k faces, genus 2) and botijo.off (82k faces, genus 5) of the corpus. The
 // reference is one CHOLMOD supernodal analyse + factorize + solve of the same Hessian (∂K/∂u at
 // the start, the flow's pattern), measured in the same process. The accuracy columns (iterations,
 // max error, area error against −2πχ) are there so that a fast but wrong result cannot look good.
 // Prints a markdown table. Not a test: run it by hand.
 //
-//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--meshes DIR]
+//   msp_bench_hyperbolic [--repeat N] [--case SUBSTRING] [--corpus DIR] [--verbose] [--spectrum]
 //
 // Every case (mesh × scheme) runs in its own child process (fork), so that "peak RSS" (getrusage
 // ru_maxrss of the child) is the peak of that case alone: mesh, flow and reference together.
@@ -120,36 +120,50 @@ int run_case(const Case& c, int repeat, bool verbose) {
   return last.flow.converged ? 0 : 1;
 }
 
+// --spectrum: the length spectrum of the case's side pairings (compute_hyperbolic_atlas with
+// compute_spectrum), once per repetition; the Dirichlet domain and the enumeration timed apart.
+int run_spectrum_case(const Case& c, int repeat) {
+  const msp::IntrinsicTriangulation T = c.build();
+  msp::HyperbolicAtlasOptions opt;
+  opt.scheme = c.scheme;
+  std::vector<double> domain, enumeration;
+  msp::HyperbolicAtlasResult last;
+  for (int r = 0; r < repeat; ++r) {
+    msp::HyperbolicAtlasResult R = msp::compute_hyperbolic_atlas(T, opt);
+    domain.push_back(R.spectrum.seconds_domain);
+    enumeration.push_back(R.spectrum.seconds_enumeration);
+    last = std::move(R);
+  }
+  const msp::LengthSpectrum& s = last.spectrum;
+  std::printf("| %s | %s | %d | %d | %s | %.3f | %.3f | %zu | %d | %.2f | %.3f | %.6f x%d | %.6f |\n", c.mesh.c_str(),
+              to_string(c.scheme), T.n_faces(), s.genus, s.complete ? "yes" : "no", median(domain),
+              median(enumeration), s.tiles, s.domain_sides, s.domain_radius, s.certified_bound, s.systole,
+              s.systole_multiplicity, s.lengths.empty() ? 0.0 : s.lengths.back());
+  if (!last.spectrum_computed) {
+    std::fprintf(stderr, "%s: no spectrum: %s\n", c.name.c_str(),
+                 last.teichmuller_message.empty() ? last.message.c_str() : last.teichmuller_message.c_str());
+  } else if (!s.complete) {
+    std::fprintf(stderr, "%s: %s\n", c.name.c_str(), s.message.c_str());
+  }
+  std::fflush(stdout);
+  return last.spectrum_computed && s.complete ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 3;
-  bool verbose = false;
-  std::string filter, meshes = MSP_BENCH_MESH_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--verbose") {
-      verbose = true;
-    } else if (a == "--case" && i + 1 < argc) {
-      filter = argv[++i];
-    } else if (a == "--meshes" && i + 1 < argc) {
-      meshes = argv[++i];
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--repeat N] [--case SUBSTRING] [--meshes DIR] [--verbose]\n"
-                   "  --repeat N   runs per case (default 3); times are medians\n"
-                   "  --case S     only cases whose name contains S (e.g. skull, or vertex scaling)\n"
-                   "  --meshes D   the shared meshes (default %s)\n"
-                   "  --verbose    error history per run on stderr\n",
-                   argv[0], MSP_BENCH_MESH_DIR);
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
-  }
+  bool verbose = false, spectrum = false;
+  std::string filter, meshes;
+  CLI::App app{"msp_bench_hyperbolic: the hyperbolic atlas (both schemes) per phase against one CHOLMOD solve"};
+  app.add_option("--repeat", repeat, "runs per case; times are medians")->check(CLI::Range(1, 1000000000))->capture_default_str();
+  app.add_option("--case", filter, "only cases whose name contains this (e.g. skull, or vertex scaling)");
+  msp::bench::add_corpus_option(app, meshes);
+  app.add_flag("--verbose", verbose, "error history per run on stderr");
+  app.add_flag("--spectrum", spectrum, "instead: the length spectrum of each case's side pairings");
+  CLI11_PARSE(app, argc, argv);
   using msp::IntrinsicTriangulation;
   std::vector<Case> cases;
-  std::vector<std::string> missing;
   for (msp::HyperbolicScheme s : {msp::HyperbolicScheme::circle_packing, msp::HyperbolicScheme::vertex_scaling}) {
     const std::string suffix = std::string(", ") + to_string(s);
     // Genus-2 voxel plate (5x3 voxels, two holes), unit squares split 32 x 32: 102400 faces.
@@ -158,23 +172,29 @@ int main(int argc, char** argv) {
                      }});
     for (const char* file : {"skull.obj", "botijo.off"}) {
       const std::filesystem::path f = std::filesystem::path(meshes) / file;
-      if (!std::filesystem::exists(f)) {
-        if (s == msp::HyperbolicScheme::circle_packing) missing.push_back(f.string());
-        continue;
-      }
+      if (!msp::bench::mesh_present(std::string(file) + suffix, filter, f)) return 2;
       cases.push_back({std::string(file) + suffix, file, s,
                        [f] { return IntrinsicTriangulation::from_mesh(msp::read_mesh(f.string()).mesh); }});
     }
+  }
+  if (spectrum) {
+    std::printf("length_spectrum of the side pairings of compute_hyperbolic_atlas; times in s, median of %d; domain "
+                "= the Dirichlet domain, enumeration = the closed geodesics up to the certified bound; tiles, "
+                "sides and radius of the last round's domain; last = the longest of the descriptor's lengths.\n\n",
+                repeat);
+    std::printf("| case | scheme | faces | genus | complete | domain | enumeration | tiles | sides | radius | certified "
+                "bound | systole | last |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::fflush(stdout);
+    return msp::bench::run_cases_in_processes(cases, filter, [&](const Case& c) { return run_spectrum_case(c, repeat); });
   }
   std::printf("compute_hyperbolic_atlas without the length spectrum: hyperbolic Ricci flow, K-bar = 0, to max|K| < "
               "1e-12 (Newton, CHOLMOD, the shared driver), cut graph, Poincare-disk layout, Fuchsian group, Klein "
               "charts + verification; times in s, median of %d; ok = the whole result verified; area error = |A - "
               "(-2 pi chi)| / (-2 pi chi); relation = the group's vertex-cycle residual in SL(2,R); evaluate / "
               "linear = the flow's curvature evaluations and CHOLMOD analyse+factorize+solve; metric+layout+group "
-              "= issue 5's benchmark (metric, cut, layout, group); reference = one CHOLMOD analyse+factorize+solve "
+              "= the hyperbolic atlas's benchmark (metric, cut, layout, group); reference = one CHOLMOD analyse+factorize+solve "
               "of dK/du at the start; RSS = peak of the case's process.\n\n",
               repeat);
-  for (const std::string& m : missing) std::printf("(%s not found: its rows are skipped)\n\n", m.c_str());
   std::printf("| case | scheme | faces | ok | iters | max err | area err | relation | evaluate | linear | metric | cut | "
               "layout | group | metric+layout+group | charts+verify | total | reference | (m+l+g)/ref | peak RSS MiB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");

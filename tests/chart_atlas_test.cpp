@@ -9,7 +9,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "msp/atlas/charts/atlas_verification.h"
@@ -20,19 +19,6 @@
 
 namespace msp {
 namespace {
-
-void print(const char* what, const FlatAtlasResult& r) {
-  const AtlasVerification& v = r.verification;
-  std::printf(
-      "[%s] %zu charts (%d chains, %d split, %d nodes), %zu transitions (%s); residuals: transition %.3g, "
-      "orthogonality %.3g, cocycle %.3g on %d faces, seam %.3g; uncovered %d vertices %d edges; layout edge "
-      "error %.3g, flipped %d; atlas %.3f s (charts %.3f, verify %.3f)\n",
-      what, r.atlas.charts.size(), r.atlas.stats.chains, r.atlas.stats.split_chains, r.atlas.stats.nodes,
-      r.atlas.transitions.size(), v.transition_group.c_str(), v.max_transition_residual, v.max_orthogonality_residual,
-      v.max_cocycle_residual, v.triple_overlap_faces, v.max_chart_seam, v.uncovered_vertices, v.uncovered_edges,
-      r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.charts,
-      r.timings.verify);
-}
 
 FlatAtlasOptions tight() {
   FlatAtlasOptions o;
@@ -76,7 +62,6 @@ void expect_lookup_consistent(const ChartAtlas& atlas) {
 
 TEST(ChartAtlas, FlatTorusTransitionsAreLatticeTranslations) {
   const FlatAtlasResult r = compute_flat_atlas(test::make_torus(48, 20), tight());
-  print("torus", r);
   expect_verified(r);
   EXPECT_EQ(r.verification.transition_group, "translation");
   ASSERT_TRUE(r.deck.all_translations);
@@ -122,7 +107,6 @@ bool is_short_word(const Eigen::Matrix3d& m, const std::vector<Eigen::Matrix3d>&
 
 TEST(ChartAtlas, GenusTwoOneConeTransitionsAreRigidWordsInTheDeckGroup) {
   const FlatAtlasResult r = compute_flat_atlas(read_mesh(test::data_path("eight.off")).mesh, tight());
-  print("eight.off", r);
   expect_verified(r);
   EXPECT_EQ(r.verification.transition_group, "rigid");
   EXPECT_EQ(r.atlas.singular_vertex, r.base_vertex);
@@ -146,7 +130,6 @@ TEST(ChartAtlas, GenusTwoOneConeTransitionsAreRigidWordsInTheDeckGroup) {
 TEST(ChartAtlas, OpenSurfaceHasRigidTransitions) {
   // Cylinder (two boundary loops), free boundary: the cut joins the two boundaries.
   const FlatAtlasResult r = compute_flat_atlas(test::make_cylinder(40, 12), tight());
-  print("cylinder", r);
   expect_verified(r);
   EXPECT_NE(r.verification.transition_group, "affine");
   EXPECT_GE(r.atlas.charts.size(), 2u);
@@ -167,8 +150,6 @@ TEST(ChartAtlas, PerturbedLayoutIsCaught) {
     if (bad.corner_copy[h] == moved) bad.corner_uv[h] += Eigen::Vector2d(1e-6, -2e-6) * bad.diameter;
   const ChartAtlas atlas = build_chart_atlas(tri, r.cut, bad, {});
   const AtlasVerification v = verify_chart_atlas(tri, atlas);
-  std::printf("  perturbed: transition %.3g, seam %.3g, cocycle %.3g: %s\n", v.max_transition_residual,
-              v.max_chart_seam, v.max_cocycle_residual, v.message.c_str());
   EXPECT_FALSE(v.ok);
   EXPECT_GT(std::max(v.max_transition_residual, v.max_chart_seam), 1e-7);
 }

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -27,8 +26,6 @@ IntrinsicTriangulation flat_triangulation(const TriangleMesh& mesh, double toler
   if (tolerance > 0) o.flow.tolerance = tolerance;
   const FlatMetricResult r = compute_flat_metric(mesh, o);
   EXPECT_TRUE(r.converged) << r.message;
-  std::printf("  flat metric: %d iterations, max curvature error %.3g (tolerance %.3g)\n", r.total_iterations,
-              r.max_curvature_error, o.flow.tolerance);
   return r.flow.triangulation;
 }
 
@@ -120,16 +117,6 @@ void expect_corners_agree(const IntrinsicTriangulation& tri, const std::vector<c
   }
 }
 
-void print(const char* what, const PlanarLayout& L) {
-  std::printf(
-      "[%s] faces %zu copies %zu chi %d: edge error %.3g (glue %.3g, polish %s), corner mismatch %.3g, "
-      "flipped %d; time slice %.4f order %.4f glue %.4f polish %.4f total %.4f s\n",
-      what, L.face_order.size(), L.copy_uv.size(), L.euler_characteristic, L.max_relative_edge_error,
-      L.glue_max_relative_edge_error, L.polish_accepted ? "kept" : (L.polish_run ? "rejected" : "off"),
-      L.max_corner_mismatch, L.flipped_triangles, L.timings.slice, L.timings.order, L.timings.glue, L.timings.polish,
-      L.timings.total);
-}
-
 TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
   const TriangleMesh mesh = test::make_disk(12, 40, 1.5);
   const IntrinsicTriangulation tri = IntrinsicTriangulation::from_mesh(mesh);
@@ -139,7 +126,6 @@ TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
     PlanarLayoutOptions o;
     o.polish = polish;
     const PlanarLayout L = layout_cut_disk(tri, cut, o);
-    print("disk", L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.copy_uv.size(), mesh.n_vertices()) << "no interior cut: one copy per vertex";
@@ -156,7 +142,6 @@ TEST(PlanarLayout, PlanarDiskIsCongruentToItself) {
         const double d3 = (mesh.points[a] - mesh.points[b]).norm(), d2 = (uv[a] - uv[b]).norm();
         worst = std::max(worst, std::abs(d2 - d3) / 3.0);
       }
-    std::printf("  disk congruence: max |d_uv − d_xyz| / diameter = %.3g\n", worst);
     EXPECT_LT(worst, 1e-12);
   }
 }
@@ -184,8 +169,7 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
       spread = std::max(spread, (*it - t).norm() / diam);
     }
   }
-  std::printf("  [%s] deck translations: %zu classes, spread %.3g, rotation residual %.3g (relative to diameter)\n",
-              what, classes.size(), spread, rotation_residual);
+  SCOPED_TRACE(what);
   EXPECT_LT(rotation_residual, 1e-9);
   EXPECT_LT(spread, 1e-9);
   ASSERT_LE(classes.size(), 7u) << "0, ±a, ±b, ±(a±b) at most";
@@ -208,8 +192,6 @@ void check_torus_lattice(const IntrinsicTriangulation& tri, const std::vector<ch
     integer_residual = std::max(integer_residual, (k - k.array().round().matrix()).cwiseAbs().maxCoeff());
   }
   const double area = tri.total_area(), covolume = std::abs(cross2(a, b));
-  std::printf("  [%s] lattice |a| %.6f |b| %.6f, integer residual %.3g, covolume / area − 1 = %.3g\n", what, a.norm(),
-              b.norm(), integer_residual, covolume / area - 1);
   EXPECT_LT(integer_residual, 1e-9);
   EXPECT_NEAR(covolume / area, 1.0, 1e-9);
 }
@@ -218,7 +200,6 @@ TEST(PlanarLayout, FlatTorusDualTreeCut) {
   const IntrinsicTriangulation tri = flat_triangulation(test::make_torus(40, 20));
   const std::vector<char> cut = dual_tree_cut(tri);
   const PlanarLayout L = layout_cut_disk(tri, cut);
-  print("torus 40x20, dual-tree cut", L);
   EXPECT_TRUE(L.ok) << L.message;
   EXPECT_TRUE(L.is_disk);
   EXPECT_EQ(L.flipped_triangles, 0);
@@ -235,7 +216,6 @@ TEST(PlanarLayout, FlatTorusTreeCotreeCut) {
   const IntrinsicTriangulation tri = flat_triangulation(test::make_torus(40, 20), 1e-13);
   const std::vector<char> cut = tree_cotree_cut(tri);
   const PlanarLayout L = layout_cut_disk(tri, cut);
-  print("torus 40x20, pruned tree-cotree cut, flow to 1e-13", L);
   EXPECT_TRUE(L.ok) << L.message;
   EXPECT_TRUE(L.is_disk);
   EXPECT_LT(L.copy_uv.size(), static_cast<std::size_t>(tri.n_vertices()) + 100) << "most vertices off the cut";
@@ -253,8 +233,6 @@ TEST(PlanarLayout, PolishSpreadsTheClosureErrorOfADefaultToleranceMetric) {
   o.polish = false;
   const PlanarLayout glued = layout_cut_disk(tri, cut, o);
   const PlanarLayout polished = layout_cut_disk(tri, cut);
-  print("torus 40x20, tree-cotree cut, default flow tolerance, no polish", glued);
-  print("torus 40x20, tree-cotree cut, default flow tolerance, polish", polished);
   EXPECT_FALSE(glued.polish_run);
   EXPECT_TRUE(polished.polish_accepted);
   EXPECT_EQ(polished.flipped_triangles, 0);
@@ -269,7 +247,6 @@ TEST(PlanarLayout, KittenTorus) {
     const std::vector<char> cut = cotree ? tree_cotree_cut(tri) : dual_tree_cut(tri);
     const char* what = cotree ? "kitten, tree-cotree cut" : "kitten, dual-tree cut";
     const PlanarLayout L = layout_cut_disk(tri, cut);
-    print(what, L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.flipped_triangles, 0);
@@ -282,7 +259,6 @@ TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
   const FlatMetricResult r = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_EQ(r.singular_vertices.size(), 1u);
-  std::printf("  flat metric: max curvature error %.3g\n", r.max_curvature_error);
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   const std::vector<double> k = tri.curvatures();
   const int cone = static_cast<int>(std::min_element(k.begin(), k.end()) - k.begin());
@@ -295,7 +271,6 @@ TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
     for (int h = 0; h < tri.n_halfedges(); ++h) cone_on_cut |= tri.tail(h) == cone && cut[tri.edge(h)] != 0;
     ASSERT_TRUE(cone_on_cut);
     const PlanarLayout L = layout_cut_disk(tri, cut);
-    print(cotree ? "eight, tree-cotree cut" : "eight, dual-tree cut", L);
     EXPECT_TRUE(L.ok) << L.message;
     EXPECT_TRUE(L.is_disk);
     EXPECT_EQ(L.flipped_triangles, 0);

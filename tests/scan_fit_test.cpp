@@ -1,5 +1,5 @@
 // The whole fitting pipeline (spline/scan_fit.h) on the bundled scans and, when present, the
-// shared corpus: the fit's accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
+// corpus: the scan-fit accuracy targets (rms ≤ 0.1 %, max ≤ 1 % of the bounding-box
 // diagonal at the default domain size), C¹ across every domain edge, a G¹ seam around the
 // singular hole, a watertight output, and the comparison with the piecewise-linear mesh of the
 // same number of degrees of freedom.
@@ -23,12 +23,6 @@ ScanFitResult fit_path(const std::string& path, bool repair = false, const ScanF
   TriangleMesh scan = read_mesh(path).mesh;
   if (repair) scan = repair_mesh(scan).mesh;
   ScanFitResult r = fit_scan(scan, options);
-  std::printf("%s, %s: %d vertices, genus %d, %d control points: rms %.2e max %.2e (hole %d points, max %.2e), C1 %.1e, "
-              "seam %.1e deg, baseline %d vertices rms %.2e, %.1f s\n",
-              std::filesystem::path(path).filename().c_str(), r.scheme.c_str(), r.scan_points, r.atlas.metric.genus,
-              r.spline->n_control_points(), r.rms_error, r.max_error, r.hole_points, r.hole_max_error,
-              r.continuity.max_jacobian_jump, r.hole_fill.hole_normal_jump_deg, r.baseline_vertices,
-              r.baseline_rms_error, r.timings.total);
   return r;
 }
 
@@ -56,9 +50,8 @@ TEST(ScanFit, OpenScanDemosthenes) {
   expect_targets(r);
   EXPECT_EQ(r.output_boundary_loops, 1);
 }
-TEST(ScanFit, Genus3WhenTheSharedCorpusIsPresent) {
-  const std::string path = (test::shared_mesh_dir() / "3holes.off").string();
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+TEST(ScanFitCorpus, Genus3) {
+  const std::string path = test::corpus_mesh("3holes.off").string();
   expect_targets(fit_path(path));
 }
 
@@ -92,7 +85,7 @@ TEST(ScanFit, GltfSceneOfAFit) {
 }
 
 // At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
-// the piecewise-linear mesh on a smooth scan: kitten, 10k vertices, spline/linear rms 0.60 measured.
+// the piecewise-linear mesh on a smooth scan (kitten, 10k vertices).
 TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   const ScanFitResult r = fit_path(test::data_path("kitten.nf20k.off"));
   expect_targets(r);
@@ -101,7 +94,7 @@ TEST(ScanFit, BeatsThePiecewiseLinearMeshOnASmoothScan) {
   EXPECT_LT(r.rms_error, 0.8 * r.baseline_rms_error);
 }
 
-// ---- the other schemes, through the same pipeline ----
+// ---- the other schemes (DMS triangular B-splines, Loop subdivision), through the same pipeline ----
 
 ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
   ScanFitOptions o;
@@ -112,11 +105,10 @@ ScanFitOptions scheme_options(SplineScheme scheme, int control_points) {
 
 //! DMS (degree 3, C²) on a 600-vertex domain (about 12k control points): the spline part meets
 //! the accuracy targets, C¹ (in fact C²) holds across every domain edge to the rounding of the
-//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. The accuracy targets' rms/max
+//! simplex-spline recurrence, and the evaluated hole fill is G¹ along the seam. The targets' rms/max
 //! over all points (hole points included) are asserted where DMS meets them — the torus and
-//! skull_low (max 0.81 %, with the hole loop's clouds on its boundary edges; 2.9 % without) —
-//! not on spot, where the Hermite fill of the large removed star misses 1 % (hole max 1.02 % on
-//! 13 hole points; its spline part meets the targets; README, "Schemes").
+//! skull_low (with the hole loop's clouds on its boundary edges) — not on spot, where the Hermite
+//! fill of the large removed star misses 1 % (its spline part meets the targets).
 void expect_dms_targets(const ScanFitResult& r, bool whole_targets) {
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.scheme, "dms");
@@ -161,8 +153,8 @@ TEST(ScanFitDms, Genus0Spot) { expect_dms_targets(fit_path(test::data_path("spot
 
 // Open scans: every boundary corner of a convex domain angle has its cloud on the exterior
 // bisector, so the basis is a partition of unity up to the boundary and DMS meets the accuracy
-// targets there too (demosthenes: max 12 % with circular clouds; plane_holes, 27 loops: C¹ jump
-// 1e-3 in the boundary band).
+// targets there too (circular clouds would not: the max error and the C¹ jump in the boundary
+// band grow).
 TEST(ScanFitDms, OpenScans) {
   for (const char* mesh : {"demosthenes-low-res.obj", "plane_holes.obj"}) {
     SCOPED_TRACE(mesh);
@@ -171,9 +163,8 @@ TEST(ScanFitDms, OpenScans) {
     EXPECT_GT(r.atlas.metric.boundary_loops, 0);
     EXPECT_EQ(r.points_unplaced, 0);
     EXPECT_LE(r.rms_error, 1e-3);  // the accuracy targets
-    EXPECT_LE(r.max_error, 1e-2);  // (measured 1.0e-3 / 9.7e-4)
-    // C² in theory; the recurrence's rounding near the collinear bisector knots (measured 3.2e-8
-    // on plane_holes, ≤ 1e-8 on closed meshes).
+    EXPECT_LE(r.max_error, 1e-2);
+    // C² in theory; the recurrence rounds near the collinear bisector knots.
     EXPECT_LT(r.continuity.max_jacobian_jump, 1e-7);
     EXPECT_TRUE(r.watertight);
   }
@@ -197,9 +188,6 @@ TEST(ScanFitDms, GenusTwoWithFewBoundaryVertices) {
   EXPECT_LT(r.continuity.max_jacobian_jump, 1e-6);
   EXPECT_LT(r.output_max_deviation, 2e-2);
   EXPECT_TRUE(r.watertight);
-  std::printf("eight.hole, DMS: %d boundary splits, %d control points; rms %.3g max %.3g, C1 %.2g, output max %.3g\n",
-              r.domain_boundary_splits, r.spline->n_control_points(), r.rms_error, r.max_error,
-              r.continuity.max_jacobian_jump, r.output_max_deviation);
 }
 
 // Where control points outnumber the scan's points (skull_low at a 600-vertex domain: 12,040 for
@@ -214,8 +202,6 @@ TEST(ScanFitDms, GradedFairingHoldsDownTheOvershoot) {
   expect_dms_targets(r, true);
   EXPECT_GT(r.spline->n_control_points(), r.scan_points);
   EXPECT_LT(r.output_max_deviation, 2e-2);
-  std::printf("skull_low, DMS graded fairing: output surface to scan max %.3g, rms %.3g; data rms %.3g, max %.3g\n",
-              r.output_max_deviation, r.output_rms_deviation, r.rms_error, r.max_error);
 }
 
 TEST(ScanFitDms, RefusesABadDegree) {
@@ -257,8 +243,6 @@ TEST(ScanFit, SubdivisionHoleFillOnEight) {
   EXPECT_LT(r.hole_fill.hole_normal_jump_deg, 10.0);
   EXPECT_LT(r.hole_fill.internal_normal_jump_deg, 1e-6);
   EXPECT_LE(r.max_error, 1e-2);
-  std::printf("eight, subdivision fill: seam gap %.2e, seam normal jump %.2f deg, between patches %.1e deg, hole max %.2e\n",
-              r.hole_fill.hole_gap, r.hole_fill.hole_normal_jump_deg, r.hole_fill.internal_normal_jump_deg, r.hole_max_error);
 }
 
 TEST(ScanFit, DomainSizedForAControlPointCount) {

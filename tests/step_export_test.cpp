@@ -5,8 +5,6 @@
 // `msp fit -o x.step` writes an ISO-10303-21 file. Skips only when msp was built without OCCT.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -44,9 +42,7 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
   EXPECT_EQ(sp.hole_patches, 2 * r.hole_fill.n_patches());
   const fs::path path = dir / (name + ".step");
   const StepWriteReport w = write_step(path, sp.patches);
-  const auto t = std::chrono::steady_clock::now();
   const StepModel m = read_step_surfaces(path);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   EXPECT_EQ(m.fails, 0);
   EXPECT_GE(m.roots, 1);
   EXPECT_EQ(m.n_faces(), static_cast<int>(sp.patches.size()));
@@ -103,13 +99,6 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
   EXPECT_LT(hole_error, 1e-9);
   EXPECT_LT(sp.hole_max_error, 1e-13);
   EXPECT_TRUE(sp.hole_exact);
-  std::printf(
-      "%s: %d faces (%d spline, %d hole), %d free edges, sewing tolerance %.2e (diagonal %.3g), %.2f MB; "
-      "%d points: spline %.1e, hole %.1e, poles %.1e of the diagonal; hole interpolation %.1e; "
-      "patches %.2f s, faces %.2f s, sewing %.2f s, writing %.2f s, reading %.2f s\n",
-      name.c_str(), w.faces, sp.spline_patches, sp.hole_patches, w.free_edges, w.sewing_tolerance, w.diagonal,
-      static_cast<double>(w.bytes) / 1e6, evaluated, spline_error, hole_error, pole_error, sp.hole_max_error,
-      sp.seconds, w.build_seconds, w.sew_seconds, w.write_seconds, read_s);
 }
 
 TEST(StepExport, Genus2EightRoundTrip) {
@@ -125,8 +114,6 @@ TEST(StepExport, Genus2EightRoundTrip) {
   const SplineStepPatches approx = spline_step_patches(*r.powell_sabin, r.fit.control, tp);
   EXPECT_FALSE(approx.hole_exact);
   EXPECT_GT(approx.hole_max_error, 0);
-  std::printf("eight, tangent_projection hole at degree (6, 3): max error %.2e of the diagonal\n",
-              approx.hole_max_error);
 }
 
 TEST(StepExport, TorusRoundTrip) {
@@ -165,8 +152,7 @@ TEST(StepExport, CommandWritesStep) {
 // DMS pieces are polynomial on the cells of their knot segments, not on the faces: each face is
 // interpolated (degree 6) and marked approximate with its measured error; the patches share their
 // edge nodes, so the shell sews with no free edge, and the file reads back without failures. The
-// error is measured and printed, not bounded: 1.2e-2 of the diagonal on the kitten, where the
-// fitted surface bends within the knot clouds' radius around each vertex, a scale a degree-6
+// error is reported, not bounded: the fitted surface bends within the knot clouds' radius around each vertex, a scale a degree-6
 // patch per face does not resolve (spline/spline_step_export.h, README "Schemes").
 TEST(StepExport, DmsIsInterpolatedAndMeasured) {
   if (!step_support_available()) GTEST_SKIP() << "built without OpenCASCADE";
@@ -189,8 +175,6 @@ TEST(StepExport, DmsIsInterpolatedAndMeasured) {
     const StepModel m = read_step_surfaces(dir / "dms.step");
     EXPECT_EQ(m.fails, 0);
     EXPECT_EQ(m.n_faces(), static_cast<int>(sp.patches.size()));
-    std::printf("%s, dms: %d faces, spline interpolation error %.2e, hole %.2e of the diagonal, %d free edges\n", mesh,
-                w.faces, sp.spline_max_error, sp.hole_max_error, w.free_edges);
   }
 }
 

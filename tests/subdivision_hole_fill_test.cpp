@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "msp/core/errors.h"
@@ -19,14 +18,6 @@ namespace msp {
 namespace {
 
 using Setup = test::SplineFixture;
-
-void print(const char* name, const char* kind, const HoleFill& f) {
-  std::printf(
-      "%s %-10s: %2d patches, hole_gap %.2e, hole_normal_jump %6.2f deg, flipped %d, internal_gap %.1e, "
-      "internal_normal_jump %8.2e deg, against N %d, %.3f s\n",
-      name, kind, f.n_patches(), f.hole_gap, f.hole_normal_jump_deg, f.flipped, f.internal_gap,
-      f.internal_normal_jump_deg, f.samples_against_apex_normal, f.seconds);
-}
 
 struct Bounds {
   double hole_gap;          // relative to the diagonal
@@ -52,12 +43,7 @@ void expect_subdivision_fill(const Setup& s, const HoleBoundary& hole, const cha
 
   const SubdivisionFitReport& rep = surface->report();
   EXPECT_EQ(rep.n_star_faces, fill.n_patches());
-  EXPECT_LT(rep.apex_gap, 2e-3) << name;  // measured 5e-4 (eight), 6e-4 (sphere)
-  std::printf(
-      "%s fit: %d vertices, %d faces, %d rows; face rms %.2e max %.2e, seam rms %.2e max %.2e, seam normal max "
-      "%.2f deg, apex gap %.2e, residual rms %.2e, direction weight %g, %.3f s\n",
-      name, rep.n_vertices, rep.n_faces, rep.n_rows, rep.face_rms, rep.face_max, rep.seam_rms, rep.seam_max,
-      rep.seam_normal_max_deg, rep.apex_gap, rep.residual_rms, rep.direction_weight, rep.seconds);
+  EXPECT_LT(rep.apex_gap, 2e-3) << name;
 
   // The chain rule: ∂S/∂t, ∂S/∂r against central differences.
   std::mt19937 rng(3);
@@ -80,20 +66,16 @@ void expect_subdivision_fill(const Setup& s, const HoleBoundary& hole, const cha
   const Vec3 n = fill.normal(0, 0.5, 0.5);
   EXPECT_GT(n.dot(fill.apex_normal), 0) << name;
 
-  print(name, "subdivision", fill);
   HoleFillOptions chart_linear;
   chart_linear.direction = HoleDirection::chart_linear;
-  print(name, "hermite", build_hole_fill(*s.space, s.control, hole));
-  print(name, "hermite-cl", build_hole_fill(*s.space, s.control, hole, chart_linear));
 }
 
 TEST(SubdivisionHoleFill, GenusTwoEight) {
   const auto s = test::build_spline_fixture(read_mesh(test::data_path("eight.off")).mesh);
   const HoleBoundary hole = find_hole_boundary(s->atlas, s->input);
   ASSERT_FALSE(hole.empty());
-  // Measured: hole_gap 3.8e-4, seam normal jump 4.7°, 12 of 3060 interior samples against N
-  // (a slight saddle near two corners of the hexagonal hole; the Hermite fill has 0 there but
-  // creases of 172° between its patches), fitted without the direction target (no fold).
+  // A slight saddle near two corners of the hexagonal hole (the Hermite fill has none there but
+  // creases between its patches); fitted without the direction target (no fold).
   expect_subdivision_fill(*s, hole, "eight.off", {1e-3, 10, 30});
 }
 
@@ -103,8 +85,7 @@ TEST(SubdivisionHoleFill, GenusZeroSphere) {
   ASSERT_TRUE(hole.star_removed);
   // The tangent-plane spline has a near-crease along the seam here (its normal turns by ~30°
   // within 1/16 of the face depth), which a Loop surface cannot follow: without the direction
-  // target the fit folds at the seam (every seam normal reversed), with it (second solve)
-  // measured hole_gap 1.4e-3, seam normal jump 2.5°, no sample against N.
+  // target the fit folds at the seam (every seam normal reversed), with it (second solve) not.
   expect_subdivision_fill(*s, hole, "sphere", {3e-3, 10, 0});
 }
 
