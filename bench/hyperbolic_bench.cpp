@@ -136,17 +136,17 @@ int run_spectrum_case(const Case& c, int repeat) {
   }
   const msp::LengthSpectrum& s = last.spectrum;
   std::printf("| %s | %s | %d | %d | %s | %.3f | %.3f | %zu | %d | %.2f | %.3f | %.6f x%d | %.6f |\n", c.mesh.c_str(),
-              to_string(c.scheme), T.n_faces(), s.genus, s.complete ? "yes" : "no", median(domain),
+              to_string(c.scheme), T.n_faces(), s.genus, s.ok ? "yes" : "no", median(domain),
               median(enumeration), s.tiles, s.domain_sides, s.domain_radius, s.certified_bound, s.systole,
               s.systole_multiplicity, s.lengths.empty() ? 0.0 : s.lengths.back());
-  if (!last.spectrum_computed) {
+  if (!last.spectrum_ok) {
     std::fprintf(stderr, "%s: no spectrum: %s\n", c.name.c_str(),
                  last.teichmuller_message.empty() ? last.message.c_str() : last.teichmuller_message.c_str());
-  } else if (!s.complete) {
+  } else if (!s.ok) {
     std::fprintf(stderr, "%s: %s\n", c.name.c_str(), s.message.c_str());
   }
   std::fflush(stdout);
-  return last.spectrum_computed && s.complete ? 0 : 1;
+  return last.spectrum_ok && s.ok ? 0 : 1;
 }
 
 }  // namespace
