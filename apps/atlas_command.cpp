@@ -35,7 +35,7 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   j["genus"] = m.genus;
   j["boundary_loops"] = m.boundary_loops;
   j["euler_characteristic"] = m.euler_characteristic;
-  j["converged"] = m.converged;
+  j["converged"] = m.ok;
   j["max_curvature_error"] = m.max_curvature_error;
   j["ok"] = r.ok;
   j["message"] = r.message;
@@ -44,7 +44,7 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   j["faces"] = m.mesh.n_faces();
   j["singular_vertex"] = r.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.singular_vertex) : nlohmann::json();
   j["base_vertex"] = r.base_vertex;
-  if (!m.converged) return j;
+  if (!m.ok) return j;
   const IntrinsicTriangulation& tri = m.flow.triangulation;
   j["cut_loops"] = cut_loops_json(tri, r.cut);
   j["boundary_word"] = r.cut.check.boundary_word;
@@ -93,14 +93,14 @@ int run_atlas(const AtlasCommandOptions& o) {
 
   std::printf("%s: genus %d, %d boundary loop%s: %s\n", o.mesh.c_str(), r.metric.genus, r.metric.boundary_loops,
               r.metric.boundary_loops == 1 ? "" : "s", r.ok ? "atlas verified" : r.message.c_str());
-  if (r.metric.converged)
+  if (r.metric.ok)
     std::printf("  %zu charts, %zu transitions (%s), max residual %.3g, cocycle %.3g, layout edge error %.3g, %d "
                 "flipped; atlas %.3f s after a %.3f s flow\n",
                 r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
                 r.verification.max_transition_residual, r.verification.max_cocycle_residual,
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.metric);
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
-  if (!r.metric.converged) {
+  if (!r.metric.ok) {
     std::fprintf(stderr, "msp atlas: %s: the flat metric did not converge: %s\n", o.mesh.c_str(),
                  r.metric.message.c_str());
     return exit_code::solver_failed;

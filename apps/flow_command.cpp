@@ -40,7 +40,7 @@ nlohmann::json report_json(const FlowCommandOptions& o, const FlatMetricResult& 
   j["genus"] = r.genus;
   j["euler_characteristic"] = r.euler_characteristic;
   j["boundary_loops"] = r.boundary_loops;
-  j["converged"] = r.converged;
+  j["converged"] = r.ok;
   j["stop_reason"] = r.stop_reason;
   j["message"] = r.message;
   j["tolerance"] = o.flow.tolerance;
@@ -116,7 +116,7 @@ int run_flow(const FlowCommandOptions& o) {
 
   std::printf("%s: genus %d, %d boundary loop%s, %s metric (%s), %s\n", o.mesh.c_str(), r.genus, r.boundary_loops,
               r.boundary_loops == 1 ? "" : "s", o.flow.scheme.c_str(), r.boundary_loops > 0 ? o.flow.boundary.c_str() : "closed",
-              r.converged ? "converged" : "NOT converged");
+              r.ok ? "converged" : "NOT converged");
   for (const SingularVertexReport& s : r.singular_vertices)
     std::printf("  singular vertex %d: curvature %.12g (cone angle %.6g pi)%s\n", s.vertex, s.target_curvature,
                 (2 * std::numbers::pi - s.target_curvature) / std::numbers::pi,
@@ -126,17 +126,17 @@ int run_flow(const FlowCommandOptions& o) {
               r.total_iterations, r.flow.n_flips, r.max_curvature_error, r.gauss_bonnet_residual);
   std::printf("  conformal scale spans %.3g orders of magnitude; %.3f s\n",
               (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.timings.total + read_seconds);
-  if (!r.converged) std::fprintf(stderr, "msp flow: %s: did not converge: %s\n", o.mesh.c_str(), r.message.c_str());
+  if (!r.ok) std::fprintf(stderr, "msp flow: %s: did not converge: %s\n", o.mesh.c_str(), r.message.c_str());
 
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
   if (!o.output.empty()) {
-    if (!r.converged) {
+    if (!r.ok) {
       std::fprintf(stderr, "msp flow: %s not written: the metric did not converge\n", o.output.c_str());
       return exit_code::solver_failed;
     }
     write_metric_file(o.output, metric_contents(o, r));
   }
-  return r.converged ? exit_code::success : exit_code::solver_failed;
+  return r.ok ? exit_code::success : exit_code::solver_failed;
 }
 
 }  // namespace

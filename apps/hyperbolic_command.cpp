@@ -48,7 +48,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["scheme"] = to_string(r.metric.scheme);
   j["ok"] = r.ok;
   j["message"] = r.message;
-  j["converged"] = r.flow.converged;
+  j["converged"] = r.flow.ok;
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;
   j["ear_flips"] = r.ear_flips;
@@ -58,7 +58,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["max_curvature_error"] = r.flow.max_curvature_error;
   j["hyperbolic_area"] = r.flow.hyperbolic_area;
   j["target_area"] = r.flow.target_area;
-  if (!r.flow.converged) return j;
+  if (!r.flow.ok) return j;
   const IntrinsicTriangulation& tri = r.triangulation;
   j["base_vertex"] = r.cut.base_vertex;
   j["cut_loops"] = cut_loops_json(tri, r.cut);
@@ -145,7 +145,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
   std::printf("%s: genus %d, %d boundary loop%s, chi %d: %s\n", o.mesh.c_str(), r.genus, r.boundary_loops,
               r.boundary_loops == 1 ? "" : "s", r.euler_characteristic,
               r.ok ? "hyperbolic structure verified" : r.message.c_str());
-  if (r.flow.converged) {
+  if (r.flow.ok) {
     if (r.start_triangulation == HyperbolicStart::intrinsic_delaunay)
       std::printf("  on the intrinsic Delaunay triangulation (%zu flips)%s%s\n", r.delaunay_flips,
                   r.mesh_attempt.empty() ? "" : "; ", r.mesh_attempt.c_str());
@@ -164,7 +164,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
                   r.spectrum.complete ? " (certified)" : "");
   }
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
-  if (!r.flow.converged) {
+  if (!r.flow.ok) {
     std::fprintf(stderr, "msp hyperbolic: %s: the hyperbolic metric did not converge: %s\n", o.mesh.c_str(),
                  r.flow.message.c_str());
     return exit_code::solver_failed;

@@ -73,8 +73,8 @@ nlohmann::json report_json(const SignatureCommandOptions& o, const ConformalSign
   nlohmann::json j;
   j["mesh"] = o.mesh;
   j["type"] = to_string(s.type);
-  j["converged"] = s.converged;
-  j["computed"] = s.computed;
+  j["converged"] = s.metric.ok;
+  j["computed"] = s.ok;
   j["message"] = s.message;
   j["genus"] = s.genus;
   j["boundary_loops"] = s.boundary_loops;
@@ -87,7 +87,7 @@ nlohmann::json report_json(const SignatureCommandOptions& o, const ConformalSign
   j["faces"] = r.mesh.n_faces();
   j["singular_vertex"] =
       r.singular_vertices.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.singular_vertices[0].vertex);
-  if (s.computed && s.type != SignatureType::disk && s.type != SignatureType::sphere) {
+  if (s.ok && s.type != SignatureType::disk && s.type != SignatureType::sphere) {
     j["cut_loops"] = s.cut.loops.size();
     j["layout"] = {{"max_relative_edge_error", s.layout.max_relative_edge_error},
                    {"flipped_triangles", s.layout.flipped_triangles},
@@ -95,7 +95,7 @@ nlohmann::json report_json(const SignatureCommandOptions& o, const ConformalSign
     j["deck_residual"] = s.deck.max_residual;
     if (s.deck.relation_checked) j["relation_residual"] = s.deck.relation_residual;
   }
-  if (s.computed) {
+  if (s.ok) {
     if (s.type == SignatureType::torus) add_torus(s, j);
     if (s.type == SignatureType::circle_domain) add_circle_domain(s, j);
     if (s.type == SignatureType::polygon) add_polygon(s, j);
@@ -113,7 +113,7 @@ nlohmann::json report_json(const SignatureCommandOptions& o, const ConformalSign
 
 std::string summary(const ConformalSignature& s) {
   char buf[256];
-  if (!s.computed) return std::string(to_string(s.type)) + ", no signature: " + s.message;
+  if (!s.ok) return std::string(to_string(s.type)) + ", no signature: " + s.message;
   switch (s.type) {
     case SignatureType::torus:
       std::snprintf(buf, sizeof buf, "torus, modulus tau = %.9g %+.9g i", s.lattice.tau.real(), s.lattice.tau.imag());
@@ -151,10 +151,10 @@ int run_signature(const SignatureCommandOptions& o) {
   const ConformalSignature s = compute_conformal_signature(mesh, so);
 
   std::printf("%s: genus %d, %d boundary loop%s: %s%s\n", o.mesh.c_str(), s.genus, s.boundary_loops,
-              s.boundary_loops == 1 ? "" : "s", summary(s).c_str(), s.converged ? "" : " (metric NOT converged)");
-  if (!s.converged) std::fprintf(stderr, "msp signature: %s: %s\n", o.mesh.c_str(), s.message.c_str());
+              s.boundary_loops == 1 ? "" : "s", summary(s).c_str(), s.metric.ok ? "" : " (metric NOT converged)");
+  if (!s.metric.ok) std::fprintf(stderr, "msp signature: %s: %s\n", o.mesh.c_str(), s.message.c_str());
   if (!o.json.empty()) write_file_atomically(o.json, report_json(o, s, read_seconds).dump(2) + "\n");
-  return s.converged && s.computed ? exit_code::success : exit_code::solver_failed;
+  return s.ok ? exit_code::success : exit_code::solver_failed;
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
         const std::vector<BoundaryLoopSides> loops = boundary_loops(input);
         topology = {(2 - input.euler_characteristic() - static_cast<int>(loops.size())) / 2, static_cast<int>(loops.size())};
         nlohmann::json lengths = nlohmann::json::array();
-        if (r.flow.converged)
+        if (r.flow.ok)
           for (const BoundaryLoopSides& b : loops) {
             double l = 0;
             for (int h : b.halfedges) l += r.flow.edge_lengths[static_cast<std::size_t>(input.edge(h))];

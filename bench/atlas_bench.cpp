@@ -61,7 +61,7 @@ int run_case(const Case& c, int repeat) {
     total.push_back(t.atlas_total);
     ratio.push_back(t.metric > 0 ? t.atlas_total / t.metric : 0.0);
     last = std::move(R);
-    if (!last.metric.converged) break;  // nothing after the metric ran: no point in repeating
+    if (!last.metric.ok) break;  // nothing after the metric ran: no point in repeating
   }
   const msp::PlanarLayout& L = last.layout;
   const std::string ok = last.ok ? "yes" : "no: " + last.message;

@@ -147,12 +147,12 @@ int run_case(const Case& c, int repeat, bool verbose) {
   const double tot = median(total), ref = median(reference);
   std::printf("| %s | %d | %s | %d | %d/%d | %zu | %.1e | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f "
               "| %.2f | %.0f |\n",
-              c.name.c_str(), T.n_faces(), last.converged ? "yes" : to_string(last.stop).c_str(), last.iterations,
+              c.name.c_str(), T.n_faces(), last.ok ? "yes" : to_string(last.stop).c_str(), last.iterations,
               last.n_analyses, last.n_factorizations, last.n_flips, last.max_curvature_error, median(setup),
               median(delaunay), median(evaluate), median(assemble), median(analyse), median(factorize), median(solve),
               tot, ref, tot / ref, peak_rss_mib());
   std::fflush(stdout);
-  return last.converged ? 0 : 1;
+  return last.ok ? 0 : 1;
 }
 
 }  // namespace

@@ -116,7 +116,7 @@ int run_case(const Case& c, int repeat, bool verbose) {
               median(layout), median(group), req, median(atlas), median(total), ref, req / ref, peak_rss_mib());
   if (!last.ok) std::fprintf(stderr, "%s: %s\n", c.name.c_str(), last.message.c_str());
   std::fflush(stdout);
-  return last.flow.converged ? 0 : 1;
+  return last.flow.ok ? 0 : 1;
 }
 
 }  // namespace

@@ -156,7 +156,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
       // A converged metric can still leave a boundary face that violates a triangle inequality (a
       // boundary edge cannot be flipped; seen on genus 0 next to the removed star): then the next
       // singular-vertex candidates are tried (atlas/metric/singular_vertex_selection.h's ranking).
-      if (r.atlas.metric.converged && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
+      if (r.atlas.metric.ok && !usable_layout(r.atlas) && !r.atlas.metric.singular_vertices.empty()) {
         const SingularVertexChoice choice =
             choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
         std::vector<SingularVertexCandidate> ranked = choice.candidates;
@@ -168,7 +168,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
           if (++r.singular_vertex_retries > 4) break;
           aopt.metric.singular_vertex = c.vertex;
           FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
-          if (retry.metric.converged && usable_layout(retry)) {
+          if (retry.metric.ok && usable_layout(retry)) {
             r.atlas = std::move(retry);
             break;
           }
@@ -189,7 +189,7 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
     int n_boundary = 0;
     for (int v = 0; v < tri.n_vertices(); ++v)
       if (tri.is_boundary_vertex(v)) max_boundary_angle = std::max(max_boundary_angle, theta[static_cast<std::size_t>(v)]), ++n_boundary;
-    if (options.scheme == SplineScheme::dms && r.atlas.metric.converged && max_boundary_angle >= 2 * std::numbers::pi) {
+    if (options.scheme == SplineScheme::dms && r.atlas.metric.ok && max_boundary_angle >= 2 * std::numbers::pi) {
       while (n_boundary < -4 * r.domain.euler_characteristic && r.domain_boundary_splits < 4) {
         n_boundary += split_boundary_edges(r.domain);  // one new vertex per boundary edge
         ++r.domain_boundary_splits;
@@ -198,10 +198,10 @@ ScanFitResult fit_scan(const TriangleMesh& scan, const ScanFitOptions& options) 
       r.boundary_mode = "fixed";
       build_atlas();
     }
-    if (r.atlas.metric.converged && !usable_layout(r.atlas))
+    if (r.atlas.metric.ok && !usable_layout(r.atlas))
       throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
                         "-vertex domain has no usable layout (" + r.atlas.layout.message + ")");
-    if (!r.atlas.metric.converged)
+    if (!r.atlas.metric.ok)
       throw SolverError("fit_scan: the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) +
                         "-vertex domain did not converge: " + r.atlas.metric.message);
   }

@@ -51,7 +51,7 @@ void expect_honest(const IntrinsicTriangulation& T, const UnifiedMetric& m, cons
   double worst = 0;
   for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(ev.curvature[v] - target[v]));
   EXPECT_DOUBLE_EQ(worst, r.max_curvature_error);
-  EXPECT_EQ(r.converged, worst < tol);
+  EXPECT_EQ(r.ok, worst < tol);
 }
 
 // e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored).
@@ -70,7 +70,7 @@ TEST(CirclePackingFlow, TorusFlatThurston) {
     const std::string label = std::string("torus 40x20, thurston (") + to_string(init) + ")";
     print_history(label.c_str(), r);
     expect_honest(T, m, target, r, 1e-10);
-    ASSERT_TRUE(r.converged) << r.message;
+    ASSERT_TRUE(r.ok) << r.message;
     EXPECT_LE(r.iterations, 15);
     EXPECT_EQ(r.n_lu_fallbacks, 0);
     expect_quadratic(r, 10.0);
@@ -87,7 +87,7 @@ TEST(CirclePackingFlow, TorusFlatInversiveDistance) {
                                                 : "torus 40x20, inversive (face min)",
                   r);
     expect_honest(T, m, target, r, 1e-10);
-    ASSERT_TRUE(r.converged) << r.message;
+    ASSERT_TRUE(r.ok) << r.message;
     EXPECT_LE(r.iterations, 15);
     expect_quadratic(r, 10.0);
   }
@@ -100,11 +100,11 @@ TEST(CirclePackingFlow, VertexScalingAgreesWithTheFlipFreeYamabeSolver) {
   const UnifiedMetric m = make_unified_metric(T, ConformalScheme::vertex_scaling);
   const CirclePackingFlowResult r = circle_packing_flow(T, m, target);
   print_history("jittered torus 20x10, vertex scaling (unified)", r);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   RicciFlowOptions o;
   o.use_delaunay_flips = false;
   const RicciFlowResult q = vertex_scaling_flow(T, target, o);
-  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(q.ok) << q.message;
   // Both fix u at vertex 0 to 0.
   double diff = 0;
   for (int v = 0; v < T.n_vertices(); ++v) diff = std::max(diff, std::abs((r.u[v] - r.u[0]) - (q.u[v] - q.u[0])));
@@ -124,7 +124,7 @@ TEST(CirclePackingFlow, GradientFlowOfThePapers) {
   const CirclePackingFlowResult r = circle_packing_flow(T, m, target, opt);
   print_history("torus 12x6, thurston, gradient flow", r);
   expect_honest(T, m, target, r, 1e-9);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
 }
 
@@ -220,7 +220,7 @@ TEST(CirclePackingFlow, ReportsNonConvergenceHonestly) {
   CirclePackingFlowOptions opt;
   opt.max_iterations = 1;
   const CirclePackingFlowResult r = circle_packing_flow(T, m, target, opt);
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.stop, CirclePackingStop::max_iterations);
   EXPECT_EQ(r.iterations, 1);
   expect_honest(T, m, target, r, opt.tolerance);

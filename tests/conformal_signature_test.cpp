@@ -32,10 +32,10 @@ ConformalSignature signature(const TriangleMesh& mesh, const char* what,
   std::printf(
       "[%s] %zu faces, %s, converged %d, max |K - K_target| %.3g; %.2f s (metric %.2f, cut %.3f, layout %.3f, "
       "deck %.3f, signature %.3f)\n",
-      what, mesh.n_faces(), to_string(s.type), s.converged ? 1 : 0, s.metric.max_curvature_error, seconds,
+      what, mesh.n_faces(), to_string(s.type), s.metric.ok ? 1 : 0, s.metric.max_curvature_error, seconds,
       s.timings.metric, s.timings.cut, s.timings.layout, s.timings.deck, s.timings.signature);
-  EXPECT_TRUE(s.converged) << s.message;
-  EXPECT_TRUE(s.computed) << s.message;
+  EXPECT_TRUE(s.metric.ok) << s.message;
+  EXPECT_TRUE(s.ok) << s.message;
   return s;
 }
 
@@ -126,7 +126,7 @@ TEST(ConformalSignature, TorusOfRevolutionHasModulusSqrtRSquaredMinusRSquaredOve
     const std::string what = "torus R=" + std::to_string(c.R) + " r=" + std::to_string(c.r);
     const ConformalSignature s = signature(mesh, what.c_str());
     ASSERT_EQ(s.type, SignatureType::torus);
-    ASSERT_TRUE(s.computed);
+    ASSERT_TRUE(s.ok);
     const double exact = std::sqrt(c.R * c.R - c.r * c.r) / c.r;
     std::printf("  tau = %.6f + %.6f i, exact %.6f i: relative error %.3e; deck residual %.3g, max angle %.3g\n",
                 s.lattice.tau.real(), s.lattice.tau.imag(), exact, s.lattice.tau.imag() / exact - 1,

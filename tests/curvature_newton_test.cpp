@@ -119,7 +119,7 @@ TEST(CurvatureNewton, FixedSparsePatternIsSymmetricWithDiagonal) {
 TEST(CurvatureNewton, ConvergesQuadraticallyToTheKnownSolution) {
   PathProblem pb(40);
   const CurvatureNewtonReport r = curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), tight());
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.stop, CurvatureFlowStop::converged);
   EXPECT_LT(r.max_curvature_error, 1e-12);
   EXPECT_LT(max_diff(r.u, pb.u_star), 1e-11);
@@ -140,7 +140,7 @@ TEST(CurvatureNewton, NotAdmissibleTrialsAreHalvedAndCounted) {
   int refusals = 3;  // refuse the first three trials: the first step taken is 1/8
   P.admissible = [&refusals](const std::vector<double>&) { return refusals-- <= 0; };
   const CurvatureNewtonReport r = curvature_newton(P, std::vector<double>(pb.n, 0.0), tight());
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.n_invalid_trials, 3);
   EXPECT_GE(r.n_step_halvings, 3);
   EXPECT_DOUBLE_EQ(r.step_history.at(0), 0.125);
@@ -154,7 +154,7 @@ TEST(CurvatureNewton, InvalidStartIsReported) {
     return 3;
   };
   const CurvatureNewtonReport r = curvature_newton(P, std::vector<double>(pb.n, 0.0), tight());
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.stop, CurvatureFlowStop::invalid_triangles);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(r.n_degenerate_faces, 3);
@@ -168,7 +168,7 @@ TEST(CurvatureNewton, BudgetAndLineSearchFailure) {
   CurvatureNewtonReport r = curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), o);
   EXPECT_EQ(r.stop, CurvatureFlowStop::max_iterations);
   EXPECT_EQ(r.iterations, 1);
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   CurvatureNewtonProblem P = pb.problem();
   P.admissible = [](const std::vector<double>&) { return false; };
   o.max_line_search_steps = 5;
@@ -182,7 +182,7 @@ TEST(CurvatureNewton, PinnedVertexRemovesTheKernel) {
   PathProblem pb(30, 0.0);  // Laplacian only: singular without the pin
   pb.pinned = 0;
   const CurvatureNewtonReport r = curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), tight());
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.u[0], 0.0);
   EXPECT_LT(max_diff(r.u, pb.u_star), 1e-10);
   EXPECT_LE(r.iterations, 2);  // linear: one Newton step
@@ -205,7 +205,7 @@ TEST(CurvatureNewton, IndefiniteSystemNeedsTheLuFallback) {
   EXPECT_NE(no.message.find("CHOLMOD"), std::string::npos) << no.message;
   P.lu_fallback = true;
   const CurvatureNewtonReport yes = curvature_newton(P, std::vector<double>(pb.n, 0.0), tight());
-  ASSERT_TRUE(yes.converged) << yes.message;
+  ASSERT_TRUE(yes.ok) << yes.message;
   EXPECT_EQ(yes.iterations, 1);
   EXPECT_EQ(yes.n_lu_fallbacks, 1);
 }
@@ -218,7 +218,7 @@ TEST(CurvatureNewton, GradientFlowNeedsNoFactorization) {
   o.tolerance = 1e-9;
   o.max_iterations = 5000;
   const CurvatureNewtonReport r = curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), o);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
   EXPECT_LT(max_diff(r.u, pb.u_star), 1e-8);
 }
@@ -244,18 +244,18 @@ TEST(CurvatureNewton, StallDetection) {
   o.stall_window = 4;
   const CurvatureNewtonReport r = curvature_newton(P, std::vector<double>(pb.n, 0.0), o);
   EXPECT_EQ(r.stop, CurvatureFlowStop::stalled) << r.message;
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   EXPECT_LT(r.iterations, 30);
   ASSERT_GE(r.step_history.size(), 4u);
   for (std::size_t k = r.step_history.size() - 4; k < r.step_history.size(); ++k) EXPECT_LE(r.step_history[k], 1.0 / 16);
   o.stall_window = 0;
   const CurvatureNewtonReport full = curvature_newton(P, std::vector<double>(pb.n, 0.0), o);
   EXPECT_NE(full.stop, CurvatureFlowStop::stalled);
-  EXPECT_FALSE(full.converged);
+  EXPECT_FALSE(full.ok);
   // A converging run is never called stalled (full steps from the start).
   FlowControl healthy = tight();
   healthy.stall_window = 1;
-  EXPECT_TRUE(curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), healthy).converged);
+  EXPECT_TRUE(curvature_newton(pb.problem(), std::vector<double>(pb.n, 0.0), healthy).ok);
   FlowControl bad;
   bad.stall_window = -1;
   EXPECT_FALSE(bad.is_valid());

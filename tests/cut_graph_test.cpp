@@ -228,7 +228,7 @@ TEST(CutGraph, DeltaComplexOctagon) {
 
 TEST(CutGraph, FlippedFlowTriangulationOfEight) {
   const FlatMetricResult flat = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
-  ASSERT_TRUE(flat.converged) << flat.message;
+  ASSERT_TRUE(flat.ok) << flat.message;
   ASSERT_EQ(flat.singular_vertices.size(), 1u);
   const IntrinsicTriangulation& tri = flat.flow.triangulation;
   int self_loops = 0, multi = 0;

@@ -56,7 +56,7 @@ TEST(DeckTransformations, FitRecoversAKnownMotion) {
 
 TEST(DeckTransformations, FlatTorusTranslationsSpanTheLattice) {
   const FlatMetricResult r = compute_flat_metric(test::make_torus(40, 20), FlatMetricOptions{});
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   const CutGraph cut = compute_cut_graph(tri);
   ASSERT_TRUE(cut.check.ok) << cut.check.message;
@@ -85,7 +85,7 @@ TEST(DeckTransformations, FlatTorusTranslationsSpanTheLattice) {
 
 TEST(DeckTransformations, GenusTwoOneConeGeneratorsAreRigidAndSatisfyTheRelation) {
   const FlatMetricResult r = compute_flat_metric(read_mesh(test::data_path("eight.off")).mesh, FlatMetricOptions{});
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.singular_vertices.size(), 1u);
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   CutGraphOptions co;

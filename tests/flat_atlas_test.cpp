@@ -32,7 +32,7 @@ TEST(FlatAtlas, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
     if (topo.boundary_loops.empty() && topo.genus.value_or(0) < 1) continue;
     SCOPED_TRACE(name);
     const FlatAtlasResult r = compute_flat_atlas(mesh);
-    ASSERT_TRUE(r.metric.converged) << r.metric.message;
+    ASSERT_TRUE(r.metric.ok) << r.metric.message;
     const AtlasVerification& v = r.verification;
     std::printf("%-26s genus %d, b %d: %2zu charts, %3zu transitions (%s); transition %.2g, orthogonality %.2g, "
                 "cocycle %.2g, seam %.2g, layout %.2g, flipped %d, relation %.2g, canonical %.2g; floor %.2g; %s\n",

@@ -28,7 +28,7 @@ FlatMetricResult flat(const TriangleMesh& mesh, BoundaryMode mode = BoundaryMode
 }
 
 void expect_flat_except_cones(const FlatMetricResult& r) {
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.max_curvature_error, 1e-10);
   EXPECT_LT(std::abs(r.gauss_bonnet_residual), 1e-9);
   const std::vector<double> k = r.flow.triangulation.curvatures();
@@ -171,11 +171,11 @@ TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
     try {
       const FlatMetricResult r = flat(test::make_genus_surface(g));
       EXPECT_TRUE(std::isfinite(r.max_curvature_error));
-      EXPECT_EQ(r.converged, r.max_curvature_error < 1e-10);
-      if (!r.converged) {
+      EXPECT_EQ(r.ok, r.max_curvature_error < 1e-10);
+      if (!r.ok) {
         EXPECT_FALSE(r.message.empty());
       }
-      std::printf("genus %d: converged %d, max error %.2e, %.2f orders of magnitude\n", g, r.converged,
+      std::printf("genus %d: converged %d, max error %.2e, %.2f orders of magnitude\n", g, r.ok,
                   r.max_curvature_error, (r.log_scale_max - r.log_scale_min) / std::log(10.0));
     } catch (const SolverError& e) {
       std::printf("genus %d: SolverError: %s\n", g, e.what());

@@ -41,7 +41,7 @@ Pipeline run(const TriangleMesh& mesh) {
   opt.tolerance = 1e-12;
   HyperbolicFlowResult flow = hyperbolic_flow(T, m, std::vector<double>(T.n_vertices(), 0.0), opt);
   Pipeline p{std::move(T), std::move(flow), {}, {}, {}};
-  if (!p.flow.converged) return p;
+  if (!p.flow.ok) return p;
   p.cut = compute_cut_graph(p.tri);
   p.layout = layout_hyperbolic_disk(p.tri, p.flow.edge_lengths, p.cut.is_cut_edge);
   p.group = compute_fuchsian_group(p.tri, p.flow.edge_lengths, p.cut, p.layout);
@@ -77,7 +77,7 @@ double loop_length(const Pipeline& p, int k) {
 // asserted is H_W = ±I for the cut-disk word in the loop holonomies developed along the loops
 // (developed_relation_residual), and the two sides' developments agreeing.
 void expect_verified(const Pipeline& p) {
-  ASSERT_TRUE(p.flow.converged) << p.flow.message;
+  ASSERT_TRUE(p.flow.ok) << p.flow.message;
   ASSERT_TRUE(p.layout.ok) << p.layout.message;
   const FuchsianGroup& G = p.group;
   ASSERT_TRUE(G.applicable) << G.message;
@@ -181,7 +181,7 @@ TEST(FuchsianGroup, HighGenusPrecision) {
     }
     SCOPED_TRACE(name);
     const Pipeline p = run(read_mesh(f.string()).mesh);
-    if (!p.flow.converged) {
+    if (!p.flow.ok) {
       std::printf("%s: flow did not converge: %s\n", name, p.flow.message.c_str());
       continue;
     }

@@ -66,7 +66,7 @@ TEST(HomographyFit, RecoversRandomHomographiesExactly) {
     for (int n : {4, 5, 40}) {
       const std::vector<Eigen::Vector2d> p = random_points(rng, n, centre, size);
       const HomographyFit fit = fit_homography(p, mapped(h, p));
-      EXPECT_TRUE(fit.converged);
+      EXPECT_TRUE(fit.ok);
       EXPECT_NEAR(fit.matrix.determinant(), 1.0, 1e-12);
       // Relative to the scale of the map: the target points span about `size`.
       worst_matrix = std::max(worst_matrix, relative_difference(fit.matrix, h));
@@ -108,7 +108,7 @@ TEST(HomographyFit, NoiseGivesErrorsAtTheNoiseLevel) {
     if (trial == 0)
       std::printf("noise sigma %.1g: rms %.4g (expected %.4g), DLT rms %.4g, %d iterations, condition %.3g\n", sigma,
                   fit.rms_error, expected, fit.dlt_rms_error, fit.iterations, fit.condition);
-    EXPECT_TRUE(fit.converged);
+    EXPECT_TRUE(fit.ok);
     EXPECT_NEAR(fit.rms_error, expected, 0.1 * expected);
     EXPECT_LE(fit.rms_error, fit.dlt_rms_error * (1 + 1e-12));
     EXPECT_LT(fit.max_error, 6 * sigma);

@@ -75,7 +75,7 @@ HyperbolicAtlasOptions scheme(HyperbolicScheme s) {
 //! 1e-8), and r.ok: the chart seams and cocycles below 1e-9 too (charts in their own frames).
 void expect_verified_closed(const HyperbolicAtlasResult& r, const char* name, double relation_bound) {
   SCOPED_TRACE(name);
-  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  ASSERT_TRUE(r.flow.ok) << r.flow.message;
   EXPECT_TRUE(r.ok) << r.message;
   const double area = -2 * std::numbers::pi * r.euler_characteristic;
   EXPECT_NEAR(r.flow.hyperbolic_area, area, 1e-8 * area);
@@ -290,7 +290,7 @@ TEST(HyperbolicAtlas, IntrinsicDelaunayStartOnABundledMesh) {
 // (charts in their own frames) and the loop holonomies of the free group.
 TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(data_mesh("eight.hole.off"));
-  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  ASSERT_TRUE(r.flow.ok) << r.flow.message;
   const double area = -2 * std::numbers::pi * r.euler_characteristic;  // χ = −3: 6π
   EXPECT_NEAR(r.flow.hyperbolic_area, area, 1e-8 * area);
   EXPECT_LT(r.layout.max_relative_edge_error, 1e-9);
@@ -331,7 +331,7 @@ TEST(HyperbolicAtlas, EarVertexIsFlippedAndTheDynamicRangeLimitIsReported) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared corpus not present at " << path;
   const HyperbolicAtlasResult r = compute_hyperbolic_atlas(repair_mesh(read_mesh(path.string()).mesh).mesh);
   EXPECT_GE(r.ear_flips, 1u);
-  ASSERT_TRUE(r.flow.converged) << r.flow.message;
+  ASSERT_TRUE(r.flow.ok) << r.flow.message;
   EXPECT_NEAR(r.flow.hyperbolic_area, 10 * std::numbers::pi, 1e-8 * 10 * std::numbers::pi);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.layout.ok);

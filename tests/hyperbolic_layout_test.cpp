@@ -128,7 +128,7 @@ TEST(HyperbolicLayout, UniformizedGenusTwoAndThree) {
     }
     SCOPED_TRACE(f.filename().string());
     const Uniformized U = uniformize(f);
-    ASSERT_TRUE(U.flow.converged) << U.flow.message;
+    ASSERT_TRUE(U.flow.ok) << U.flow.message;
     const CutGraph cut = compute_cut_graph(U.tri);
     const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
     print(f.filename().string(), U.tri, L);
@@ -164,7 +164,7 @@ TEST(HyperbolicLayout, HighGenusPrecision) {
     SCOPED_TRACE(name);
     const Uniformized U = uniformize(f);
     std::printf("%s: %s\n", name, U.flow.brief_report().c_str());
-    if (!U.flow.converged) continue;
+    if (!U.flow.ok) continue;
     const CutGraph cut = compute_cut_graph(U.tri);
     const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
     print(name, U.tri, L);

@@ -58,7 +58,7 @@ void expect_honest(const IntrinsicTriangulation& T, const HyperbolicMetric& m, c
   double worst = 0;
   for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(ev.curvature[v] - target[v]));
   EXPECT_DOUBLE_EQ(worst, r.max_curvature_error);
-  EXPECT_EQ(r.converged, worst < tol);
+  EXPECT_EQ(r.ok, worst < tol);
 }
 
 // e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored); at least one such step.
@@ -78,7 +78,7 @@ HyperbolicFlowOptions tight() {
 
 // Converged K ≡ 0 metric: Gauss–Bonnet with the lengths-only area, to 1e-9.
 void expect_uniformized(const IntrinsicTriangulation& T, const HyperbolicFlowResult& r) {
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.max_curvature_error, 1e-12);
   EXPECT_NEAR(r.hyperbolic_area, -2 * pi * T.euler_characteristic(), 1e-9);
   EXPECT_NEAR(r.target_area, -2 * pi * T.euler_characteristic(), 1e-12);
@@ -182,7 +182,7 @@ TEST(HyperbolicMetric, ExtremeTargetIsReportedHonestly) {
     std::printf("eight.off, cone 2pi+10, %s: %s\n", to_string(s), r.brief_report().c_str());
     expect_honest(T, m, target, r, opt.tolerance);
     EXPECT_LE(r.iterations, opt.max_iterations);
-    if (r.converged) {
+    if (r.ok) {
       EXPECT_NEAR(r.hyperbolic_area, r.target_area, T.n_vertices() * opt.tolerance + 1e-10);
     }
   }
@@ -234,7 +234,7 @@ TEST(HyperbolicMetric, VertexScaling) {
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
     print_history(plate ? "genus-3 plate vertex scaling" : "eight.off vertex scaling", r, T.euler_characteristic());
     expect_honest(T, m, target, r, 1e-12);
-    if (!r.converged) continue;  // no flips: a triangle inequality may block it (reported)
+    if (!r.ok) continue;  // no flips: a triangle inequality may block it (reported)
     expect_uniformized(T, r);
     expect_quadratic(r, 50.0);
   }
@@ -254,8 +254,8 @@ TEST(HyperbolicMetric, GradientFlowAgrees) {
   const HyperbolicFlowResult grad = hyperbolic_flow(T, m, target, opt);
   std::printf("genus-2 coarse: newton %d iterations, gradient %d iterations (%s)\n", newton.iterations,
               grad.iterations, grad.message.c_str());
-  ASSERT_TRUE(newton.converged);
-  ASSERT_TRUE(grad.converged) << grad.message;
+  ASSERT_TRUE(newton.ok);
+  ASSERT_TRUE(grad.ok) << grad.message;
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(grad.u[v], newton.u[v], 1e-7);
 }
 
@@ -376,7 +376,7 @@ void expect_uniformization(const std::string& name, const IntrinsicTriangulation
     std::printf("  quadratic: max e_{k+1}/e_k^2 = %.2f over %d steps; relative area error %.2e\n", q.constant, q.steps,
                 std::abs(r.hyperbolic_area - area) / area);
     expect_honest(T, m, target, r, 1e-12);
-    ASSERT_TRUE(r.converged) << name << " " << to_string(s) << ": " << r.message;
+    ASSERT_TRUE(r.ok) << name << " " << to_string(s) << ": " << r.message;
     EXPECT_EQ(r.n_degenerate_faces, 0);
     EXPECT_GE(q.steps, 1) << name;
     EXPECT_LT(q.constant, C) << name << " " << to_string(s);
@@ -466,7 +466,7 @@ TEST(HyperbolicMetric, InvariantUnderRotationAndScaling) {
         hyperbolic_flow(A, make_hyperbolic_metric(A, s, uniformization_length_scale(A)), target, tight());
     const HyperbolicFlowResult b =
         hyperbolic_flow(B, make_hyperbolic_metric(B, s, uniformization_length_scale(B)), target, tight());
-    ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
+    ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
     double worst = 0;
     for (int e = 0; e < A.n_edges(); ++e)
       worst = std::max(worst, std::abs(a.edge_lengths[e] - b.edge_lengths[e]) / a.edge_lengths[e]);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -73,6 +74,15 @@ TEST(IntrinsicTriangulation, TorusFromMeshTopologyAndLengths) {
   for (double k : T.curvatures()) total += k;
   EXPECT_NEAR(total, 0.0, 1e-11);
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_EQ(T.degree(v), 6);
+}
+
+TEST(IntrinsicTriangulation, FaceSlotIsTheIndexInFaceHalfedges) {
+  IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 8, 6, 0.1, 5));
+  T.flip_to_delaunay(FlipKind::euclidean);  // face_halfedge(f) need not stay the first-built one
+  for (int f = 0; f < T.n_faces(); ++f) {
+    const std::array<int, 3> hs = T.face_halfedges(f);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(T.face_slot(hs[static_cast<std::size_t>(k)]), k);
+  }
 }
 
 TEST(IntrinsicTriangulation, VertexScalingOfLengths) {

@@ -26,7 +26,7 @@ IntrinsicTriangulation flat_triangulation(const TriangleMesh& mesh, double toler
   FlatMetricOptions o;
   if (tolerance > 0) o.flow.tolerance = tolerance;
   const FlatMetricResult r = compute_flat_metric(mesh, o);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   std::printf("  flat metric: %d iterations, max curvature error %.3g (tolerance %.3g)\n", r.total_iterations,
               r.max_curvature_error, o.flow.tolerance);
   return r.flow.triangulation;
@@ -280,7 +280,7 @@ TEST(PlanarLayout, KittenTorus) {
 
 TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
   const FlatMetricResult r = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.singular_vertices.size(), 1u);
   std::printf("  flat metric: max curvature error %.3g\n", r.max_curvature_error);
   const IntrinsicTriangulation& tri = r.flow.triangulation;

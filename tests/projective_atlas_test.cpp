@@ -316,7 +316,7 @@ TEST(ProjectiveAtlas, KleinAtlasOfTheUniformizedGenusTwoSurface) {
   flow_options.tolerance = 1e-12;
   const HyperbolicFlowResult flow =
       hyperbolic_flow(tri, metric, std::vector<double>(static_cast<std::size_t>(tri.n_vertices()), 0.0), flow_options);
-  ASSERT_TRUE(flow.converged) << flow.message;
+  ASSERT_TRUE(flow.ok) << flow.message;
   const CutGraph cut = compute_cut_graph(tri);
   const HyperbolicLayout development = layout_hyperbolic_disk(tri, flow.edge_lengths, cut.is_cut_edge);
   ASSERT_TRUE(development.ok) << development.message;

@@ -48,7 +48,7 @@ TEST(SingularVertexSelection, ChoiceIsNoWorseThanTheMedianCandidate) {
     const StarRefinement refined = refine_vertex_star(mesh, c.vertex, 8);
     const auto tri = IntrinsicTriangulation::from_mesh(refined.mesh);
     const RicciFlowResult f = vertex_scaling_flow(tri, single_cone_targets(tri, c.vertex));
-    ASSERT_TRUE(f.converged) << f.message;
+    ASSERT_TRUE(f.ok) << f.message;
     const auto [lo, hi] = std::minmax_element(f.u.begin(), f.u.end());
     actual.push_back(*hi - *lo);
     if (c.vertex == choice.vertex) chosen = *hi - *lo;

@@ -16,7 +16,7 @@ namespace {
 
 TEST(SplineEvaluation, ChartPointsRoundTripAndBatchAgrees) {
   const FlatAtlasResult a = compute_flat_atlas(read_mesh(test::data_path("eight.off")).mesh);
-  ASSERT_TRUE(a.metric.converged);
+  ASSERT_TRUE(a.metric.ok);
   const PowellSabinSpace s(a.metric.flow.triangulation, a.atlas);
   const std::vector<Vec3> control = tangent_plane_controls(s, a.metric.mesh.points);
   std::mt19937 rng(3);

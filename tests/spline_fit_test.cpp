@@ -43,7 +43,7 @@ FitSetup setup(const TriangleMesh& domain) {
   s.atlas = compute_flat_atlas(domain);
   // Not required to be ok: make_torus(32, 16)'s atlas misses the 1e-9 orthogonality check at
   // 1.9e-9, which does not matter to a fit.
-  EXPECT_TRUE(s.atlas.metric.converged) << s.atlas.message;
+  EXPECT_TRUE(s.atlas.metric.ok) << s.atlas.message;
   s.space = std::make_unique<PowellSabinSpace>(s.atlas.metric.flow.triangulation, s.atlas.atlas);
   s.start = tangent_plane_controls(*s.space, s.atlas.metric.mesh.points);
   s.area = face_areas_3d(s.atlas.metric.flow.triangulation, s.atlas.metric.mesh.points);

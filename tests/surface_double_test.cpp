@@ -48,7 +48,7 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   o.start = HyperbolicStart::mesh;  // the same triangles in both
   const HyperbolicAtlasResult whole = compute_hyperbolic_atlas(d.triangulation, o);
   const HyperbolicAtlasResult half = compute_hyperbolic_atlas(t, o);
-  ASSERT_TRUE(whole.flow.converged && half.flow.converged);
+  ASSERT_TRUE(whole.flow.ok && half.flow.ok);
   EXPECT_EQ(whole.genus, 4);
   double worst = 0, mirror = 0;
   for (int e = 0; e < t.n_edges(); ++e) {

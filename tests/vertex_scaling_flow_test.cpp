@@ -52,7 +52,7 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
   print_history("torus 40x20 (flips)", r);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LE(r.iterations, 10);
   expect_quadratic(r, 10.0);
   expect_curvatures(r, target, 1e-10);
@@ -64,7 +64,7 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   no_flips.use_delaunay_flips = false;
   const RicciFlowResult q = vertex_scaling_flow(T, target, no_flips);
   print_history("torus 40x20 (no flips)", q);
-  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(q.ok) << q.message;
   EXPECT_EQ(q.n_flips, 0u);
   EXPECT_EQ(q.n_analyses, 1);
   expect_curvatures(q, target, 1e-10);
@@ -80,7 +80,7 @@ TEST(RicciFlow, GradientFlowAlsoConverges) {
   opt.tolerance = 1e-9;
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
   std::printf("gradient flow, torus 12x6: %s\n", r.brief_report().c_str());
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
   expect_curvatures(r, target, 1e-9);
 }
@@ -92,7 +92,7 @@ TEST(RicciFlow, InputMetricIsReproducedAtUZero) {
   opt.use_delaunay_flips = false;
   std::vector<double> target = T.curvatures();
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged);
+  ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.iterations, 0);
   const std::vector<double> l0 = T.edge_lengths();
   for (int e = 0; e < T.n_edges(); ++e) EXPECT_EQ(r.edge_lengths[e], l0[e]);
@@ -115,7 +115,7 @@ TEST(RicciFlow, GenusTwoSingleConeWithFlips) {
   std::printf("  %d faces, cone vertex %d: valence %d -> %d, u range [%.3f, %.3f]\n", T.n_faces(), cone,
               T.degree(cone), r.triangulation.degree(cone), *std::min_element(r.u.begin(), r.u.end()),
               *std::max_element(r.u.begin(), r.u.end()));
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   expect_curvatures(r, target, 1e-10);
   EXPECT_NEAR(r.triangulation.angle_sums()[cone], 6 * pi, 1e-10);
   EXPECT_GT(r.n_flips, 0u);
@@ -127,7 +127,7 @@ TEST(RicciFlow, GluedOctagonIsAlreadyTheSolution) {
   const IntrinsicTriangulation T = test::glued_octagon();
   const std::vector<double> target = {0.0, -4 * pi};
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.iterations, 0);
   EXPECT_NEAR(r.u[1] - r.u[0], 0.0, 1e-9);
   EXPECT_EQ(r.n_flips, 0u);
@@ -141,7 +141,7 @@ TEST(RicciFlow, GluedOctagonIsAlreadyTheSolution) {
   opt.gauge_vertex = 5;
   const RicciFlowResult q = vertex_scaling_flow(S, t2, opt);
   print_history("subdivided octagon from random u", q);
-  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(q.ok) << q.message;
   EXPECT_GT(q.n_flips, 0u);
   for (double u : q.u) EXPECT_NEAR(u, q.u[5], 1e-9);
   expect_curvatures(q, t2, 1e-10);
@@ -161,7 +161,7 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   opt.initial_u = test::random_vector(T.n_vertices(), 0.5, 5);
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
   print_history("disk, fixed boundary curvature", r);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   for (double u : r.u) EXPECT_NEAR(u, r.u[0], 1e-9);
   expect_curvatures(r, target, 1e-10);
   // Uniform boundary curvature 2π/n_b (a circle-like boundary): converges too.
@@ -171,7 +171,7 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   for (int v = 0; v < T.n_vertices(); ++v) circle[v] = T.is_boundary_vertex(v) ? 2 * pi / nb : 0.0;
   const RicciFlowResult c = vertex_scaling_flow(T, circle);
   print_history("disk, uniform boundary curvature", c);
-  ASSERT_TRUE(c.converged) << c.message;
+  ASSERT_TRUE(c.ok) << c.message;
   expect_curvatures(c, circle, 1e-10);
 }
 
@@ -209,7 +209,7 @@ TEST(RicciFlow, TorusWith100kFacesConvergesBelowTheEnergyRounding) {
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
   print_history("torus 316x158", r);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LE(r.iterations, 3);
   EXPECT_EQ(r.n_step_halvings, 0);
   expect_curvatures(r, target, 1e-10);
@@ -241,7 +241,7 @@ TEST(RicciFlow, GaussBonnetResidualOfTheTargetIsProjectedOut) {
   const IntrinsicTriangulation T = test::glued_octagon();
   const std::vector<double> target = {0.0, -4 * pi + 9e-10};
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(r.gauss_bonnet_residual, 9e-10, 1e-15);
   ASSERT_EQ(r.target_curvature.size(), 2u);
   EXPECT_NEAR(r.target_curvature[0] + r.target_curvature[1], -4 * pi, 1e-14);
@@ -259,7 +259,7 @@ std::vector<char> boundary_mask(const IntrinsicTriangulation& T) {
 
 // max |K_i − K̄_i| over the free vertices, and checks that the fixed u did not move.
 void expect_free_boundary_solution(const RicciFlowResult& r, const RicciFlowOptions& opt, const std::vector<double>& target) {
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   const std::vector<double> K = r.triangulation.curvatures();
   double worst = 0.0, total = 0.0;
   for (std::size_t v = 0; v < K.size(); ++v) {
@@ -288,7 +288,7 @@ TEST(RicciFlow, FlatDiskWithFixedBoundaryIsItsOwnSolution) {
     if (opt.fixed_vertices[v]) target[v] = std::nan("");  // ignored at fixed vertices
   }
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.iterations, 0);
   for (double u : r.u) EXPECT_EQ(u, 0.0);
   EXPECT_EQ(r.gauss_bonnet_residual, 0.0);
@@ -389,7 +389,7 @@ TEST(RicciFlow, ReportsNonConvergenceHonestly) {
   RicciFlowOptions opt;
   opt.max_iterations = 1;
   const RicciFlowResult r = vertex_scaling_flow(T, std::vector<double>(T.n_vertices(), 0.0), opt);
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.stop, RicciFlowStop::max_iterations);
   EXPECT_GE(r.max_curvature_error, opt.tolerance);
   for (double u : r.u) EXPECT_TRUE(std::isfinite(u));

@@ -132,8 +132,8 @@ HomographyFit fit_homography(const Points& p, const Points& q, const HomographyF
   Eigen::MatrixXd jac(2 * n, 9);
   Eigen::VectorXd res(2 * n);
   double lambda = 1e-3;
-  fit.converged = cost == 0;
-  while (!fit.converged && fit.iterations < options.max_iterations) {
+  fit.ok = cost == 0;
+  while (!fit.ok && fit.iterations < options.max_iterations) {
     ++fit.iterations;
     jac.setZero();
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -155,7 +155,7 @@ HomographyFit fit_homography(const Points& p, const Points& q, const HomographyF
       const double trial_cost = squared_error(trial, pn, qn);
       if (trial_cost < cost) {
         accepted = true;
-        fit.converged = cost - trial_cost <= options.relative_tolerance * cost || trial_cost == 0;
+        fit.ok = cost - trial_cost <= options.relative_tolerance * cost || trial_cost == 0;
         h = trial;
         cost = trial_cost;
         lambda = std::max(lambda / 10, 1e-12);
@@ -163,8 +163,10 @@ HomographyFit fit_homography(const Points& p, const Points& q, const HomographyF
         lambda *= 10;
       }
     }
-    if (!accepted) fit.converged = true;  // no descent left at rounding level: a minimum
+    if (!accepted) fit.ok = true;  // no descent left at rounding level: a minimum
   }
+  fit.message = fit.ok ? "converged after " + std::to_string(fit.iterations) + " iterations"
+                       : "no convergence in " + std::to_string(options.max_iterations) + " iterations";
   fit.matrix = normalize_homography(Eigen::Matrix3d(tq.inverse() * as_matrix(h) * tp));
   measure(fit.matrix, p, q, fit.rms_error, fit.max_error);
   return fit;

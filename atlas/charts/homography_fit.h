@@ -35,8 +35,9 @@ struct HomographyFit {
   double max_error = 0;      //!< max |H(p_i) − q_i| of the returned matrix (units of q)
   //! σ₁ / σ₈ of the normalised DLT system: how well the points determine H (≥ 1; large = poor).
   double condition = 0;
-  int iterations = 0;      //!< Levenberg–Marquardt iterations run (accepted or not)
-  bool converged = false;  //!< stopped by relative_tolerance (or an exact fit), not by max_iterations
+  int iterations = 0;   //!< Levenberg–Marquardt iterations run (accepted or not)
+  bool ok = false;      //!< stopped by relative_tolerance (or an exact fit), not by max_iterations
+  std::string message;  //!< why it stopped, in words
 };
 
 //! The homography minimising Σ |H(p_i) − q_i|² (see the file comment).

@@ -77,13 +77,22 @@ CircleFit fit_circle(const std::vector<Complex>& points, int max_iterations) {
       jtr += j * (d - r);
     }
     const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
-    if (!step.allFinite()) break;
+    if (!step.allFinite()) {
+      fit.message = "fit_circle: Gauss–Newton step not finite at iteration " + std::to_string(it + 1);
+      break;
+    }
     cx += step(0);
     cy += step(1);
     r += step(2);
     fit.iterations = it + 1;
-    if (step.norm() <= 1e-15 * std::abs(r)) break;
+    if (step.norm() <= 1e-15 * std::abs(r)) {
+      fit.ok = true;
+      break;
+    }
   }
+  if (!fit.ok && fit.message.empty())
+    fit.message = "fit_circle: the Gauss–Newton step did not fall below 1e-15 of the radius in " +
+                  std::to_string(max_iterations) + " iterations";
   fit.circle = {mean + scale * Complex(cx, cy), scale * std::abs(r)};
   measure(points, fit);
   return fit;

@@ -1,5 +1,5 @@
 #pragma once
-//! Circle domains (issue 4, item 6): a genus-0 surface with b ≥ 2 boundary loops is conformal to
+//! Circle domains: a genus-0 surface with b ≥ 2 boundary loops is conformal to
 //! the unit disk minus b − 1 disjoint disks, unique up to the Möbius automorphisms of the disk
 //! (Koebe). Under the uniform flat metric every boundary loop is a circle, and "the centers and the
 //! radii of these circles are conformal invariants" (Jin, Kim, Luo, Lee, Gu, "Conformal surface
@@ -12,6 +12,7 @@
 //!   3. (b ≥ 3) the rotation that puts the second inner centre on the positive real axis.
 //! Points of the plane are complex numbers x + iy throughout.
 #include <complex>
+#include <string>
 #include <vector>
 
 namespace msp {
@@ -26,6 +27,8 @@ struct CircleFit {
   double max_residual = 0;  //!< max_i | |p_i − c| − r |, in the points' units
   double rms_residual = 0;  //!< sqrt(mean of the squared residuals above)
   int iterations = 0;       //!< Gauss–Newton iterations done after the algebraic start
+  bool ok = false;          //!< the Gauss–Newton step fell below 1e-15 of the radius
+  std::string message;      //!< why not, when !ok (the circle is still the last iterate)
 };
 
 //! Least-squares circle through points: the algebraic fit of Kåsa (1976), which minimises

@@ -34,7 +34,7 @@ void torus_signature(const ConformalSignatureOptions& options, ConformalSignatur
   s.max_translation_angle = std::max(std::abs(g[0].angle), std::abs(g[1].angle));
   s.translations = s.max_translation_angle <= options.translation_angle_tolerance;
   if (!s.translations) s.message = "the deck transformations are not translations (the metric is not flat enough)";
-  s.computed = true;
+  s.ok = true;
 }
 
 void circle_domain_signature(const ConformalSignatureOptions& options, ConformalSignature& s) {
@@ -92,7 +92,7 @@ void circle_domain_signature(const ConformalSignatureOptions& options, Conformal
     s.max_circle_fit_residual = std::max(s.max_circle_fit_residual, c.fit_residual);
   }
   if (s.circles.size() == 2) s.annulus_radius_ratio = s.circles[1].circle.radius;
-  s.computed = true;
+  s.ok = true;
 }
 
 }  // namespace
@@ -185,14 +185,13 @@ ConformalSignature compute_conformal_signature(const TriangleMesh& mesh, const C
   s.genus = s.metric.genus;
   s.boundary_loops = s.metric.boundary_loops;
   s.type = classify(s.genus, s.boundary_loops);
-  s.converged = s.metric.converged;
-  if (!s.converged) {
+  if (!s.metric.ok) {
     s.message = "the flat metric did not converge (" + s.metric.message + "): no signature";
     return s;
   }
   if (s.type == SignatureType::disk || s.type == SignatureType::sphere) {
     s.message = std::string("a ") + to_string(s.type) + " is conformally trivial: there is no signature";
-    s.computed = true;
+    s.ok = true;
     return s;
   }
 
@@ -225,7 +224,7 @@ ConformalSignature compute_conformal_signature(const TriangleMesh& mesh, const C
       break;
     case SignatureType::polygon:
       s.polygon = fundamental_polygon(tri, s.cut, s.layout);
-      s.computed = true;
+      s.ok = true;
       break;
     case SignatureType::disk:
     case SignatureType::sphere:

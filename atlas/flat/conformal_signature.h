@@ -1,5 +1,5 @@
 #pragma once
-//! Conformal signatures (issue 4, item 6; Jin, Kim, Luo, Lee, Gu, "Conformal surface
+//! Conformal signatures (Jin, Kim, Luo, Lee, Gu, "Conformal surface
 //! parameterization using Euclidean Ricci flow", §5.2 "Intrinsic conformal mesh signature"): numbers
 //! read off a canonical flat metric that tell conformally different surfaces apart.
 //!   torus (closed, genus 1): the flat metric's deck translations ω₁, ω₂ generate a lattice; its
@@ -81,11 +81,10 @@ struct ConformalSignatureTimings {  //!< seconds, wall clock
 
 struct ConformalSignature {
   SignatureType type = SignatureType::disk;
-  bool converged = false;  //!< the flat metric converged (metric.converged)
   //! The type's fields below hold the signature (true for disk and sphere, which have none);
-  //! false when the metric did not converge or a step could not be done (message says which).
-  bool computed = false;
-  std::string message;
+  //! false when the metric did not converge (metric.ok) or a step could not be done.
+  bool ok = false;
+  std::string message;  //!< why not, when !ok; the note on disk and sphere
   int genus = 0, boundary_loops = 0;
   FlatMetricResult metric;
   CutGraph cut;
@@ -108,8 +107,8 @@ struct ConformalSignature {
   //! Max distance between two copies of one vertex in the layout / layout diameter. The smooth
   //! uniform flat metric has trivial holonomy (copies coincide); the discrete circle condition
   //! turns each boundary vertex by m_k π (ℓ_{i−1,i} + ℓ_{i,i+1}) / L_k, a midpoint rule, so a
-  //! boundary polygon closes only up to O(ℓ³/ρ²) per edge: about 1e-12 on uniformly sampled
-  //! circles, 1e-7 on jittered ones, 1e-3 on plane_holes.obj (12-vertex holes of irregular edges).
+  //! boundary polygon closes only up to O(ℓ³/ρ²) per edge: tiny on uniformly sampled circles,
+  //! large on coarse holes of irregular edges (docs/benchmarks.md).
   double max_copy_mismatch = 0;
   double max_circle_fit_residual = 0;  //!< max of SignatureCircle::fit_residual
 

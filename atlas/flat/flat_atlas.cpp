@@ -3,18 +3,14 @@
 #include "msp/atlas/charts/rigid_motion.h"
 #include "msp/atlas/topology/user_cut_graph.h"
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 
 namespace msp {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 //! max |M p − p| / diameter over the corners of the layout's bounding box.
 double identity_residual(const Eigen::Matrix3d& m, const PlanarLayout& layout) {
@@ -45,21 +41,21 @@ LoopHolonomies loop_holonomies(const DeckTransformations& deck, const PlanarLayo
 
 FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOptions& options) {
   FlatAtlasResult r;
-  auto t = std::chrono::steady_clock::now();
+  auto t = Clock::now();
   r.metric = compute_flat_metric(mesh, options.metric);
   r.timings.metric = seconds_since(t);
-  if (!r.metric.converged) {
+  if (!r.metric.ok) {
     r.message = "the flat metric did not converge: " + r.metric.message;
     return r;
   }
   const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
-  const auto atlas_start = std::chrono::steady_clock::now();
+  const auto atlas_start = Clock::now();
   int singular = -1;
   for (const SingularVertexReport& s : r.metric.singular_vertices)
     if (!s.star_removed) singular = s.vertex;
   CutGraphOptions cut_options;
   cut_options.base_vertex = singular;
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   if (options.cut_loops.empty()) {
     r.cut = compute_cut_graph(tri, cut_options);
   } else {
@@ -71,10 +67,10 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
   }
   r.base_vertex = r.cut.base_vertex;
   r.timings.cut = seconds_since(t);
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   r.layout = layout_cut_disk(tri, r.cut.is_cut_edge, options.layout);
   r.timings.layout = seconds_since(t);
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   r.deck = compute_deck_transformations(tri, r.cut, r.layout);
   r.timings.deck = seconds_since(t);
   if (r.deck.relation_checked && r.metric.boundary_loops == 0 && !r.cut.check.boundary_word.empty()) {
@@ -92,12 +88,12 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
       r.canonical_relation_residual = identity_residual(product, r.layout);
     }
   }
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   ChartAtlasOptions atlas_options;
   atlas_options.singular_vertex = singular;
   r.atlas = build_chart_atlas(tri, r.cut, r.layout, atlas_options);
   r.timings.charts = seconds_since(t);
-  t = std::chrono::steady_clock::now();
+  t = Clock::now();
   r.verification = verify_chart_atlas(tri, r.atlas, options.verification);
   r.timings.verify = seconds_since(t);
   r.timings.atlas_total = seconds_since(atlas_start);

@@ -1,12 +1,14 @@
 #pragma once
-//! The whole affine-atlas pipeline of issue 4 on one mesh: flat metric (atlas/metric/flat_metric.h) →
+//! The whole affine-atlas pipeline on one mesh: flat metric (atlas/metric/flat_metric.h) →
 //! cut graph through the singular (or base) vertex (atlas/topology/cut_graph.h) → layout of the cut disk
 //! (atlas/charts/planar_layout.h) → deck transformations (atlas/flat/deck_transformations.h) → charts and
 //! transition maps (atlas/charts/chart_atlas.h) → verification (atlas/charts/atlas_verification.h). Gu et al.
 //! 2008, "Manifold splines with a single extraordinary point", §4 steps 1–5. Used by `msp atlas`
 //! and by the spline fitting.
+#include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "msp/atlas/charts/chart_atlas.h"
 #include "msp/atlas/charts/atlas_verification.h"

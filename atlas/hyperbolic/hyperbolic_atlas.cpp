@@ -163,13 +163,13 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
   HyperbolicFlowOptions first = options.flow;
   if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
   run_flow(first);
-  if (!r.flow.converged && may_retry) {
+  if (!r.flow.ok && may_retry) {
     r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
     flip_to_delaunay();
     run_flow(options.flow);
   }
   r.timings.metric = seconds_since(t);
-  if (!r.flow.converged) {
+  if (!r.flow.ok) {
     r.message = "the hyperbolic metric did not converge: " + r.flow.message;
     r.timings.total = seconds_since(t_total);
     return r;

@@ -153,48 +153,58 @@ IntrinsicTriangulation IntrinsicTriangulation::build(int n_vertices, const std::
       T.edge_[h] = fe[f][c];
     }
   }
-  // Pair the sides of each edge.
+  T.pair_sides();
+  T.index_vertices();
+  return T;
+}
+
+void IntrinsicTriangulation::pair_sides() {
+  const int nh = n_halfedges(), ne = n_edges();
   auto edge_name = [&](int h) {
-    return "edge " + std::to_string(T.edge_[h]) + " (" + std::to_string(T.tail_[h]) + ", " +
-           std::to_string(T.tail_[T.next_[h]]) + ")";
+    return "edge " + std::to_string(edge_[h]) + " (" + std::to_string(tail_[h]) + ", " +
+           std::to_string(tail_[next_[h]]) + ")";
   };
   for (int h = 0; h < nh; ++h) {
-    const int e = T.edge_[h];
-    const int g = T.edge_half_[e];
+    const int e = edge_[h];
+    const int g = edge_half_[e];
     if (g < 0) {
-      T.edge_half_[e] = h;
-    } else if (T.twin_[g] < 0) {
-      if (T.tail_[g] != T.tail_[T.next_[h]] || T.tail_[T.next_[g]] != T.tail_[h]) {
-        throw InvalidInput(edge_name(h) + " is used by faces " + std::to_string(T.face_[g]) + " and " +
-                           std::to_string(T.face_[h]) + " in the same direction (inconsistent orientation)");
+      edge_half_[e] = h;
+    } else if (twin_[g] < 0) {
+      if (tail_[g] != tail_[next_[h]] || tail_[next_[g]] != tail_[h]) {
+        throw InvalidInput(edge_name(h) + " is used by faces " + std::to_string(face_[g]) + " and " +
+                           std::to_string(face_[h]) + " in the same direction (inconsistent orientation)");
       }
-      T.twin_[g] = h;
-      T.twin_[h] = g;
+      twin_[g] = h;
+      twin_[h] = g;
     } else {
       throw InvalidInput(edge_name(h) + " is non-manifold: used by more than two faces (" +
-                         std::to_string(T.face_[g]) + ", " + std::to_string(T.face_[T.twin_[g]]) + ", " +
-                         std::to_string(T.face_[h]) + ", ...)");
+                         std::to_string(face_[g]) + ", " + std::to_string(face_[twin_[g]]) + ", " +
+                         std::to_string(face_[h]) + ", ...)");
     }
   }
   for (int e = 0; e < ne; ++e) {
-    if (T.edge_half_[e] < 0) throw InvalidInput("edge " + std::to_string(e) + " is used by no face");
+    if (edge_half_[e] < 0) throw InvalidInput("edge " + std::to_string(e) + " is used by no face");
   }
-  // Vertices: outgoing halfedge (the boundary one where there is one), boundary flags.
-  std::vector<int> outgoing(n_vertices, 0), boundary_out(n_vertices, 0);
+}
+
+void IntrinsicTriangulation::index_vertices() {
+  const int nh = n_halfedges(), nv = n_vertices();
+  // Outgoing halfedge (the boundary one where there is one), boundary flags.
+  std::vector<int> outgoing(nv, 0), boundary_out(nv, 0);
   for (int h = 0; h < nh; ++h) {
-    const int v = T.tail_[h];
+    const int v = tail_[h];
     ++outgoing[v];
-    if (T.twin_[h] < 0) {
-      ++T.n_boundary_edges_;
+    if (twin_[h] < 0) {
+      ++n_boundary_edges_;
       ++boundary_out[v];
-      T.vertex_half_[v] = h;
-      T.boundary_vertex_[v] = 1;
-      T.boundary_vertex_[T.tail_[T.next_[h]]] = 1;
-    } else if (T.vertex_half_[v] < 0) {
-      T.vertex_half_[v] = h;
+      vertex_half_[v] = h;
+      boundary_vertex_[v] = 1;
+      boundary_vertex_[tail_[next_[h]]] = 1;
+    } else if (vertex_half_[v] < 0) {
+      vertex_half_[v] = h;
     }
   }
-  for (int v = 0; v < n_vertices; ++v) {
+  for (int v = 0; v < nv; ++v) {
     if (outgoing[v] == 0) throw InvalidInput("vertex " + std::to_string(v) + " is not used by any face");
     if (boundary_out[v] > 1) {
       throw InvalidInput("vertex " + std::to_string(v) + " is non-manifold: " + std::to_string(boundary_out[v]) +
@@ -202,11 +212,11 @@ IntrinsicTriangulation IntrinsicTriangulation::build(int n_vertices, const std::
     }
     // Walk the fan: h -> twin(prev(h)) rotates around tail(h).
     int count = 0;
-    const int start = T.vertex_half_[v];
+    const int start = vertex_half_[v];
     int h = start;
     do {
       ++count;
-      const int p = T.twin_[T.prev(h)];
+      const int p = twin_[prev(h)];
       if (p < 0) break;
       h = p;
     } while (h != start && count <= outgoing[v]);
@@ -215,7 +225,6 @@ IntrinsicTriangulation IntrinsicTriangulation::build(int n_vertices, const std::
                          std::to_string(count) + " of " + std::to_string(outgoing[v]) + " corners reached)");
     }
   }
-  return T;
 }
 
 int IntrinsicTriangulation::degree(int v) const {

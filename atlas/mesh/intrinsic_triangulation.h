@@ -79,6 +79,11 @@ class IntrinsicTriangulation {
     const int h = face_half_[f];
     return {h, next_[h], next_[next_[h]]};
   }
+  //! The slot of h in its face: its index (0, 1 or 2) in face_halfedges(face(h)).
+  int face_slot(int h) const {
+    const int first = face_half_[face_[h]];
+    return h == first ? 0 : h == next_[first] ? 1 : 2;
+  }
   int vertex_halfedge(int v) const { return vertex_half_[v]; }  //!< outgoing
   bool is_boundary_edge(int e) const { return twin_[edge_half_[e]] < 0; }
   bool is_boundary_vertex(int v) const { return boundary_vertex_[v] != 0; }
@@ -144,6 +149,10 @@ class IntrinsicTriangulation {
   static IntrinsicTriangulation build(int n_vertices, const std::vector<Triangle>& face_vertices,
                                       const std::vector<Triangle>& face_edges,
                                       const std::vector<double>& edge_lengths);
+  //! build's steps: twin_ and edge_half_ from edge_ (throws on orientation and manifold errors);
+  //! vertex_half_, boundary flags and the fan check per vertex.
+  void pair_sides();
+  void index_vertices();
 
   std::vector<int> next_, twin_, tail_, face_, edge_;
   std::vector<int> edge_half_, face_half_, vertex_half_;

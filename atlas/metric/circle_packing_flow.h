@@ -61,7 +61,7 @@ struct CirclePackingFlowResult : CurvatureNewtonReport {
 //! vertex_scaling_flow; errors are measured against the caller's K̄.
 //! \throw InvalidInput if options are invalid, sizes do not match, K̄ is not finite, or
 //!        |Σ K̄ − 2πχ| > 1e-9 (the message gives the residual).
-//! Never reports converged unless the returned u meets the tolerance; returned values are
+//! Never reports ok unless the returned u meets the tolerance; returned values are
 //! finite (the last accepted iterate).
 CirclePackingFlowResult circle_packing_flow(const IntrinsicTriangulation& tri, const UnifiedMetric& metric,
                                             const std::vector<double>& target_curvature,

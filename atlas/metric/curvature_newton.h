@@ -84,7 +84,7 @@ struct CurvatureNewtonProblem {
 //! What every curvature Newton solve reports (the base of CirclePackingFlowResult and
 //! HyperbolicFlowResult).
 struct CurvatureNewtonReport {
-  bool converged = false;
+  bool ok = false;                    //!< max_curvature_error < tolerance (stop == converged)
   CurvatureFlowStop stop = CurvatureFlowStop::max_iterations;
   std::string message;                //!< why it stopped, in words
   int iterations = 0;
@@ -110,7 +110,7 @@ struct CurvatureNewtonReport {
 //!    t/2 (g(0) + g(t))·d ≤ c t g(0)·d with g(0)·d < 0 (exact for quadratics), or the residual
 //!    ‖g(t)‖₂ ≤ (1 − c t) ‖g(0)‖₂. No closed-form energy is needed.
 //! Stops when error(g) < tolerance (converged), the budget is spent, or as above. Never reports
-//! converged unless the returned u meets the tolerance. Options must be valid (not re-checked).
+//! ok unless the returned u meets the tolerance. Options must be valid (not re-checked).
 CurvatureNewtonReport curvature_newton(const CurvatureNewtonProblem& problem, std::vector<double> u0,
                                        const FlowControl& options);
 

@@ -65,7 +65,8 @@ void check_thurston_vertices(const IntrinsicTriangulation& tri, const UnifiedMet
 }
 
 //! Runs the circle-packing flow and reports it in the vertex-scaling result's terms: the final
-//! metric as an (unflipped) intrinsic triangulation with the final lengths.
+//! metric as an (unflipped) intrinsic triangulation with the final lengths. If the flow ended
+//! without positive finite lengths the result is not ok and its triangulation is empty.
 RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri, ConformalScheme scheme,
                                               const std::vector<double>& target, const RicciFlowOptions& flow,
                                               std::string& stop_reason, std::vector<double>& log_scale) {
@@ -76,7 +77,7 @@ RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri,
   o.initial_u.clear();  // start from the scheme's own u0
   const CirclePackingFlowResult cp = circle_packing_flow(tri, metric, target, o);
   RicciFlowResult r;
-  r.converged = cp.converged;
+  r.ok = cp.ok;
   r.message = cp.message;
   r.iterations = cp.iterations;
   r.error_history = cp.error_history;
@@ -101,7 +102,11 @@ RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri,
     }
     faces.push_back(t);
   }
-  if (!finite) throw SolverError(std::string("the ") + to_string(scheme) + " flow ended without a valid metric: " + cp.message);
+  if (!finite) {
+    r.ok = false;
+    r.message = std::string("the ") + to_string(scheme) + " flow ended without a valid metric: " + cp.message;
+    return r;
+  }
   r.triangulation = IntrinsicTriangulation::from_lengths(tri.n_vertices(), faces, sides);
   return r;
 }
@@ -109,7 +114,8 @@ RicciFlowResult circle_packing_as_flow_result(const IntrinsicTriangulation& tri,
 //! Closed surfaces of genus 0 or >= 2: choose v* (or take the user's), then remove its star
 //! (genus 0) or refine it to valence >= 4g (genus >= 2). Fills r.mesh, r.input_vertex,
 //! r.singular_vertices, r.connectivity_changed and the selection / modification timings.
-void place_singular_vertex(const TriangleMesh& input, const Topology& topo, const FlatMetricOptions& options,
+//! Returns false (r.message says why) if the automatic choice failed.
+bool place_singular_vertex(const TriangleMesh& input, const Topology& topo, const FlatMetricOptions& options,
                          FlatMetricResult& r) {
   constexpr double pi = std::numbers::pi;
   const auto t = Clock::now();
@@ -120,7 +126,12 @@ void place_singular_vertex(const TriangleMesh& input, const Topology& topo, cons
       throw InvalidInput("singular vertex " + std::to_string(s.vertex) + " is not a vertex of the surface (it has " +
                          std::to_string(input.n_vertices()) + " vertices)");
   } else {
-    s.vertex = choose_singular_vertex(IntrinsicTriangulation::from_mesh(input), options.singular_vertex_candidates).vertex;
+    const SingularVertexChoice choice = choose_singular_vertex(IntrinsicTriangulation::from_mesh(input), options.singular_vertex_candidates);
+    if (!choice.ok) {
+      r.message = choice.message;
+      return false;
+    }
+    s.vertex = choice.vertex;
   }
   r.timings.select = seconds_since(t);
   const auto t2 = Clock::now();
@@ -144,6 +155,7 @@ void place_singular_vertex(const TriangleMesh& input, const Topology& topo, cons
   r.connectivity_changed = r.mesh.n_faces() != input.n_faces() || r.mesh.n_vertices() != input.n_vertices();
   r.singular_vertices.push_back(s);
   r.timings.modify = seconds_since(t2);
+  return true;
 }
 
 struct Targets {
@@ -202,7 +214,7 @@ void solve_circle_boundaries(const IntrinsicTriangulation& tri, const FlatMetric
                              RicciFlowOptions& flow_options, std::vector<double>& target, FlatMetricResult& r) {
   if (options.circle_solver == CircleSolver::fixed_point) {
     // The paper's iteration (Jin, Kim, Luo, Gu 2008, §5.1, steps 4-6).
-    for (r.circle_iterations = 1; r.flow.converged && r.circle_iterations < options.max_circle_iterations; ++r.circle_iterations) {
+    for (r.circle_iterations = 1; r.flow.ok && r.circle_iterations < options.max_circle_iterations; ++r.circle_iterations) {
       std::vector<double> updated = circle_boundary_targets(r.flow.triangulation, boundary_loops(r.flow.triangulation), multiplicities);
       double change = 0;
       for (std::size_t v = 0; v < updated.size(); ++v) change = std::max(change, std::abs(updated[v] - target[v]));
@@ -221,7 +233,7 @@ void solve_circle_boundaries(const IntrinsicTriangulation& tri, const FlatMetric
     UniformFlatMetricResult uniform = uniform_flat_metric(tri, multiplicities, uo);
     r.circle_iterations = uniform.iterations;
     r.total_iterations += uniform.iterations;
-    r.flow.converged = uniform.converged;
+    r.flow.ok = uniform.ok;
     r.flow.message = uniform.message;
     r.flow.u = uniform.u;
     r.flow.n_flips += uniform.n_flips;
@@ -256,9 +268,9 @@ void diagnose(const IntrinsicTriangulation& tri, const FlatMetricOptions& option
   const auto [lo, hi] = std::minmax_element(r.log_scale_offset.begin(), r.log_scale_offset.end());
   r.log_scale_min = *lo + c;
   r.log_scale_max = *hi + c;
-  r.converged = r.flow.converged && std::isfinite(r.max_curvature_error) && r.max_curvature_error < options.flow.tolerance;
+  r.ok = r.flow.ok && std::isfinite(r.max_curvature_error) && r.max_curvature_error < options.flow.tolerance;
   if (fixed_point_circle && r.circle_iterations >= options.max_circle_iterations) {
-    r.converged = false;
+    r.ok = false;
     r.message = "circle boundary targets did not settle in " + std::to_string(options.max_circle_iterations) + " updates";
   } else {
     r.message = r.flow.message;
@@ -290,7 +302,10 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
                        std::to_string(2 * std::numbers::pi * r.euler_characteristic) + "); use --cones auto or a cone file");
   if (options.singular_vertex && !needs_cone)
     throw InvalidInput("--singular-vertex applies to closed surfaces of genus 0 or >= 2 with automatic cones");
-  if (needs_cone) place_singular_vertex(input, topo, options, r);
+  if (needs_cone && !place_singular_vertex(input, topo, options, r)) {
+    r.timings.total = seconds_since(t_start);
+    return r;
+  }
 
   // ---- targets and the flow ----
   const auto t_flow = Clock::now();
@@ -311,6 +326,13 @@ FlatMetricResult compute_flat_metric(const TriangleMesh& input, const FlatMetric
     r.stop_reason = to_string(r.flow.stop);
   }
   r.total_iterations = r.flow.iterations;
+  if (r.flow.triangulation.n_faces() == 0) {  // the circle-packing flow left no valid metric
+    r.message = r.flow.message;
+    r.max_curvature_error = r.flow.max_curvature_error;
+    r.timings.flow = seconds_since(t_flow);
+    r.timings.total = seconds_since(t_start);
+    return r;
+  }
   const bool circle = options.boundary == BoundaryMode::circle && has_boundary && options.cones != ConeMode::user;
   if (circle) solve_circle_boundaries(tri, options, targets.multiplicities, flow_options, targets.target, r);
   r.timings.flow = seconds_since(t_flow);

@@ -65,8 +65,8 @@ struct FlatMetricTimings {  //!< seconds
 };
 
 struct FlatMetricResult {
-  bool converged = false;
-  std::string message;
+  bool ok = false;      //!< the flow converged and max_curvature_error < flow.tolerance
+  std::string message;  //!< why not, when !ok (else the flow's stop message)
   std::string stop_reason;              //!< the flow's stop reason ("converged", "max_iterations", ...)
   int genus = 0, boundary_loops = 0, euler_characteristic = 0;  //!< of the input surface
   TriangleMesh mesh;                    //!< the surface the metric lives on (refined / star removed)
@@ -88,7 +88,9 @@ struct FlatMetricResult {
 //! \throw InvalidInput if the mesh is not one connected, manifold, oriented surface without
 //!        degenerate faces, if the requested cones/boundary mode do not apply to it (e.g. no
 //!        cone on a sphere, straight boundaries with χ ≠ 0), or if targets are not admissible.
-//! Never reports converged unless max_curvature_error < flow.tolerance.
+//! Never reports ok unless max_curvature_error < flow.tolerance; not ok, with the reason in
+//! message, also when the automatic singular vertex cannot be chosen or a circle-packing flow
+//! ends without a valid metric.
 FlatMetricResult compute_flat_metric(const TriangleMesh& mesh, const FlatMetricOptions& options);
 
 const char* to_string(BoundaryMode mode);

@@ -82,9 +82,13 @@ SingularVertexChoice choose_singular_vertex(const IntrinsicTriangulation& input,
   Eigen::SparseMatrix<double> A(m, m);
   A.setFromTriplets(t.begin(), t.end());
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol;
-  chol.cholmod().print = 0;  // failure is reported by the exception below
+  chol.cholmod().print = 0;  // failure is reported in the result
   chol.compute(A);
-  if (chol.info() != Eigen::Success) throw SolverError("singular vertex selection: the cotan Laplacian is not positive definite");
+  if (chol.info() != Eigen::Success) {
+    SingularVertexChoice failed;
+    failed.message = "choose_singular_vertex: the cotan Laplacian is not positive definite";
+    return failed;
+  }
 
   const std::vector<double> k0 = tri.curvatures();
   const double total = 2 * std::numbers::pi * tri.euler_characteristic();
@@ -110,6 +114,7 @@ SingularVertexChoice choose_singular_vertex(const IntrinsicTriangulation& input,
   const auto best = std::min_element(choice.candidates.begin(), choice.candidates.end(),
                                      [](const auto& a, const auto& b) { return a.predicted_log_area_range < b.predicted_log_area_range; });
   choice.vertex = best->vertex;
+  choice.ok = true;
   return choice;
 }
 

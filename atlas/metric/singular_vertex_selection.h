@@ -13,6 +13,7 @@
 //! vertex with the least distortion of the exact metric.
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 
+#include <string>
 #include <vector>
 
 namespace msp {
@@ -23,12 +24,15 @@ struct SingularVertexCandidate {
 };
 
 struct SingularVertexChoice {
+  bool ok = false;      //!< the Laplacian was factorised and vertex holds the choice
+  std::string message;  //!< why not, when !ok
   int vertex = -1;
   std::vector<SingularVertexCandidate> candidates;  //!< all evaluated, in sampling order
 };
 
-//! \pre tri is connected and has at least one interior vertex. \throw SolverError if the
-//! Laplacian cannot be factorised.
+//! \pre tri is connected and has at least one interior vertex.
+//! \throw InvalidInput if no interior vertex can be a candidate.
+//! ok = false (no candidates) if the Laplacian cannot be factorised.
 SingularVertexChoice choose_singular_vertex(const IntrinsicTriangulation& tri, int candidates = 16);
 
 }  // namespace msp

@@ -40,7 +40,7 @@ enum class RadiusInit {
                  //!< overlap, I ≥ 1, and for Thurston every Φ clamps to 0 (tangency). This is
                  //!< the rule of Gu's reference implementation of Zhang et al. 2014
                  //!< (MeshLib, UnifiedRicciFlow.h, __inversive_distance_CP_E2).
-  face_mean,     //!< γ_i = mean_f r_i^f ("radii averaged from faces", msp issue 3). Circles of
+  face_mean,     //!< γ_i = mean_f r_i^f ("radii averaged from faces"). Circles of
                  //!< neighbouring vertices may overlap, so some Φ ∈ (0, π/2] survive the clamp.
   least_squares, //!< the shared papers' own rule (Gu et al. 2008 §3.5 Eq. (11); the Euclidean
                  //!< Ricci flow paper §4.1): minimise Σ_e (l_e² − l_e(Γ, Φ)²)² over Γ and
@@ -74,9 +74,9 @@ struct UnifiedMetric {
 UnifiedMetric make_unified_metric(const IntrinsicTriangulation& tri, ConformalScheme scheme,
                                   std::optional<RadiusInit> init = std::nullopt);
 
-//! Thurston: face_mean (the issue's "radii averaged from faces"; keeps some Φ > 0). Inversive
-//! distance: face_minimum (Gu's reference code; all I ≥ 1, whereas face_mean gave I down to
-//! −1.79 on kitten.nf20k, i.e. circles containing their neighbours' centres). Vertex scaling:
+//! Thurston: face_mean ("radii averaged from faces"; keeps some Φ > 0). Inversive
+//! distance: face_minimum (Gu's reference code; all I ≥ 1, whereas face_mean can give I < −1,
+//! i.e. circles containing their neighbours' centres; docs/benchmarks.md). Vertex scaling:
 //! irrelevant (face_mean is reported).
 RadiusInit default_radius_init(ConformalScheme scheme);
 

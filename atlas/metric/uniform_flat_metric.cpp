@@ -44,6 +44,88 @@ State evaluate(const IntrinsicTriangulation& base, const std::vector<double>& u,
   return s;
 }
 
+constexpr int pin = 0;  // F is invariant under u -> u + c (Σ m_k = χ): fix u_0
+int reduced_index(int v) { return v < pin ? v : v - 1; }
+
+//! The Newton matrix of the circle condition at s, J = A + G C Gᵀ, on the vertices other than
+//! the pinned one: A = cotan Laplacian − Σ_k (2π m_k / L_k) ∇²L_k, C = diag(c_k), c_k = 2π m_k / L_k²,
+//! G's columns g_k = ∇L_k (∂L_k/∂u_i = (ℓ_{i−1,i} + ℓ_{i,i+1})/2), ∇²L_k = Σ_e ℓ_e/4 (e_a + e_b)(e_a + e_b)ᵀ.
+struct CircleNewtonSystem {
+  Eigen::SparseMatrix<double> A;
+  Eigen::MatrixXd G;
+  Eigen::VectorXd c;
+};
+
+CircleNewtonSystem circle_newton_system(const State& s, const std::vector<int>& m) {
+  const int nr = s.tri.n_vertices() - 1;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(4 * static_cast<std::size_t>(s.tri.n_edges()));
+  auto add = [&](int a, int b, double w) {
+    if (a != pin && b != pin) t.emplace_back(reduced_index(a), reduced_index(b), w);
+  };
+  for (int e = 0; e < s.tri.n_edges(); ++e) {
+    const int h = s.tri.edge_halfedge(e), tw = s.tri.twin(h);
+    const int a = s.tri.tail(h), b = s.tri.head(h);
+    if (a == b) continue;
+    const double w = 0.5 * (s.cot[static_cast<std::size_t>(h)] + (tw >= 0 ? s.cot[static_cast<std::size_t>(tw)] : 0.0));
+    add(a, a, w);
+    add(b, b, w);
+    add(a, b, -w);
+    add(b, a, -w);
+  }
+  CircleNewtonSystem J;
+  J.G = Eigen::MatrixXd::Zero(nr, static_cast<Eigen::Index>(s.loops.size()));
+  J.c.resize(static_cast<Eigen::Index>(s.loops.size()));
+  for (std::size_t k = 0; k < s.loops.size(); ++k) {
+    const double L = loop_length(s.tri, s.loops[k]);
+    const double coef = 2 * pi * m[k] / L;
+    for (int h : s.loops[k].halfedges) {
+      const double l = s.tri.length(s.tri.edge(h));
+      const int a = s.tri.tail(h), b = s.tri.head(h);
+      add(a, a, -coef * l / 4);
+      add(b, b, -coef * l / 4);
+      add(a, b, -coef * l / 4);
+      add(b, a, -coef * l / 4);
+      if (a != pin) J.G(reduced_index(a), static_cast<Eigen::Index>(k)) += l / 2;
+      if (b != pin) J.G(reduced_index(b), static_cast<Eigen::Index>(k)) += l / 2;
+    }
+    J.c[static_cast<Eigen::Index>(k)] = 2 * pi * m[k] / (L * L);
+  }
+  J.A.resize(nr, nr);
+  J.A.setFromTriplets(t.begin(), t.end());
+  return J;
+}
+
+//! The Newton step d = −J⁻¹ residual (reduced indices); false if A cannot be factorised.
+//! Woodbury: (A + G C Gᵀ)⁻¹ b = y − Y (C⁻¹ + Gᵀ Y)⁻¹ Gᵀ y, y = A⁻¹ b, Y = A⁻¹ G. Loops with
+//! m_k = 0 have c_k = 0 and are left out.
+bool circle_newton_step(const CircleNewtonSystem& J, const std::vector<double>& residual, Eigen::VectorXd& d) {
+  const int n = static_cast<int>(residual.size()), nr = n - 1;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(J.A);
+  if (lu.info() != Eigen::Success) return false;
+  Eigen::VectorXd rhs(nr);
+  for (int v = 0; v < n; ++v)
+    if (v != pin) rhs[reduced_index(v)] = -residual[static_cast<std::size_t>(v)];
+  const Eigen::VectorXd y = lu.solve(rhs);
+  d = y;
+  std::vector<Eigen::Index> active;
+  for (Eigen::Index k = 0; k < J.c.size(); ++k)
+    if (J.c[k] != 0) active.push_back(k);
+  if (!active.empty()) {
+    Eigen::MatrixXd Ga(nr, static_cast<Eigen::Index>(active.size()));
+    Eigen::VectorXd inv_c(static_cast<Eigen::Index>(active.size()));
+    for (std::size_t j = 0; j < active.size(); ++j) {
+      Ga.col(static_cast<Eigen::Index>(j)) = J.G.col(active[j]);
+      inv_c[static_cast<Eigen::Index>(j)] = 1.0 / J.c[active[j]];
+    }
+    const Eigen::MatrixXd Y = lu.solve(Ga);
+    Eigen::MatrixXd S = Ga.transpose() * Y;
+    S.diagonal() += inv_c;
+    d -= Y * S.partialPivLu().solve(Ga.transpose() * y);
+  }
+  return true;
+}
+
 }  // namespace
 
 UniformFlatMetricResult uniform_flat_metric(const IntrinsicTriangulation& tri, const std::vector<int>& m,
@@ -65,72 +147,11 @@ UniformFlatMetricResult uniform_flat_metric(const IntrinsicTriangulation& tri, c
   State s = evaluate(tri, u, theta, m);
   r.n_flips += s.flips;
   r.error_history.push_back(s.max_error);
-  const int pin = 0;  // F is invariant under u -> u + c (Σ m_k = χ): fix u_0
   for (; r.iterations < options.max_iterations && s.max_error >= options.tolerance; ++r.iterations) {
-    // J = A + Σ_k c_k g_k g_kᵀ, A = cotan Laplacian − Σ_k (2π m_k / L_k) ∇²L_k, c_k = 2π m_k / L_k²,
-    // g_k = ∇L_k (∂L_k/∂u_i = (ℓ_{i−1,i} + ℓ_{i,i+1})/2), ∇²L_k = Σ_e ℓ_e/4 (e_a + e_b)(e_a + e_b)ᵀ.
-    auto idx = [&](int v) { return v < pin ? v : v - 1; };
-    std::vector<Eigen::Triplet<double>> t;
-    t.reserve(4 * static_cast<std::size_t>(s.tri.n_edges()));
-    auto add = [&](int a, int b, double w) {
-      if (a != pin && b != pin) t.emplace_back(idx(a), idx(b), w);
-    };
-    for (int e = 0; e < s.tri.n_edges(); ++e) {
-      const int h = s.tri.edge_halfedge(e), tw = s.tri.twin(h);
-      const int a = s.tri.tail(h), b = s.tri.head(h);
-      if (a == b) continue;
-      const double w = 0.5 * (s.cot[static_cast<std::size_t>(h)] + (tw >= 0 ? s.cot[static_cast<std::size_t>(tw)] : 0.0));
-      add(a, a, w);
-      add(b, b, w);
-      add(a, b, -w);
-      add(b, a, -w);
-    }
-    const int nr = n - 1;
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nr, static_cast<Eigen::Index>(s.loops.size()));
-    Eigen::VectorXd c(static_cast<Eigen::Index>(s.loops.size()));
-    for (std::size_t k = 0; k < s.loops.size(); ++k) {
-      const double L = loop_length(s.tri, s.loops[k]);
-      const double coef = 2 * pi * m[k] / L;
-      for (int h : s.loops[k].halfedges) {
-        const double l = s.tri.length(s.tri.edge(h));
-        const int a = s.tri.tail(h), b = s.tri.head(h);
-        add(a, a, -coef * l / 4);
-        add(b, b, -coef * l / 4);
-        add(a, b, -coef * l / 4);
-        add(b, a, -coef * l / 4);
-        if (a != pin) G(idx(a), static_cast<Eigen::Index>(k)) += l / 2;
-        if (b != pin) G(idx(b), static_cast<Eigen::Index>(k)) += l / 2;
-      }
-      c[static_cast<Eigen::Index>(k)] = 2 * pi * m[k] / (L * L);
-    }
-    Eigen::SparseMatrix<double> A(nr, nr);
-    A.setFromTriplets(t.begin(), t.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(A);
-    if (lu.info() != Eigen::Success) {
+    Eigen::VectorXd d;
+    if (!circle_newton_step(circle_newton_system(s, m), s.residual, d)) {
       r.message = "the Newton matrix could not be factorised";
       break;
-    }
-    Eigen::VectorXd rhs(nr);
-    for (int v = 0; v < n; ++v)
-      if (v != pin) rhs[idx(v)] = -s.residual[static_cast<std::size_t>(v)];
-    // Woodbury: (A + G C Gᵀ)⁻¹ b = y − Y (C⁻¹ + Gᵀ Y)⁻¹ Gᵀ y, y = A⁻¹ b, Y = A⁻¹ G. Loops with
-    // m_k = 0 have c_k = 0 and are left out.
-    const Eigen::VectorXd y = lu.solve(rhs);
-    Eigen::VectorXd d = y;
-    std::vector<Eigen::Index> active;
-    for (Eigen::Index k = 0; k < c.size(); ++k)
-      if (c[k] != 0) active.push_back(k);
-    if (!active.empty()) {
-      Eigen::MatrixXd Ga(nr, static_cast<Eigen::Index>(active.size()));
-      Eigen::VectorXd inv_c(static_cast<Eigen::Index>(active.size()));
-      for (std::size_t j = 0; j < active.size(); ++j) {
-        Ga.col(static_cast<Eigen::Index>(j)) = G.col(active[j]);
-        inv_c[static_cast<Eigen::Index>(j)] = 1.0 / c[active[j]];
-      }
-      const Eigen::MatrixXd Y = lu.solve(Ga);
-      Eigen::MatrixXd S = Ga.transpose() * Y;
-      S.diagonal() += inv_c;
-      d -= Y * S.partialPivLu().solve(Ga.transpose() * y);
     }
     // Backtracking on the residual norm.
     bool accepted = false;
@@ -138,7 +159,7 @@ UniformFlatMetricResult uniform_flat_metric(const IntrinsicTriangulation& tri, c
     for (int ls = 0; ls < options.max_line_search_steps; ++ls, step *= 0.5) {
       std::vector<double> trial = u;
       for (int v = 0; v < n; ++v)
-        if (v != pin) trial[static_cast<std::size_t>(v)] += step * d[idx(v)];
+        if (v != pin) trial[static_cast<std::size_t>(v)] += step * d[reduced_index(v)];
       State next = evaluate(tri, trial, theta, m);
       r.n_flips += next.flips;
       if (std::isfinite(next.norm) && next.norm < (1 - 1e-4 * step) * s.norm) {
@@ -158,8 +179,8 @@ UniformFlatMetricResult uniform_flat_metric(const IntrinsicTriangulation& tri, c
       break;
     }
   }
-  r.converged = std::isfinite(s.max_error) && s.max_error < options.tolerance;
-  if (r.converged) r.message = "converged";
+  r.ok = std::isfinite(s.max_error) && s.max_error < options.tolerance;
+  if (r.ok) r.message = "converged";
   else if (r.message.empty()) r.message = "iteration budget spent at max |K - K_target| = " + std::to_string(s.max_error);
   r.u = u;
   r.target_curvature = s.target;

@@ -4,8 +4,7 @@
 //! "Discrete surface Ricci flow", §5.1). The paper iterates: flow to the targets
 //! K̄(v_i) = m_k π (ℓ_{i−1,i} + ℓ_{i,i+1}) / L_k, recompute them from the new lengths, repeat.
 //! That fixed-point iteration converges linearly with a rate close to 1 on real meshes
-//! (measured: on demosthenes-low-res it still moves the targets by 1.5e-5 after 200 updates),
-//! so msp solves the condition itself by Newton's method:
+//! (docs/benchmarks.md), so msp solves the condition itself by Newton's method:
 //!   r(u) = K(u) − K̄(u) = ∇F(u),  F(u) = E₀(u) − 2π Σ_k m_k ln L_k(u),
 //! where E₀ is the vertex-scaling energy with zero targets (SSP 2008) and L_k the length of loop
 //! k: indeed ∂(2π m_k ln L_k)/∂u_i = m_k π (ℓ_{i−1,i} + ℓ_{i,i+1}) / L_k. The Hessian is the
@@ -15,6 +14,7 @@
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "msp/core/progress.h"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -29,8 +29,8 @@ struct UniformFlatMetricOptions {
 };
 
 struct UniformFlatMetricResult {
-  bool converged = false;
-  std::string message;
+  bool ok = false;       //!< max |K − K̄| < tolerance
+  std::string message;  //!< why it stopped, in words
   int iterations = 0;
   std::vector<double> error_history;  //!< max |K − K̄| per iteration ([0]: at the start)
   std::vector<double> u;

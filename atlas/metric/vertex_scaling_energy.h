@@ -22,8 +22,8 @@
 namespace msp {
 
 //! Neumaier's compensated summation (improved Kahan-Babuška): the error of the sum is about
-//! 2 eps |Σ x| + O(n eps²) Σ|x| instead of up to n eps Σ|x| for a plain loop, which on 10⁶
-//! regular (hence identically rounded) terms is the difference between 1e-10 and 1e-6 absolute.
+//! 2 eps |Σ x| + O(n eps²) Σ|x| instead of up to n eps Σ|x| for a plain loop (regular meshes
+//! round their many identical terms the same way, so the plain loop's bound is reached).
 struct NeumaierSum {
   double sum = 0.0, compensation = 0.0;
   void add(double x) {
@@ -40,8 +40,8 @@ std::vector<double> target_angle_sums(const IntrinsicTriangulation& tri, const s
 
 struct VertexScalingEvaluation {
   double energy = 0.0;           //!< E(u), summed with NeumaierSum; 0 if not requested
-  //! Bound on |computed E − exact E| (absolute): 8 eps Σ(|term| + |λ|) over all terms. On a
-  //! 10⁶-face torus it is ~4e-8, far above a converged Newton step's decrease (~1e-10).
+  //! Bound on |computed E − exact E| (absolute): 8 eps Σ(|term| + |λ|) over all terms. On large
+  //! meshes it exceeds a converged Newton step's decrease (see accept_line_search_step).
   double energy_rounding = 0.0;
   int n_degenerate_faces = 0; //!< faces violating the triangle inequality (extension used)
 };

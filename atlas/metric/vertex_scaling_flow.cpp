@@ -16,6 +16,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace msp {
 namespace {
@@ -28,9 +29,9 @@ namespace {
 class CotanSystem {
  public:
   // Pattern = the edges of tri between free vertices (loops left out). After flips the old
-  // analysis is kept if every edge still has an entry (covers()). Adding the diamond
-  // diagonals to the pattern (so that most flips stay inside it) was measured: it tripled the
-  // numeric factorisation time on a 100k-face mesh, so it is not done.
+  // analysis is kept if every edge still has an entry (covers()). The diamond diagonals are
+  // not added to the pattern (so that most flips would stay inside it): the fill makes the
+  // numeric factorisation much slower (docs/benchmarks.md).
   void build_pattern(const IntrinsicTriangulation& tri, const std::vector<char>& pinned) {
     const int nv = tri.n_vertices();
     pinned_ = &pinned;
@@ -106,9 +107,9 @@ class CotanSystem {
 // Supernodal Cholesky of the Newton system through CHOLMOD's C interface (Eigen's wrapper
 // cannot pass a permutation). A fill-reducing ordering is kept across analyses: after flips
 // change the pattern, the analysis reuses the permutation (symbolic work only) unless the fill
-// has grown by more than 25 %, and only then orders again. Measured on the 10⁵-face genus-2
-// cases: METIS halves the factorisation flops against AMD but costs ~0.3 s per ordering (about
-// two factorisations), so it pays only because it is not redone at every pattern change.
+// has grown by more than 25 %, and only then orders again. METIS saves factorisation flops
+// against AMD but an ordering costs about two factorisations (docs/benchmarks.md), so it pays
+// only because it is not redone at every pattern change.
 class NewtonSolver {
  public:
   NewtonSolver() {
@@ -140,7 +141,7 @@ class NewtonSolver {
     }
     // The first pattern (u = 0) often changes wholesale in the first steps (a cone's star grows
     // by hundreds of edges), so it gets CHOLMOD's default (AMD; METIS too if AMD's fill looks
-    // poor, as on 10⁶ faces); the later ones, which then stay, get the better of AMD and METIS.
+    // poor); the later ones, which then stay, get the better of AMD and METIS.
     if (n_orderings == 0) {
       c_.nmethods = 0;
     } else {
@@ -252,13 +253,13 @@ std::string RicciFlowResult::brief_report() const {
   return s.str();
 }
 
-RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const std::vector<double>& target_curvature,
-                                    const RicciFlowOptions& opt) {
-  const auto t_total = Clock::now();
+namespace {
+
+//! The checks of vertex_scaling_flow's \throw list that do not need the target's sum.
+void check_flow_inputs(const IntrinsicTriangulation& input, const std::vector<double>& target_curvature,
+                       const RicciFlowOptions& opt) {
   std::string why;
   if (!opt.is_valid(&why)) throw InvalidInput("Ricci flow options: " + why);
-  RicciFlowResult R;
-  auto t0 = Clock::now();
   const int nv = input.n_vertices();
   if (opt.gauge_vertex >= nv) throw InvalidInput("gauge_vertex " + std::to_string(opt.gauge_vertex) + " >= " + std::to_string(nv) + " vertices");
   if (!opt.initial_u.empty() && static_cast<int>(opt.initial_u.size()) != nv) {
@@ -272,220 +273,295 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
     throw InvalidInput("target curvatures: " + std::to_string(target_curvature.size()) + " values for " +
                        std::to_string(nv) + " vertices");
   }
-  const bool any_fixed = std::find(opt.fixed_vertices.begin(), opt.fixed_vertices.end(), 1) != opt.fixed_vertices.end();
-  auto is_fixed = [&](int v) { return any_fixed && opt.fixed_vertices[v] != 0; };
-  // Pinned in the Newton system: the fixed vertices, or the gauge vertex.
-  const int gauge = any_fixed ? -1 : (opt.gauge_vertex >= 0 ? opt.gauge_vertex : 0);
-  std::vector<char> pinned(nv, 0);
-  for (int v = 0; v < nv; ++v) pinned[v] = is_fixed(v) ? 1 : 0;
-  if (gauge >= 0) pinned[gauge] = 1;
+}
 
-  // ---- the target that is solved for ----
-  R.target_curvature = target_curvature;
+//! The target that is solved for (RicciFlowResult::target_curvature); sets
+//! R.gauss_bonnet_residual. \throw InvalidInput as vertex_scaling_flow says.
+std::vector<double> solved_target(const IntrinsicTriangulation& input, const std::vector<double>& target_curvature,
+                                  const std::vector<char>& fixed, bool any_fixed, RicciFlowResult& R) {
+  const int nv = input.n_vertices();
+  std::vector<double> target = target_curvature;
   if (any_fixed) {
     for (int v = 0; v < nv; ++v) {
-      if (is_fixed(v)) R.target_curvature[v] = 0.0;  // unused; keeps target_angle_sums finite
+      if (fixed[v]) target[v] = 0.0;  // unused; keeps target_angle_sums finite
     }
-  } else {
-    const double two_pi_chi = 2.0 * std::numbers::pi * input.euler_characteristic();
-    for (int v = 0; v < nv; ++v) {
-      if (!std::isfinite(target_curvature[v])) {
-        throw InvalidInput("target curvature of vertex " + std::to_string(v) + " is not finite");
+    return target;
+  }
+  const double two_pi_chi = 2.0 * std::numbers::pi * input.euler_characteristic();
+  for (int v = 0; v < nv; ++v) {
+    if (!std::isfinite(target_curvature[v])) {
+      throw InvalidInput("target curvature of vertex " + std::to_string(v) + " is not finite");
+    }
+  }
+  const double sum = neumaier_total(target_curvature);
+  R.gauss_bonnet_residual = sum - two_pi_chi;
+  if (!(std::abs(R.gauss_bonnet_residual) <= tolerance::gauss_bonnet)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "target curvatures violate Gauss-Bonnet: sum = " << sum << ", 2*pi*chi = " << two_pi_chi
+      << " (chi = " << input.euler_characteristic() << "), residual " << R.gauss_bonnet_residual << " exceeds "
+      << tolerance::gauss_bonnet;
+    throw InvalidInput(s.str());
+  }
+  // Project onto Σ K̄ = 2πχ: the admitted residual spread evenly (twice, the second pass
+  // removes the rounding of the first). Left in, it would end up at the gauge vertex and make
+  // a tolerance below |residual| unreachable.
+  for (int pass = 0; pass < 2; ++pass) {
+    const double shift = (neumaier_total(target) - two_pi_chi) / nv;
+    for (double& k : target) k -= shift;
+  }
+  return target;
+}
+
+//! max |K − K̄| and ‖K − K̄‖₂ over the free vertices (+inf if any is not finite).
+double free_error(const std::vector<double>& g, const std::vector<char>& fixed, double* norm2) {
+  double m = 0.0;
+  NeumaierSum s2;
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    if (fixed[v]) continue;
+    if (!std::isfinite(g[v])) {
+      *norm2 = std::numeric_limits<double>::infinity();
+      return std::numeric_limits<double>::infinity();
+    }
+    m = std::max(m, std::abs(g[v]));
+    s2.add(g[v] * g[v]);
+  }
+  *norm2 = std::sqrt(s2.value());
+  return m;
+}
+
+//! A point of the flow: u with the gradient K − K̄ and the cotangents at u, and its errors.
+struct FlowPoint {
+  std::vector<double> u, grad, cot;
+  VertexScalingEvaluation ev;
+  double err = 0.0, gnorm = 0.0;  //!< free_error: max and 2-norm
+};
+
+//! The Newton direction's state across iterations: the system's pattern and analysis, and the
+//! flip count at the last pattern check.
+class NewtonDirection {
+ public:
+  //! dir solves ∇²E dir = −(∇E − mean_grad) with the pinned vertices held; false if CHOLMOD
+  //! fails or dir is not finite.
+  bool compute(const IntrinsicTriangulation& tri, const std::vector<char>& pinned, const FlowPoint& at,
+               double mean_grad, Eigen::VectorXd& rhs, Eigen::VectorXd& dir, RicciFlowResult& R) {
+    auto t = Clock::now();
+    bool analyse = !analysed_;
+    if (!analysed_) {
+      system_.build_pattern(tri, pinned);
+    } else if (R.n_flips != pattern_flips_ && !system_.covers(tri)) {
+      system_.build_pattern(tri, pinned);
+      analyse = true;
+    }
+    pattern_flips_ = R.n_flips;
+    system_.fill(tri, at.cot);
+    R.timings.assemble += seconds_since(t);
+    bool ok = true;
+    if (analyse) {
+      t = Clock::now();
+      ok = solver_.analyse(system_.matrix());
+      R.timings.analyse += seconds_since(t);
+      ++R.n_analyses;
+      analysed_ = ok;
+    }
+    if (ok) {
+      t = Clock::now();
+      ok = solver_.factorize(system_.matrix());
+      ++R.n_factorizations;
+      R.timings.factorize += seconds_since(t);
+    }
+    if (ok) {
+      t = Clock::now();
+      for (int v = 0; v < tri.n_vertices(); ++v) rhs[v] = pinned[v] ? 0.0 : -(at.grad[v] - mean_grad);
+      ok = solver_.solve(rhs, dir) && dir.allFinite();
+      R.timings.solve += seconds_since(t);
+    }
+    return ok;
+  }
+  int n_orderings() const { return solver_.n_orderings; }
+
+ private:
+  CotanSystem system_;
+  NewtonSolver solver_;
+  bool analysed_ = false;
+  std::size_t pattern_flips_ = 0;
+};
+
+//! One vertex scaling solve: the triangulation being flipped, the current and trial points, and
+//! the Newton state; writes its counters, timings and stop reason into R.
+class VertexScalingSolve {
+ public:
+  //! fixed: per vertex, u held (RicciFlowOptions::fixed_vertices); gauge: the vertex pinned
+  //! when none is fixed, −1 otherwise; theta: the target angle sums.
+  VertexScalingSolve(const IntrinsicTriangulation& input, const RicciFlowOptions& opt, std::vector<char> fixed, int gauge,
+                     std::vector<double> theta, RicciFlowResult& R)
+      : opt_(opt), R_(R), nv_(input.n_vertices()), fixed_(std::move(fixed)), pinned_(fixed_), gauge_(gauge),
+        theta_(std::move(theta)), tri_(input), rhs_(nv_), dir_(nv_) {
+    if (gauge_ >= 0) pinned_[gauge_] = 1;  // pinned in the Newton system: the fixed vertices, or the gauge
+    tri_.absorb_conformal_factors();
+    current_.u = opt.initial_u.empty() ? std::vector<double>(nv_, 0.0) : opt.initial_u;
+    trial_.u.resize(nv_);
+    tri_.set_conformal_factors(current_.u);
+  }
+
+  //! Iterates until the tolerance is met, the budget is spent or the line search fails.
+  void run() {
+    flip();
+    evaluate(current_);
+    R_.error_history.push_back(current_.err);
+    if (!opt_.use_delaunay_flips && current_.ev.n_degenerate_faces > 0) {
+      R_.stop = RicciFlowStop::invalid_triangles;
+      R_.message = std::to_string(current_.ev.n_degenerate_faces) +
+                   " faces of the start metric violate the triangle inequality (enable use_delaunay_flips)";
+      return;
+    }
+    for (;;) {
+      if (current_.err < opt_.tolerance) {
+        R_.stop = RicciFlowStop::converged;
+        return;
+      }
+      if (R_.iterations >= opt_.max_iterations) {
+        R_.stop = RicciFlowStop::max_iterations;
+        return;
+      }
+      // Without fixed vertices the Hessian's kernel is the constants and Σ ∇E = 0 in exact
+      // arithmetic; its rounding (~n eps) is removed from the right-hand side so that the pinned
+      // solve is consistent and the residual is spread over all vertices, not left at the gauge.
+      const double mean_grad = gauge_ >= 0 ? neumaier_total(current_.grad) / nv_ : 0.0;
+      const double slope = direction(mean_grad);
+      double step = 1.0;
+      if (!line_search(slope, step)) {
+        stop_line_search_failed();
+        return;
+      }
+      std::swap(current_, trial_);
+      ++R_.iterations;
+      R_.error_history.push_back(current_.err);
+      if (opt_.progress) {
+        char line[160];
+        std::snprintf(line, sizeof line, "flow iteration %3d: max|K-Kbar| = %.3e, step %.3g, flips %zu", R_.iterations,
+                      current_.err, step, R_.n_flips);
+        opt_.progress->line(line);
       }
     }
-    const double sum = neumaier_total(target_curvature);
-    R.gauss_bonnet_residual = sum - two_pi_chi;
-    if (!(std::abs(R.gauss_bonnet_residual) <= tolerance::gauss_bonnet)) {
+  }
+
+  //! Moves the final metric and the solve's summary into R.
+  void finish() {
+    const double err = current_.err;
+    R_.max_curvature_error = err;
+    R_.ok = R_.stop == RicciFlowStop::converged && err < opt_.tolerance;
+    if (R_.message.empty()) {
       std::ostringstream s;
-      s.precision(17);
-      s << "target curvatures violate Gauss-Bonnet: sum = " << sum << ", 2*pi*chi = " << two_pi_chi
-        << " (chi = " << input.euler_characteristic() << "), residual " << R.gauss_bonnet_residual << " exceeds "
-        << tolerance::gauss_bonnet;
-      throw InvalidInput(s.str());
+      s << to_string(R_.stop) << ": max|K-Kbar| = " << err << " (tolerance " << opt_.tolerance << ") after "
+        << R_.iterations << " iterations";
+      R_.message = s.str();
     }
-    // Project onto Σ K̄ = 2πχ: the admitted residual spread evenly (twice, the second pass
-    // removes the rounding of the first). Left in, it would end up at the gauge vertex and make
-    // a tolerance below |residual| unreachable.
-    for (int pass = 0; pass < 2; ++pass) {
-      const double shift = (neumaier_total(R.target_curvature) - two_pi_chi) / nv;
-      for (double& k : R.target_curvature) k -= shift;
-    }
-  }
-  const std::vector<double> theta = target_angle_sums(input, R.target_curvature);
-  // max |K − K̄| and ‖K − K̄‖₂ over the free vertices (+inf if any is not finite).
-  auto error_of = [&](const std::vector<double>& g, double* norm2) {
-    double m = 0.0;
-    NeumaierSum s2;
-    for (int v = 0; v < nv; ++v) {
-      if (is_fixed(v)) continue;
-      if (!std::isfinite(g[v])) {
-        *norm2 = std::numeric_limits<double>::infinity();
-        return std::numeric_limits<double>::infinity();
-      }
-      m = std::max(m, std::abs(g[v]));
-      s2.add(g[v] * g[v]);
-    }
-    *norm2 = std::sqrt(s2.value());
-    return m;
-  };
-
-  IntrinsicTriangulation tri = input;
-  tri.absorb_conformal_factors();
-  std::vector<double> u = opt.initial_u.empty() ? std::vector<double>(nv, 0.0) : opt.initial_u;
-  std::vector<double> u_trial(nv), grad, grad_trial, cot, cot_trial;
-  Eigen::VectorXd rhs(nv), dir(nv);
-  tri.set_conformal_factors(u);
-  R.timings.setup += seconds_since(t0);
-
-  std::size_t pattern_flips = 0;  // flip count at the last analysis
-  auto flip = [&]() {
-    if (!opt.use_delaunay_flips) return;
-    const auto t = Clock::now();
-    R.n_flips += tri.flip_to_delaunay(FlipKind::ptolemy).flips;
-    R.timings.delaunay += seconds_since(t);
-  };
-  auto evaluate = [&](std::vector<double>& g, std::vector<double>& c) {
-    const auto t = Clock::now();
-    const VertexScalingEvaluation ev = evaluate_vertex_scaling(tri, theta, true, g, &c);
-    R.timings.evaluate += seconds_since(t);
-    return ev;
-  };
-
-  flip();
-  VertexScalingEvaluation ev = evaluate(grad, cot);
-  double gnorm = 0.0;
-  double err = error_of(grad, &gnorm);
-  R.error_history.push_back(err);
-  if (!opt.use_delaunay_flips && ev.n_degenerate_faces > 0) {
-    R.stop = RicciFlowStop::invalid_triangles;
-    R.message = std::to_string(ev.n_degenerate_faces) +
-                " faces of the start metric violate the triangle inequality (enable use_delaunay_flips)";
+    R_.n_orderings = newton_.n_orderings();
+    R_.u = current_.u;
+    R_.edge_lengths = tri_.edge_lengths();
+    R_.triangulation = std::move(tri_);
   }
 
-  CotanSystem system;
-  NewtonSolver solver;
-  bool analysed = false;
+ private:
+  void flip() {
+    if (!opt_.use_delaunay_flips) return;
+    const auto t = Clock::now();
+    R_.n_flips += tri_.flip_to_delaunay(FlipKind::ptolemy).flips;
+    R_.timings.delaunay += seconds_since(t);
+  }
 
-  while (R.stop != RicciFlowStop::invalid_triangles) {
-    if (err < opt.tolerance) {
-      R.stop = RicciFlowStop::converged;
-      break;
+  //! p's gradient, cotangents and errors at the triangulation's current u.
+  void evaluate(FlowPoint& p) {
+    const auto t = Clock::now();
+    p.ev = evaluate_vertex_scaling(tri_, theta_, true, p.grad, &p.cot);
+    R_.timings.evaluate += seconds_since(t);
+    p.err = free_error(p.grad, fixed_, &p.gnorm);
+  }
+
+  //! dir_ (Newton, or the gradient where Newton is off or fails) and its slope ∇E·dir_ < 0.
+  double direction(double mean_grad) {
+    bool newton = opt_.method == RicciFlowMethod::newton;
+    if (newton && !newton_.compute(tri_, pinned_, current_, mean_grad, rhs_, dir_, R_)) {
+      newton = false;
+      ++R_.n_solver_fallbacks;
     }
-    if (R.iterations >= opt.max_iterations) {
-      R.stop = RicciFlowStop::max_iterations;
-      break;
-    }
-    // Without fixed vertices the Hessian's kernel is the constants and Σ ∇E = 0 in exact
-    // arithmetic; its rounding (~n eps) is removed from the right-hand side so that the pinned
-    // solve is consistent and the residual is spread over all vertices, not left at the gauge.
-    const double mean_grad = gauge >= 0 ? neumaier_total(grad) / nv : 0.0;
-    // ---- direction ----
-    bool newton = opt.method == RicciFlowMethod::newton;
-    if (newton) {
-      auto t = Clock::now();
-      bool analyse = !analysed;
-      if (!analysed) {
-        system.build_pattern(tri, pinned);
-      } else if (R.n_flips != pattern_flips && !system.covers(tri)) {
-        system.build_pattern(tri, pinned);
-        analyse = true;
-      }
-      pattern_flips = R.n_flips;
-      system.fill(tri, cot);
-      R.timings.assemble += seconds_since(t);
-      bool ok = true;
-      if (analyse) {
-        t = Clock::now();
-        ok = solver.analyse(system.matrix());
-        R.timings.analyse += seconds_since(t);
-        ++R.n_analyses;
-        analysed = ok;
-      }
-      if (ok) {
-        t = Clock::now();
-        ok = solver.factorize(system.matrix());
-        ++R.n_factorizations;
-        R.timings.factorize += seconds_since(t);
-      }
-      if (ok) {
-        t = Clock::now();
-        for (int v = 0; v < nv; ++v) rhs[v] = pinned[v] ? 0.0 : -(grad[v] - mean_grad);
-        ok = solver.solve(rhs, dir) && dir.allFinite();
-        R.timings.solve += seconds_since(t);
-      }
-      if (!ok) newton = false;
-      if (!newton) ++R.n_solver_fallbacks;
-    }
+    const std::vector<double>& grad = current_.grad;
     if (!newton) {
-      const double eps = opt.method == RicciFlowMethod::gradient ? opt.gradient_step : 1.0;
-      for (int v = 0; v < nv; ++v) dir[v] = pinned[v] ? 0.0 : -eps * (grad[v] - mean_grad);
+      const double eps = opt_.method == RicciFlowMethod::gradient ? opt_.gradient_step : 1.0;
+      for (int v = 0; v < nv_; ++v) dir_[v] = pinned_[v] ? 0.0 : -eps * (grad[v] - mean_grad);
     }
     double slope = 0.0;
-    for (int v = 0; v < nv; ++v) slope += grad[v] * dir[v];
+    for (int v = 0; v < nv_; ++v) slope += grad[v] * dir_[v];
     if (!(slope < 0.0)) {  // not a descent direction (cannot happen for PD systems): steepest descent
-      for (int v = 0; v < nv; ++v) dir[v] = pinned[v] ? 0.0 : -grad[v];
+      for (int v = 0; v < nv_; ++v) dir_[v] = pinned_[v] ? 0.0 : -grad[v];
       slope = 0.0;
-      for (int v = 0; v < nv; ++v) slope += grad[v] * dir[v];
+      for (int v = 0; v < nv_; ++v) slope += grad[v] * dir_[v];
     }
-    // ---- backtracking line search on the convex energy (accept_line_search_step) ----
-    const LineSearchPoint current{ev.energy, ev.energy_rounding, gnorm};
-    double step = 1.0;
-    bool accepted = false;
-    VertexScalingEvaluation ev_trial;
-    double err_trial = 0.0, gnorm_trial = 0.0;
-    for (int ls = 0; ls < opt.max_line_search_steps; ++ls, step *= 0.5) {
-      for (int v = 0; v < nv; ++v) u_trial[v] = u[v] + step * dir[v];
-      tri.set_conformal_factors(u_trial);
-      flip();
-      ev_trial = evaluate(grad_trial, cot_trial);
-      err_trial = error_of(grad_trial, &gnorm_trial);
-      const bool valid = opt.use_delaunay_flips || ev_trial.n_degenerate_faces == 0;
-      const LineSearchPoint trial{ev_trial.energy, ev_trial.energy_rounding, gnorm_trial};
-      if (valid && std::isfinite(err_trial) && accept_line_search_step(current, trial, step, slope, opt.armijo)) {
-        accepted = true;
-        break;
-      }
-      ++R.n_step_halvings;
-    }
-    if (!accepted) {
-      tri.set_conformal_factors(u);
-      flip();
-      ev = evaluate(grad, cot);
-      err = error_of(grad, &gnorm);
-      R.stop = RicciFlowStop::line_search_failed;
-      std::ostringstream s;
-      s << "no step decreased the energy (or, below its rounding " << ev.energy_rounding
-        << ", the gradient norm) after " << opt.max_line_search_steps << " halvings; max|K-Kbar| = " << err;
-      R.message = s.str();
-      break;
-    }
-    u.swap(u_trial);
-    grad.swap(grad_trial);
-    cot.swap(cot_trial);
-    ev = ev_trial;
-    err = err_trial;
-    gnorm = gnorm_trial;
-    ++R.iterations;
-    R.error_history.push_back(err);
-    if (opt.progress) {
-      char line[160];
-      std::snprintf(line, sizeof line, "flow iteration %3d: max|K-Kbar| = %.3e, step %.3g, flips %zu", R.iterations,
-                    err, step, R.n_flips);
-      opt.progress->line(line);
-    }
+    return slope;
   }
-  R.max_curvature_error = err;
-  R.converged = R.stop == RicciFlowStop::converged && err < opt.tolerance;
-  if (R.message.empty()) {
+
+  //! Backtracking from step = 1 by halving (accept_line_search_step); true with the accepted
+  //! point in trial_ and its length in step.
+  bool line_search(double slope, double& step) {
+    const LineSearchPoint current{current_.ev.energy, current_.ev.energy_rounding, current_.gnorm};
+    for (int ls = 0; ls < opt_.max_line_search_steps; ++ls, step *= 0.5) {
+      for (int v = 0; v < nv_; ++v) trial_.u[v] = current_.u[v] + step * dir_[v];
+      tri_.set_conformal_factors(trial_.u);
+      flip();
+      evaluate(trial_);
+      const bool valid = opt_.use_delaunay_flips || trial_.ev.n_degenerate_faces == 0;
+      const LineSearchPoint trial{trial_.ev.energy, trial_.ev.energy_rounding, trial_.gnorm};
+      if (valid && std::isfinite(trial_.err) && accept_line_search_step(current, trial, step, slope, opt_.armijo))
+        return true;
+      ++R_.n_step_halvings;
+    }
+    return false;
+  }
+
+  //! Back to the current point (re-evaluated on its own triangulation), with the reason.
+  void stop_line_search_failed() {
+    tri_.set_conformal_factors(current_.u);
+    flip();
+    evaluate(current_);
+    R_.stop = RicciFlowStop::line_search_failed;
     std::ostringstream s;
-    s << to_string(R.stop) << ": max|K-Kbar| = " << err << " (tolerance " << opt.tolerance << ") after "
-      << R.iterations << " iterations";
-    R.message = s.str();
+    s << "no step decreased the energy (or, below its rounding " << current_.ev.energy_rounding
+      << ", the gradient norm) after " << opt_.max_line_search_steps << " halvings; max|K-Kbar| = " << current_.err;
+    R_.message = s.str();
   }
-  R.n_orderings = solver.n_orderings;
-  R.u = u;
-  R.edge_lengths = tri.edge_lengths();
-  R.triangulation = std::move(tri);
+
+  const RicciFlowOptions& opt_;
+  RicciFlowResult& R_;
+  const int nv_;
+  const std::vector<char> fixed_;
+  std::vector<char> pinned_;
+  const int gauge_;
+  const std::vector<double> theta_;
+  IntrinsicTriangulation tri_;
+  FlowPoint current_, trial_;
+  Eigen::VectorXd rhs_, dir_;
+  NewtonDirection newton_;
+};
+
+}  // namespace
+
+RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const std::vector<double>& target_curvature,
+                                    const RicciFlowOptions& opt) {
+  const auto t_total = Clock::now();
+  check_flow_inputs(input, target_curvature, opt);
+  RicciFlowResult R;
+  const auto t0 = Clock::now();
+  const int nv = input.n_vertices();
+  const bool any_fixed = std::find(opt.fixed_vertices.begin(), opt.fixed_vertices.end(), 1) != opt.fixed_vertices.end();
+  std::vector<char> fixed(nv, 0);
+  for (int v = 0; v < nv; ++v) fixed[v] = any_fixed && opt.fixed_vertices[v] != 0 ? 1 : 0;
+  const int gauge = any_fixed ? -1 : (opt.gauge_vertex >= 0 ? opt.gauge_vertex : 0);
+  R.target_curvature = solved_target(input, target_curvature, fixed, any_fixed, R);
+  VertexScalingSolve solve(input, opt, std::move(fixed), gauge, target_angle_sums(input, R.target_curvature), R);
+  R.timings.setup += seconds_since(t0);
+  solve.run();
+  solve.finish();
   R.timings.total = seconds_since(t_total);
   return R;
 }

@@ -41,7 +41,7 @@ struct RicciFlowTimings {  //!< seconds, wall clock
 };
 
 struct RicciFlowResult {
-  bool converged = false;
+  bool ok = false;                     //!< max_curvature_error < tolerance (stop == converged)
   RicciFlowStop stop = RicciFlowStop::max_iterations;
   std::string message;                 //!< why it stopped, in words
   int iterations = 0;
@@ -78,7 +78,7 @@ struct RicciFlowResult {
 //! \throw InvalidInput if options are invalid, the target, initial_u or fixed_vertices has the
 //!        wrong size, a free vertex's target is not finite, or (no vertex fixed)
 //!        |Σ K̄ − 2πχ| > tolerance::gauss_bonnet (the message gives the residual).
-//! Never reports converged unless the returned metric meets the tolerance; all returned values
+//! Never reports ok unless the returned metric meets the tolerance; all returned values
 //! are finite.
 RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& tri, const std::vector<double>& target_curvature,
                                     const RicciFlowOptions& options = {});
@@ -94,8 +94,8 @@ struct LineSearchPoint {
 //! point, step = t. Accepts u + t d if
 //!  - Armijo: E(trial) ≤ E(current) + c t slope, or
 //!  - the predicted decrease t |slope| is at most 4 × (rounding(current) + rounding(trial)), so
-//!    the energies cannot resolve it (on 10⁶ faces near the solution the decrease is ~1e-11 and
-//!    the rounding ~1e-8): then accept iff E did not rise by more than that rounding and the
+//!    the energies cannot resolve it (on large meshes near the solution the decrease falls below
+//!    the rounding): then accept iff E did not rise by more than that rounding and the
 //!    gradient norm decreased (Newton's quadratic convergence shows in ‖∇E‖).
 //! Non-finite values are never accepted.
 bool accept_line_search_step(const LineSearchPoint& current, const LineSearchPoint& trial, double step, double slope,

@@ -10,7 +10,10 @@ LoopHolonomies loop_holonomies(const std::vector<int>& w, const std::vector<Eige
                                const HolonomyGroup& group) {
   LoopHolonomies out;
   const int n = static_cast<int>(w.size());
-  if (n == 0) return out;
+  if (n == 0) {
+    out.message = "loop_holonomies: the boundary word is empty";
+    return out;
+  }
   auto position = [&](int letter) {
     return static_cast<int>(std::find(w.begin(), w.end(), letter) - w.begin());
   };
@@ -25,19 +28,28 @@ LoopHolonomies loop_holonomies(const std::vector<int>& w, const std::vector<Eige
   for (int step = 0; step < n; ++step) {
     seen[static_cast<std::size_t>(i)] = 1;
     const int partner = position(-w[static_cast<std::size_t>(i)]);
-    if (partner >= n) return out;
+    if (partner >= n) {
+      out.message = "loop_holonomies: letter " + std::to_string(w[static_cast<std::size_t>(i)]) + " has no inverse in the word";
+      return out;
+    }
     const int next = (partner + 1) % n;
     if (next == 0) break;
     delta[static_cast<std::size_t>(next)] = pairing_inverse(w[static_cast<std::size_t>(i)]) * delta[static_cast<std::size_t>(i)];
     i = next;
   }
-  if (std::count(seen.begin(), seen.end(), 1) != n) return out;  // more than one vertex class
+  if (std::count(seen.begin(), seen.end(), 1) != n) {
+    out.message = "loop_holonomies: the word's corners form more than one vertex class";
+    return out;
+  }
   auto side = [&](int p) -> Eigen::Matrix3d {
     return group.inverse(delta[static_cast<std::size_t>(p)]) * delta[static_cast<std::size_t>((p + 1) % n)];
   };
   for (std::size_t k = 0; k < pairings.size(); ++k) {
     const int plus = position(static_cast<int>(k) + 1), minus = position(-static_cast<int>(k) - 1);
-    if (plus >= n || minus >= n) return out;
+    if (plus >= n || minus >= n) {
+      out.message = "loop_holonomies: loop " + std::to_string(k + 1) + " does not occur with both signs in the word";
+      return out;
+    }
     const Eigen::Matrix3d m = side(plus);
     out.loop.push_back(m);
     out.loop_inverse.push_back(group.inverse(m));

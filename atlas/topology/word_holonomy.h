@@ -4,6 +4,7 @@
 //! group (atlas/hyperbolic/fuchsian_group.h) share this combinatorics of the cut disk's boundary word.
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "msp/atlas/topology/canonical_generators.h"
@@ -25,7 +26,8 @@ struct LoopHolonomies {
   //! max over letters of the group's identity residual of hol(x at its + position) ·
   //! hol(x⁻¹ at its − position): both occurrences of a letter must give inverse holonomies.
   double consistency_residual = 0;
-  bool ok = false;
+  bool ok = false;      //!< the word pairs every letter once with each sign and has one vertex class
+  std::string message;  //!< why not, when !ok
 };
 
 //! A group of 3×3 matrices for loop_holonomies: its exact inverse and how far an element is from
