@@ -2,14 +2,15 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <limits>
 
 #include "msp/atlas/charts/homography_fit.h"
+#include "msp/atlas/charts/rigid_motion.h"
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 
@@ -90,9 +91,7 @@ void check_cover(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, Atl
     const int f = tri.face(h);
     const int i = atlas.local_face(chart, f);
     if (i < 0) return false;
-    const std::array<int, 3> hs = tri.face_halfedges(f);
-    const int k = static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-    return atlas.charts[at(chart)].interior_edge[at(i)][at(k)] != 0;
+    return atlas.charts[at(chart)].interior_edge[at(i)][at(tri.face_slot(h))] != 0;
   };
   auto needs = [&](int h) {  // an edge with two faces off the singular star must be interior
     const int t = tri.twin(h);
@@ -139,13 +138,8 @@ void check_cover(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, Atl
 
 Eigen::Matrix3d fit_affine_map(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q) {
   if (p.empty() || p.size() != q.size()) throw InvalidInput("fit_affine_map: point lists are empty or differ in size");
-  Eigen::Vector2d pc = Eigen::Vector2d::Zero(), qc = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    pc += p[i];
-    qc += q[i];
-  }
-  pc /= static_cast<double>(p.size());
-  qc /= static_cast<double>(p.size());
+  Eigen::Vector2d pc, qc;
+  centroids(p, q, pc, qc);
   Eigen::MatrixX2d a(static_cast<Eigen::Index>(p.size()), 2), b(static_cast<Eigen::Index>(p.size()), 2);
   for (std::size_t i = 0; i < p.size(); ++i) {
     a.row(static_cast<Eigen::Index>(i)) = (p[i] - pc).transpose();
@@ -161,7 +155,7 @@ Eigen::Matrix3d fit_affine_map(const std::vector<Eigen::Vector2d>& p, const std:
 
 AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const ChartAtlas& atlas,
                                       const AtlasVerificationOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   if (atlas.face_charts.size() != at(tri.n_faces()))
     throw InvalidInput("verify_chart_atlas: the atlas does not belong to this triangulation");
   AtlasVerification v;
@@ -224,7 +218,7 @@ AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const Ch
   if (!v.message.empty() && v.precision_floor > 1e-10)
     v.message += " (double precision floor " + g(v.precision_floor) + " on this metric's dynamic range)";
   v.ok = v.message.empty();
-  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  v.seconds = seconds_since(start);
   return v;
 }
 

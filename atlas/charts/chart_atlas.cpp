@@ -2,13 +2,13 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <deque>
 #include <map>
 
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 namespace msp {
 
@@ -420,7 +420,7 @@ Eigen::Matrix3d ChartAtlas::transition(int chart_from, int chart_to, int face) c
 
 ChartAtlas build_chart_atlas(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
                                const ChartAtlasOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InvalidInput("build_chart_atlas: " + why);
   if (layout.corner_uv.size() != at(tri.n_halfedges()) || cut.is_cut_edge.size() != at(tri.n_edges()) ||
@@ -455,7 +455,7 @@ ChartAtlas build_chart_atlas(const IntrinsicTriangulation& tri, const CutGraph& 
   }
   index_faces(atlas, tri.n_faces());
   build_transitions(tri, atlas);
-  atlas.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  atlas.stats.seconds = seconds_since(start);
   return atlas;
 }
 

@@ -133,10 +133,8 @@ Eigen::SparseMatrix<double> copy_laplacian(const std::vector<int>& copy, const s
 //! Σ_h w_h |x_head(h) − x_tail(h) − R_f(h) ê_h|² over copy positions x and per-face rotations R_f,
 //! ê_h the edge vector of h in its face's own flat triangle, w_h = 1/ℓ_h² (relative residuals).
 //! The copy `pinned` stays fixed (translation gauge). One sparse factorisation serves every
-//! round: CHOLMOD's simplicial LDLᵀ with AMD. Measured on 100k-face meshes, it factorises about
-//! as fast as the supernodal LLᵀ, solves twice as fast and needs no BLAS threads (on botijo.off
-//! the supernodal LLᵀ failed where it succeeds); METIS saves a quarter of the flops but costs
-//! five times AMD's ordering time.
+//! round: CHOLMOD's simplicial LDLᵀ with AMD, which needs no BLAS threads and on large meshes
+//! beats both the supernodal LLᵀ and a METIS ordering (docs/benchmarks.md).
 //! The global step solves for a correction δ with the residual formed from x_head − x_tail taken
 //! in long double, so the solve's rounding scales with |δ|, not |x|. Everything else (frames,
 //! rotations, residuals) is a quantity of the size of one edge and is computed in double, whose
@@ -145,21 +143,22 @@ Eigen::SparseMatrix<double> copy_laplacian(const std::vector<int>& copy, const s
 //! fits the rotations); the rounds stop at the first iterate that is not better than the one
 //! before, and the best iterate is returned.
 struct PolishResult {
-  bool solved = false;  //!< false if the factorisation or a solve failed (x is then to be discarded)
-  int iterations = 0;   //!< rounds that produced the returned iterate (0: the input was best)
+  bool ok = false;     //!< false if the factorisation or a solve failed (x is then to be discarded)
+  int iterations = 0;  //!< rounds that produced the returned iterate (0: the input was best)
 };
 
-PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>& len,
-                    const std::vector<int>& corner_copy, int n_copies, int pinned, int max_iterations,
-                    std::vector<P2>& x) {
-  PolishResult result;
+//! Per face corner k = 3f + c (c-th halfedge from face_halfedge(f)): the copy at its tail, the
+//! vector ê of its halfedge in the face's own frame, and the weight 1/ℓ².
+struct FaceFrames {
+  std::vector<int> copy;
+  std::vector<Eigen::Vector2d> frame;
+  std::vector<double> w;
+};
+
+FaceFrames face_frames(const IntrinsicTriangulation& tri, const std::vector<double>& len, const std::vector<int>& corner_copy) {
   const int nf = tri.n_faces();
-  // Per face corner k = 3f + c (c-th halfedge from face_halfedge(f)): the copy at its tail, the
-  // vector ê of its halfedge in the face's own frame, and the weight 1/ℓ².
   const std::size_t nk = 3 * static_cast<std::size_t>(nf);
-  std::vector<int> copy(nk);
-  std::vector<Eigen::Vector2d> frame(nk);
-  std::vector<double> w(nk);
+  FaceFrames F{std::vector<int>(nk), std::vector<Eigen::Vector2d>(nk), std::vector<double>(nk)};
   for (int f = 0; f < nf; ++f) {
     const std::size_t k = 3 * static_cast<std::size_t>(f);
     const int h0 = tri.face_halfedge(f), h1 = tri.next(h0), h2 = tri.next(h1);
@@ -175,30 +174,71 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
     const long double q = (s0 + (s1 + s2)) * (s2 - (s0 - s1)) * (s2 + (s0 - s1)) * (s0 + (s1 - s2));
     const long double cx = (l0 * l0 + (l2 - l1) * (l2 + l1)) / (2 * l0);
     const long double cy = q > 0 ? 0.5L * std::sqrt(q) / l0 : 0.0L;
-    frame[k] = Eigen::Vector2d(d0, 0.0);
-    frame[k + 1] = Eigen::Vector2d(static_cast<double>(cx - l0), static_cast<double>(cy));
-    frame[k + 2] = Eigen::Vector2d(static_cast<double>(-cx), static_cast<double>(-cy));
-    copy[k] = corner_copy[h0];
-    copy[k + 1] = corner_copy[h1];
-    copy[k + 2] = corner_copy[h2];
-    w[k] = 1.0 / (d0 * d0);
-    w[k + 1] = 1.0 / (d1 * d1);
-    w[k + 2] = 1.0 / (d2 * d2);
+    F.frame[k] = Eigen::Vector2d(d0, 0.0);
+    F.frame[k + 1] = Eigen::Vector2d(static_cast<double>(cx - l0), static_cast<double>(cy));
+    F.frame[k + 2] = Eigen::Vector2d(static_cast<double>(-cx), static_cast<double>(-cy));
+    F.copy[k] = corner_copy[h0];
+    F.copy[k + 1] = corner_copy[h1];
+    F.copy[k + 2] = corner_copy[h2];
+    F.w[k] = 1.0 / (d0 * d0);
+    F.w[k + 1] = 1.0 / (d1 * d1);
+    F.w[k + 2] = 1.0 / (d2 * d2);
   }
+  return F;
+}
+
+//! Local step (the best rotation of each face onto its current edge vectors), the residual
+//! Σ w (R ê − (x_j − x_i)) per endpoint into res, and the max relative edge error of x, in one pass.
+double local_step(const FaceFrames& F, const std::vector<P2>& x, std::vector<Eigen::Vector2d>& res) {
+  std::fill(res.begin(), res.end(), Eigen::Vector2d::Zero());
+  double error = 0;
+  const std::size_t nf = F.copy.size() / 3;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::size_t k = 3 * f;
+    Eigen::Vector2d d[3];
+    double sc = 0, ss = 0;
+    for (int c = 0; c < 3; ++c) {
+      const P2 dl = x[F.copy[k + (c + 1) % 3]] - x[F.copy[k + c]];
+      d[c] = Eigen::Vector2d(static_cast<double>(dl.x), static_cast<double>(dl.y));
+      const Eigen::Vector2d& e = F.frame[k + c];
+      sc += F.w[k + c] * (e.x() * d[c].x() + e.y() * d[c].y());
+      ss += F.w[k + c] * (e.x() * d[c].y() - e.y() * d[c].x());
+      error = std::max(error, std::abs(d[c].norm() * std::sqrt(F.w[k + c]) - 1.0));
+    }
+    const double r = std::hypot(sc, ss);
+    const double co = r > 0 ? sc / r : 1.0, si = r > 0 ? ss / r : 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const int ci = F.copy[k + c], cj = F.copy[k + (c + 1) % 3];
+      if (ci == cj) continue;
+      const Eigen::Vector2d& e = F.frame[k + c];
+      const Eigen::Vector2d rr =
+          F.w[k + c] * (Eigen::Vector2d(co * e.x() - si * e.y(), si * e.x() + co * e.y()) - d[c]);
+      res[cj] += rr;
+      res[ci] -= rr;
+    }
+  }
+  return error;
+}
+
+PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>& len,
+                    const std::vector<int>& corner_copy, int n_copies, int pinned, int max_iterations,
+                    std::vector<P2>& x) {
+  PolishResult result;
+  const FaceFrames F = face_frames(tri, len, corner_copy);
   // Unknown index per copy (−1 for the pinned one).
   std::vector<int> index(n_copies, -1);
   int n = 0;
   for (int c = 0; c < n_copies; ++c)
     if (c != pinned) index[c] = n++;
   if (n == 0) {
-    result.solved = true;
+    result.ok = true;
     return result;
   }
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
   chol.cholmod().print = 0;
   chol.cholmod().nmethods = 1;  // AMD only: the default may also try METIS, several times slower here
   chol.cholmod().method[0].ordering = CHOLMOD_AMD;
-  chol.compute(copy_laplacian(copy, w, index, n));
+  chol.compute(copy_laplacian(F.copy, F.w, index, n));
   if (chol.info() != Eigen::Success) return result;
 
   std::vector<P2> best = x;
@@ -206,34 +246,7 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
   Eigen::MatrixXd g(n, 2);
   std::vector<Eigen::Vector2d> res(n_copies);
   for (int it = 0;; ++it) {
-    // Local step (the best rotation of each face onto its current edge vectors), the residual
-    // Σ w (R ê − (x_j − x_i)) per endpoint, and the max relative edge error of x, in one pass.
-    std::fill(res.begin(), res.end(), Eigen::Vector2d::Zero());
-    double error = 0;
-    for (int f = 0; f < nf; ++f) {
-      const std::size_t k = 3 * static_cast<std::size_t>(f);
-      Eigen::Vector2d d[3];
-      double sc = 0, ss = 0;
-      for (int c = 0; c < 3; ++c) {
-        const P2 dl = x[copy[k + (c + 1) % 3]] - x[copy[k + c]];
-        d[c] = Eigen::Vector2d(static_cast<double>(dl.x), static_cast<double>(dl.y));
-        const Eigen::Vector2d& e = frame[k + c];
-        sc += w[k + c] * (e.x() * d[c].x() + e.y() * d[c].y());
-        ss += w[k + c] * (e.x() * d[c].y() - e.y() * d[c].x());
-        error = std::max(error, std::abs(d[c].norm() * std::sqrt(w[k + c]) - 1.0));
-      }
-      const double r = std::hypot(sc, ss);
-      const double co = r > 0 ? sc / r : 1.0, si = r > 0 ? ss / r : 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const int ci = copy[k + c], cj = copy[k + (c + 1) % 3];
-        if (ci == cj) continue;
-        const Eigen::Vector2d& e = frame[k + c];
-        const Eigen::Vector2d rr =
-            w[k + c] * (Eigen::Vector2d(co * e.x() - si * e.y(), si * e.x() + co * e.y()) - d[c]);
-        res[cj] += rr;
-        res[ci] -= rr;
-      }
-    }
+    const double error = local_step(F, x, res);
     if (!(error < best_error)) break;  // the last round made it worse: keep the one before
     best_error = error;
     best = x;
@@ -247,8 +260,73 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
       if (index[c] >= 0) x[c] = x[c] + P2{delta(index[c], 0), delta(index[c], 1)};
   }
   x.swap(best);
-  result.solved = true;
+  result.ok = true;
   return result;
+}
+
+//! Places the root face, then every face of order from its placed neighbour; fills x (per copy),
+//! R.parent_halfedge and R.face_order. Returns the largest distance between a closing corner's
+//! placement and the copy already there.
+long double glue_faces(const IntrinsicTriangulation& tri, const std::vector<GluingStep>& order, PlanarLayout& R,
+                       std::vector<P2>& x) {
+  const int nf = tri.n_faces();
+  std::vector<char> placed_copy(x.size(), 0);
+  R.parent_halfedge.assign(nf, -1);
+  R.face_order.reserve(nf);
+  long double max_mismatch = 0;
+  {
+    const int h = tri.face_halfedge(R.root_face);
+    const P2 a{0, 0}, b{tri.length(tri.edge(h)), 0};
+    x[R.corner_copy[h]] = a;
+    x[R.corner_copy[tri.next(h)]] = b;
+    x[R.corner_copy[tri.prev(h)]] = place_third(tri, h, a, b);
+    for (int k = 0, g = h; k < 3; ++k, g = tri.next(g)) placed_copy[R.corner_copy[g]] = 1;
+    R.face_order.push_back(R.root_face);
+  }
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int f = order[i].face, h = order[i].halfedge;
+    // tail(h), head(h) are the copies of the placed neighbour's side of the edge.
+    const int ca = R.corner_copy[h], cb = R.corner_copy[tri.next(h)], cc = R.corner_copy[tri.prev(h)];
+    const P2 c = place_third(tri, h, x[ca], x[cb]);
+    if (placed_copy[cc]) {
+      max_mismatch = std::max(max_mismatch, norm(c - x[cc]));
+    } else {
+      x[cc] = c;
+      placed_copy[cc] = 1;
+    }
+    R.parent_halfedge[f] = h;
+    R.face_order.push_back(f);
+  }
+  return max_mismatch;
+}
+
+//! The measured layout in R (errors, uv per copy and corner, diameter, ok and message).
+void export_layout(const IntrinsicTriangulation& tri, const std::vector<P2>& x, const Measure& m, long double max_mismatch,
+                   const PlanarLayoutOptions& options, PlanarLayout& R) {
+  const int n_copies = static_cast<int>(x.size()), nh = tri.n_halfedges();
+  R.max_relative_edge_error = m.max_edge_error;
+  R.flipped_triangles = m.flipped;
+  R.copy_uv.resize(n_copies);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int c = 0; c < n_copies; ++c) {
+    R.copy_uv[c] = Eigen::Vector2d(static_cast<double>(x[c].x), static_cast<double>(x[c].y));
+    lo = lo.cwiseMin(R.copy_uv[c]);
+    hi = hi.cwiseMax(R.copy_uv[c]);
+  }
+  R.diameter = (hi - lo).norm();
+  R.max_corner_mismatch = R.diameter > 0 ? static_cast<double>(max_mismatch / R.diameter) : 0.0;
+  R.corner_uv.resize(nh);
+  for (int h = 0; h < nh; ++h) R.corner_uv[h] = R.copy_uv[R.corner_copy[h]];
+  R.ok = R.flipped_triangles == 0 && R.max_relative_edge_error <= options.edge_tolerance;
+  if (!R.ok) {
+    R.message = std::to_string(R.flipped_triangles) + " flipped triangles, max relative edge error " +
+                format_g(R.max_relative_edge_error) + " (tolerance " + format_g(options.edge_tolerance) + ")";
+  }
+  if (!R.is_disk) {
+    R.message += (R.message.empty() ? "" : "; ") +
+                 std::string("the sliced surface is not a disk (Euler characteristic ") +
+                 std::to_string(R.euler_characteristic) + ")";
+  }
 }
 
 }  // namespace
@@ -278,7 +356,6 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
                        std::to_string(tri.n_faces()) + " faces)");
 
   PlanarLayout R;
-  const int nh = tri.n_halfedges(), nf = tri.n_faces();
 
   // ---- slice: corners glued across non-cut edges are one vertex copy ----
   auto t = Clock::now();
@@ -300,33 +377,7 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
   // ---- glue ----
   t = Clock::now();
   std::vector<P2> x(n_copies);
-  std::vector<char> placed_copy(n_copies, 0);
-  R.parent_halfedge.assign(nf, -1);
-  R.face_order.reserve(nf);
-  long double max_mismatch = 0;
-  {
-    const int h = tri.face_halfedge(R.root_face);
-    const P2 a{0, 0}, b{tri.length(tri.edge(h)), 0};
-    x[R.corner_copy[h]] = a;
-    x[R.corner_copy[tri.next(h)]] = b;
-    x[R.corner_copy[tri.prev(h)]] = place_third(tri, h, a, b);
-    for (int k = 0, g = h; k < 3; ++k, g = tri.next(g)) placed_copy[R.corner_copy[g]] = 1;
-    R.face_order.push_back(R.root_face);
-  }
-  for (std::size_t i = 1; i < order.size(); ++i) {
-    const int f = order[i].face, h = order[i].halfedge;
-    // tail(h), head(h) are the copies of the placed neighbour's side of the edge.
-    const int ca = R.corner_copy[h], cb = R.corner_copy[tri.next(h)], cc = R.corner_copy[tri.prev(h)];
-    const P2 c = place_third(tri, h, x[ca], x[cb]);
-    if (placed_copy[cc]) {
-      max_mismatch = std::max(max_mismatch, norm(c - x[cc]));
-    } else {
-      x[cc] = c;
-      placed_copy[cc] = 1;
-    }
-    R.parent_halfedge[f] = h;
-    R.face_order.push_back(f);
-  }
+  const long double max_mismatch = glue_faces(tri, order, R, x);
   R.is_disk = R.euler_characteristic == 1;
   R.timings.glue = seconds_since(t);
 
@@ -340,7 +391,7 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
     std::vector<P2> y = x;
     const PolishResult p = polish(tri, len, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)],
                                   options.polish_iterations, y);
-    R.polish_run = p.solved;
+    R.polish_run = p.ok;
     R.polish_iterations = p.iterations;
     if (R.polish_run) {
       const Measure mp = measure(tri, len, R.corner_copy, y);
@@ -355,29 +406,7 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
 
   // ---- measure and export ----
   t = Clock::now();
-  R.max_relative_edge_error = m.max_edge_error;
-  R.flipped_triangles = m.flipped;
-  R.copy_uv.resize(n_copies);
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int c = 0; c < n_copies; ++c) {
-    R.copy_uv[c] = Eigen::Vector2d(static_cast<double>(x[c].x), static_cast<double>(x[c].y));
-    lo = lo.cwiseMin(R.copy_uv[c]);
-    hi = hi.cwiseMax(R.copy_uv[c]);
-  }
-  R.diameter = (hi - lo).norm();
-  R.max_corner_mismatch = R.diameter > 0 ? static_cast<double>(max_mismatch / R.diameter) : 0.0;
-  R.corner_uv.resize(nh);
-  for (int h = 0; h < nh; ++h) R.corner_uv[h] = R.copy_uv[R.corner_copy[h]];
-  R.ok = R.flipped_triangles == 0 && R.max_relative_edge_error <= options.edge_tolerance;
-  if (!R.ok) {
-    R.message = std::to_string(R.flipped_triangles) + " flipped triangles, max relative edge error " +
-                format_g(R.max_relative_edge_error) + " (tolerance " + format_g(options.edge_tolerance) + ")";
-  }
-  if (!R.is_disk) {
-    R.message += (R.message.empty() ? "" : "; ") +
-                 std::string("the sliced surface is not a disk (Euler characteristic ") +
-                 std::to_string(R.euler_characteristic) + ")";
-  }
+  export_layout(tri, x, m, max_mismatch, options, R);
   R.timings.measure = seconds_since(t);
   R.timings.total = seconds_since(t_total);
   return R;

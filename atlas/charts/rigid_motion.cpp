@@ -10,13 +10,8 @@ namespace msp {
 Eigen::Matrix3d fit_rigid_motion(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q) {
   if (p.empty() || p.size() != q.size())
     throw InvalidInput("fit_rigid_motion: point lists are empty or differ in size");
-  Eigen::Vector2d pc = Eigen::Vector2d::Zero(), qc = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    pc += p[i];
-    qc += q[i];
-  }
-  pc /= static_cast<double>(p.size());
-  qc /= static_cast<double>(q.size());
+  Eigen::Vector2d pc, qc;
+  centroids(p, q, pc, qc);
   // Minimising Σ |R p'_i − q'_i|² over rotations R(θ): maximise Σ q'·R p', i.e.
   // cos θ Σ p'·q' + sin θ Σ p'×q'.
   double s_dot = 0, s_cross = 0;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace msp {
@@ -39,6 +40,19 @@ inline Eigen::Matrix3d normalize_homography(const Eigen::Matrix3d& m) { return m
 //! The inverse homography, det-normalised (the matrix inverse of a det-1 m). \pre m invertible.
 inline Eigen::Matrix3d projective_inverse(const Eigen::Matrix3d& m) {
   return Eigen::Matrix3d(normalize_homography(m).inverse());
+}
+
+//! The centroids of two point lists of the same size (pc of p, qc of q). \pre p.size() == q.size() ≥ 1
+inline void centroids(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q, Eigen::Vector2d& pc,
+                      Eigen::Vector2d& qc) {
+  pc = Eigen::Vector2d::Zero();
+  qc = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    pc += p[i];
+    qc += q[i];
+  }
+  pc /= static_cast<double>(p.size());
+  qc /= static_cast<double>(q.size());
 }
 
 //! The 2D rigid motion (no scale) minimising Σ |R p_i + b − q_i|², as a homogeneous matrix.

@@ -114,6 +114,11 @@ struct CutSurface {
 //! \pre is_cut_edge.size() == tri.n_edges()
 CutSurface cut_open(const IntrinsicTriangulation& tri, const std::vector<char>& is_cut_edge);
 
+//! The boundary word (CutGraphCheck::boundary_word's convention) read along boundary, a
+//! boundary loop of cut_open(tri, cut.is_cut_edge) given as its halfedges: the closing sides'
+//! letters in order, +(k+1) where the loop's closing side itself is met, −(k+1) at its twin.
+std::vector<int> cut_boundary_word(const IntrinsicTriangulation& tri, const CutGraph& cut, const std::vector<int>& boundary);
+
 //! All checks listed in CutGraphCheck: linear in the mesh size, plus O(g³) for the rank.
 CutGraphCheck check_cut_graph(const IntrinsicTriangulation& tri, const CutGraph& cut);
 
