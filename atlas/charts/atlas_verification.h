@@ -1,5 +1,5 @@
 #pragma once
-//! Verification of an affine atlas (issue 4, item 5), from the chart coordinates themselves:
+//! Verification of an affine atlas, from the chart coordinates themselves:
 //!   * transitions — for every overlap component of every chart pair, the map of the atlas's
 //!     motion model fitted by least squares to the shared corners (chart a → chart b): the
 //!     affine map for the rigid model, the homography (atlas/charts/homography_fit.h: normalised DLT
@@ -17,6 +17,7 @@
 //!   * the cover — every vertex off the singular star is an interior point of some chart (all
 //!     of its star's edges interior to that chart), and every edge off the star is interior to
 //!     some chart.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 

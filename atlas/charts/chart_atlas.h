@@ -1,5 +1,5 @@
 #pragma once
-//! The affine atlas of a flat metric (issue 4, item 4), after Gu, He, Jin, Luo, Qin, Yau,
+//! The affine atlas of a flat metric, after Gu, He, Jin, Luo, Qin, Yau,
 //! "Manifold splines with a single extraordinary point" (2008), §4 step 4: an open cover of the
 //! surface minus the singular vertex's star by
 //!   * the central chart — the interior of the fundamental domain: every face with its layout
@@ -29,7 +29,7 @@
 //! atlas/charts/atlas_verification.h checks all of this against the coordinates themselves.
 //!
 //! Motion models. The construction only needs M_e, a group to compose in and inverses, so the
-//! same code builds the real projective atlas of a hyperbolic metric (issue 5, item 4): with the
+//! same code builds the real projective atlas of a hyperbolic metric (atlas/hyperbolic/hyperbolic_atlas.h): with the
 //! layout in the Klein disk, the isometries are Lorentz matrices acting on (x, y, 1) ~ (X, Y, T),
 //! i.e. homographies, M_e is the isometry carrying one copy of a chain onto the other, and every
 //! T(f) and φ is a 3×3 homography (TransitionKind::projective). MotionModel::rigid is the flat
@@ -52,8 +52,8 @@ namespace msp {
 
 //! The group the chart motions and transitions live in.
 enum class MotionModel {
-  rigid,       //!< rigid motions [R b; 0 0 1] of a flat layout (issue 4)
-  projective,  //!< homographies, e.g. hyperbolic isometries of a Klein-disk layout (issue 5)
+  rigid,       //!< rigid motions [R b; 0 0 1] of a flat layout
+  projective,  //!< homographies, e.g. hyperbolic isometries of a Klein-disk layout
 };
 
 //! Fits the chain motion M: from[i] ↦ to[i] (homogeneous 3×3, any non-zero scale). For a chain

@@ -1,6 +1,6 @@
 #pragma once
-//! Planar layout of a flat metric cut open along a cut graph: the fundamental domain of issue 4,
-//! item 2. The surface is sliced along the cut edges (boundary edges are always cut), which gives
+//! Planar layout of a flat metric cut open along a cut graph: the fundamental domain of the cut
+//! surface. The surface is sliced along the cut edges (boundary edges are always cut), which gives
 //! vertex copies (one per side of the cut), and the resulting piece is developed into the plane
 //! face by face: each face is glued to an already placed neighbour across a non-cut edge, its
 //! third vertex placed from the shared edge's endpoints with the face's corner angles (Gu, He,
@@ -14,7 +14,7 @@
 //!
 //! Not guaranteed: the layout is an immersion, not an embedding (around a cone vertex of angle
 //! 6π the domain overlaps itself); no attempt is made to make the cut's two sides line up with
-//! each other (that is item 3, the deck transformations).
+//! each other (that is the deck transformations, atlas/flat/deck_transformations.h).
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-//! Deck transformations of a developed fundamental domain (issue 4, item 3): for each cut loop,
+//! Deck transformations of a developed fundamental domain: for each cut loop,
 //! the rigid motion of the plane that carries one side of the cut onto the other, fitted by
 //! least squares (2D Procrustes / Kabsch, Umeyama 1991 without scale) over the corner positions
 //! of the loop's edges, with the fit residual showing whether it is one motion along the whole

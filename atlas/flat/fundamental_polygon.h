@@ -1,6 +1,6 @@
 #pragma once
-//! The fundamental polygon of a flat metric cut along a one-vertex system of loops (issue 4,
-//! item 6, "other topologies"): corners are lifts of the base vertex, one side per letter of the
+//! The fundamental polygon of a flat metric cut along a one-vertex system of loops (the signature
+//! of "other topologies", Jin, Kim, Luo, Lee, Gu, §5.2): corners are lifts of the base vertex, one side per letter of the
 //! cut disk's boundary word (CutGraphCheck::boundary_word), read counterclockwise. Its side
 //! lengths and corner angles are the signature reported for surfaces that are neither tori nor
 //! circle domains (Jin, Kim, Luo, Lee, Gu, "Conformal surface parameterization using Euclidean

@@ -42,7 +42,7 @@ TriangleAngles triangle_angles(double lambda0, double lambda1, double lambda2) {
   }
   // The largest angle as π minus the others: the three then sum to π up to one rounding, so
   // Gauss-Bonnet holds for the computed angles without a bias that grows with the face count
-  // (with three atan2 the bias reached 1e-10 on 10⁶ faces and stalled Newton at the gauge vertex).
+  // (a bias that would collect at the gauge vertex and stall Newton there).
   t.angle[ix] = (std::numbers::pi - t.angle[iy]) - t.angle[iz];
   return t;
 }

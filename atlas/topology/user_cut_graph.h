@@ -1,5 +1,5 @@
 #pragma once
-//! A cut graph given by the user (issue 4, item 1): loops as vertex sequences, each from the
+//! A cut graph given by the user: loops as vertex sequences, each from the
 //! base vertex back to it, turned into a CutGraph on the flat metric's triangulation and checked
 //! exactly like a computed one (check_cut_graph: the cut surface is a disk, letters paired, one
 //! vertex class, intersection rank 2g). The loops must follow edges of that triangulation — the
