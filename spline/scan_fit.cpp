@@ -96,7 +96,7 @@ void build_atlas(ScanFitResult& r, BoundaryMode boundary, Progress* progress) {
   aopt.metric.flow.progress = progress;
   aopt.metric.boundary = boundary;
   r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
-  if (!r.atlas.metric.converged || usable_layout(r.atlas) || r.atlas.metric.singular_vertices.empty()) return;
+  if (!r.atlas.metric.ok || usable_layout(r.atlas) || r.atlas.metric.singular_vertices.empty()) return;
   const SingularVertexChoice choice =
       choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
   std::vector<SingularVertexCandidate> ranked = choice.candidates;
@@ -108,7 +108,7 @@ void build_atlas(ScanFitResult& r, BoundaryMode boundary, Progress* progress) {
     if (++r.singular_vertex_retries > 4) break;
     aopt.metric.singular_vertex = c.vertex;
     FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
-    if (retry.metric.converged && usable_layout(retry)) {
+    if (retry.metric.ok && usable_layout(retry)) {
       r.atlas = std::move(retry);
       break;
     }
@@ -130,7 +130,7 @@ bool atlas_stage(ScanFitResult& r, const ScanFitOptions& options) {
   int n_boundary = 0;
   for (int v = 0; v < tri.n_vertices(); ++v)
     if (tri.is_boundary_vertex(v)) max_boundary_angle = std::max(max_boundary_angle, theta[static_cast<std::size_t>(v)]), ++n_boundary;
-  if (options.scheme == SplineScheme::dms && r.atlas.metric.converged && max_boundary_angle >= 2 * std::numbers::pi) {
+  if (options.scheme == SplineScheme::dms && r.atlas.metric.ok && max_boundary_angle >= 2 * std::numbers::pi) {
     while (n_boundary < -4 * r.domain.euler_characteristic && r.domain_boundary_splits < 4) {
       n_boundary += split_boundary_edges(r.domain);  // one new vertex per boundary edge
       ++r.domain_boundary_splits;
@@ -139,9 +139,9 @@ bool atlas_stage(ScanFitResult& r, const ScanFitOptions& options) {
     build_atlas(r, BoundaryMode::fixed, options.progress);
   }
   const std::string domain = "the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) + "-vertex domain";
-  if (r.atlas.metric.converged && !usable_layout(r.atlas))
+  if (r.atlas.metric.ok && !usable_layout(r.atlas))
     r.message = domain + " has no usable layout (" + r.atlas.layout.message + ")";
-  else if (!r.atlas.metric.converged)
+  else if (!r.atlas.metric.ok)
     r.message = domain + " did not converge: " + r.atlas.metric.message;
   return r.message.empty();
 }

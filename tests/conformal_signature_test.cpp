@@ -25,8 +25,8 @@ constexpr double pi = std::numbers::pi;
 ConformalSignature signature(const TriangleMesh& mesh, const char* what,
                              const ConformalSignatureOptions& options = {}) {
   ConformalSignature s = compute_conformal_signature(mesh, options);
-  EXPECT_TRUE(s.converged) << what << ": " << s.message;
-  EXPECT_TRUE(s.computed) << what << ": " << s.message;
+  EXPECT_TRUE(s.metric.ok) << what << ": " << s.message;
+  EXPECT_TRUE(s.ok) << what << ": " << s.message;
   return s;
 }
 
@@ -117,7 +117,7 @@ TEST(ConformalSignature, TorusOfRevolutionHasModulusSqrtRSquaredMinusRSquaredOve
     const std::string what = "torus R=" + std::to_string(c.R) + " r=" + std::to_string(c.r);
     const ConformalSignature s = signature(mesh, what.c_str());
     ASSERT_EQ(s.type, SignatureType::torus);
-    ASSERT_TRUE(s.computed);
+    ASSERT_TRUE(s.ok);
     const double exact = std::sqrt(c.R * c.R - c.r * c.r) / c.r;
     EXPECT_TRUE(s.translations);
     EXPECT_LT(s.deck.max_residual, 1e-9);

@@ -223,7 +223,7 @@ TEST(CutGraph, DeltaComplexOctagon) {
 
 TEST(CutGraph, FlippedFlowTriangulationOfEight) {
   const FlatMetricResult flat = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
-  ASSERT_TRUE(flat.converged) << flat.message;
+  ASSERT_TRUE(flat.ok) << flat.message;
   ASSERT_EQ(flat.singular_vertices.size(), 1u);
   const IntrinsicTriangulation& tri = flat.flow.triangulation;
   const int base = flat.singular_vertices[0].vertex;

@@ -30,7 +30,7 @@ TEST(FlatAtlasCorpus, EverySharedMeshOfGenusAtLeastOneAndEveryOpenMesh) {
     if (topo.boundary_loops.empty() && topo.genus.value_or(0) < 1) continue;
     SCOPED_TRACE(name);
     const FlatAtlasResult r = compute_flat_atlas(mesh);
-    ASSERT_TRUE(r.metric.converged) << r.metric.message;
+    ASSERT_TRUE(r.metric.ok) << r.metric.message;
     const AtlasVerification& v = r.verification;
     EXPECT_EQ(v.uncovered_vertices, 0);
     EXPECT_EQ(v.uncovered_edges, 0);

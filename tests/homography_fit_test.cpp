@@ -65,7 +65,7 @@ TEST(HomographyFit, RecoversRandomHomographiesExactly) {
     for (int n : {4, 5, 40}) {
       const std::vector<Eigen::Vector2d> p = random_points(rng, n, centre, size);
       const HomographyFit fit = fit_homography(p, mapped(h, p));
-      EXPECT_TRUE(fit.converged);
+      EXPECT_TRUE(fit.ok);
       EXPECT_NEAR(fit.matrix.determinant(), 1.0, 1e-12);
       // Relative to the scale of the map: the target points span about `size`.
       worst_matrix = std::max(worst_matrix, relative_difference(fit.matrix, h));
@@ -102,7 +102,7 @@ TEST(HomographyFit, NoiseGivesErrorsAtTheNoiseLevel) {
     const HomographyFit fit = fit_homography(p, q);
     // rms |H p − q| of the optimum: σ √(2 − 8/N) per point for 2N equations and 8 unknowns.
     const double expected = sigma * std::sqrt(2.0 - 8.0 / 400.0);
-    EXPECT_TRUE(fit.converged);
+    EXPECT_TRUE(fit.ok);
     EXPECT_NEAR(fit.rms_error, expected, 0.1 * expected);
     EXPECT_LE(fit.rms_error, fit.dlt_rms_error * (1 + 1e-12));
     EXPECT_LT(fit.max_error, 6 * sigma);

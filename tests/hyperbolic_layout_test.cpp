@@ -111,7 +111,7 @@ void expect_error_is_closure(const Uniformized& U, const HyperbolicLayout& L) {
 // 1e-12 develops with every edge to 1e-9 and no flip.
 void expect_uniformized_layout(const std::filesystem::path& f) {
   const Uniformized U = uniformize(f);
-  ASSERT_TRUE(U.flow.converged) << U.flow.message;
+  ASSERT_TRUE(U.flow.ok) << U.flow.message;
   const CutGraph cut = compute_cut_graph(U.tri);
   const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
   EXPECT_TRUE(L.ok) << L.message;
@@ -139,7 +139,7 @@ TEST(HyperbolicLayoutCorpus, HighGenusPrecision) {
   for (const char* name : {"fertility.off", "botijo.off"}) {
     SCOPED_TRACE(name);
     const Uniformized U = uniformize(test::corpus_mesh(name));
-    ASSERT_TRUE(U.flow.converged) << U.flow.message;
+    ASSERT_TRUE(U.flow.ok) << U.flow.message;
     const CutGraph cut = compute_cut_graph(U.tri);
     const HyperbolicLayout L = layout_hyperbolic_disk(U.tri, U.flow.edge_lengths, cut.is_cut_edge);
     EXPECT_EQ(L.flipped_triangles, 0);

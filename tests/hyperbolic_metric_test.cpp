@@ -49,7 +49,7 @@ void expect_honest(const IntrinsicTriangulation& T, const HyperbolicMetric& m, c
   double worst = 0;
   for (int v = 0; v < T.n_vertices(); ++v) worst = std::max(worst, std::abs(ev.curvature[v] - target[v]));
   EXPECT_DOUBLE_EQ(worst, r.max_curvature_error);
-  EXPECT_EQ(r.converged, worst < tol);
+  EXPECT_EQ(r.ok, worst < tol);
 }
 
 // e_{k+1} ≤ C e_k² once e_k < 0.1 (steps into round-off ignored); at least one such step.
@@ -69,7 +69,7 @@ HyperbolicFlowOptions tight() {
 
 // Converged K ≡ 0 metric: Gauss–Bonnet with the lengths-only area, to 1e-9.
 void expect_uniformized(const IntrinsicTriangulation& T, const HyperbolicFlowResult& r) {
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.max_curvature_error, 1e-12);
   EXPECT_NEAR(r.hyperbolic_area, -2 * pi * T.euler_characteristic(), 1e-9);
   EXPECT_NEAR(r.target_area, -2 * pi * T.euler_characteristic(), 1e-12);
@@ -167,7 +167,7 @@ TEST(HyperbolicMetric, ExtremeTargetIsReportedHonestly) {
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, opt);
     expect_honest(T, m, target, r, opt.tolerance);
     EXPECT_LE(r.iterations, opt.max_iterations);
-    EXPECT_FALSE(r.converged) << to_string(s);
+    EXPECT_FALSE(r.ok) << to_string(s);
     const HyperbolicFlowStop expected =
         s == HyperbolicScheme::circle_packing ? HyperbolicFlowStop::solver_failed : HyperbolicFlowStop::max_iterations;
     EXPECT_EQ(r.stop, expected) << to_string(s) << ": " << r.message;
@@ -233,8 +233,8 @@ TEST(HyperbolicMetric, GradientFlowAgrees) {
   opt.tolerance = 1e-9;
   opt.max_iterations = 20000;
   const HyperbolicFlowResult grad = hyperbolic_flow(T, m, target, opt);
-  ASSERT_TRUE(newton.converged);
-  ASSERT_TRUE(grad.converged) << grad.message;
+  ASSERT_TRUE(newton.ok);
+  ASSERT_TRUE(grad.ok) << grad.message;
   for (int v = 0; v < T.n_vertices(); ++v) EXPECT_NEAR(grad.u[v], newton.u[v], 1e-7);
 }
 
@@ -347,7 +347,7 @@ void expect_uniformization(const std::string& name, const IntrinsicTriangulation
     const HyperbolicFlowResult r = hyperbolic_flow(T, m, target, tight());
     const ConvergenceRate q = quadratic_convergence(r.error_history);
     expect_honest(T, m, target, r, 1e-12);
-    ASSERT_TRUE(r.converged) << name << " " << to_string(s) << ": " << r.message;
+    ASSERT_TRUE(r.ok) << name << " " << to_string(s) << ": " << r.message;
     EXPECT_EQ(r.n_degenerate_faces, 0);
     EXPECT_GE(q.steps, 1) << name;
     EXPECT_LT(q.constant, C) << name << " " << to_string(s);
@@ -426,7 +426,7 @@ TEST(HyperbolicMetric, InvariantUnderRotationAndScaling) {
         hyperbolic_flow(A, make_hyperbolic_metric(A, s, uniformization_length_scale(A)), target, tight());
     const HyperbolicFlowResult b =
         hyperbolic_flow(B, make_hyperbolic_metric(B, s, uniformization_length_scale(B)), target, tight());
-    ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
+    ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
     double worst = 0;
     for (int e = 0; e < A.n_edges(); ++e)
       worst = std::max(worst, std::abs(a.edge_lengths[e] - b.edge_lengths[e]) / a.edge_lengths[e]);

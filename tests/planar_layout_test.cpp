@@ -25,7 +25,7 @@ IntrinsicTriangulation flat_triangulation(const TriangleMesh& mesh, double toler
   FlatMetricOptions o;
   if (tolerance > 0) o.flow.tolerance = tolerance;
   const FlatMetricResult r = compute_flat_metric(mesh, o);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.ok) << r.message;
   return r.flow.triangulation;
 }
 
@@ -257,7 +257,7 @@ TEST(PlanarLayout, KittenTorus) {
 
 TEST(PlanarLayout, GenusTwoOneConeIsAnImmersion) {
   const FlatMetricResult r = compute_flat_metric(data_mesh("eight.off"), FlatMetricOptions{});
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.singular_vertices.size(), 1u);
   const IntrinsicTriangulation& tri = r.flow.triangulation;
   const std::vector<double> k = tri.curvatures();

@@ -42,7 +42,7 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 40, 20));
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LE(r.iterations, 10);
   expect_quadratic(r, 10.0);
   expect_curvatures(r, target, 1e-10);
@@ -53,7 +53,7 @@ TEST(RicciFlow, TorusFlatMetricNewton) {
   RicciFlowOptions no_flips;
   no_flips.use_delaunay_flips = false;
   const RicciFlowResult q = vertex_scaling_flow(T, target, no_flips);
-  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(q.ok) << q.message;
   EXPECT_EQ(q.n_flips, 0u);
   EXPECT_EQ(q.n_analyses, 1);
   expect_curvatures(q, target, 1e-10);
@@ -68,7 +68,7 @@ TEST(RicciFlow, GradientFlowAlsoConverges) {
   opt.max_iterations = 20000;
   opt.tolerance = 1e-9;
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.n_factorizations, 0);
   expect_curvatures(r, target, 1e-9);
 }
@@ -80,7 +80,7 @@ TEST(RicciFlow, InputMetricIsReproducedAtUZero) {
   opt.use_delaunay_flips = false;
   std::vector<double> target = T.curvatures();
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged);
+  ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.iterations, 0);
   const std::vector<double> l0 = T.edge_lengths();
   for (int e = 0; e < T.n_edges(); ++e) EXPECT_EQ(r.edge_lengths[e], l0[e]);
@@ -99,7 +99,7 @@ TEST(RicciFlow, GenusTwoSingleConeWithFlips) {
   std::vector<double> target(T.n_vertices(), 0.0);
   target[cone] = 2 * pi * T.euler_characteristic();  // −4π: cone angle 6π
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   expect_curvatures(r, target, 1e-10);
   EXPECT_NEAR(r.triangulation.angle_sums()[cone], 6 * pi, 1e-10);
   EXPECT_GT(r.n_flips, 0u);
@@ -111,7 +111,7 @@ TEST(RicciFlow, GluedOctagonIsAlreadyTheSolution) {
   const IntrinsicTriangulation T = test::glued_octagon();
   const std::vector<double> target = {0.0, -4 * pi};
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.iterations, 0);
   EXPECT_NEAR(r.u[1] - r.u[0], 0.0, 1e-9);
   EXPECT_EQ(r.n_flips, 0u);
@@ -124,7 +124,7 @@ TEST(RicciFlow, GluedOctagonIsAlreadyTheSolution) {
   opt.initial_u = test::random_vector(S.n_vertices(), 1.0, 3);
   opt.gauge_vertex = 5;
   const RicciFlowResult q = vertex_scaling_flow(S, t2, opt);
-  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(q.ok) << q.message;
   EXPECT_GT(q.n_flips, 0u);
   for (double u : q.u) EXPECT_NEAR(u, q.u[5], 1e-9);
   expect_curvatures(q, t2, 1e-10);
@@ -142,7 +142,7 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   RicciFlowOptions opt;
   opt.initial_u = test::random_vector(T.n_vertices(), 0.5, 5);
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   for (double u : r.u) EXPECT_NEAR(u, r.u[0], 1e-9);
   expect_curvatures(r, target, 1e-10);
   // Uniform boundary curvature 2π/n_b (a circle-like boundary): converges too.
@@ -151,7 +151,7 @@ TEST(RicciFlow, FixedBoundaryCurvatureOnADisk) {
   for (int v = 0; v < T.n_vertices(); ++v) nb += T.is_boundary_vertex(v);
   for (int v = 0; v < T.n_vertices(); ++v) circle[v] = T.is_boundary_vertex(v) ? 2 * pi / nb : 0.0;
   const RicciFlowResult c = vertex_scaling_flow(T, circle);
-  ASSERT_TRUE(c.converged) << c.message;
+  ASSERT_TRUE(c.ok) << c.message;
   expect_curvatures(c, circle, 1e-10);
 }
 
@@ -188,7 +188,7 @@ TEST(RicciFlow, TorusWith100kFacesConvergesBelowTheEnergyRounding) {
   const IntrinsicTriangulation T = IntrinsicTriangulation::from_mesh(test::torus_mesh(3.0, 1.0, 316, 158));
   const std::vector<double> target(T.n_vertices(), 0.0);
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LE(r.iterations, 3);
   EXPECT_EQ(r.n_step_halvings, 0);
   expect_curvatures(r, target, 1e-10);
@@ -220,7 +220,7 @@ TEST(RicciFlow, GaussBonnetResidualOfTheTargetIsProjectedOut) {
   const IntrinsicTriangulation T = test::glued_octagon();
   const std::vector<double> target = {0.0, -4 * pi + 9e-10};
   const RicciFlowResult r = vertex_scaling_flow(T, target);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(r.gauss_bonnet_residual, 9e-10, 1e-15);
   ASSERT_EQ(r.target_curvature.size(), 2u);
   EXPECT_NEAR(r.target_curvature[0] + r.target_curvature[1], -4 * pi, 1e-14);
@@ -238,7 +238,7 @@ std::vector<char> boundary_mask(const IntrinsicTriangulation& T) {
 
 // max |K_i − K̄_i| over the free vertices, and checks that the fixed u did not move.
 void expect_free_boundary_solution(const RicciFlowResult& r, const RicciFlowOptions& opt, const std::vector<double>& target) {
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   const std::vector<double> K = r.triangulation.curvatures();
   double worst = 0.0, total = 0.0;
   for (std::size_t v = 0; v < K.size(); ++v) {
@@ -267,7 +267,7 @@ TEST(RicciFlow, FlatDiskWithFixedBoundaryIsItsOwnSolution) {
     if (opt.fixed_vertices[v]) target[v] = std::nan("");  // ignored at fixed vertices
   }
   const RicciFlowResult r = vertex_scaling_flow(T, target, opt);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.iterations, 0);
   for (double u : r.u) EXPECT_EQ(u, 0.0);
   EXPECT_EQ(r.gauss_bonnet_residual, 0.0);
@@ -364,7 +364,7 @@ TEST(RicciFlow, ReportsNonConvergenceHonestly) {
   RicciFlowOptions opt;
   opt.max_iterations = 1;
   const RicciFlowResult r = vertex_scaling_flow(T, std::vector<double>(T.n_vertices(), 0.0), opt);
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.stop, RicciFlowStop::max_iterations);
   EXPECT_GE(r.max_curvature_error, opt.tolerance);
   for (double u : r.u) EXPECT_TRUE(std::isfinite(u));
