@@ -11,19 +11,23 @@ jobs="$(nproc)"
 scripts/install-deps.sh
 # The Khronos glTF-Validator for the glTF tests (npm, outside the source tree); prints its prefix.
 gltf_validator_dir="$(scripts/install-gltf-validator.sh)"
+# ccache, where the machine has it, makes a rebuild of unchanged files free (scripts/install-deps.sh does not install it).
+launcher=()
+if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir" \
+  "${launcher[@]}"
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 rm -rf build/stage build/consumer
 cmake --install build --prefix build/stage
-cmake -S examples -B build/consumer -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PWD/build/stage"
+cmake -S examples -B build/consumer -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PWD/build/stage" "${launcher[@]}"
 cmake --build build/consumer -j"$jobs"
 ctest --test-dir build/consumer --output-on-failure -j"$jobs"
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSP_SANITIZE=ON -DMSP_BUILD_BENCH=OFF \
-  -DBUILD_SHARED_LIBS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir"
+  -DBUILD_SHARED_LIBS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir" "${launcher[@]}"
 cmake --build build-asan -j"$jobs"
 # OpenCASCADE's static registries outlive main(): scripts/lsan-suppressions.txt names its libraries.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
