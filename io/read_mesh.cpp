@@ -124,19 +124,18 @@ void weld_stl_corners(SoupImporter& soup) {
   soup.points = std::move(unique);
 }
 
-}  // namespace
+MeshFormat format_of(const std::string& path) {
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  if (ext == ".obj") return MeshFormat::obj;
+  if (ext == ".off") return MeshFormat::off;
+  if (ext == ".ply") return MeshFormat::ply;
+  if (ext == ".stl") return MeshFormat::stl;
+  fail(path, "unsupported file extension '" + ext + "' (msp reads .obj, .off, .ply, .stl)");
+}
 
-MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
+//! The file exists, is a readable regular file and not empty; returns its size in bytes.
+std::uint64_t check_readable_file(const std::string& path) {
   namespace fs = std::filesystem;
-  MeshFile file;
-  file.path = path;
-  const std::string ext = lower(fs::path(path).extension().string());
-  if (ext == ".obj") file.format = MeshFormat::obj;
-  else if (ext == ".off") file.format = MeshFormat::off;
-  else if (ext == ".ply") file.format = MeshFormat::ply;
-  else if (ext == ".stl") file.format = MeshFormat::stl;
-  else fail(path, "unsupported file extension '" + ext + "' (msp reads .obj, .off, .ply, .stl)");
-
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "no such file");
   if (!fs::is_regular_file(path, ec)) fail(path, "not a regular file");
@@ -147,50 +146,57 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
     if (!probe) fail(path, "cannot open the file for reading (permissions?)");
   }
   if (size == 0) fail(path, "the file is empty");
+  return size;
+}
 
-  if (options.progress) options.progress->start("checking " + fs::path(path).filename().string());
-  detail::FileExpectations expect;
-  if (file.format == MeshFormat::obj) expect = detail::precheck_obj(path);
-  if (file.format == MeshFormat::off) expect = detail::precheck_off(path, size);
-  if (file.format == MeshFormat::ply) expect = detail::precheck_ply(path, size);
-  if (file.format == MeshFormat::stl) expect = detail::precheck_stl(path, size);
-  file.binary = expect.binary;
+detail::FileExpectations precheck(const std::string& path, MeshFormat format, std::uint64_t size) {
+  switch (format) {
+    case MeshFormat::obj: return detail::precheck_obj(path);
+    case MeshFormat::off: return detail::precheck_off(path, size);
+    case MeshFormat::ply: return detail::precheck_ply(path, size);
+    case MeshFormat::stl: return detail::precheck_stl(path, size);
+  }
+  return {};
+}
 
-  SoupImporter soup;
-  soup.progress = options.progress;
-  if (options.progress) options.progress->start("reading " + fs::path(path).filename().string(), expect.faces.value_or(0));
+// OpenMesh writes its complaints to its global log streams; msp reports its own errors,
+// so they are muted during the read and restored afterwards.
+struct MuteOpenMeshLog {
+  bool err = omerr().is_enabled(), log = omlog().is_enabled(), out = omout().is_enabled();
+  MuteOpenMeshLog() {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+  }
+  ~MuteOpenMeshLog() {
+    if (err) omerr().enable();
+    if (log) omlog().enable();
+    if (out) omout().enable();
+  }
+  MuteOpenMeshLog(const MuteOpenMeshLog&) = delete;
+  MuteOpenMeshLog& operator=(const MuteOpenMeshLog&) = delete;
+};
 
-  // OpenMesh writes its complaints to its global log streams; msp reports its own errors,
-  // so they are muted during the read and restored afterwards.
-  struct MuteOpenMeshLog {
-    bool err = omerr().is_enabled(), log = omlog().is_enabled(), out = omout().is_enabled();
-    MuteOpenMeshLog() {
-      omerr().disable();
-      omlog().disable();
-      omout().disable();
-    }
-    ~MuteOpenMeshLog() {
-      if (err) omerr().enable();
-      if (log) omlog().enable();
-      if (out) omout().enable();
-    }
-  };
+void read_with_openmesh(const MeshFile& file, SoupImporter& soup) {
   om::IO::Options om_options;
   bool ok = false;
   {
     MuteOpenMeshLog mute;
     try {
-      ok = om::IO::IOManager().read(path, soup, om_options);
+      ok = om::IO::IOManager().read(file.path, soup, om_options);
     } catch (const std::exception& e) {
-      fail(path, std::string("the ") + to_string(file.format) + " reader failed: " + e.what());
+      fail(file.path, std::string("the ") + to_string(file.format) + " reader failed: " + e.what());
     }
   }
-  if (options.progress) options.progress->finish();
   if (!ok) {
     std::string why = file.binary ? " (truncated or corrupt binary data?)" : "";
-    fail(path, std::string("cannot parse the file as ") + to_string(file.format) + why);
+    fail(file.path, std::string("cannot parse the file as ") + to_string(file.format) + why);
   }
+}
 
+//! What was read agrees with what the file declares, every face has ≥ 3 vertices in range.
+void check_soup(const MeshFile& file, const detail::FileExpectations& expect, const SoupImporter& soup) {
+  const std::string& path = file.path;
   const std::size_t n_faces = soup.face_start.size() - 1;
   const char* declared = file.format == MeshFormat::obj ? "has" : "declares";
   if (expect.vertices && soup.points.size() != *expect.vertices && file.format != MeshFormat::stl)
@@ -213,9 +219,11 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
                        std::to_string(soup.points.size()) + " vertices (indices from 0)");
     }
   }
-  if (file.format == MeshFormat::stl) weld_stl_corners(soup);
+}
 
-  // Fan triangulation of polygons (quads along their shorter diagonal).
+//! Fan triangulation of polygons (quads along their shorter diagonal) into file.mesh.
+void triangulate_soup(SoupImporter& soup, MeshFile& file) {
+  const std::size_t n_faces = soup.face_start.size() - 1;
   file.file_faces = n_faces;
   file.mesh.points = std::move(soup.points);
   auto& tris = file.mesh.triangles;
@@ -239,6 +247,30 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
       file.source_face.push_back(static_cast<int>(f));
     }
   }
+}
+
+}  // namespace
+
+MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  MeshFile file;
+  file.path = path;
+  file.format = format_of(path);
+  const std::uint64_t size = check_readable_file(path);
+
+  if (options.progress) options.progress->start("checking " + name);
+  const detail::FileExpectations expect = precheck(path, file.format, size);
+  file.binary = expect.binary;
+
+  SoupImporter soup;
+  soup.progress = options.progress;
+  if (options.progress) options.progress->start("reading " + name, expect.faces.value_or(0));
+  read_with_openmesh(file, soup);
+  if (options.progress) options.progress->finish();
+
+  check_soup(file, expect, soup);
+  if (file.format == MeshFormat::stl) weld_stl_corners(soup);
+  triangulate_soup(soup, file);
   return file;
 }
 
