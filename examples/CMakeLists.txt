@@ -16,6 +16,9 @@ add_executable(example_projective_atlas projective_atlas.cpp)
 target_link_libraries(example_projective_atlas PRIVATE msp::io msp::atlas)
 add_executable(example_fit_scan fit_scan.cpp)
 target_link_libraries(example_fit_scan PRIVATE msp::io msp::spline)
+# The README's library example (also built alone against the atlas component: flat_torus/).
+add_executable(example_flat_torus flat_torus/flat_torus.cpp)
+target_link_libraries(example_flat_torus PRIVATE msp::atlas)
 
 if(_msp_examples_standalone)
   # A consumer build also checks that every installed header compiles on its own.
@@ -42,4 +45,6 @@ endif()
 add_test(NAME example.flat_atlas COMMAND example_flat_atlas "${_data}/eight.off")
 add_test(NAME example.projective_atlas COMMAND example_projective_atlas "${_data}/eight.off")
 add_test(NAME example.fit_scan COMMAND example_fit_scan "${_data}/eight.off" 300)
-set_tests_properties(example.flat_atlas example.projective_atlas example.fit_scan PROPERTIES LABELS example)
+add_test(NAME example.flat_torus COMMAND example_flat_torus)
+set_tests_properties(example.flat_atlas example.projective_atlas example.fit_scan example.flat_torus PROPERTIES LABELS example)
+set_tests_properties(example.flat_torus PROPERTIES PASS_REGULAR_EXPRESSION "4 charts, 14 transitions")

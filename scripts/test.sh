@@ -20,11 +20,17 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMSP_STRICT_WARNINGS=ON -DMSP_GL
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-rm -rf build/stage build/consumer
+rm -rf build/stage build/consumer build/consumer-atlas
 cmake --install build --prefix build/stage
 cmake -S examples -B build/consumer -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PWD/build/stage" "${launcher[@]}"
 cmake --build build/consumer -j"$jobs"
 ctest --test-dir build/consumer --output-on-failure -j"$jobs"
+# The atlas component alone needs Eigen (+ CHOLMOD): the other components' packages are hidden.
+cmake -S examples/flat_torus -B build/consumer-atlas -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PWD/build/stage" \
+  -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMesh=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenSubdiv=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_OpenCASCADE=ON -DCMAKE_DISABLE_FIND_PACKAGE_TinyGLTF=ON "${launcher[@]}"
+cmake --build build/consumer-atlas -j"$jobs"
+ctest --test-dir build/consumer-atlas --output-on-failure
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMSP_SANITIZE=ON -DMSP_BUILD_BENCH=OFF \
   -DBUILD_SHARED_LIBS=ON -DMSP_GLTF_VALIDATOR_DIR="$gltf_validator_dir" "${launcher[@]}"
