@@ -44,10 +44,6 @@ ChartPoints develop_chart(const IntrinsicTriangulation& tri, const ChartAtlas& a
   ChartPoints p(n);
   std::vector<char> placed(n, 0);
   auto l = [&](int h) -> ld { return len[at(tri.edge(h))]; };
-  auto slot = [&](int f, int h) {
-    const std::array<int, 3> hs = tri.face_halfedges(f);
-    return static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-  };
   {  // the anchor: corner 0 at the origin, corner 1 on the positive x axis
     const int h = tri.face_halfedge(chart.faces[0]);
     p[0][1].x = std::sinh(l(h));
@@ -63,7 +59,7 @@ ChartPoints develop_chart(const IntrinsicTriangulation& tri, const ChartAtlas& a
     for (int k = 0; k < 3; ++k) {
       if (!chart.interior_edge[i][at(k)]) continue;
       const int t = tri.twin(hs[at(k)]), g = tri.face(t);
-      const int j = atlas.local_face(chart_index, g), kt = slot(g, t);
+      const int j = atlas.local_face(chart_index, g), kt = tri.face_slot(t);
       // corner kt of g (tail t) is corner k+1 of f, corner kt+1 (head t) is corner k
       const HyperbolicPoint& a = p[i][at((k + 1) % 3)];
       const HyperbolicPoint& b = p[i][at(k)];

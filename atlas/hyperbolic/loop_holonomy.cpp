@@ -23,11 +23,6 @@ struct Developed {
   std::array<HyperbolicPoint, 3> corner;
 };
 
-int slot_of(const IntrinsicTriangulation& tri, int h) {
-  const std::array<int, 3> hs = tri.face_halfedges(tri.face(h));
-  return static_cast<int>(std::find(hs.begin(), hs.end(), h) - hs.begin());
-}
-
 //! The isometry taking the reference placement (corner `a` at the origin, the next corner on the
 //! positive real axis) to the placement with those corners at a2, b2, as SL(2,R):
 //! M = T_{a2} ∘ R_θ with θ = arg τ_{a2}(b2), i.e. SU(1,1) a = e^{iθ/2}/√s, b = a2 e^{−iθ/2}/√s,
@@ -87,7 +82,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
   Developed start;
   start.face = out.reference_face;
   {
-    const int k = slot_of(tri, o0);
+    const int k = tri.face_slot(o0);
     HyperbolicPoint& b = start.corner[at((k + 1) % 3)];
     b.x = std::sinh(len(o0));
     b.t = std::cosh(len(o0));
@@ -105,7 +100,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
       if (tri.twin(o) < 0)
         throw InvalidInput(where + ": its " + (side == LoopSide::left ? "left" : "right") +
                            " side is cut by the boundary at halfedge " + std::to_string(o));
-      const int t = tri.twin(o), kt = slot_of(tri, t), ko = slot_of(tri, o);
+      const int t = tri.twin(o), kt = tri.face_slot(t), ko = tri.face_slot(o);
       Developed n;
       n.face = tri.face(t);
       n.corner[at(kt)] = s.corner[at((ko + 1) % 3)];        // tail(t) = head(o)
@@ -155,7 +150,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
       }
       rotate_at_base(tri.twin(sides.back()), o0);
     }
-    const int k = slot_of(tri, o0);
+    const int k = tri.face_slot(o0);
     out.loop.push_back(holonomy_from_placement(s.corner[at(k)], s.corner[at((k + 1) % 3)]));
     out.strip_faces.push_back(faces);
   }
