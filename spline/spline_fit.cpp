@@ -335,8 +335,7 @@ bool solve_round_split(const SplineSpace& space, const std::vector<SplineSample>
 }
 
 //! One round by Ceres's sparse normal Cholesky (one Levenberg–Marquardt step with a huge trust
-//! region). Returns whether it converged; control is updated.
-//! \throw SolverError if Ceres fails outright.
+//! region). Returns whether it converged; control is updated unless Ceres fails outright.
 bool solve_round_ceres(const std::vector<SplineSample>& samples, std::vector<DataRow>& rows,
                        std::vector<DataGroup>& groups, const FixedBlocks& fixed, double data_scale,
                        const std::vector<Vec3>& initial_control, const SplineFitOptions& options, int round,
@@ -380,8 +379,10 @@ bool solve_round_ceres(const std::vector<SplineSample>& samples, std::vector<Dat
   // only glog errors get through.
   FLAGS_minloglevel = std::max(FLAGS_minloglevel, static_cast<int>(google::GLOG_ERROR));
   ceres::Solve(so, &problem, &summary);
-  if (summary.termination_type == ceres::FAILURE)
-    throw SolverError("fit_spline: Ceres failed in round " + std::to_string(round) + ": " + summary.message);
+  if (summary.termination_type == ceres::FAILURE) {  // not converged; control unchanged
+    fr.solver_report = "Ceres failed in round " + std::to_string(round) + ": " + summary.message;
+    return false;
+  }
   for (std::size_t i = 0; i < blocks.size(); ++i) control[i] = Vec3(blocks[i][0], blocks[i][1], blocks[i][2]);
   fr.solver_report = summary.BriefReport();
   fr.energy = 2 * summary.final_cost;
@@ -458,7 +459,11 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
         split ? solve_round_split(space, samples, rows, groups, fixed, data_scale, options, result.control, fr)
               : solve_round_ceres(samples, rows, groups, fixed, data_scale, initial_control, options, round,
                                   result.control, fr);
-    if (!converged) result.ok = false;
+    if (!converged && result.ok) {  // the first round that did not converge names the reason
+      result.ok = false;
+      result.message = "a least-squares solve stopped before convergence in round " + std::to_string(round) + ": " +
+                       fr.solver_report;
+    }
     fr.fit_seconds = seconds_since(t0);
     measure_round(space, result.control, samples, n, diag, ff, options, fr);
     if (round + 1 < options.rounds) {
@@ -473,7 +478,6 @@ SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& in
   result.rms_error = result.rounds.back().rms_error;
   result.max_error = result.rounds.back().max_error;
   result.samples = std::move(samples);
-  if (!result.ok) result.message = "a least-squares solve stopped before convergence: " + result.rounds.back().solver_report;
   return result;
 }
 

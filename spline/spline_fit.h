@@ -50,7 +50,7 @@ struct SplineFitOptions {
   //! λ (dimensionless, see above). Thin-plate energy in conformal chart coordinates also
   //! charges the variation of the conformal factor (large on real shapes), so λ biases a fit
   //! quickly above the default; without it the normal equations can be singular where a vertex
-  //! has no data (Ceres then damps; the split solver stops with a SolverError).
+  //! has no data (Ceres then damps; the split solver reports it: ok = false).
   double fairing = 1e-12;
   //! The tangent form converges in fewer rounds than the point distance.
   FitDistance distance = FitDistance::tangent;
@@ -104,7 +104,8 @@ std::vector<double> face_areas_3d(const IntrinsicTriangulation& tri, const std::
 //! \param face_area_3d per triangulation face (face_areas_3d); faces of zero area take the
 //!        mean chart-to-3D ratio
 //! \param diag the length the errors are relative to (the scan's bounding-box diagonal)
-//! \throw InvalidInput on size mismatches or bad options; SolverError if Ceres fails outright.
+//! \throw InvalidInput on size mismatches or bad options. A solve that fails outright (Ceres's
+//! FAILURE, a singular split system) leaves the control points of the round before and ok = false.
 SplineFitResult fit_spline(const SplineSpace& space, const std::vector<Vec3>& initial_control,
                            std::vector<SplineSample> samples, const std::vector<double>& face_area_3d, double diag,
                            const SplineFitOptions& options = {});

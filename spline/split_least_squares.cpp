@@ -127,9 +127,13 @@ SplitLeastSquaresResult solve_split_least_squares(int n, const std::vector<const
   t = Clock::now();
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
   chol.compute(k);
-  if (chol.info() != Eigen::Success)
-    throw SolverError("solve_split_least_squares: the decoupled normal matrix (" + std::to_string(n) +
-                      " points) is not positive definite: a point that no point-distance, fairing or ridge row determines");
+  if (chol.info() != Eigen::Success) {  // ok = false, the start returned unchanged
+    result.solution = start;
+    result.factor_seconds = seconds_since(t);
+    result.message = "solve_split_least_squares: the decoupled normal matrix (" + std::to_string(n) +
+                     " points) is not positive definite: a point that no point-distance, fairing or ridge row determines";
+    return result;
+  }
   result.factor_seconds = seconds_since(t);
 
   t = Clock::now();

@@ -50,8 +50,9 @@ struct SplitLeastSquaresResult {
 };
 
 //! Minimises Σ_scalar ‖A X_c − B‖² + Σ_coupled ‖A x − b‖², starting from `start`.
-//! \throw InvalidInput on a block whose sizes disagree or that names a point outside [0, n);
-//!        SolverError when K is not positive definite (a point no scalar block determines).
+//! \throw InvalidInput on a block whose sizes disagree or that names a point outside [0, n).
+//! ok = false with `message` (and solution = start) when K is not positive definite (a point no
+//! scalar block determines) or the iteration does not reach its tolerance.
 SplitLeastSquaresResult solve_split_least_squares(int n, const std::vector<const ScalarBlock*>& scalar,
                                                   const std::vector<const CoupledBlock*>& coupled,
                                                   const std::vector<Vec3>& start,

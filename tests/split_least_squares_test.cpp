@@ -134,8 +134,12 @@ TEST(SplitLeastSquares, RejectsBadInput) {
   Problem wrong_rows = p;
   wrong_rows.coupled[0].rhs.resize(5);
   EXPECT_THROW(solve_split_least_squares(10, p.scalar_ptr(), wrong_rows.coupled_ptr(), start), InvalidInput);
-  // Point 10 is in no scalar block: K is singular, named as such.
-  EXPECT_THROW(solve_split_least_squares(11, p.scalar_ptr(), p.coupled_ptr(), std::vector<Vec3>(11, Vec3::Zero())), SolverError);
+  // Point 10 is in no scalar block: K is singular, reported as such with the start unchanged.
+  const std::vector<Vec3> start11(11, Vec3(1, 2, 3));
+  const SplitLeastSquaresResult singular = solve_split_least_squares(11, p.scalar_ptr(), p.coupled_ptr(), start11);
+  EXPECT_FALSE(singular.ok);
+  EXPECT_NE(singular.message.find("not positive definite"), std::string::npos) << singular.message;
+  EXPECT_EQ(singular.solution, start11);
   SplitLeastSquaresOptions bad;
   bad.tolerance = 0;
   EXPECT_THROW(solve_split_least_squares(10, p.scalar_ptr(), p.coupled_ptr(), start, bad), InvalidInput);
