@@ -159,18 +159,20 @@ TEST(FlatMetric, HighGenusSingleConeAndTheDynamicRange) {
 }
 
 TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
-  // Energy rounding blocks the line search at high genus, or the flip cap is reached. Whatever
-  // happens, the result must say so: never a "converged" above the tolerance, never a non-finite number.
+  // Energy rounding blocks the line search at high genus, or the Delaunay flips reach their cap.
+  // Whatever happens, the result must say so (no exception): never a "converged" above the
+  // tolerance, never a non-finite number.
   for (int g : {12, 16, 24}) {
     SCOPED_TRACE("genus " + std::to_string(g));
-    try {
-      const FlatMetricResult r = flat(test::make_genus_surface(g));
-      EXPECT_TRUE(std::isfinite(r.max_curvature_error));
-      EXPECT_EQ(r.ok, r.max_curvature_error < 1e-10);
-      if (!r.ok) {
-        EXPECT_FALSE(r.message.empty());
-      }
-    } catch (const SolverError& e) {
+    const FlatMetricResult r = flat(test::make_genus_surface(g));
+    EXPECT_TRUE(std::isfinite(r.max_curvature_error));
+    EXPECT_EQ(r.ok, r.max_curvature_error < 1e-10);
+    if (!r.ok) {
+      EXPECT_FALSE(r.message.empty());
+    }
+    if (r.flow.stop == RicciFlowStop::flip_limit) {
+      EXPECT_FALSE(r.ok);
+      EXPECT_NE(r.message.find("flip"), std::string::npos) << r.message;
     }
   }
 }

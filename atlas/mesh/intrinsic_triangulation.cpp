@@ -379,7 +379,7 @@ FlipToDelaunayStats IntrinsicTriangulation::flip_to_delaunay(FlipKind kind, doub
     if (delaunay_margin(e) >= -tol) continue;
     if (!flip(e, kind)) continue;
     if (++stats.flips > cap) {
-      throw SolverError("flip_to_delaunay: more than " + std::to_string(cap) + " flips on " + std::to_string(ne) +
+      throw FlipLimitReached("flip_to_delaunay: more than " + std::to_string(cap) + " flips on " + std::to_string(ne) +
                         " edges; the flip algorithm does not terminate (a bug or non-finite lengths)");
     }
     const int h = edge_half_[e], t = twin_[h];

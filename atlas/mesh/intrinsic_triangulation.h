@@ -8,6 +8,7 @@
 //!   λ_e = λ⁰_e + u_i + u_j,  ℓ_e = ℓ⁰_e exp((u_i + u_j)/2)
 //! (Luo 2004; Springborn, Schröder, Pinkall 2008, Eq. (2)). Ptolemy flips update λ⁰ so that this
 //! relation keeps holding on the flipped triangulation (Gillespie, Springborn, Crane 2021, §2.4).
+#include "msp/core/errors.h"
 #include "msp/core/tolerances.h"
 #include "msp/core/triangle_mesh.h"
 
@@ -29,6 +30,14 @@ enum class FlipKind {
 
 struct FlipToDelaunayStats {
   std::size_t flips = 0;  //!< number of edge flips done
+};
+
+//! flip_to_delaunay reached its flip cap: the flip sequence did not end (a bug, non-finite
+//! lengths, or a metric whose dynamic range defeats the Delaunay test in double precision). The
+//! triangulation is left valid (every flip done is complete), but not Delaunay.
+class FlipLimitReached : public SolverError {
+ public:
+  using SolverError::SolverError;
 };
 
 class IntrinsicTriangulation {
@@ -135,7 +144,7 @@ class IntrinsicTriangulation {
   //! Flip non-Delaunay edges (margin < −tol) until every edge is Delaunay; a stack of
   //! candidate edges, each flip pushing its diamond's four sides. Ptolemy flips terminate
   //! (GSC 2021, §2.5); a cap of 100·n_edges + 1000 flips guards against a bug.
-  //! \throw SolverError if the cap is reached.
+  //! \throw FlipLimitReached if the cap is reached.
   FlipToDelaunayStats flip_to_delaunay(FlipKind kind, double tol = tolerance::delaunay_flip);
 
   //! Checks every connectivity invariant (twins, next cycles of length 3, face/edge/vertex

@@ -219,6 +219,7 @@ std::string to_string(RicciFlowStop stop) {
     case RicciFlowStop::max_iterations: return "max_iterations";
     case RicciFlowStop::line_search_failed: return "line_search_failed";
     case RicciFlowStop::invalid_triangles: return "invalid_triangles";
+    case RicciFlowStop::flip_limit: return "flip_limit";
   }
   return "unknown";
 }
@@ -446,6 +447,18 @@ class VertexScalingSolve {
     }
   }
 
+  //! run(), with the flip cap of flip_to_delaunay reported as RicciFlowStop::flip_limit at the
+  //! last accepted point (its conformal factors restored on the flipped triangulation).
+  void run_within_flip_limit() {
+    try {
+      run();
+    } catch (const FlipLimitReached& e) {
+      tri_.set_conformal_factors(current_.u);
+      R_.stop = RicciFlowStop::flip_limit;
+      R_.message = e.what();
+    }
+  }
+
   //! Moves the final metric and the solve's summary into R.
   void finish() {
     const double err = current_.err;
@@ -560,7 +573,7 @@ RicciFlowResult vertex_scaling_flow(const IntrinsicTriangulation& input, const s
   R.target_curvature = solved_target(input, target_curvature, fixed, any_fixed, R);
   VertexScalingSolve solve(input, opt, std::move(fixed), gauge, target_angle_sums(input, R.target_curvature), R);
   R.timings.setup += seconds_since(t0);
-  solve.run();
+  solve.run_within_flip_limit();
   solve.finish();
   R.timings.total = seconds_since(t_total);
   return R;

@@ -34,6 +34,7 @@ enum class RicciFlowStop {
   max_iterations,        //!< iteration budget spent
   line_search_failed,    //!< no step of length ≥ 2^-max_line_search_steps decreased the energy
   invalid_triangles,     //!< (flips disabled) the start metric violates a triangle inequality
+  flip_limit,            //!< the Delaunay flips reached their cap (FlipLimitReached); the last accepted point is kept
 };
 
 struct RicciFlowTimings {  //!< seconds, wall clock
