@@ -12,6 +12,7 @@
 #include "msp/atlas/metric/vertex_scaling_energy.h"
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
+#include "cholmod_reference.h"
 #include "msp/io/read_mesh.h"
 
 #include <Eigen/CholmodSupport>
@@ -34,8 +35,8 @@ namespace {
 using msp::bench::median;
 using msp::bench::peak_rss_mib;
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using msp::Clock;
+using msp::seconds_since;
 
 struct Case {
   std::string name;
@@ -69,17 +70,7 @@ double reference_seconds(const msp::IntrinsicTriangulation& input) {
   Eigen::SparseMatrix<double> L = H.triangularView<Eigen::Lower>();
   for (int v = 0; v < L.rows(); ++v) L.coeffRef(v, v) += 1e-8;
   L.makeCompressed();
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(L.rows());
-  for (int v = 0; v < L.rows(); ++v) b[v] = (v % 7) - 3.0;
-  b.array() -= b.mean();
-  const auto t0 = Clock::now();
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
-  solver.analyzePattern(L);
-  solver.factorize(L);
-  const Eigen::VectorXd x = solver.solve(b);
-  const double s = seconds_since(t0);
-  if (solver.info() != Eigen::Success || !x.allFinite()) std::fprintf(stderr, "reference: CHOLMOD failed\n");
-  return s;
+  return msp::bench::cholmod_reference_seconds(L, true);
 }
 
 // --orderings: analyse / factorise times and fill of the reference matrix per CHOLMOD ordering.

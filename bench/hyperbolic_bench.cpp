@@ -16,6 +16,7 @@
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "atlas_test_meshes.h"
 #include "bench_support.h"
+#include "cholmod_reference.h"
 #include "msp/io/read_mesh.h"
 #include "msp/core/stopwatch.h"
 
@@ -55,16 +56,7 @@ double reference_seconds(const msp::IntrinsicTriangulation& T, const msp::Hyperb
   const Eigen::SparseMatrix<double> H = msp::hyperbolic_curvature_jacobian(T, m, m.u0);
   Eigen::SparseMatrix<double> L = H.triangularView<Eigen::Lower>();
   L.makeCompressed();
-  Eigen::VectorXd b(L.rows());
-  for (int v = 0; v < L.rows(); ++v) b[v] = (v % 7) - 3.0;
-  const auto t0 = Clock::now();
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
-  solver.analyzePattern(L);
-  solver.factorize(L);
-  const Eigen::VectorXd x = solver.solve(b);
-  const double s = seconds_since(t0);
-  if (solver.info() != Eigen::Success || !x.allFinite()) std::fprintf(stderr, "reference: CHOLMOD failed\n");
-  return s;
+  return msp::bench::cholmod_reference_seconds(L, false);
 }
 
 // Runs one case `repeat` times and prints its table row; called in a child process. The whole
