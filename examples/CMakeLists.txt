@@ -20,6 +20,14 @@ target_link_libraries(example_fit_scan PRIVATE msp::io msp::spline)
 add_executable(example_flat_torus flat_torus/flat_torus.cpp)
 target_link_libraries(example_flat_torus PRIVATE msp::atlas)
 
+# Inside msp's build the examples get its warnings and sanitizer flags (an ASan-built shared msp
+# needs the ASan runtime linked into the executable).
+if(TARGET msp_options)
+  foreach(_e IN ITEMS example_flat_atlas example_projective_atlas example_fit_scan example_flat_torus)
+    target_link_libraries(${_e} PRIVATE msp_options)
+  endforeach()
+endif()
+
 if(_msp_examples_standalone)
   # A consumer build also checks that every installed header compiles on its own.
   get_target_property(_inc msp::core INTERFACE_INCLUDE_DIRECTORIES)
