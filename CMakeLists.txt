@@ -93,6 +93,36 @@ if(MSP_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
+# ---- the Python module (python/): pybind11 + Debian's Python 3 with NumPy ----
+# /usr/bin/python3 first: a pyenv or virtualenv python3 on PATH may lack NumPy or not match the
+# headers of python3-dev. Override with -DPython3_EXECUTABLE=... . Not under the sanitizers: a
+# Python interpreter does not load an ASan-instrumented module without LD_PRELOAD (docs/testing.md).
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the msp module and its tests")
+endif()
+set(_msp_python_default OFF)
+if(NOT MSP_SANITIZE)
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_msp_python_default ON)
+  endif()
+endif()
+option(MSP_BUILD_PYTHON "The Python module msp (default: ON where pybind11, Python 3 and NumPy are found, OFF under MSP_SANITIZE)"
+       ${_msp_python_default})
+if(MSP_BUILD_PYTHON)
+  if(MSP_SANITIZE)
+    message(FATAL_ERROR "MSP_BUILD_PYTHON=ON with MSP_SANITIZE=ON: an interpreter cannot load an ASan module (docs/testing.md)")
+  endif()
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "MSP_BUILD_PYTHON=ON but pybind11 or Python 3 with NumPy was not found (scripts/install-deps.sh installs them)")
+  endif()
+  add_subdirectory(python)
+endif()
+
 # ---- install and export: find_package(msp [COMPONENTS core io atlas spline]) ----
 include(CMakePackageConfigHelpers)
 get_property(_msp_components GLOBAL PROPERTY MSP_COMPONENTS)

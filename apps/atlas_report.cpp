@@ -65,6 +65,54 @@ void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerif
   j["uncovered_edges"] = v.uncovered_edges;
 }
 
+nlohmann::json flat_atlas_report_json(const std::string& mesh, const FlatAtlasResult& r, double read_seconds) {
+  const FlatMetricResult& m = r.metric;
+  nlohmann::json j;
+  j["mesh"] = mesh;
+  j["genus"] = m.genus;
+  j["boundary_loops"] = m.boundary_loops;
+  j["euler_characteristic"] = m.euler_characteristic;
+  j["converged"] = m.ok;
+  j["max_curvature_error"] = m.max_curvature_error;
+  j["ok"] = r.ok;
+  j["message"] = r.message;
+  j["flips"] = m.flow.n_flips;
+  j["vertices"] = m.mesh.n_vertices();
+  j["faces"] = m.mesh.n_faces();
+  j["singular_vertex"] = r.atlas.singular_vertex >= 0 ? nlohmann::json(r.atlas.singular_vertex) : nlohmann::json();
+  j["base_vertex"] = r.base_vertex;
+  if (!m.ok) return j;
+  const IntrinsicTriangulation& tri = m.flow.triangulation;
+  j["cut_loops"] = cut_loops_json(tri, r.cut);
+  j["boundary_word"] = r.cut.check.boundary_word;
+  j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
+  j["flipped_triangles"] = r.layout.flipped_triangles;
+  j["deck_transformations"] = nlohmann::json::array();
+  for (const DeckTransformation& d : r.deck.loops)
+    j["deck_transformations"].push_back({{"loop", d.loop},
+                                         {"applicable", d.applicable},
+                                         {"matrix", matrix_json(d.matrix)},
+                                         {"angle", d.angle},
+                                         {"is_translation", d.is_translation},
+                                         {"residual", d.residual}});
+  j["canonical_generators"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.canonical_a.size(); ++i)
+    j["canonical_generators"].push_back({{"a", r.canonical.a[i]},
+                                         {"b", r.canonical.b[i]},
+                                         {"a_matrix", matrix_json(r.canonical_a[i])},
+                                         {"b_matrix", matrix_json(r.canonical_b[i])}});
+  j["canonical_relation_residual"] = r.canonical_relation_residual;
+  j["holonomy_consistency_residual"] = r.holonomies.consistency_residual;
+  j["relation_checked"] = r.deck.relation_checked;
+  j["relation_residual"] = r.deck.relation_residual;
+  add_atlas_json(j, r.atlas, r.verification);
+  const FlatAtlasTimings& t = r.timings;
+  j["timings_s"] = {{"read", read_seconds}, {"metric", t.metric},  {"cut_graph", t.cut},
+                    {"layout", t.layout},   {"deck", t.deck},      {"charts", t.charts},
+                    {"verify", t.verify},   {"atlas_total", t.atlas_total}};
+  return j;
+}
+
 void check_output_names(const std::string& gltf, const std::string& svg) {
   auto extension = [](const std::string& path) {
     std::string e = std::filesystem::path(path).extension().string();

@@ -7,6 +7,7 @@
 
 #include "msp/atlas/charts/chart_atlas.h"
 #include "msp/atlas/charts/atlas_verification.h"
+#include "msp/atlas/flat/flat_atlas.h"
 #include "msp/atlas/topology/cut_graph.h"
 
 namespace msp::cli {
@@ -22,6 +23,10 @@ nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph&
 //! max_cocycle_residual, triple_overlap_faces, max_chart_seam, precision_floor,
 //! uncovered_vertices, uncovered_edges to j.
 void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerification& v);
+
+//! The whole report of `msp atlas` (also the `report` of the Python module's atlas()); mesh is
+//! the name reported under "mesh".
+nlohmann::json flat_atlas_report_json(const std::string& mesh, const FlatAtlasResult& r, double read_seconds);
 
 //! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
 //! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.

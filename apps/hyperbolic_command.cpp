@@ -29,111 +29,13 @@ struct HyperbolicCommandOptions {
   bool repair = false, quiet = false;
 };
 
-nlohmann::json element_json(const FuchsianElement& e) {
-  return {{"sl2r", matrix_json(e.sl2r)},
-          {"trace", e.trace},
-          {"hyperbolic", e.hyperbolic},
-          {"translation_length", e.translation_length},
-          {"lorentz", matrix_json(e.lorentz)}};
-}
-
-nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAtlasResult& r, double read_seconds) {
-  nlohmann::json j;
-  j["mesh"] = o.mesh;
-  j["genus"] = r.genus;
-  j["boundary_loops"] = r.boundary_loops;
-  j["euler_characteristic"] = r.euler_characteristic;
-  j["vertices"] = r.vertices;
-  j["faces"] = r.faces;
-  j["scheme"] = to_string(r.metric.scheme);
-  j["ok"] = r.ok;
-  j["message"] = r.message;
-  j["converged"] = r.flow.ok;
-  j["start_triangulation"] = to_string(r.start_triangulation);
-  j["delaunay_flips"] = r.delaunay_flips;
-  j["ear_flips"] = r.ear_flips;
-  j["mesh_attempt"] = r.mesh_attempt;
-  j["iterations"] = r.flow.iterations;
-  j["error_history"] = r.flow.error_history;
-  j["max_curvature_error"] = r.flow.max_curvature_error;
-  j["hyperbolic_area"] = r.flow.hyperbolic_area;
-  j["target_area"] = r.flow.target_area;
-  if (!r.flow.ok) return j;
-  const IntrinsicTriangulation& tri = r.triangulation;
-  j["base_vertex"] = r.cut.base_vertex;
-  j["cut_loops"] = cut_loops_json(tri, r.cut);
-  j["boundary_word"] = r.cut.check.boundary_word;
-  j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
-  j["flipped_triangles"] = r.layout.flipped_triangles;
-  j["layout_closure_mismatch"] = r.layout.max_closure_mismatch;
-  j["max_distance_from_origin"] = r.layout.max_distance_from_origin;
-  j["min_one_minus_radius"] = r.layout.min_one_minus_radius;
-  const FuchsianGroup& g = r.group;
-  j["group_applicable"] = g.applicable;
-  j["generators"] = nlohmann::json::array();
-  for (const FuchsianGenerator& s : g.generators) {
-    nlohmann::json e = element_json(s.element);
-    e["loop"] = s.loop;
-    e["side_residual"] = s.side_residual;
-    j["generators"].push_back(e);
-  }
-  j["max_side_residual"] = g.max_side_residual;
-  j["canonical_generators"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < g.alpha.size(); ++i)
-    j["canonical_generators"].push_back({{"a_word", g.canonical.a[i]},
-                                         {"b_word", g.canonical.b[i]},
-                                         {"a", element_json(g.alpha[i])},
-                                         {"b", element_json(g.beta[i])}});
-  if (r.boundary_loops > 0) {
-    const OpenSurfaceGroup& og = r.open_group;
-    nlohmann::json o{{"computed", og.ok},
-                     {"message", og.message},
-                     {"relation_residual", og.relation_residual},
-                     {"all_hyperbolic", og.all_hyperbolic},
-                     {"max_boundary_length_error", og.max_boundary_length_error}};
-    o["loops"] = nlohmann::json::array();
-    for (const Matrix2ld& h : og.developed.loop) {
-      const Eigen::Matrix2d m = h.cast<double>();
-      o["loops"].push_back({{"sl2r", matrix_json(m)},
-                            {"trace", std::abs(m.trace())},
-                            {"translation_length", translation_length_from_trace(std::abs(m.trace()))}});
-    }
-    o["boundaries"] = nlohmann::json::array();
-    for (std::size_t b = 0; b < og.boundary_loop.size(); ++b)
-      o["boundaries"].push_back({{"loop", og.boundary_loop[b]},
-                                 {"length", og.boundary_length[b]},
-                                 {"translation_length", og.boundary_translation_length[b]}});
-    j["open_group"] = o;
-  }
-  j["relation_word"] = g.relation_word;
-  j["relation_residual"] = g.relation_residual;
-  j["lorentz_relation_residual"] = g.lorentz_relation_residual;
-  j["canonical_relation_residual"] = g.canonical_relation_residual;
-  j["sl2r_relation_residual"] = g.sl2r_relation_residual;
-  j["sl2r_relation_sign"] = g.sl2r_relation_sign;
-  add_atlas_json(j, r.atlas, r.verification);
-  j["teichmuller"] = teichmuller_json(r);
-  const HyperbolicAtlasTimings& t = r.timings;
-  j["timings_s"] = {{"read", read_seconds}, {"metric", t.metric}, {"cut_graph", t.cut},
-                    {"layout", t.layout},   {"group", t.group},   {"charts", t.charts},
-                    {"verify", t.verify},   {"teichmuller", t.teichmuller}, {"total", t.total}};
-  return j;
-}
-
 int run_hyperbolic(const HyperbolicCommandOptions& o) {
   check_output_names(o.output, o.picture);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  HyperbolicAtlasOptions ho;
-  ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
-  ho.start = o.start == "mesh"       ? HyperbolicStart::mesh
-             : o.start == "delaunay" ? HyperbolicStart::intrinsic_delaunay
-                                     : HyperbolicStart::automatic;
-  ho.flow.tolerance = o.tolerance;
-  ho.flow.max_iterations = o.max_iterations;
-  ho.flow.progress = &progress;
+  HyperbolicAtlasOptions ho = hyperbolic_atlas_options(o.scheme, o.start, o.tolerance, o.max_iterations, &progress);
   if (!o.cut.empty()) {
     CutFile cut = read_cut_file(o.cut);
     ho.cut_loops = std::move(cut.loops);
@@ -163,7 +65,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
                   word_to_string(r.spectrum.systole_word).c_str(), r.spectrum.lengths.size(),
                   r.spectrum.ok ? " (certified)" : "");
   }
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!o.json.empty()) write_file_atomically(o.json, hyperbolic_report_json(o.mesh, r, read_seconds).dump(2) + "\n");
   if (!r.flow.ok) {
     std::fprintf(stderr, "msp hyperbolic: %s: the hyperbolic metric did not converge: %s\n", o.mesh.c_str(),
                  r.flow.message.c_str());

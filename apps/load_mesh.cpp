@@ -8,17 +8,21 @@
 
 namespace msp::cli {
 
-TriangleMesh load_surface(const std::string& path, bool repair, Progress* progress) {
-  MeshFile file = read_mesh(path, {progress});
-  TriangleMesh mesh = repair ? repair_mesh(file.mesh).mesh : std::move(file.mesh);
+TriangleMesh check_surface(TriangleMesh mesh, const std::string& name, bool repair, const std::vector<int>& source_face) {
+  if (repair) mesh = repair_mesh(mesh).mesh;
   const ValidationReport v = validate_mesh(mesh, compute_topology(mesh));
   if (v.has_errors() || v.has_repairable()) {
     std::string why;
-    for (const std::string& m : v.messages(path, repair ? std::vector<int>{} : file.source_face)) why += "\n  " + m;
+    for (const std::string& m : v.messages(name, repair ? std::vector<int>{} : source_face)) why += "\n  " + m;
     if (!v.has_errors()) why += "\n  (run with --repair to fix these)";
-    throw InvalidInput(path + ": the mesh is not a clean surface:" + why);
+    throw InvalidInput(name + ": the mesh is not a clean surface:" + why);
   }
   return mesh;
+}
+
+TriangleMesh load_surface(const std::string& path, bool repair, Progress* progress) {
+  MeshFile file = read_mesh(path, {progress});
+  return check_surface(std::move(file.mesh), path, repair, file.source_face);
 }
 
 }  // namespace msp::cli

@@ -10,10 +10,9 @@
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/hyperbolic_report.h"
+#include "apps/teichmuller_report.h"
 #include "apps/load_mesh.h"
-#include "msp/atlas/mesh/boundary_loops.h"
 #include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
-#include "msp/atlas/mesh/surface_double.h"
 #include "msp/io/atomic_file.h"
 #include "msp/core/errors.h"
 #include "msp/core/progress.h"
@@ -22,11 +21,6 @@ namespace msp::cli {
 
 namespace {
 
-struct Topology {
-  int genus = 0, boundaries = 0;
-  bool operator==(const Topology&) const = default;
-};
-
 struct TeichmullerCommandOptions {
   std::vector<std::string> meshes;
   std::string json, scheme = "vertex-scaling";
@@ -34,58 +28,7 @@ struct TeichmullerCommandOptions {
   bool repair = false, quiet = false;
 };
 
-//! One mesh's descriptor: its hyperbolic structure, or for a surface with boundary its double's,
-//! with the surface's own length coordinates. `bordered` receives the double's block of the report.
-HyperbolicAtlasResult describe_surface(const TriangleMesh& mesh, const HyperbolicAtlasOptions& ho, Topology& topology,
-                                       nlohmann::json& bordered) {
-  const IntrinsicTriangulation input = IntrinsicTriangulation::from_mesh(mesh);
-  if (!input.has_boundary() || input.euler_characteristic() >= 0) {  // the latter: refused, with its χ
-    HyperbolicAtlasResult r = compute_hyperbolic_atlas(input, ho);
-    topology = {r.genus, 0};
-    return r;
-  }
-  // A surface with boundary is described through its double (atlas/mesh/surface_double.h): the
-  // double's spectrum and coordinates, and the boundary curves' geodesic lengths.
-  const SurfaceDouble d = double_along_boundary(input);
-  const HyperbolicAtlasResult surface = compute_hyperbolic_atlas(input, ho);
-  HyperbolicAtlasResult r = compute_hyperbolic_atlas(d.triangulation, ho);
-  const std::vector<BoundaryLoopSides> loops = boundary_loops(input);
-  topology = {(2 - input.euler_characteristic() - static_cast<int>(loops.size())) / 2, static_cast<int>(loops.size())};
-  nlohmann::json lengths = nlohmann::json::array();
-  if (r.flow.ok)
-    for (const BoundaryLoopSides& b : loops) {
-      double l = 0;
-      for (int h : b.halfedges) l += r.flow.edge_lengths[static_cast<std::size_t>(input.edge(h))];
-      lengths.push_back(l);
-    }
-  bordered = {{"double_genus", r.genus},
-              {"boundary_lengths", lengths},
-              {"length_coordinates", r.teichmuller_ok ? length_coordinates_json(r.coordinates) : nlohmann::json::array()}};
-  // The surface's own coordinates (6g − 6 + 3r, atlas/hyperbolic/teichmuller_coordinates.h) replace
-  // the double's in the report and in the distances.
-  r.coordinates = surface.coordinates;
-  r.teichmuller_ok = surface.teichmuller_ok;
-  if (!surface.teichmuller_ok) r.teichmuller_message = surface.teichmuller_message;
-  return r;
-}
-
-nlohmann::json mesh_report(const std::string& path, const HyperbolicAtlasResult& r, const Topology& topology,
-                           const nlohmann::json& bordered) {
-  nlohmann::json m = teichmuller_json(r);
-  m["genus"] = topology.genus;
-  m["boundary_loops"] = topology.boundaries;
-  m["descriptor_of"] = topology.boundaries > 0 ? "double" : "surface";
-  if (topology.boundaries > 0) m["double"] = bordered;
-  m["mesh"] = path;
-  m["faces"] = r.faces;
-  m["ok"] = r.ok;
-  m["message"] = r.message;
-  m["relation_residual"] = r.group.relation_residual;
-  m["seconds"] = r.timings.total;
-  return m;
-}
-
-void print_summary(const std::string& path, const HyperbolicAtlasResult& r, const Topology& topology) {
+void print_summary(const std::string& path, const HyperbolicAtlasResult& r, const SurfaceTopology& topology) {
   std::printf("%s: genus %d", path.c_str(), topology.genus);
   if (topology.boundaries > 0)
     std::printf(", %d boundary loop%s (described by its double, genus %d)", topology.boundaries,
@@ -100,7 +43,7 @@ void print_summary(const std::string& path, const HyperbolicAtlasResult& r, cons
 
 //! Distances between meshes of the same topology (null across topologies or without a descriptor),
 //! into the report and, for two meshes or more, printed.
-void report_distances(const std::vector<HyperbolicAtlasResult>& results, const std::vector<Topology>& topologies,
+void report_distances(const std::vector<HyperbolicAtlasResult>& results, const std::vector<SurfaceTopology>& topologies,
                       nlohmann::json& report) {
   const std::size_t n = results.size();
   nlohmann::json spectrum_d = nlohmann::json::array(), coordinate_d = nlohmann::json::array();
@@ -134,7 +77,7 @@ void report_distances(const std::vector<HyperbolicAtlasResult>& results, const s
 int run_teichmuller(const TeichmullerCommandOptions& o) {
   Progress progress = Progress::for_stderr(o.quiet);
   std::vector<HyperbolicAtlasResult> results;
-  std::vector<Topology> topologies;  //!< of the input surfaces (results hold the doubles' of open ones)
+  std::vector<SurfaceTopology> topologies;  //!< of the input surfaces (results hold the doubles' of open ones)
   nlohmann::json report;
   report["meshes"] = nlohmann::json::array();
   bool all_ok = true;
@@ -145,7 +88,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
     ho.spectrum.count = o.count;
     ho.flow.progress = &progress;
     HyperbolicAtlasResult r;
-    Topology topology;
+    SurfaceTopology topology;
     nlohmann::json bordered;
     try {
       r = describe_surface(mesh, ho, topology, bordered);

@@ -16,6 +16,9 @@ packages=(
   # OpenCASCADE 7.6: STEP export of the fitted spline (io/step_writer.cpp; optional at build time,
   # but installed so CI builds and tests it). OCCT's CMake config needs libtbb-dev.
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-visualization-dev libocct-ocaf-dev libtbb-dev
+  # The Python module msp (python/, docs/python.md) and its tests: pybind11, Debian's Python 3
+  # headers and NumPy (optional at build time: MSP_BUILD_PYTHON is ON where they are found).
+  pybind11-dev python3-dev python3-numpy
 )
 if [ "${1:-}" = "--render" ]; then
   packages+=(f3d xvfb xauth librsvg2-bin)
