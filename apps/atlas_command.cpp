@@ -57,14 +57,7 @@ int run_atlas(const AtlasCommandOptions& o) {
                  r.metric.message.c_str());
     return exit_code::solver_failed;
   }
-  AtlasPictureOptions pictures = o.picture_options;
-  if (r.deck.all_translations && pictures.tile_depth < 2) pictures.tile_depth = 2;  // the 8 lattice neighbours
-  if (!o.output.empty()) write_gltf(o.output, atlas_gltf_scene(r, r.metric.mesh, pictures));
-  if (!o.picture.empty()) {
-    SvgOptions so;
-    so.background = SvgColour(1, 1, 1);
-    write_svg_picture(o.picture, atlas_svg_picture(r, pictures), so);
-  }
+  write_atlas_files(r, o.output, o.picture, o.picture_options);
   if (!r.ok) {
     std::fprintf(stderr, "msp atlas: %s: %s\n", o.mesh.c_str(), r.message.c_str());
     return exit_code::solver_failed;

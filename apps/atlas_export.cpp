@@ -192,4 +192,14 @@ SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions
   return pic;
 }
 
+void write_atlas_files(const FlatAtlasResult& r, const std::string& gltf, const std::string& svg, AtlasPictureOptions o) {
+  if (r.deck.all_translations && o.tile_depth < 2) o.tile_depth = 2;  // the 8 lattice neighbours
+  if (!gltf.empty()) write_gltf(gltf, atlas_gltf_scene(r, r.metric.mesh, o));
+  if (!svg.empty()) {
+    SvgOptions so;
+    so.background = SvgColour(1, 1, 1);
+    write_svg_picture(svg, atlas_svg_picture(r, o), so);
+  }
+}
+
 }  // namespace msp::cli

@@ -8,6 +8,7 @@
 #include "msp/io/svg_picture.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace msp::cli {
@@ -23,6 +24,10 @@ struct AtlasPictureOptions {
 //! scaled so the checkerboard shows checker_squares squares across the domain, one line mesh
 //! per cut loop.
 GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o);
+
+//! The files of `msp atlas -o GLTF --picture SVG` (empty names: not written); a torus's picture
+//! shows at least the 8 lattice neighbours. \pre r.metric.ok. \throw IOError as the writers.
+void write_atlas_files(const FlatAtlasResult& r, const std::string& gltf, const std::string& svg, AtlasPictureOptions o);
 
 //! The fundamental domain (filled), its copies under the deck group words of length ≤
 //! tile_depth (lighter), the cut loops in colour on both sides of the cut, the singular

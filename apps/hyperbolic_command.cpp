@@ -71,12 +71,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
                  r.flow.message.c_str());
     return exit_code::solver_failed;
   }
-  if (!o.output.empty()) write_gltf(o.output, hyperbolic_gltf_scene(r, mesh, o.picture_options));
-  if (!o.picture.empty()) {
-    SvgOptions so;
-    so.background = SvgColour(1, 1, 1);
-    write_svg_picture(o.picture, poincare_tiling_picture(r, o.picture_options), so);
-  }
+  write_hyperbolic_files(r, mesh, o.output, o.picture, o.picture_options);
   if (!r.ok) {
     std::fprintf(stderr, "msp hyperbolic: %s: %s\n", o.mesh.c_str(), r.message.c_str());
     return exit_code::solver_failed;

@@ -72,4 +72,14 @@ SvgPicture poincare_tiling_picture(const HyperbolicAtlasResult& r, const Hyperbo
   return pic;
 }
 
+void write_hyperbolic_files(const HyperbolicAtlasResult& r, const TriangleMesh& mesh, const std::string& gltf,
+                            const std::string& svg, const HyperbolicPictureOptions& o) {
+  if (!gltf.empty()) write_gltf(gltf, hyperbolic_gltf_scene(r, mesh, o));
+  if (!svg.empty()) {
+    SvgOptions so;
+    so.background = SvgColour(1, 1, 1);
+    write_svg_picture(svg, poincare_tiling_picture(r, o), so);
+  }
+}
+
 }  // namespace msp::cli

@@ -7,6 +7,8 @@
 #include "msp/io/gltf_writer.h"
 #include "msp/io/svg_picture.h"
 
+#include <string>
+
 namespace msp::cli {
 
 struct HyperbolicPictureOptions {
@@ -19,6 +21,11 @@ struct HyperbolicPictureOptions {
 //! TEXCOORD_1 = (k + (1, 1))/2 (Klein), both in the same frame; the cut loops as line meshes.
 GltfScene hyperbolic_gltf_scene(const HyperbolicAtlasResult& r, const TriangleMesh& mesh,
                                 const HyperbolicPictureOptions& o);
+
+//! The files of `msp hyperbolic -o GLTF --picture SVG` (empty names: not written); mesh is the
+//! input surface. \pre r.flow.ok. \throw IOError as the writers.
+void write_hyperbolic_files(const HyperbolicAtlasResult& r, const TriangleMesh& mesh, const std::string& gltf,
+                            const std::string& svg, const HyperbolicPictureOptions& o);
 
 //! The unit circle, the fundamental domain (filled), its images under the group words of
 //! length ≤ tile_depth (lighter; outlines only beyond max_tile_faces), and the cut loops in

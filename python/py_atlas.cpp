@@ -1,8 +1,10 @@
 // msp.atlas, msp.hyperbolic_atlas, msp.teichmuller (docs/python.md).
 #include <pybind11/stl.h>
 
+#include "apps/atlas_export.h"
 #include "apps/atlas_report.h"
 #include "apps/flow_options.h"
+#include "apps/hyperbolic_export.h"
 #include "apps/hyperbolic_report.h"
 #include "apps/teichmuller_report.h"
 #include "msp/atlas/flat/flat_atlas.h"
@@ -33,9 +35,28 @@ void read_cut(const std::string& cut, std::vector<std::vector<int>>& loops, std:
   kinds = std::move(c.kinds);
 }
 
+//! The files written, as `msp atlas -o` / `msp hyperbolic -o` report them to the caller.
+pyb::list written(const std::string& gltf, const std::string& svg) {
+  pyb::list files;
+  for (const std::string& f : {gltf, svg})
+    if (!f.empty()) files.append(f);
+  return files;
+}
+
+void check_tiles(int tiles) {
+  if (tiles < 0 || tiles > 4) throw InvalidInput("tiles=" + std::to_string(tiles) + ": must be in [0, 4]");
+}
+
+struct Files {
+  std::string output, picture;
+};
+
 pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, const cli::FlowCliOptions& o, const std::string& cut,
-                   bool repair) {
+                   bool repair, const Files& files, const cli::AtlasPictureOptions& pictures) {
   check_flow_options(o);
+  check_positive("checker", pictures.checker_squares);
+  check_tiles(pictures.tile_depth);
+  cli::check_output_names(files.output, files.picture);
   std::string name;
   const TriangleMesh m = surface_argument(mesh, F, repair, &name);
   FlatAtlasOptions ao;
@@ -58,6 +79,13 @@ pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, const cli::Flo
     pyb::list deck;
     for (const DeckTransformation& t : r.deck.loops) deck.append(matrix_array(t.matrix));
     d["deck_transformations"] = deck;
+    {
+      pyb::gil_scoped_release release;
+      cli::write_atlas_files(r, files.output, files.picture, pictures);
+    }
+    d["files"] = written(files.output, files.picture);
+  } else {
+    d["files"] = pyb::list();
   }
   d["report"] = json_to_python(cli::flat_atlas_report_json(name, r, 0.0));
   return d;
@@ -74,7 +102,10 @@ pyb::dict element_dict(const FuchsianElement& e) {
 }
 
 pyb::dict hyperbolic_py(const pyb::object& mesh, const pyb::object& F, const std::string& scheme,
-                        const std::string& start, double tol, int max_iterations, const std::string& cut, bool repair) {
+                        const std::string& start, double tol, int max_iterations, const std::string& cut, bool repair,
+                        const std::string& output, const std::string& picture, int tiles) {
+  check_tiles(tiles);
+  cli::check_output_names(output, picture);
   check_member("scheme", scheme, {"vertex-scaling", "circle-packing"});
   check_member("start", start, {"mesh", "delaunay", "automatic"});
   check_positive("tol", tol);
@@ -112,6 +143,15 @@ pyb::dict hyperbolic_py(const pyb::object& mesh, const pyb::object& F, const std
       canonical.append(pyb::make_tuple(element_dict(r.group.alpha[i]), element_dict(r.group.beta[i])));
     d["canonical_generators"] = canonical;
     d["teichmuller"] = json_to_python(cli::teichmuller_json(r));
+    cli::HyperbolicPictureOptions pictures;
+    pictures.tile_depth = tiles;
+    {
+      pyb::gil_scoped_release release;
+      cli::write_hyperbolic_files(r, m, output, picture, pictures);
+    }
+    d["files"] = written(output, picture);
+  } else {
+    d["files"] = pyb::list();
   }
   d["report"] = json_to_python(cli::hyperbolic_report_json(name, r, 0.0));
   return d;
@@ -151,22 +191,30 @@ void bind_atlas(pyb::module_& m) {
       "atlas",
       [](const pyb::object& mesh, const pyb::object& F, const std::string& scheme, const std::string& boundary,
          const std::string& cones, int singular_vertex, double tol, const std::string& method, int max_iterations,
-         const std::string& cut, bool repair) {
-        return atlas_py(mesh, F, {scheme, boundary, cones, singular_vertex, tol, method, max_iterations}, cut, repair);
+         const std::string& cut, bool repair, const std::string& output, const std::string& picture, double checker,
+         int tiles) {
+        cli::AtlasPictureOptions pictures;
+        pictures.checker_squares = checker;
+        pictures.tile_depth = tiles;
+        return atlas_py(mesh, F, {scheme, boundary, cones, singular_vertex, tol, method, max_iterations}, cut, repair,
+                        {output, picture}, pictures);
       },
       "mesh"_a, "F"_a = pyb::none(), pyb::kw_only(), "scheme"_a = d.scheme, "boundary"_a = d.boundary,
       "cones"_a = d.cones, "singular_vertex"_a = d.singular_vertex, "tol"_a = d.tolerance, "method"_a = d.method,
-      "max_iterations"_a = d.max_iterations, "cut"_a = "", "repair"_a = false,
+      "max_iterations"_a = d.max_iterations, "cut"_a = "", "repair"_a = false, "output"_a = "", "picture"_a = "",
+      "checker"_a = cli::AtlasPictureOptions{}.checker_squares, "tiles"_a = cli::AtlasPictureOptions{}.tile_depth,
       "The affine atlas of the flat metric (`msp atlas`): ok, message, vertices, triangles (corner order), charts "
       "[{kind, faces, uv (k×3×2), ...}], transitions [{charts, kind, matrix (3×3), faces}], verification (the keys of "
-      "`msp atlas --json`), layout_uv, deck_transformations, and report (all of `msp atlas --json`).");
+      "`msp atlas --json`), layout_uv, deck_transformations, files (written: output glTF, picture SVG), and report "
+      "(all of `msp atlas --json`).");
   m.def("hyperbolic_atlas", &hyperbolic_py, "mesh"_a, "F"_a = pyb::none(), pyb::kw_only(),
         "scheme"_a = "vertex-scaling", "start"_a = "automatic", "tol"_a = HyperbolicAtlasOptions{}.flow.tolerance,
         "max_iterations"_a = HyperbolicAtlasOptions{}.flow.max_iterations, "cut"_a = "", "repair"_a = false,
+        "output"_a = "", "picture"_a = "", "tiles"_a = cli::HyperbolicPictureOptions{}.tile_depth,
         "The hyperbolic metric (chi < 0), Fuchsian group and real projective (Klein) atlas (`msp hyperbolic`): ok, "
         "message, hyperbolic_area, target_area, charts and transitions (homographies), verification, klein_uv, "
         "generators [{sl2r, lorentz, trace, translation_length, loop, side_residual}], canonical_generators "
-        "[(a, b)], teichmuller, and report (all of `msp hyperbolic --json`).");
+        "[(a, b)], teichmuller, files (written: output glTF, picture SVG), and report (all of `msp hyperbolic --json`).");
   m.def("teichmuller", &teichmuller_py, "mesh"_a, "F"_a = pyb::none(), pyb::kw_only(), "scheme"_a = "vertex-scaling",
         "count"_a = 20, "repair"_a = false,
         "Teichmüller length coordinates and length spectrum (`msp teichmuller`, one mesh): the keys of a mesh's "

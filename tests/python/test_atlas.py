@@ -47,6 +47,26 @@ class TorusAtlas(unittest.TestCase):
             np.testing.assert_allclose(M[:2, :2], np.eye(2), atol=1e-9)
 
 
+class AtlasFiles(unittest.TestCase):
+    def test_gltf_and_picture_are_written(self):
+        with tempfile.TemporaryDirectory() as d:
+            glb, svg = os.path.join(d, "atlas.glb"), os.path.join(d, "domain.svg")
+            r = msp.atlas(data("torus.obj"), output=glb, picture=svg, checker=10, tiles=1)
+            self.assertEqual(r["files"], [glb, svg])
+            with open(glb, "rb") as f:
+                head = f.read(20 + 4096)
+            self.assertEqual(head[:4], b"glTF")
+            self.assertIn(b"TEXCOORD_0", head)  # the chart coordinates
+            with open(svg) as f:
+                self.assertIn("<svg", f.read(200))
+
+    def test_a_bad_output_name_is_refused(self):
+        with self.assertRaisesRegex(msp.IOError, r"x\.png: unknown output format \(expected \.glb or \.gltf\)"):
+            msp.atlas(data("torus.obj"), output="x.png")
+        with self.assertRaisesRegex(msp.InvalidInput, "tiles"):
+            msp.atlas(data("torus.obj"), tiles=9)
+
+
 class AtlasAgainstTheCli(unittest.TestCase):
     def test_the_report_has_the_keys_and_values_of_the_cli(self):
         mesh = data("eight.off")
