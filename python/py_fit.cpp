@@ -48,8 +48,10 @@ Fit fit_py(const pyb::object& mesh, const pyb::object& F, const cli::FitCliOptio
   const TriangleMesh scan = surface_argument(mesh, F, o.repair, &fit.name);
   const ScanFitOptions so = cli::to_scan_fit_options(o, nullptr);
   // Built in place, never moved: the spline space points into the result's atlas.
-  pyb::gil_scoped_release release;
-  fit.result = std::shared_ptr<const ScanFitResult>(new ScanFitResult(fit_scan(scan, so)));
+  {
+    pyb::gil_scoped_release release;
+    fit.result = std::shared_ptr<const ScanFitResult>(new ScanFitResult(fit_scan(scan, so)));
+  }
   return fit;
 }
 
@@ -110,18 +112,21 @@ pyb::dict export_py(const Fit& fit, const pyb::object& path_obj, bool checker, d
   const bool step = cli::check_fit_output(path);
   fit.spline();
   if (!(colour_max > 0)) throw InvalidInput("colour_max must be positive");
-  pyb::gil_scoped_release release;
   if (step) {
-    const nlohmann::json j = cli::export_step_json(path, fit.r());
-    pyb::gil_scoped_acquire acquire;
+    const nlohmann::json j = [&] {
+      pyb::gil_scoped_release release;
+      return cli::export_step_json(path, fit.r());
+    }();
     return json_to_python(j);
   }
   SplineGltfOptions eo;
   eo.checkerboard = checker;
   eo.colour_max = colour_max;
   eo.control_net = !no_control_net;
-  write_gltf(path, spline_gltf_scene(fit.r(), eo));
-  pyb::gil_scoped_acquire acquire;
+  {
+    pyb::gil_scoped_release release;
+    write_gltf(path, spline_gltf_scene(fit.r(), eo));
+  }
   pyb::dict d;
   d["file"] = path;
   return d;
