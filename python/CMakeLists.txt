@@ -6,7 +6,7 @@ target_link_libraries(msp_python PRIVATE msp_cli_support msp_options)
 
 # Tests (tests/python, unittest) and the example (examples/python) run this module with the
 # interpreter it was built for.
-set(_py_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "MSP_DATA_DIR=${PROJECT_SOURCE_DIR}/data" "MSP_BINARY=$<TARGET_FILE:msp>")
+set(_py_env "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "MSP_DATA_DIR=${PROJECT_SOURCE_DIR}/data" "MSP_BINARY=$<TARGET_FILE:msp>")
 if(MSP_BUILD_TESTS)
   foreach(_t IN ITEMS mesh flow atlas hyperbolic fit)
     add_test(NAME python.${_t} COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${_t}
