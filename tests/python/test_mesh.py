@@ -1,5 +1,6 @@
 """msp.read_mesh, msp.inspect, msp.repair and the exceptions (docs/python.md)."""
 import os
+import subprocess
 import tempfile
 import unittest
 
@@ -79,6 +80,17 @@ class Errors(unittest.TestCase):
             self.assertIn(path, str(c.exception))
             with self.assertRaises(msp.IOError):
                 msp.atlas(path)
+
+    def test_the_message_is_the_cli_message(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.obj")
+            with open(path, "w") as f:
+                f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n")  # an index out of range
+            with self.assertRaises(msp.IOError) as c:
+                msp.atlas(path)
+            cli = subprocess.run([os.environ["MSP_BINARY"], "atlas", path, "-q"], capture_output=True, text=True)
+            self.assertEqual(cli.returncode, 3)
+            self.assertEqual(cli.stderr.strip(), "msp atlas: error: " + str(c.exception))
 
     def test_bad_array_shapes_and_types_raise_invalid_input(self):
         with self.assertRaises(msp.InvalidInput) as c:
