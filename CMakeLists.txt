@@ -50,6 +50,7 @@ include(cmake/CeresBlas.cmake)           # CHOLMOD on libblas.so.3, not Ceres's 
 find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)                   # the CLI's --threads (tbb::global_control); libtbb-dev
 # Optional: STEP export (io/step_writer.cpp). Asking for DataExchange alone fails (toolchain.md).
 find_package(OpenCASCADE QUIET COMPONENTS FoundationClasses ModelingData ModelingAlgorithms Visualization
              ApplicationFramework DataExchange)

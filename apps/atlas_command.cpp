@@ -7,6 +7,7 @@
 
 #include "apps/atlas_export.h"
 #include "apps/atlas_report.h"
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flow_options.h"
@@ -22,10 +23,11 @@ namespace msp::cli {
 namespace {
 
 struct AtlasCommandOptions {
-  std::string mesh, json, output, picture, cut;
+  std::string mesh, format, json, output, picture, cut;
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
-  bool repair = false, quiet = false;
+  CommonOptions common;
+  bool repair = false;
 };
 
 nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& r, double read_seconds) {
@@ -76,20 +78,22 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   return j;
 }
 
-int run_atlas(const AtlasCommandOptions& o) {
-  check_output_names(o.output, o.picture);
-  Progress progress = Progress::for_stderr(o.quiet);
+int run_atlas(const AtlasCommandOptions& o, const CLI::App& sub) {
+  RunContext ctx("atlas", o.common, o.json);
+  if (o.output.empty() && o.picture.empty()) ctx.warn_ignored(sub, "--checker", "there is no -o or --picture");
+  if (o.picture.empty()) ctx.warn_ignored(sub, "--tiles", "there is no --picture");
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
-  ao.metric = to_flat_metric_options(o.flow, &progress);
+  ao.metric = to_flat_metric_options(o.flow, &ctx.progress());
   if (!o.cut.empty()) {
     CutFile cut = read_cut_file(o.cut);
     ao.cut_loops = std::move(cut.loops);
     ao.cut_kinds = std::move(cut.kinds);
   }
   const FlatAtlasResult r = compute_flat_atlas(mesh, ao);
+  warn_ignored_flow_options(sub, r.metric.boundary_loops, ctx);
 
   std::printf("%s: genus %d, %d boundary loop%s: %s\n", o.mesh.c_str(), r.metric.genus, r.metric.boundary_loops,
               r.metric.boundary_loops == 1 ? "" : "s", r.ok ? "atlas verified" : r.message.c_str());
@@ -99,7 +103,7 @@ int run_atlas(const AtlasCommandOptions& o) {
                 r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
                 r.verification.max_transition_residual, r.verification.max_cocycle_residual,
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.metric);
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  ctx.write_report(report_json(o, r, read_seconds));
   if (!r.metric.ok) {
     std::fprintf(stderr, "msp atlas: %s: the flat metric did not converge: %s\n", o.mesh.c_str(),
                  r.metric.message.c_str());
@@ -126,22 +130,26 @@ Command add_atlas_command(CLI::App& app) {
   auto o = std::make_shared<AtlasCommandOptions>();
   CLI::App* sub = app.add_subcommand("atlas", "Flat metric, cut graph, fundamental domain, deck transformations and the "
                                               "affine atlas with explicit, verified transition maps");
-  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
+  add_stdin_format(sub, o->format);
   add_flow_options(sub, o->flow);
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or an msp atlas report's "
                                    "cut_loops (JSON)");
-  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)");
-  sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies");
+  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)")
+      ->check(output_file({".glb", ".gltf"}));
+  sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies")
+      ->check(output_file({".svg"}));
   sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: deck words up to this length")
-      ->check(CLI::Range(0, 4));
+      ->check(integer_range(0, 4));
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
+  add_common_options(sub, o->common);
   sub->footer("Exit status: 0 atlas verified; 5 metric not converged or a check failed (the report is still written); 3 "
               "file errors; 4 unusable mesh or options; 2 bad command line.");
-  return {sub, [o] { return run_atlas(*o); }};
+  return {sub, [o, sub] { return run_atlas(*o, *sub); }};
 }
 
 }  // namespace msp::cli

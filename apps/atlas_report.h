@@ -23,8 +23,4 @@ nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph&
 //! uncovered_vertices, uncovered_edges to j.
 void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerification& v);
 
-//! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
-//! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.
-void check_output_names(const std::string& gltf, const std::string& svg);
-
 }  // namespace msp::cli

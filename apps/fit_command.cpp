@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/load_mesh.h"
@@ -22,10 +23,11 @@ namespace msp::cli {
 namespace {
 
 struct FitCommandOptions {
-  std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
+  std::string scan, format, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = SplineGltfOptions{}.colour_max;
-  bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
+  bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false;
+  CommonOptions common;
   bool grid_fairing = false;
 };
 
@@ -123,8 +125,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 //! The spline and hole patches as Bézier surfaces, sewn, in a STEP file; the report's "step".
 nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
-  if (r.scheme == "loop")
-    throw InvalidInput("msp fit: -o " + path + ": STEP export is not implemented for the loop baseline");
+  if (r.scheme == "loop") throw UsageError("-o " + path + ": STEP export is not implemented for the loop baseline");
   const SplineStepPatches p = spline_step_patches(*r.spline, r.fit.control, r.hole_fill);
   const StepWriteReport w = write_step(path, p.patches);
   return {{"file", path},
@@ -143,15 +144,27 @@ nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
           {"timings_s", {{"patches", p.seconds}, {"faces", w.build_seconds}, {"sewing", w.sew_seconds}, {"write", w.write_seconds}}}};
 }
 
-int run_fit(const FitCommandOptions& o) {
-  const bool step = ends_with(o.output, ".step") || ends_with(o.output, ".stp");
-  if (!o.output.empty() && !step && !ends_with(o.output, ".glb") && !ends_with(o.output, ".gltf"))
-    throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb, .gltf, .step or .stp");
+//! The option combinations fit refuses (exit 2) or ignores (a warning), all before any work.
+void check_fit_options(const FitCommandOptions& o, const CLI::App& sub, bool step, RunContext& ctx) {
   if (step && !step_support_available())
-    throw IOError("msp fit: -o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
-  Progress progress = Progress::for_stderr(o.quiet);
+    throw UsageError("-o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
+  if (step && o.scheme == "loop")
+    throw UsageError("-o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
+                     "(interpolated), not for the loop baseline");
+  if (o.grid_fairing && o.scheme != "dms") throw UsageError("--grid-fairing applies to --scheme dms only");
+  if (o.scheme != "dms") ctx.warn_ignored(sub, "--degree", "it applies to --scheme dms only (" + o.scheme + " has its own degree)");
+  if (o.output.empty() || step)
+    for (const char* option : {"--checker", "--colour-max", "--no-control-net"})
+      ctx.warn_ignored(sub, option, "it applies to a glTF output (-o .glb or .gltf) only");
+}
+
+int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
+  const bool step = ends_with(o.output, ".step") || ends_with(o.output, ".stp");
+  RunContext ctx("fit", o.common, o.json);
+  check_fit_options(o, sub, step, ctx);
+  Progress& progress = ctx.progress();
   const auto t0 = Clock::now();
-  const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
+  const TriangleMesh scan = load_surface(o.scan, o.format, o.repair, ctx);
   const double read_seconds = seconds_since(t0);
   ScanFitOptions so;
   so.scheme = o.scheme == "dms" ? SplineScheme::dms : o.scheme == "loop" ? SplineScheme::loop : SplineScheme::powell_sabin;
@@ -159,22 +172,18 @@ int run_fit(const FitCommandOptions& o) {
   so.domain_vertices = o.domain_vertices;
   so.control_points = o.control_points;
   so.subdivision_hole_fill = o.hole_fill == "subdivision";
-  if (o.grid_fairing && so.scheme != SplineScheme::dms)
-    throw InvalidInput("msp fit: --grid-fairing applies to --scheme dms only");
   so.dms.graded_fairing = !o.grid_fairing;
   so.tessellation = o.tessellation;
   so.fit.fairing = o.fairing;
   so.fit.rounds = o.rounds;
   so.fit.distance = o.distance == "tangent" ? FitDistance::tangent : FitDistance::point;
+  so.fit.threads = ctx.threads();
   so.fit.solver = o.solver == "ceres" ? FitSolver::ceres : o.solver == "split" ? FitSolver::split : FitSolver::automatic;
   so.baseline = !o.no_baseline;
   so.progress = &progress;
-  if (step && so.scheme == SplineScheme::loop)
-    throw InvalidInput("msp fit: -o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
-                       "(interpolated), not for the loop baseline");
   const ScanFitResult r = fit_scan(scan, so);
   if (!r.spline) {  // the metric failed: no surface to print or export, the report still written
-    if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+    ctx.write_report(report_json(o, r, read_seconds));
     std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
     return exit_code::solver_failed;
   }
@@ -202,7 +211,7 @@ int run_fit(const FitCommandOptions& o) {
   if (!o.json.empty()) {
     nlohmann::json j = report_json(o, r, read_seconds);
     if (step) j["step"] = step_report;
-    write_file_atomically(o.json, j.dump(2) + "\n");
+    ctx.write_report(j);
   }
   if (!r.ok) {
     std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
@@ -217,28 +226,32 @@ Command add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* sub = app.add_subcommand("fit", "Fit a manifold spline surface to a scan (Powell-Sabin, DMS or Loop; one singular "
                                             "point, none for tori and open surfaces) and export it as glTF or STEP");
-  sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl): one connected, oriented, manifold surface")->required();
+  sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl; - reads standard input, with --format): one "
+                                   "connected, oriented, manifold surface")->required();
+  add_stdin_format(sub, o->format);
   sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf), or the exact "
-                  "spline as sewn Bezier surfaces (.step, .stp)");
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+                  "spline as sewn Bezier surfaces (.step, .stp)")
+      ->check(output_file({".glb", ".gltf", ".step", ".stp"}));
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
   sub->add_option("--scheme", o->scheme, "Spline: powell-sabin (C1 quadratic, default), dms (triangular B-splines of "
                   "--degree, C^(degree-1)) or loop (OpenSubdiv Loop limit surface on the domain mesh: the baseline)")
       ->check(CLI::IsMember({"powell-sabin", "dms", "loop"}));
-  sub->add_option("--degree", o->degree, "Degree of the dms scheme")->check(CLI::Range(2, 5));
+  sub->add_option("--degree", o->degree, "Degree of the dms scheme")->check(integer_range(2, 5));
   sub->add_flag("--grid-fairing", o->grid_fairing, "dms: fairing nodes on the plain grid only, not graded towards the "
                 "domain vertices (several times faster on large domains; the surface may overshoot between scan points)");
   sub->add_option("--hole-fill", o->hole_fill, "The singular hole: hermite (cubic Hermite patches, G1 seam; default) or "
                   "subdivision (a fitted Loop limit surface: smooth inside, approximate seam)")
       ->check(CLI::IsMember({"hermite", "subdivision"}));
   sub->add_option("--domain-vertices", o->domain_vertices, "Vertices of the spline domain (the decimated scan)")
-      ->check(CLI::Range(4, 10000000));
+      ->check(integer_range(4, 10000000));
   sub->add_option("--control-points", o->control_points, "Size the domain for about this many control points "
                   "(overrides --domain-vertices; compares schemes at equal counts)")
-      ->check(CLI::Range(4, 100000000));
-  sub->add_option("--fairing", o->fairing, "Weight of the thin-plate fairing (dimensionless)")->check(CLI::NonNegativeNumber);
+      ->check(integer_range(4, 100000000));
+  sub->add_option("--fairing", o->fairing, "Weight of the thin-plate fairing (dimensionless)")->check(non_negative_number());
   sub->add_option("--tessellation", o->tessellation, "Subdivisions per domain edge of the exported surface")
-      ->check(CLI::Range(1, 64));
-  sub->add_option("--rounds", o->rounds, "Least-squares fits (parameter correction between them)")->check(CLI::Range(1, 100));
+      ->check(integer_range(1, 64));
+  sub->add_option("--rounds", o->rounds, "Least-squares fits (parameter correction between them)")->check(integer_range(1, 100));
   sub->add_option("--distance", o->distance, "Data term: point distance or the tangent (Wang-Pottmann-Liu) form")
       ->check(CLI::IsMember({"point", "tangent"}));
   sub->add_option("--solver", o->solver, "Least squares: automatic (split for dms, Ceres otherwise), ceres (sparse "
@@ -246,14 +259,14 @@ Command add_fit_command(CLI::App& app) {
       ->check(CLI::IsMember({"automatic", "ceres", "split"}));
   sub->add_flag("--checker", o->checkerboard, "Texture the surface with a checkerboard in the chart coordinates");
   sub->add_option("--colour-max", o->colour_max, "Deviation (relative to the diagonal) shown as red")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_flag("--no-control-net", o->no_control_net, "Leave the control net (a LINES mesh) out of the glTF");
   sub->add_flag("--no-baseline", o->no_baseline, "Skip the piecewise-linear comparison");
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  add_common_options(sub, o->common);
   sub->footer("Exit status: 0 fitted; 5 a solver did not converge (the report is still written); 3 file errors; 4 "
               "unusable mesh or options; 2 bad command line.");
-  return {sub, [o] { return run_fit(*o); }};
+  return {sub, [o, sub] { return run_fit(*o, *sub); }};
 }
 
 }  // namespace msp::cli

@@ -1,5 +1,6 @@
-// msp flow MESH [--scheme yamabe|thurston|inversive] [--boundary free|fixed|circle|straight] [--cones auto|none|FILE]
+// msp flow MESH [--scheme vertex-scaling|circle-packing|inversive-distance] [--boundary free|fixed|circle|straight] [--cones auto|none|FILE]
 //               [--singular-vertex I] [--tol T] [--method newton|gradient] [--json FILE] [-o metric.json]
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/flow_options.h"
@@ -23,10 +24,10 @@ namespace msp::cli {
 namespace {
 
 struct FlowCommandOptions {
-  std::string mesh, json, output;
+  std::string mesh, format, json, output;
   FlowCliOptions flow;
+  CommonOptions common;
   bool repair = false;
-  bool quiet = false;
 };
 
 nlohmann::json report_json(const FlowCommandOptions& o, const FlatMetricResult& r, double read_seconds) {
@@ -104,15 +105,16 @@ MetricFileContents metric_contents(const FlowCommandOptions& o, const FlatMetric
   return c;
 }
 
-int run_flow(const FlowCommandOptions& o) {
-  Progress progress = Progress::for_stderr(o.quiet);
+int run_flow(const FlowCommandOptions& o, const CLI::App& sub) {
+  RunContext ctx("flow", o.common, o.json);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const FlatMetricOptions fo = to_flat_metric_options(o.flow, &progress);
+  const FlatMetricOptions fo = to_flat_metric_options(o.flow, &ctx.progress());
 
   const FlatMetricResult r = compute_flat_metric(mesh, fo);
+  warn_ignored_flow_options(sub, r.boundary_loops, ctx);
 
   std::printf("%s: genus %d, %d boundary loop%s, %s metric (%s), %s\n", o.mesh.c_str(), r.genus, r.boundary_loops,
               r.boundary_loops == 1 ? "" : "s", o.flow.scheme.c_str(), r.boundary_loops > 0 ? o.flow.boundary.c_str() : "closed",
@@ -128,7 +130,7 @@ int run_flow(const FlowCommandOptions& o) {
               (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.timings.total + read_seconds);
   if (!r.ok) std::fprintf(stderr, "msp flow: %s: did not converge: %s\n", o.mesh.c_str(), r.message.c_str());
 
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  ctx.write_report(report_json(o, r, read_seconds));
   if (!o.output.empty()) {
     if (!r.ok) {
       std::fprintf(stderr, "msp flow: %s not written: the metric did not converge\n", o.output.c_str());
@@ -145,15 +147,18 @@ Command add_flow_command(CLI::App& app) {
   auto o = std::make_shared<FlowCommandOptions>();
   CLI::App* sub = app.add_subcommand("flow", "Compute a flat metric by discrete Ricci flow (one singular vertex, none, or "
                                              "curvature on the boundary)");
-  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
+  add_stdin_format(sub, o->format);
   add_flow_options(sub, o->flow);
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  sub->add_option("-o,--output", o->output, "Write the metric (edge lengths, u, the modified mesh) as JSON");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
+  sub->add_option("-o,--output", o->output, "Write the metric (edge lengths, u, the modified mesh) as JSON")
+      ->check(output_file({".json"}));
+  add_common_options(sub, o->common);
   sub->footer("Exit status: 0 converged; 5 not converged (the report is still written, the metric is not); 3 file "
               "errors; 4 unusable mesh or targets; 2 bad command line.");
-  return {sub, [o] { return run_flow(*o); }};
+  return {sub, [o, sub] { return run_flow(*o, *sub); }};
 }
 
 }  // namespace msp::cli

@@ -11,7 +11,7 @@ class Progress;
 namespace cli {
 
 struct FlowCliOptions {
-  std::string scheme = "yamabe";
+  std::string scheme = "vertex-scaling";  //!< canonical (scheme_names): vertex-scaling, circle-packing, inversive-distance
   std::string boundary = "free";
   std::string cones = "auto";
   int singular_vertex = -1;
@@ -22,6 +22,10 @@ struct FlowCliOptions {
 
 //! Adds --scheme, --boundary, --cones, --singular-vertex, --tol, --method, --max-iterations.
 void add_flow_options(CLI::App* sub, FlowCliOptions& o);
+
+class RunContext;
+//! Warns about the flow options given on the command line that have no effect here.
+void warn_ignored_flow_options(const CLI::App& sub, int boundary_loops, RunContext& ctx);
 
 //! \throw InvalidInput for invalid values; IOError if the cone file cannot be read.
 FlatMetricOptions to_flat_metric_options(const FlowCliOptions& o, Progress* progress);

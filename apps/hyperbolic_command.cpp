@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/atlas_report.h"
@@ -22,11 +23,12 @@ namespace msp::cli {
 namespace {
 
 struct HyperbolicCommandOptions {
-  std::string mesh, json, output, picture, cut, scheme = "vertex-scaling", start = "automatic";
+  std::string mesh, format, json, output, picture, cut, scheme = "vertex-scaling", start = "automatic";
   double tolerance = 1e-12;
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
-  bool repair = false, quiet = false;
+  CommonOptions common;
+  bool repair = false;
 };
 
 nlohmann::json element_json(const FuchsianElement& e) {
@@ -120,11 +122,12 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   return j;
 }
 
-int run_hyperbolic(const HyperbolicCommandOptions& o) {
-  check_output_names(o.output, o.picture);
-  Progress progress = Progress::for_stderr(o.quiet);
+int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
+  RunContext ctx("hyperbolic", o.common, o.json);
+  Progress& progress = ctx.progress();
+  if (o.picture.empty()) ctx.warn_ignored(sub, "--tiles", "there is no --picture");
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HyperbolicAtlasOptions ho;
   ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
@@ -163,7 +166,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
                   word_to_string(r.spectrum.systole_word).c_str(), r.spectrum.lengths.size(),
                   r.spectrum.ok ? " (certified)" : "");
   }
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  ctx.write_report(report_json(o, r, read_seconds));
   if (!r.flow.ok) {
     std::fprintf(stderr, "msp hyperbolic: %s: the hyperbolic metric did not converge: %s\n", o.mesh.c_str(),
                  r.flow.message.c_str());
@@ -188,28 +191,33 @@ Command add_hyperbolic_command(CLI::App& app) {
   auto o = std::make_shared<HyperbolicCommandOptions>();
   CLI::App* sub = app.add_subcommand("hyperbolic", "Hyperbolic metric (chi < 0), fundamental domain in the Poincare "
                                                    "disk, Fuchsian group and the real projective (Klein) atlas");
-  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
-  sub->add_option("--scheme", o->scheme, "vertex-scaling (discrete conformal, default) or circle-packing (Thurston)")
-      ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
+  add_stdin_format(sub, o->format);
+  sub->add_option("--scheme", o->scheme, "vertex-scaling (discrete conformal; old name yamabe) or circle-packing "
+                                         "(Thurston's; old name thurston)")
+      ->transform(scheme_names(false));
   sub->add_option("--start", o->start,
                   "Triangulation of the metric: mesh (its own triangles), delaunay (its intrinsic Delaunay "
                   "triangulation, by edge flips), automatic (mesh; delaunay if the flow stalls there; default)")
       ->check(CLI::IsMember({"mesh", "delaunay", "automatic"}));
-  sub->add_option("--tol", o->tolerance, "Stop when max |K| is below this (radians)")->check(CLI::PositiveNumber);
-  sub->add_option("--max-iterations", o->max_iterations, "Newton iterations at most")->check(CLI::PositiveNumber);
+  sub->add_option("--tol", o->tolerance, "Stop when max |K| is below this (radians)")->check(positive_number());
+  sub->add_option("--max-iterations", o->max_iterations, "Newton iterations at most")->check(integer_range(1, 100000000));
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or a report's cut_loops");
   sub->add_option("-o,--output", o->output,
                   "Write the surface as glTF (.glb, .gltf): Poincare-disk UVs (TEXCOORD_0, checkerboard) and Klein "
-                  "UVs (TEXCOORD_1)");
-  sub->add_option("--picture", o->picture, "Write an SVG of the fundamental polygon and its tiling of the Poincare disk");
+                  "UVs (TEXCOORD_1)")
+      ->check(output_file({".glb", ".gltf"}));
+  sub->add_option("--picture", o->picture, "Write an SVG of the fundamental polygon and its tiling of the Poincare disk")
+      ->check(output_file({".svg"}));
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: group words up to this length")
-      ->check(CLI::Range(0, 4));
+      ->check(integer_range(0, 4));
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
+  add_common_options(sub, o->common);
   sub->footer("Exit status: 0 verified; 5 metric not converged or a check failed (the report is still written); 3 "
               "file errors; 4 unusable mesh (chi >= 0) or options; 2 bad command line.");
-  return {sub, [o] { return run_hyperbolic(*o); }};
+  return {sub, [o, sub] { return run_hyperbolic(*o, *sub); }};
 }
 
 }  // namespace msp::cli

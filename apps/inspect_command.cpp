@@ -1,5 +1,7 @@
 // msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [-o OUT]] [--quiet]
+#include "apps/cli_common.h"
 #include "apps/commands.h"
+#include "apps/load_mesh.h"
 #include "apps/exit_codes.h"
 #include "msp/io/atomic_file.h"
 #include "apps/inspect_report.h"
@@ -20,11 +22,12 @@ namespace {
 
 struct InspectOptions {
   std::string mesh;
+  std::string format;
   std::string json;
   std::string output;
   bool repair = false;
   double weld_tolerance = 0.0;
-  bool quiet = false;
+  CommonOptions common;
 };
 
 void print_summary(const InspectInput& in, const Topology& t) {
@@ -48,8 +51,9 @@ void print_summary(const InspectInput& in, const Topology& t) {
 }
 
 int run_inspect(const InspectOptions& o) {
-  Progress progress = Progress::for_stderr(o.quiet);
-  MeshFile file = read_mesh(o.mesh, {&progress});
+  RunContext ctx("inspect", o.common, o.json);
+  Progress& progress = ctx.progress();
+  MeshFile file = read_input_mesh(o.mesh, o.format, &progress, &ctx);
   InspectInput input{o.mesh, to_string(file.format), file.binary, file.file_faces, file.polygons_triangulated, nullptr};
 
   std::unique_ptr<RepairResult> repaired;
@@ -79,7 +83,7 @@ int run_inspect(const InspectOptions& o) {
   if (!validation.has_errors() && validation.has_repairable() && !o.repair)
     std::cerr << o.mesh << ": run with --repair to fix the repairable defects\n";
 
-  if (!o.json.empty()) write_file_atomically(o.json, inspect_report_json(input, topology, validation).dump(2) + "\n");
+  ctx.write_report(inspect_report_json(input, topology, validation));
   if (!o.output.empty()) {
     if (validation.has_errors()) {
       std::cerr << "msp inspect: error: " << o.output << " not written: the mesh still has defects no repair can fix\n";
@@ -95,16 +99,20 @@ int run_inspect(const InspectOptions& o) {
 Command add_inspect_command(CLI::App& app) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* sub = app.add_subcommand("inspect", "Read a mesh, validate it and report its topology");
-  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
+  add_stdin_format(sub, o->format);
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
   auto* repair = sub->add_flag("--repair", o->repair,
                                "Weld duplicate vertices, remove isolated vertices, orient faces consistently");
   sub->add_option("--weld-tolerance", o->weld_tolerance,
                   "With --repair: weld vertices closer than this distance (model units; default 0 = exact duplicates)")
       ->needs(repair)
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")->needs(repair);
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+      ->check(non_negative_number());
+  sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")
+      ->needs(repair)
+      ->check(output_file({".obj", ".off", ".ply", ".stl"}));
+  add_common_options(sub, o->common);
   sub->footer(
       "Exit status: 0 clean mesh; 3 file unreadable (missing, empty, truncated, garbage, bad indices); 4 the mesh has\n"
       "defects (the report is still written: it is what inspect is for); 2 bad command line.");

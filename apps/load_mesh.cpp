@@ -1,15 +1,93 @@
 #include "apps/load_mesh.h"
 
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "apps/cli_common.h"
 #include "msp/core/errors.h"
-#include "msp/io/read_mesh.h"
 #include "msp/core/repair.h"
 #include "msp/core/topology.h"
 #include "msp/core/validate.h"
 
 namespace msp::cli {
 
-TriangleMesh load_surface(const std::string& path, bool repair, Progress* progress) {
-  MeshFile file = read_mesh(path, {progress});
+namespace {
+
+//! Standard input copied to a private (mode 0600) temporary file `msp-stdin-XXXXXX.<ext>`,
+//! removed at destruction.
+class StdinCopy {
+ public:
+  explicit StdinCopy(const std::string& extension) {
+    std::string name = (std::filesystem::temp_directory_path() / ("msp-stdin-XXXXXX." + extension)).string();
+    const int fd = ::mkstemps(name.data(), static_cast<int>(extension.size() + 1));
+    if (fd < 0) throw IOError("-: cannot create a temporary file for standard input");
+    path_ = name;
+    char buffer[1 << 16];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, stdin)) > 0) {
+      for (std::size_t done = 0; done < n;) {
+        const ssize_t w = ::write(fd, buffer + done, n - done);
+        if (w <= 0) {
+          ::close(fd);
+          throw IOError("-: cannot copy standard input to " + path_);
+        }
+        done += static_cast<std::size_t>(w);
+      }
+    }
+    const bool failed = std::ferror(stdin) != 0;
+    ::close(fd);
+    if (failed) throw IOError("-: cannot read standard input");
+  }
+  ~StdinCopy() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  StdinCopy(const StdinCopy&) = delete;
+  StdinCopy& operator=(const StdinCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+MeshFile read_input_mesh(const std::string& path, const std::string& format, Progress* progress, RunContext* ctx) {
+  MeshFile file;
+  if (path == "-") {
+    if (format.empty()) throw UsageError("-: reading a mesh from standard input needs --format obj|off|ply|stl");
+    std::string ext = format;
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const StdinCopy copy(ext);
+    try {
+      file = read_mesh(copy.path(), {progress});
+    } catch (const IOError& e) {
+      throw IOError(replace_all(e.what(), copy.path(), "-"));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(replace_all(e.what(), copy.path(), "-"));
+    }
+    file.path = "-";
+  } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw IOError(path + ": is a directory, not a mesh file");
+    file = read_mesh(path, {progress});
+  }
+  if (ctx && file.polygons_triangulated > 0)
+    ctx->warn(path + ": " + std::to_string(file.polygons_triangulated) + " of " + std::to_string(file.file_faces) +
+              " faces had more than 3 vertices and were fan-triangulated");
+  return file;
+}
+
+namespace {
+TriangleMesh check_surface(MeshFile file, const std::string& path, bool repair) {
   TriangleMesh mesh = repair ? repair_mesh(file.mesh).mesh : std::move(file.mesh);
   const ValidationReport v = validate_mesh(mesh, compute_topology(mesh));
   if (v.has_errors() || v.has_repairable()) {
@@ -19,6 +97,15 @@ TriangleMesh load_surface(const std::string& path, bool repair, Progress* progre
     throw InvalidInput(path + ": the mesh is not a clean surface:" + why);
   }
   return mesh;
+}
+}  // namespace
+
+TriangleMesh load_surface(const std::string& path, const std::string& format, bool repair, RunContext& ctx) {
+  return check_surface(read_input_mesh(path, format, &ctx.progress(), &ctx), path, repair);
+}
+
+TriangleMesh load_surface(const std::string& path, bool repair, Progress* progress) {
+  return check_surface(read_input_mesh(path, "", progress, nullptr), path, repair);
 }
 
 }  // namespace msp::cli

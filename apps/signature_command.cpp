@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/load_mesh.h"
@@ -19,12 +20,12 @@ namespace msp::cli {
 namespace {
 
 struct SignatureCommandOptions {
-  std::string mesh, json;
+  std::string mesh, format, json;
   double tolerance = 1e-10;
   int max_iterations = 200;
   int singular_vertex = -1;
   bool repair = false;
-  bool quiet = false;
+  CommonOptions common;
 };
 
 nlohmann::json point(std::complex<double> z) { return nlohmann::json::array({z.real(), z.imag()}); }
@@ -137,10 +138,11 @@ std::string summary(const ConformalSignature& s) {
   return std::string(to_string(s.type)) + ", conformally trivial";
 }
 
-int run_signature(const SignatureCommandOptions& o) {
-  Progress progress = Progress::for_stderr(o.quiet);
+int run_signature(const SignatureCommandOptions& o, const CLI::App& sub) {
+  RunContext ctx("signature", o.common, o.json);
+  Progress& progress = ctx.progress();
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   ConformalSignatureOptions so;
@@ -149,11 +151,13 @@ int run_signature(const SignatureCommandOptions& o) {
   so.flow.progress = &progress;
   if (o.singular_vertex >= 0) so.singular_vertex = o.singular_vertex;
   const ConformalSignature s = compute_conformal_signature(mesh, so);
+  if (s.genus < 2 || s.boundary_loops > 0)
+    ctx.warn_ignored(sub, "--singular-vertex", "it applies to closed surfaces of genus >= 2 only");
 
   std::printf("%s: genus %d, %d boundary loop%s: %s%s\n", o.mesh.c_str(), s.genus, s.boundary_loops,
               s.boundary_loops == 1 ? "" : "s", summary(s).c_str(), s.metric.ok ? "" : " (metric NOT converged)");
   if (!s.metric.ok) std::fprintf(stderr, "msp signature: %s: %s\n", o.mesh.c_str(), s.message.c_str());
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, s, read_seconds).dump(2) + "\n");
+  ctx.write_report(report_json(o, s, read_seconds));
   return s.ok ? exit_code::success : exit_code::solver_failed;
 }
 
@@ -165,20 +169,22 @@ Command add_signature_command(CLI::App& app) {
       "signature",
       "Conformal signature: the modulus of a torus, the normalised circle domain of a genus-0 surface "
       "with boundaries, or the fundamental polygon's sides and angles");
-  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
+  add_stdin_format(sub, o->format);
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
   sub->add_option("--tol", o->tolerance, "Flat metric: stop when max |K - K_target| is below this (radians)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per flow")->check(CLI::PositiveNumber);
+      ->check(positive_number());
+  sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per flow")->check(integer_range(1, 100000000));
   sub->add_option("--singular-vertex", o->singular_vertex, "Closed genus >= 2: vertex to carry the cone")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_range(0, 2147483647));
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  add_common_options(sub, o->common);
   sub->footer(
       "Open surfaces get the uniform flat metric (every boundary a circle), closed ones the flat metric with "
       "one cone (none for tori).\nExit status: 0 done; 5 the metric did not converge or the signature could "
       "not be computed (the report is still written); 3 file errors; 4 unusable mesh; 2 bad command line.");
-  return {sub, [o] { return run_signature(*o); }};
+  return {sub, [o, sub] { return run_signature(*o, *sub); }};
 }
 
 }  // namespace msp::cli

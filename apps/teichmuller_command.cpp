@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "apps/cli_common.h"
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "apps/hyperbolic_report.h"
@@ -29,9 +30,10 @@ struct Topology {
 
 struct TeichmullerCommandOptions {
   std::vector<std::string> meshes;
-  std::string json, scheme = "vertex-scaling";
+  std::string format, json, scheme = "vertex-scaling";
   int count = 20;
-  bool repair = false, quiet = false;
+  CommonOptions common;
+  bool repair = false;
 };
 
 //! One mesh's descriptor: its hyperbolic structure, or for a surface with boundary its double's,
@@ -132,14 +134,17 @@ void report_distances(const std::vector<HyperbolicAtlasResult>& results, const s
 }
 
 int run_teichmuller(const TeichmullerCommandOptions& o) {
-  Progress progress = Progress::for_stderr(o.quiet);
+  if (std::count(o.meshes.begin(), o.meshes.end(), "-") > 1)
+    throw UsageError("standard input ('-') can be read once only");
+  RunContext ctx("teichmuller", o.common, o.json);
+  Progress& progress = ctx.progress();
   std::vector<HyperbolicAtlasResult> results;
   std::vector<Topology> topologies;  //!< of the input surfaces (results hold the doubles' of open ones)
   nlohmann::json report;
   report["meshes"] = nlohmann::json::array();
   bool all_ok = true;
   for (const std::string& path : o.meshes) {
-    const TriangleMesh mesh = load_surface(path, o.repair, &progress);
+    const TriangleMesh mesh = load_surface(path, o.format, o.repair, ctx);
     HyperbolicAtlasOptions ho;
     ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
     ho.spectrum.count = o.count;
@@ -161,7 +166,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
   }
   report_distances(results, topologies, report);
   report["ok"] = all_ok;
-  if (!o.json.empty()) write_file_atomically(o.json, report.dump(2) + "\n");
+  ctx.write_report(report);
   return all_ok ? exit_code::success : exit_code::solver_failed;
 }
 
@@ -172,14 +177,17 @@ Command add_teichmuller_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("teichmuller", "Teichmüller length coordinates and the length spectrum of "
                                                     "surfaces with chi < 0 (of the double for a surface with "
                                                     "boundary), with distances between meshes");
-  sub->add_option("meshes", o->meshes, "Input meshes (.obj, .off, .ply, .stl) with chi < 0")->required();
-  sub->add_option("--scheme", o->scheme, "vertex-scaling (default) or circle-packing")
-      ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
+  sub->add_option("meshes", o->meshes, "Input meshes (.obj, .off, .ply, .stl; one - reads standard input, with "
+                                       "--format) with chi < 0")->required();
+  add_stdin_format(sub, o->format);
+  sub->add_option("--scheme", o->scheme, "vertex-scaling (old name yamabe) or circle-packing (old name thurston)")
+      ->transform(scheme_names(false));
   sub->add_option("--count", o->count, "Closed geodesics in the length spectrum (with multiplicity)")
-      ->check(CLI::Range(1, 1000));
+      ->check(integer_range(1, 1000));
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
+  add_common_options(sub, o->common);
   sub->footer("Exit status: 0 every mesh has a complete, certified length spectrum (length coordinates may be missing and the Fuchsian group above its 1e-8 tolerance: see each mesh's ok and message); 5 a metric, check or spectrum failed (the "
               "report is still written); 3 file errors; 4 unusable mesh or options; 2 bad command line.");
   return {sub, [o] { return run_teichmuller(*o); }};

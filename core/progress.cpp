@@ -8,6 +8,14 @@ namespace msp {
 
 Progress Progress::for_stderr(bool quiet) { return Progress(!quiet && isatty(STDERR_FILENO) == 1); }
 
+Progress Progress::for_stderr(bool quiet, bool verbose) {
+  if (!verbose || quiet) return for_stderr(quiet);
+  Progress p(true);
+  p.log_ = true;
+  p.bars_ = isatty(STDERR_FILENO) == 1;
+  return p;
+}
+
 Progress::~Progress() { finish(); }
 
 void Progress::start(const std::string& phase, std::size_t total) {
@@ -17,6 +25,8 @@ void Progress::start(const std::string& phase, std::size_t total) {
   total_ = total;
   active_ = true;
   last_draw_ = {};
+  started_ = std::chrono::steady_clock::now();
+  if (log_) std::fprintf(stderr, "%s ...\n", phase_.c_str());
   draw(0);
 }
 
@@ -29,6 +39,7 @@ void Progress::update(std::size_t done) {
 }
 
 void Progress::draw(std::size_t done) {
+  if (!bars_) return;
   if (total_ > 0) {
     const double f = done >= total_ ? 1.0 : static_cast<double>(done) / static_cast<double>(total_);
     const int width = 30;
@@ -41,11 +52,16 @@ void Progress::draw(std::size_t done) {
   std::fflush(stderr);
 }
 
-void Progress::clear() { std::fprintf(stderr, "\r\033[K"); }
+void Progress::clear() {
+  if (bars_) std::fprintf(stderr, "\r\033[K");
+}
 
 void Progress::finish() {
   if (!enabled_ || !active_) return;
   clear();
+  if (log_)
+    std::fprintf(stderr, "%s: %.3f s\n", phase_.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
   std::fflush(stderr);
   active_ = false;
 }

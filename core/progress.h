@@ -14,6 +14,9 @@ class Progress {
   explicit Progress(bool enabled) : enabled_(enabled) {}
   //! Enabled iff stderr is a terminal and quiet is false.
   static Progress for_stderr(bool quiet);
+  //! verbose (and not quiet): enabled also when stderr is not a terminal, and every phase is
+  //! logged as a line with its duration (bars are drawn on a terminal only).
+  static Progress for_stderr(bool quiet, bool verbose);
   ~Progress();
 
   bool enabled() const { return enabled_; }
@@ -31,7 +34,10 @@ class Progress {
   void clear();
   bool enabled_ = false;
   bool active_ = false;
+  bool log_ = false;  //!< a line per phase (--verbose)
+  bool bars_ = true;  //!< draw bars (stderr is a terminal)
   std::string phase_;
+  std::chrono::steady_clock::time_point started_{};
   std::size_t total_ = 0;
   std::chrono::steady_clock::time_point last_draw_{};
 };

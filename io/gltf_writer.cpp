@@ -5,6 +5,7 @@
 
 #include <stb_image_write.h>  // Debian's libstb (compiled library: no STB_*_IMPLEMENTATION here)
 #include <tiny_gltf.h>        // Debian's libtinygltf.so (no TINYGLTF_IMPLEMENTATION here)
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -80,6 +81,24 @@ void check_scene(const GltfScene& scene, const GltfOptions& options, const Check
   for (std::size_t i = 0; i < scene.colours.size(); ++i)
     if (!is_colour(scene.colours[i]))
       c.fail("colour " + std::to_string(i) + " is " + format_vector(scene.colours[i]) + ", outside [0,1]");
+  for (std::size_t a = 0; a < scene.scalar_attributes.size(); ++a) {
+    const GltfScalarAttribute& attribute = scene.scalar_attributes[a];
+    const std::string name = "attribute '" + attribute.name + "'";
+    if (attribute.name.size() < 2 || attribute.name[0] != '_')
+      c.fail(name + ": a custom attribute's name must start with '_' (glTF 2.0 3.7.2.1)");
+    for (std::size_t b = 0; b < a; ++b)
+      if (scene.scalar_attributes[b].name == attribute.name) c.fail(name + " is given twice");
+    if (attribute.values.size() != n)
+      c.fail(name + " has " + std::to_string(attribute.values.size()) + " values but there are " + std::to_string(n) +
+             " positions");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(std::abs(attribute.values[i]) <= float_max))
+        c.fail(name + " value " + std::to_string(i) + " is not finite or outside the float32 range");
+  }
+  if (!scene.extras_json.empty()) {
+    const nlohmann::json extras = nlohmann::json::parse(scene.extras_json, nullptr, false);
+    if (!extras.is_object()) c.fail("extras_json is not a JSON object");
+  }
   for (std::size_t f = 0; f < scene.triangles.size(); ++f)
     for (int k : scene.triangles[f]) c.check_index(k, n, "triangle " + std::to_string(f));
   if (scene.checkerboard && scene.texcoord0.empty()) c.fail("a checkerboard texture needs texcoord0");
@@ -167,6 +186,17 @@ class ModelBuilder {
     return push(accessor);
   }
 
+  //! A float32 SCALAR vertex attribute accessor (a custom attribute).
+  int add_scalars(const std::vector<double>& values) {
+    std::vector<float> packed(values.begin(), values.end());
+    tinygltf::Accessor accessor;
+    accessor.bufferView = add_view(packed.data(), packed.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    accessor.type = TINYGLTF_TYPE_SCALAR;
+    accessor.count = values.size();
+    return push(accessor);
+  }
+
   //! A uint32 SCALAR index accessor.
   int add_indices(const std::vector<std::uint32_t>& indices) {
     tinygltf::Accessor accessor;
@@ -232,6 +262,27 @@ int add_checkerboard(tinygltf::Model& model, ModelBuilder& builder, const GltfCh
   return static_cast<int>(model.textures.size() - 1);
 }
 
+//! nlohmann's JSON as tinygltf's Value (for extras).
+tinygltf::Value to_value(const nlohmann::json& j) {
+  if (j.is_object()) {
+    tinygltf::Value::Object o;
+    for (auto it = j.begin(); it != j.end(); ++it) o[it.key()] = to_value(it.value());
+    return tinygltf::Value(std::move(o));
+  }
+  if (j.is_array()) {
+    tinygltf::Value::Array a;
+    for (const nlohmann::json& e : j) a.push_back(to_value(e));
+    return tinygltf::Value(std::move(a));
+  }
+  if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
+  if (j.is_number_integer() && j.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+      j.get<std::int64_t>() <= std::numeric_limits<int>::max())
+    return tinygltf::Value(j.get<int>());
+  if (j.is_number()) return tinygltf::Value(j.get<double>());
+  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  return tinygltf::Value();
+}
+
 tinygltf::Model build_model(const GltfScene& scene, const GltfOptions& options) {
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -249,6 +300,8 @@ tinygltf::Model build_model(const GltfScene& scene, const GltfOptions& options) 
     if (!scene.texcoord0.empty()) primitive.attributes["TEXCOORD_0"] = builder.add_floats(scene.texcoord0, false);
     if (!scene.texcoord1.empty()) primitive.attributes["TEXCOORD_1"] = builder.add_floats(scene.texcoord1, false);
     if (!scene.colours.empty()) primitive.attributes["COLOR_0"] = builder.add_floats(scene.colours, false);
+    for (const GltfScalarAttribute& a : scene.scalar_attributes)
+      primitive.attributes[a.name] = builder.add_scalars(a.values);
     std::vector<std::uint32_t> indices;
     indices.reserve(3 * scene.triangles.size());
     for (const Triangle& t : scene.triangles)
@@ -257,6 +310,7 @@ tinygltf::Model build_model(const GltfScene& scene, const GltfOptions& options) 
     const int texture = scene.checkerboard ? add_checkerboard(model, builder, *scene.checkerboard) : -1;
     primitive.material = builder.add_material(scene.name, Eigen::Vector3d::Ones(), options.roughness, texture);
     builder.add_mesh_node(scene.name, std::move(primitive));
+    if (!scene.extras_json.empty()) model.meshes.back().extras = to_value(nlohmann::json::parse(scene.extras_json));
   }
   for (const GltfLines& lines : scene.lines) {
     if (lines.segments.empty()) continue;
@@ -296,6 +350,12 @@ bool GltfOptions::is_valid(std::string* why) const {
     return false;
   }
   return true;
+}
+
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+
+Eigen::Vector3d srgb_to_linear(const Eigen::Vector3d& c) {
+  return {srgb_to_linear(c.x()), srgb_to_linear(c.y()), srgb_to_linear(c.z())};
 }
 
 std::vector<std::uint8_t> checkerboard_png(int size, int squares, const Eigen::Vector3d& colour_a,

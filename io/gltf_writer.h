@@ -39,6 +39,13 @@ struct GltfLines {
   Eigen::Vector3d colour{0.8, 0.1, 0.1};     //!< linear RGB in [0,1] (material base colour)
 };
 
+//! A per-vertex float SCALAR attribute of the surface with an application-specific name (glTF
+//! 2.0 §3.7.2.1: it must start with an underscore), e.g. `_DEVIATION`.
+struct GltfScalarAttribute {
+  std::string name;
+  std::vector<double> values;  //!< one per surface vertex, finite
+};
+
 //! What write_gltf writes. Every per-vertex array is either empty or has positions.size()
 //! entries (the glTF vertex is the array index: split vertices at UV seams beforehand).
 struct GltfScene {
@@ -48,7 +55,9 @@ struct GltfScene {
   std::vector<Vec3> normals;                //!< NORMAL (normalised on writing); empty: see options
   std::vector<Eigen::Vector2d> texcoord0;   //!< TEXCOORD_0, stored as given (glTF: v points down)
   std::vector<Eigen::Vector2d> texcoord1;   //!< TEXCOORD_1; needs texcoord0 (glTF numbers sets densely)
-  std::vector<Eigen::Vector3d> colours;     //!< COLOR_0, linear RGB in [0,1]
+  std::vector<Eigen::Vector3d> colours;     //!< COLOR_0, linear RGB in [0,1] (srgb_to_linear of display colours)
+  std::vector<GltfScalarAttribute> scalar_attributes;  //!< custom attributes of the surface
+  std::string extras_json;                  //!< a JSON object stored as the surface mesh's `extras`; empty: none
   std::optional<GltfCheckerboard> checkerboard;  //!< base-colour texture; needs texcoord0
   std::vector<GltfLines> lines;             //!< extra LINES meshes, one node each
 };
@@ -70,9 +79,16 @@ struct GltfOptions {
 //! is invalid. Materials: metallic 0, doubleSided; the surface's base colour is white (times
 //! COLOR_0 and the checkerboard), each line mesh's is its colour.
 //! \throw InvalidInput naming the element (index out of range, non-finite value, array size
-//!        mismatch, colour outside [0,1], zero normal, bad options); nothing is written then.
+//!        mismatch, colour outside [0,1], zero normal, a custom attribute whose name does not
+//!        start with '_' or is repeated, extras that are not a JSON object, bad options);
+//!        nothing is written then.
 //! \throw IOError naming the file (unknown extension, directory missing, write failure).
 void write_gltf(const std::filesystem::path& path, const GltfScene& scene, const GltfOptions& options = {});
+
+//! One sRGB channel value in [0,1] to linear light (IEC 61966-2-1): c / 12.92 for c ≤ 0.04045,
+//! ((c + 0.055) / 1.055)^2.4 above. glTF's COLOR_0 and material factors are linear; textures are sRGB.
+double srgb_to_linear(double c);
+Eigen::Vector3d srgb_to_linear(const Eigen::Vector3d& c);
 
 //! PNG bytes (RGB, 8 bit) of a size x size checkerboard with `squares` squares per side,
 //! colour_a at the top-left square. Square k covers pixels [floor(k*size/squares),

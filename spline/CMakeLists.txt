@@ -8,4 +8,5 @@ msp_add_layer(msp_spline FOLDER spline EXPORT_NAME spline COMPONENT spline
           spline_domain.cpp spline_evaluation.cpp spline_fit.cpp spline_gltf_scene.cpp spline_space.cpp spline_step_export.cpp
           spline_tessellation.cpp split_least_squares.cpp star_frames.cpp subdivision_hole_fill.cpp triangle_bvh.cpp
   PUBLIC msp_atlas msp_io
-  PRIVATE Ceres::ceres OpenSubdiv::osdCPU OpenMeshCore OpenMeshTools CHOLMOD::CHOLMOD)
+  PRIVATE Ceres::ceres OpenSubdiv::osdCPU OpenMeshCore OpenMeshTools CHOLMOD::CHOLMOD
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -6,21 +6,44 @@
 #include <string>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "msp/core/errors.h"
 #include "msp/spline/dms_space.h"
 
 namespace msp {
 
-Eigen::Vector3d deviation_colour(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  const std::array<Eigen::Vector3d, 4> stops{Eigen::Vector3d(0.05, 0.15, 0.85), Eigen::Vector3d(0.10, 0.75, 0.25),
-                                             Eigen::Vector3d(0.95, 0.85, 0.05), Eigen::Vector3d(0.85, 0.08, 0.08)};
-  const double s = 3 * x;
-  const int k = std::min(2, static_cast<int>(s));
-  return (1 - (s - k)) * stops[static_cast<std::size_t>(k)] + (s - k) * stops[static_cast<std::size_t>(k + 1)];
+std::vector<std::pair<double, Eigen::Vector3d>> deviation_colour_stops() {
+  return {{0.0, Eigen::Vector3d(0.05, 0.15, 0.85)},
+          {1.0 / 3, Eigen::Vector3d(0.10, 0.75, 0.25)},
+          {2.0 / 3, Eigen::Vector3d(0.95, 0.85, 0.05)},
+          {1.0, Eigen::Vector3d(0.85, 0.08, 0.08)}};
 }
 
+Eigen::Vector3d deviation_colour_srgb(double x) {
+  static const std::vector<std::pair<double, Eigen::Vector3d>> stops = deviation_colour_stops();
+  x = std::clamp(x, 0.0, 1.0);
+  const double s = 3 * x;
+  const int k = std::min(2, static_cast<int>(s));
+  return (1 - (s - k)) * stops[static_cast<std::size_t>(k)].second + (s - k) * stops[static_cast<std::size_t>(k + 1)].second;
+}
+
+Eigen::Vector3d deviation_colour(double x) { return srgb_to_linear(deviation_colour_srgb(x)); }
+
 namespace {
+//! The colour scale for the mesh's extras (documented in spline_gltf_scene.h and docs/cli.md).
+std::string colour_scale_json(double colour_max) {
+  nlohmann::json ramp = nlohmann::json::array();
+  for (const auto& [at, c] : deviation_colour_stops()) ramp.push_back({{"at", at}, {"srgb", {c.x(), c.y(), c.z()}}});
+  const nlohmann::json scale{{"attribute", "_DEVIATION"},
+                             {"min", 0.0},
+                             {"max", colour_max},
+                             {"units", "fraction of the scan's bounding-box diagonal"},
+                             {"colour_space", "ramp interpolated in sRGB; COLOR_0 is its linear-light value"},
+                             {"ramp", ramp}};
+  return nlohmann::json{{"deviation_colour_scale", scale}}.dump();
+}
+
 //! The control net of each DMS face: the triangular grid of its (n+1)(n+2)/2 control points.
 void append_dms_control_net(const DmsSpace& space, std::vector<std::array<int, 2>>& segments) {
   const std::vector<std::array<int, 3>>& beta = space.multi_indices();
@@ -58,6 +81,8 @@ GltfScene spline_gltf_scene(const ScanFitResult& fit, const SplineGltfOptions& o
 
   GltfScene scene;
   scene.name = "spline";
+  scene.extras_json = colour_scale_json(options.colour_max);
+  GltfScalarAttribute deviation{"_DEVIATION", {}};
   std::map<std::tuple<int, double, double>, int> vertex_of;
   for (std::size_t k = 0; k < t.mesh.triangles.size(); ++k) {
     Triangle out{};
@@ -80,11 +105,13 @@ GltfScene spline_gltf_scene(const ScanFitResult& fit, const SplineGltfOptions& o
         scene.texcoord0.push_back(uv);
         const double d = fit.output_vertex_deviation[static_cast<std::size_t>(v)];
         scene.colours.push_back(deviation_colour(d / options.colour_max));
+        deviation.values.push_back(d);
       }
       out[static_cast<std::size_t>(c)] = it->second;
     }
     scene.triangles.push_back(out);
   }
+  scene.scalar_attributes.push_back(std::move(deviation));
   if (options.checkerboard) scene.checkerboard = GltfCheckerboard{};
   if (options.control_net) {
     GltfLines net;

@@ -7,7 +7,12 @@
 //! Powell–Sabin, the domain's edges for Loop, each face's triangular grid for DMS) as a LINES mesh.
 //!
 //! Colour scale (the msp fit section of the CLI docs): d = distance to the scan / colour_max, clamped to [0, 1], piecewise
-//! linear through blue (0) → green (1/3) → yellow (2/3) → red (1 and above).
+//! linear in sRGB through blue (0) → green (1/3) → yellow (2/3) → red (1 and above); COLOR_0 holds
+//! those colours converted to linear light (glTF 2.0 §3.7.2.1: COLOR_0 is linear), so viewers
+//! show the ramp as designed. The distances themselves are the custom attribute `_DEVIATION`
+//! (float, relative to the scan's bounding-box diagonal), and the surface mesh's `extras`
+//! carry the scale: {"deviation_colour_scale": {"attribute", "min", "max", "units", "colour_space",
+//! "ramp": [{"at", "srgb"}...]}}.
 #include "msp/io/gltf_writer.h"
 #include "msp/spline/scan_fit.h"
 
@@ -19,8 +24,12 @@ struct SplineGltfOptions {
   double colour_max = 0.005;  //!< distance (relative to the scan's diagonal) shown as red
 };
 
-//! Linear RGB of the documented colour scale at x ∈ [0, 1] (clamped).
+//! sRGB (display values) of the documented colour scale at x ∈ [0, 1] (clamped).
+Eigen::Vector3d deviation_colour_srgb(double x);
+//! Linear RGB of the same colour (srgb_to_linear of deviation_colour_srgb): what COLOR_0 holds.
 Eigen::Vector3d deviation_colour(double x);
+//! The ramp's stops: (x, sRGB colour).
+std::vector<std::pair<double, Eigen::Vector3d>> deviation_colour_stops();
 
 //! \pre fit.ok or at least fit.spline set (a fit that got past the atlas), with
 //!      fit.output_vertex_deviation one per vertex of fit.surface.mesh.

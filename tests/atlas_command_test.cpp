@@ -141,7 +141,7 @@ TEST(AtlasCommand, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("nan.obj"), std::string::npos) << r.output;
   r = test::run_msp("atlas '" + test::data_path("eight.off") + "' -q -o '" + (dir.path() / "x.png").string() + "'");
-  EXPECT_EQ(r.exit_code, 3) << r.output;  // unknown glTF extension
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // unknown glTF extension: a usage error
   EXPECT_FALSE(fs::exists(json));
   EXPECT_FALSE(fs::exists(glb));
   EXPECT_FALSE(fs::exists(dir.path() / "x.png"));

@@ -112,7 +112,7 @@ TEST(FitCommand, BadInputLeavesNoOutput) {
   r = run("'" + (dir / "two.off").string() + "'");
   EXPECT_EQ(r.exit_code, 4) << r.output;
   r = test::run_msp("fit '" + test::data_path("torus.obj") + "' -q -o '" + (dir / "out.png").string() + "'");
-  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // a usage error, found before any work
   EXPECT_NE(r.output.find("out.png"), std::string::npos) << r.output;
   r = run("'" + test::data_path("torus.obj") + "' --domain-vertices 2");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -121,11 +121,11 @@ TEST(FitCommand, BadInputLeavesNoOutput) {
   r = run("'" + test::data_path("torus.obj") + "' --scheme bezier");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   r = test::run_msp("fit '" + test::data_path("torus.obj") + "' -q --scheme loop -o '" + (dir / "x.step").string() + "'");
-  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("loop"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.step"));
   r = run("'" + test::data_path("torus.obj") + "' --grid-fairing");  // a DMS option, the default scheme is powell-sabin
-  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--grid-fairing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(glb));
   EXPECT_FALSE(fs::exists(json));

@@ -22,7 +22,7 @@ TEST(FlowCommand, GenusTwoReportAndMetricFile) {
   for (const char* k : {"scheme", "converged", "iterations", "max_curvature_error", "gauss_bonnet_residual",
                         "singular_vertices", "area_distortion", "timings_s"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_EQ(j["scheme"], "yamabe");
+  EXPECT_EQ(j["scheme"], "vertex-scaling");
   EXPECT_EQ(j["converged"], true);
   EXPECT_LT(j["max_curvature_error"].get<double>(), 1e-10);
   EXPECT_LT(std::abs(j["gauss_bonnet_residual"].get<double>()), 1e-9);

@@ -37,6 +37,10 @@ GltfScene make_scene() {
       scene.colours.emplace_back(double(i) / torus_n, double(j) / torus_m, 0.5);
     }
   scene.checkerboard = GltfCheckerboard{64, 8, {1, 1, 1}, {0, 0, 1}};
+  GltfScalarAttribute height{"_HEIGHT", {}};  // a custom attribute (glTF 2.0 3.7.2.1)
+  for (const Vec3& p : torus.points) height.values.push_back(p.z());
+  scene.scalar_attributes.push_back(height);
+  scene.extras_json = R"({"colour_scale": {"min": 0, "max": 2.5, "units": "model units", "ramp": [0.25, 1]}})";
   GltfLines loop;
   loop.name = "cut loop";
   loop.colour = {1, 0.5, 0};
@@ -96,6 +100,17 @@ void check_model(const tinygltf::Model& model, const GltfScene& scene) {
   expect_floats(model, surface.attributes.at("TEXCOORD_0"), scene.texcoord0, "TEXCOORD_0");
   expect_floats(model, surface.attributes.at("TEXCOORD_1"), scene.texcoord1, "TEXCOORD_1");
   expect_floats(model, surface.attributes.at("COLOR_0"), scene.colours, "COLOR_0");
+  const int height = surface.attributes.at("_HEIGHT");
+  EXPECT_EQ(model.accessors.at(static_cast<std::size_t>(height)).type, TINYGLTF_TYPE_SCALAR);
+  const std::vector<double> heights = read_accessor(model, height);
+  ASSERT_EQ(heights.size(), scene.positions.size());
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    ASSERT_EQ(heights[i], static_cast<float>(scene.positions[i].z())) << "_HEIGHT of vertex " << i;
+  const tinygltf::Value& extras = model.meshes[0].extras;
+  ASSERT_TRUE(extras.Has("colour_scale"));
+  EXPECT_EQ(extras.Get("colour_scale").Get("max").GetNumberAsDouble(), 2.5);
+  EXPECT_EQ(extras.Get("colour_scale").Get("units").Get<std::string>(), "model units");
+  EXPECT_EQ(extras.Get("colour_scale").Get("ramp").Get(0).GetNumberAsDouble(), 0.25);
   const tinygltf::Accessor& pa = model.accessors[static_cast<std::size_t>(position)];
   ASSERT_EQ(pa.minValues.size(), 3u);
   EXPECT_FLOAT_EQ(pa.maxValues[0], 2.7f);  // R + r of make_torus's defaults
@@ -209,6 +224,26 @@ TEST(GltfWriter, FlatDiskGetsUpNormalsAndNoNormalsWhenAsked) {
   EXPECT_EQ(flat.meshes.at(0).primitives.at(0).attributes.count("NORMAL"), 0u);
 }
 
+// IEC 61966-2-1 (sRGB): linear = c / 12.92 up to c = 0.04045, ((c + 0.055) / 1.055)^2.4 above;
+// the reference values are that formula's, evaluated independently (and the tabulated 8-bit
+// values: sRGB 128/255 is linear 0.2158605, 188/255 is 0.5028865).
+TEST(GltfWriter, SrgbToLinearMatchesTheStandard) {
+  EXPECT_EQ(srgb_to_linear(0.0), 0.0);
+  EXPECT_NEAR(srgb_to_linear(1.0), 1.0, 1e-15);
+  EXPECT_NEAR(srgb_to_linear(0.04045), 0.04045 / 12.92, 1e-15);  // the linear segment's end
+  EXPECT_NEAR(srgb_to_linear(0.02), 0.02 / 12.92, 1e-15);
+  EXPECT_NEAR(srgb_to_linear(0.5), 0.21404114048223255, 1e-12);
+  EXPECT_NEAR(srgb_to_linear(0.2), 0.033104766570885055, 1e-12);
+  EXPECT_NEAR(srgb_to_linear(128.0 / 255), 0.2158605, 1e-7);
+  EXPECT_NEAR(srgb_to_linear(188.0 / 255), 0.5028865, 1e-7);
+  // Continuous at the join (the two pieces meet to within 1e-7 there) and increasing.
+  EXPECT_NEAR(srgb_to_linear(0.04045 + 1e-12), 0.04045 / 12.92, 1e-7);
+  for (double c = 0; c < 1; c += 1.0 / 64) EXPECT_LT(srgb_to_linear(c), srgb_to_linear(c + 1.0 / 64));
+  const Eigen::Vector3d v = srgb_to_linear(Eigen::Vector3d(0.0, 0.5, 1.0));
+  EXPECT_NEAR(v.y(), 0.21404114048223255, 1e-12);
+  EXPECT_NEAR(v.z(), 1.0, 1e-15);
+}
+
 TEST(GltfWriter, KhronosValidatorReportsNoErrorsOrWarnings) {
   test::ScratchDir dir;
   const GltfScene scene = make_scene();
@@ -268,6 +303,22 @@ TEST(GltfWriter, RefusesBadInputAndWritesNothing) {
   scene.texcoord0.clear();
   scene.texcoord1.clear();
   expect_refused<InvalidInput>(scene, "texture.glb", "checkerboard texture needs texcoord0");
+
+  scene = make_scene();
+  scene.scalar_attributes[0].name = "HEIGHT";
+  expect_refused<InvalidInput>(scene, "name.glb", "must start with '_'");
+
+  scene = make_scene();
+  scene.scalar_attributes[0].values.pop_back();
+  expect_refused<InvalidInput>(scene, "values.glb", "attribute '_HEIGHT' has 287 values");
+
+  scene = make_scene();
+  scene.scalar_attributes[0].values[4] = std::nan("");
+  expect_refused<InvalidInput>(scene, "nanvalue.glb", "value 4");
+
+  scene = make_scene();
+  scene.extras_json = "[1, 2]";
+  expect_refused<InvalidInput>(scene, "extras.glb", "not a JSON object");
 
   expect_refused<InvalidInput>(GltfScene{}, "empty.glb", "nothing to write");
   expect_refused<IOError>(make_scene(), "torus.obj", "unknown extension");

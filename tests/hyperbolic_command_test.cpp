@@ -89,7 +89,7 @@ TEST(HyperbolicCommand, EulerCharacteristicZeroIsAClearErrorAndWritesNothing) {
   EXPECT_FALSE(fs::exists(glb));
   const test::CommandResult bad = test::run_msp("hyperbolic '" + test::data_path("eight.off") + "' -q -o '" +
                                                 (dir.path() / "x.step").string() + "'");
-  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
 }
 
 // Three meshes: the descriptor of each and the distance matrices. The eight twice must be at

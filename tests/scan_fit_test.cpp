@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 
 #include "msp/core/errors.h"
@@ -82,6 +84,32 @@ TEST(ScanFit, GltfSceneOfAFit) {
   ASSERT_NE(r.powell_sabin, nullptr);
   EXPECT_EQ(scene.lines[0].segments.size(), 3u * static_cast<std::size_t>(r.powell_sabin->n_domain_vertices()));
   EXPECT_THROW(spline_gltf_scene(ScanFitResult{}), InvalidInput);
+
+  // _DEVIATION holds the fit's own per-vertex deviations (the scene's triangles are the
+  // surface's, corner for corner), COLOR_0 the sRGB ramp at d / colour_max in linear light by
+  // IEC 61966-2-1, computed here from the documented stops.
+  ASSERT_EQ(scene.scalar_attributes.size(), 1u);
+  const GltfScalarAttribute& deviation = scene.scalar_attributes[0];
+  EXPECT_EQ(deviation.name, "_DEVIATION");
+  ASSERT_EQ(deviation.values.size(), scene.positions.size());
+  const auto linear = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const std::array<Eigen::Vector3d, 4> stops{Eigen::Vector3d(0.05, 0.15, 0.85), Eigen::Vector3d(0.10, 0.75, 0.25),
+                                             Eigen::Vector3d(0.95, 0.85, 0.05), Eigen::Vector3d(0.85, 0.08, 0.08)};
+  for (std::size_t k = 0; k < scene.triangles.size(); ++k)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const auto out = static_cast<std::size_t>(scene.triangles[k][c]);
+      const double d = r.output_vertex_deviation[static_cast<std::size_t>(r.surface.mesh.triangles[k][c])];
+      ASSERT_EQ(deviation.values[out], d) << "triangle " << k << " corner " << c;
+      const double x = std::min(1.0, d / go.colour_max) * 3;
+      const std::size_t s = std::min<std::size_t>(2, static_cast<std::size_t>(x));
+      const Eigen::Vector3d srgb = (1 - (x - s)) * stops[s] + (x - s) * stops[s + 1];
+      for (int i = 0; i < 3; ++i) ASSERT_NEAR(scene.colours[out][i], linear(srgb[i]), 1e-12) << "vertex " << out;
+    }
+  EXPECT_NE(scene.extras_json.find("\"deviation_colour_scale\""), std::string::npos) << scene.extras_json;
+  EXPECT_NE(scene.extras_json.find("\"_DEVIATION\""), std::string::npos) << scene.extras_json;
+  // The red end is the sRGB stop in linear light, visibly darker than the display value.
+  EXPECT_NEAR(deviation_colour(1.0).x(), linear(0.85), 1e-15);
+  EXPECT_NEAR(deviation_colour_srgb(1.0).x(), 0.85, 1e-15);
 }
 
 // At equal degrees of freedom (3 per control point, 3 per vertex) the C¹ quadratic spline beats
