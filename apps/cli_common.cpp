@@ -207,6 +207,7 @@ void RunContext::warn_ignored(const CLI::App& sub, const std::string& option, co
 void RunContext::write_report(nlohmann::json j) const {
   if (json_path_.empty()) return;
   j["schema_version"] = report_schema_version;
+  j["threads"] = threads_;
   const std::string text = j.dump(2) + "\n";
   if (json_path_ != "-") {
     write_file_atomically(json_path_, text);

@@ -79,7 +79,7 @@ class RunContext {
   void detail(const std::string& text);
   //! Warns that `option` was given but has no effect because `why`.
   void warn_ignored(const CLI::App& sub, const std::string& option, const std::string& why) const;
-  //! Adds schema_version and writes j (indented) to the --json path, or to stdout for "-";
+  //! Adds schema_version and threads (the --threads setting in force) and writes j (indented) to the --json path, or to stdout for "-";
   //! nothing when the path is empty.
   void write_report(nlohmann::json j) const;
 

@@ -269,6 +269,12 @@ TEST(CliCommon, ThreadsAndVerbose) {
   EXPECT_TRUE(quiet.err.empty()) << "-q wins over -v and silences the warning: " << quiet.err;
   EXPECT_NE(quiet.out.find("Newton iterations"), std::string::npos) << "the summary stays: " << quiet.out;
   EXPECT_EQ(run_msp("flow " + torus + " --threads -2").exit_code, 2);
+  // fit hands the setting to its own loops (spline/spline_fit.h threads, formerly fixed at 2).
+  test::ScratchDir dir;
+  r = run_msp("fit " + torus + " -q --domain-vertices 100 --no-baseline --rounds 1 --threads 3 --json " +
+              quoted(dir / "fit.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::load_json(dir / "fit.json")["threads"], 3);
 }
 
 TEST(CliCommon, EveryReportHasASchemaVersion) {
@@ -281,6 +287,7 @@ TEST(CliCommon, EveryReportHasASchemaVersion) {
     ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.output;
     const nlohmann::json j = test::load_json(dir / "r.json");
     EXPECT_EQ(j["schema_version"], 1) << args;
+    EXPECT_EQ(j["threads"], std::max(1u, std::thread::hardware_concurrency())) << args;
     fs::remove(dir / "r.json");
   }
 }

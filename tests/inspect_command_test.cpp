@@ -102,9 +102,12 @@ TEST(InspectCommand, RepairFixesAndWritesTheMesh) {
   EXPECT_EQ(r.exit_code, 0) << "the written mesh is clean: " << r.output;
 }
 
-TEST(InspectCommand, UnwritableReportIsAFileError) {
+// A report that cannot be written is found while parsing (apps/cli_common.h output_file):
+// a usage error before the mesh is read.
+TEST(InspectCommand, UnwritableReportIsAUsageError) {
   const auto r = run_msp("inspect '" + test::data_path("eight.off") + "' --json /nonexistent-dir/r.json");
-  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output.find("eight.off (OFF)"), std::string::npos) << "the mesh was read first: " << r.output;
   EXPECT_NE(r.output.find("/nonexistent-dir/r.json"), std::string::npos) << r.output;
 }
 
