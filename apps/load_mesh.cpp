@@ -76,6 +76,8 @@ MeshFile read_input_mesh(const std::string& path, const std::string& format, Pro
     }
     file.path = "-";
   } else {
+    if (ctx && !format.empty())
+      ctx->warn("--format is ignored: " + path + " is a file, read by its extension (--format is for '-')");
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw IOError(path + ": is a directory, not a mesh file");
     file = read_mesh(path, {progress});

@@ -212,6 +212,9 @@ TEST(CliCommon, IgnoredOptionsWarn) {
   EXPECT_TRUE(has(r, "--boundary is ignored")) << r.output;
   r = run_msp("flow '" + test::data_path("eight.hole.off") + "' --boundary fixed");
   EXPECT_FALSE(has(r, "warning")) << "an open surface uses it: " << r.output;
+  r = run_msp("inspect " + torus + " --format off");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has(r, "--format is ignored")) << r.output;
   r = run_msp("atlas " + quoted(dir / "missing.obj") + " --tiles 2");
   EXPECT_TRUE(has(r, "--tiles is ignored: there is no --picture")) << r.output;
 }
