@@ -3,6 +3,7 @@
 #include "apps/exit_codes.h"
 #include "msp/core/errors.h"
 
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 
@@ -69,6 +70,12 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const CLI::App* s : app.get_subcommands({})) known = known || s->check_name(argv[1]);
     if (!known) return unknown_command(app, argv[1]);
+  } else if (argc > 1) {  // an option before any subcommand: --help, --version, or a typo
+    const std::vector<std::string> names = msp::cli::option_names(app);
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::cerr << "msp: error: " << option_hint(app, {argv[1]}) << "\nRun 'msp --help' for more information.\n";
+      return msp::exit_code::usage;
+    }
   }
   try {
     app.parse(argc, argv);

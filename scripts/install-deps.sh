@@ -14,7 +14,8 @@ packages=(
   # takes over the alternative and makes the flow's factorisations ~1.6x faster (bench/).
   libopenblas0-pthread
   # OpenCASCADE 7.6: STEP export of the fitted spline (io/step_writer.cpp; optional at build time,
-  # but installed so CI builds and tests it). OCCT's CMake config needs libtbb-dev.
+  # but installed so CI builds and tests it). OCCT's CMake config needs libtbb-dev, which msp's
+  # CLI also uses itself (--threads: tbb::global_control), so it is required.
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-visualization-dev libocct-ocaf-dev libtbb-dev
 )
 if [ "${1:-}" = "--render" ]; then

@@ -163,6 +163,10 @@ TEST(CliCommon, TyposGetDidYouMean) {
   r = run_msp("flow " + torus + " --tool 1e-9");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(has(r, "msp flow: error: unknown option --tool; did you mean --tol?")) << r.output;
+  r = run_msp("--verison");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(has(r, "msp: error: unknown option --verison; did you mean --version?")) << r.output;
+  EXPECT_EQ(run_msp("--version").exit_code, 0);
   r = run_msp("fit " + torus + " --domain-vertice=300");
   EXPECT_TRUE(has(r, "did you mean --domain-vertices?")) << r.output;
 }
