@@ -28,7 +28,7 @@ void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerif
 //! the name reported under "mesh".
 nlohmann::json flat_atlas_report_json(const std::string& mesh, const FlatAtlasResult& r, double read_seconds);
 
-//! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
+//! For the Python module (the CLI checks its outputs while parsing, apps/cli_common.h): refuse output names msp cannot write before any work is done: the glTF must be .glb or
 //! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.
 void check_output_names(const std::string& gltf, const std::string& svg);
 

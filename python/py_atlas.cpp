@@ -51,7 +51,7 @@ struct Files {
   std::string output, picture;
 };
 
-pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, const cli::FlowCliOptions& o, const std::string& cut,
+pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, cli::FlowCliOptions o, const std::string& cut,
                    bool repair, const Files& files, const cli::AtlasPictureOptions& pictures) {
   check_flow_options(o);
   check_positive("checker", pictures.checker_squares);
@@ -106,13 +106,13 @@ pyb::dict hyperbolic_py(const pyb::object& mesh, const pyb::object& F, const std
                         const std::string& output, const std::string& picture, int tiles) {
   check_tiles(tiles);
   cli::check_output_names(output, picture);
-  check_member("scheme", scheme, {"vertex-scaling", "circle-packing"});
+  check_member("scheme", cli::canonical_scheme(scheme, false), {"vertex-scaling", "circle-packing"});
   check_member("start", start, {"mesh", "delaunay", "automatic"});
   check_positive("tol", tol);
   check_positive("max_iterations", max_iterations);
   std::string name;
   const TriangleMesh m = surface_argument(mesh, F, repair, &name);
-  HyperbolicAtlasOptions ho = cli::hyperbolic_atlas_options(scheme, start, tol, max_iterations, nullptr);
+  HyperbolicAtlasOptions ho = cli::hyperbolic_atlas_options(cli::canonical_scheme(scheme, false), start, tol, max_iterations, nullptr);
   read_cut(cut, ho.cut_loops, ho.cut_kinds);
   // Initialised in place (no move of the result).
   const HyperbolicAtlasResult r = [&] {
@@ -159,11 +159,11 @@ pyb::dict hyperbolic_py(const pyb::object& mesh, const pyb::object& F, const std
 
 pyb::dict teichmuller_py(const pyb::object& mesh, const pyb::object& F, const std::string& scheme, int count,
                          bool repair) {
-  check_member("scheme", scheme, {"vertex-scaling", "circle-packing"});
+  check_member("scheme", cli::canonical_scheme(scheme, false), {"vertex-scaling", "circle-packing"});
   if (count < 1 || count > 1000) throw InvalidInput("count=" + std::to_string(count) + ": must be in [1, 1000]");
   std::string name;
   const TriangleMesh m = surface_argument(mesh, F, repair, &name);
-  HyperbolicAtlasOptions ho = cli::hyperbolic_atlas_options(scheme, "automatic", HyperbolicAtlasOptions{}.flow.tolerance,
+  HyperbolicAtlasOptions ho = cli::hyperbolic_atlas_options(cli::canonical_scheme(scheme, false), "automatic", HyperbolicAtlasOptions{}.flow.tolerance,
                                                             HyperbolicAtlasOptions{}.flow.max_iterations, nullptr);
   ho.spectrum.count = count;
   HyperbolicAtlasResult r;

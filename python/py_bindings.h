@@ -17,6 +17,7 @@ void bind_fit(pybind11::module_& m);    //!< fit and the Fit object
 //! \throw InvalidInput naming the argument, the value and the choices.
 void check_member(const char* option, const std::string& value, std::initializer_list<const char*> choices);
 void check_positive(const char* option, double value);
-void check_flow_options(const cli::FlowCliOptions& o);
+//! Checks the values and replaces an old scheme name by its canonical one.
+void check_flow_options(cli::FlowCliOptions& o);
 
 }  // namespace msp::py

@@ -78,7 +78,7 @@ pyb::tuple repair_py(const pyb::object& V, const pyb::object& F, double weld_tol
   return pyb::make_tuple(points_array(r.mesh.points), triangles_array(r.mesh.triangles), info);
 }
 
-pyb::dict flow_py(const pyb::object& mesh, const pyb::object& F, const cli::FlowCliOptions& o, bool repair) {
+pyb::dict flow_py(const pyb::object& mesh, const pyb::object& F, cli::FlowCliOptions o, bool repair) {
   check_flow_options(o);
   std::string name;
   const TriangleMesh m = surface_argument(mesh, F, repair, &name);
@@ -121,8 +121,12 @@ void check_positive(const char* option, double value) {
   if (!(value > 0)) throw InvalidInput(std::string(option) + "=" + std::to_string(value) + ": must be positive");
 }
 
-void check_flow_options(const cli::FlowCliOptions& o) {
-  check_member("scheme", o.scheme, {"yamabe", "thurston", "inversive"});
+void check_flow_options(cli::FlowCliOptions& o) {
+  const std::string scheme = cli::canonical_scheme(o.scheme, true);
+  if (scheme.empty())
+    throw InvalidInput("scheme='" + o.scheme + "': not one of vertex-scaling, circle-packing, inversive-distance "
+                       "(old names yamabe, thurston, inversive)");
+  o.scheme = scheme;
   check_member("boundary", o.boundary, {"free", "fixed", "circle", "straight"});
   check_member("method", o.method, {"newton", "gradient"});
   check_positive("tol", o.tolerance);

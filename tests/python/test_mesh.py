@@ -114,7 +114,7 @@ class Errors(unittest.TestCase):
             msp.flow(V, F)
 
     def test_bad_keyword_values_raise_invalid_input(self):
-        with self.assertRaisesRegex(msp.InvalidInput, "scheme='ricci': not one of yamabe, thurston, inversive"):
+        with self.assertRaisesRegex(msp.InvalidInput, "scheme='ricci': not one of vertex-scaling, circle-packing, inversive-distance"):
             msp.flow(TETRA_V, TETRA_F, scheme="ricci")
         with self.assertRaisesRegex(msp.InvalidInput, "tol"):
             msp.atlas(TETRA_V, TETRA_F, tol=-1)
