@@ -200,10 +200,14 @@ void RunContext::warn_ignored(const CLI::App& sub, const std::string& option, co
   if (sub.count(option) > 0) warn(option + " is ignored: " + why);
 }
 
+void stamp_report(nlohmann::json& j, int threads) {
+  j["schema_version"] = report_schema_version;
+  j["threads"] = threads;
+}
+
 void RunContext::write_report(nlohmann::json j) const {
   if (json_path_.empty()) return;
-  j["schema_version"] = report_schema_version;
-  j["threads"] = threads_;
+  stamp_report(j, threads_);
   const std::string text = j.dump(2) + "\n";
   if (json_path_ != "-") {
     write_file_atomically(json_path_, text);

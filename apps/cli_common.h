@@ -21,6 +21,10 @@ namespace msp::cli {
 //! when a key is removed or changes meaning; added keys do not change it.
 inline constexpr int report_schema_version = 1;
 
+//! The keys every report carries, whoever writes it (the CLI, the Python module): schema_version
+//! and threads (the parallelism in force).
+void stamp_report(nlohmann::json& j, int threads);
+
 //! A bad command line found after parsing (an impossible combination, an output msp cannot
 //! write): main prints "msp <command>: error: <what>" and exits exit_code::usage.
 struct UsageError : std::runtime_error {

@@ -87,7 +87,7 @@ pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, cli::FlowCliOp
   } else {
     d["files"] = pyb::list();
   }
-  d["report"] = json_to_python(cli::flat_atlas_report_json(name, r, 0.0));
+  d["report"] = report_to_python(cli::flat_atlas_report_json(name, r, 0.0));
   return d;
 }
 
@@ -153,7 +153,7 @@ pyb::dict hyperbolic_py(const pyb::object& mesh, const pyb::object& F, const std
   } else {
     d["files"] = pyb::list();
   }
-  d["report"] = json_to_python(cli::hyperbolic_report_json(name, r, 0.0));
+  d["report"] = report_to_python(cli::hyperbolic_report_json(name, r, 0.0));
   return d;
 }
 

@@ -3,6 +3,9 @@
 #include <cstdint>
 #include <string>
 
+#include <tbb/task_arena.h>
+
+#include "apps/cli_common.h"
 #include "apps/load_mesh.h"
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
@@ -142,6 +145,11 @@ pyb::object json_to_python(const nlohmann::json& j) {
     }
     default: return pyb::none();  // binary and discarded values: never in msp's reports
   }
+}
+
+pyb::object report_to_python(nlohmann::json j) {
+  cli::stamp_report(j, tbb::this_task_arena::max_concurrency());
+  return json_to_python(j);
 }
 
 std::vector<Triangle> corner_triangles(const IntrinsicTriangulation& tri) {

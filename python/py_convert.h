@@ -41,6 +41,8 @@ pyb::array_t<double> matrix_array(const Eigen::Matrix2d& m);
 
 //! A JSON report as Python objects (dict, list, str, int, float, bool, None).
 pyb::object json_to_python(const nlohmann::json& j);
+//! A report as the CLI writes it (schema_version and threads added), as a dict.
+pyb::object report_to_python(nlohmann::json j);
 
 //! The triangulation's faces, vertices in corner order (corner c at the tail of the c-th halfedge
 //! from face_halfedge(f): the order of AtlasChart::corner_uv and PlanarLayout corners).

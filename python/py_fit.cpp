@@ -142,7 +142,7 @@ void bind_fit(pyb::module_& m) {
       .def_property_readonly("message", [](const Fit& f) { return f.r().message; })
       .def_property_readonly("scheme", [](const Fit& f) { return f.r().scheme; })
       .def_property_readonly("degree", [](const Fit& f) { return f.r().degree; })
-      .def_property_readonly("report", [](const Fit& f) { return json_to_python(cli::fit_report_json(f.name, f.options, f.r(), 0.0)); },
+      .def_property_readonly("report", [](const Fit& f) { return report_to_python(cli::fit_report_json(f.name, f.options, f.r(), 0.0)); },
                              "The keys of `msp fit --json`.")
       .def_property_readonly("control_points", [](const Fit& f) { f.spline(); return points_array(f.r().fit.control); },
                              "(k×3) control points of the spline.")

@@ -54,7 +54,7 @@ pyb::dict inspect_py(const pyb::object& mesh, const pyb::object& F, bool repair,
   }
   const Topology topology = compute_topology(*m);
   const ValidationReport validation = validate_mesh(*m, topology);
-  pyb::dict d = json_to_python(inspect_report_json(input, topology, validation));
+  pyb::dict d = report_to_python(inspect_report_json(input, topology, validation));
   d["messages"] = validation.messages(input.path, repair ? std::vector<int>{} : file.source_face);
   d["clean"] = validation.clean();
   if (repair) {
@@ -102,7 +102,7 @@ pyb::dict flow_py(const pyb::object& mesh, const pyb::object& F, cli::FlowCliOpt
   d["u"] = vector_array(r.flow.u);
   d["target_curvature"] = vector_array(r.target_curvature);
   d["input_vertex"] = index_array(r.input_vertex);
-  d["report"] = json_to_python(cli::flow_report_json(name, o, r, 0.0));
+  d["report"] = report_to_python(cli::flow_report_json(name, o, r, 0.0));
   return d;
 }
 
