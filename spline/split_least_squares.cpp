@@ -3,6 +3,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -95,7 +96,8 @@ bool SplitLeastSquaresOptions::is_valid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(tolerance > 0 && tolerance < 1)) return fail("tolerance must be in (0, 1)");
+  if (!(relative_energy_gap > 0 && relative_energy_gap < 1)) return fail("relative_energy_gap must be in (0, 1)");
+  if (!(absolute_energy_gap >= 0) || !std::isfinite(absolute_energy_gap)) return fail("absolute_energy_gap must be finite and >= 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (threads < 1) return fail("threads must be >= 1");
   return true;
@@ -144,44 +146,64 @@ SplitLeastSquaresResult solve_split_least_squares(int n, const std::vector<const
     if (!coupled.empty()) y += coupled_product(coupled, v, options.threads);
     return y;
   };
+  auto energy_of = [&](const Matrix3& v) {
+    double e = 0;
+    for (const ScalarBlock* b : scalar) {
+      Eigen::MatrixXd xb(b->points.size(), 3);
+      for (std::size_t j = 0; j < b->points.size(); ++j) xb.row(static_cast<Eigen::Index>(j)) = v.row(b->points[j]);
+      e += (b->a * xb - b->rhs).squaredNorm();
+    }
+    for (const CoupledBlock* b : coupled) e += (b->a * gather(v, b->points) - b->rhs).squaredNorm();
+    return e;
+  };
+  // The stopping test of the options: rᵀM⁻¹r bounds E(X) − E* (H ≥ M = K ⊗ I₃).
+  auto small_enough = [&](double gap, double energy) {
+    return gap <= std::max(options.relative_energy_gap * std::max(energy, 0.0), options.absolute_energy_gap);
+  };
   const double rhs_norm = rhs.norm();
   if (coupled.empty()) {
     x = chol.solve(rhs);
   } else if (rhs_norm > 0) {
-    // Preconditioned conjugate gradients (Saad, Alg. 9.1) with M = K ⊗ I₃, warm-started.
-    Matrix3 r = rhs - apply_h(x);
-    Matrix3 z = chol.solve(r);
-    Matrix3 p = z;
-    double rz = dot(r, z);
-    while (result.iterations < options.max_iterations && r.norm() > options.tolerance * rhs_norm) {
-      const Matrix3 hp = apply_h(p);
-      const double alpha = rz / dot(p, hp);
-      x += alpha * p;
-      r -= alpha * hp;
-      z = chol.solve(r);
-      const double rz_next = dot(r, z);
-      p = z + (rz_next / rz) * p;
-      rz = rz_next;
-      ++result.iterations;
+    // Preconditioned conjugate gradients (Saad, Alg. 9.1) with M = K ⊗ I₃, warm-started. E(X) is
+    // evaluated from the rows (E(X₀) − Σ α rᵀz would cancel catastrophically far from the origin).
+    // The recursively updated r drifts from B − HX by rounding: when it passes the test, the true
+    // residual replaces it and CG restarts from X unless that passes too (at most 3 times).
+    double energy = energy_of(x);
+    for (int restart = 0; restart < 4 && result.iterations < options.max_iterations; ++restart) {
+      Matrix3 r = rhs - apply_h(x);
+      Matrix3 z = chol.solve(r);
+      Matrix3 p = z;
+      double rz = dot(r, z);
+      if (small_enough(rz, energy)) break;
+      while (result.iterations < options.max_iterations && !small_enough(rz, energy)) {
+        const Matrix3 hp = apply_h(p);
+        const double alpha = rz / dot(p, hp);
+        x += alpha * p;
+        r -= alpha * hp;
+        z = chol.solve(r);
+        const double rz_next = dot(r, z);
+        p = z + (rz_next / rz) * p;
+        rz = rz_next;
+        energy = energy_of(x);
+        ++result.iterations;
+      }
     }
   }
   const Matrix3 residual = rhs - apply_h(x);
   result.relative_residual = rhs_norm > 0 ? residual.norm() / rhs_norm : residual.norm();
+  result.energy_gap_bound = coupled.empty() ? 0.0 : std::max(dot(residual, chol.solve(residual)), 0.0);
   result.iteration_seconds = seconds_since(t);
-  result.ok = std::isfinite(result.relative_residual) && result.relative_residual <= 10 * options.tolerance;
-  for (const ScalarBlock* b : scalar) {
-    Eigen::MatrixXd xb(b->points.size(), 3);
-    for (std::size_t j = 0; j < b->points.size(); ++j) xb.row(static_cast<Eigen::Index>(j)) = x.row(b->points[j]);
-    result.energy += (b->a * xb - b->rhs).squaredNorm();
-  }
-  for (const CoupledBlock* b : coupled) result.energy += (b->a * gather(x, b->points) - b->rhs).squaredNorm();
+  result.energy = energy_of(x);
+  result.ok = std::isfinite(result.relative_residual) && std::isfinite(result.energy) &&
+              small_enough(result.energy_gap_bound, result.energy);
   result.solution.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) result.solution[static_cast<std::size_t>(i)] = x.row(i).transpose();
-  char line[256];
+  char line[384];
   std::snprintf(line, sizeof line,
                 "split least squares: %d points, %zu scalar and %zu coupled blocks, %d CG iterations, relative residual "
-                "%.2e (assembly %.2f s, factor %.2f s, iterations %.2f s)",
-                n, scalar.size(), coupled.size(), result.iterations, result.relative_residual, result.assembly_seconds,
+                "%.2e, energy gap bound %.2e of energy %.2e (assembly %.2f s, factor %.2f s, iterations %.2f s)",
+                n, scalar.size(), coupled.size(), result.iterations, result.relative_residual, result.energy_gap_bound,
+                result.energy, result.assembly_seconds,
                 result.factor_seconds, result.iteration_seconds);
   result.message = line;
   return result;

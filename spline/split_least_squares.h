@@ -33,7 +33,16 @@ struct CoupledBlock {
 };
 
 struct SplitLeastSquaresOptions {
-  double tolerance = 1e-11;  //!< stop at ‖H X − B‖ ≤ tolerance ‖B‖ (Frobenius)
+  //! Stopping rule, from the accuracy the fit needs rather than from the residual's size: with
+  //! the preconditioner M = K ⊗ I₃ ≤ H, the iterate's excess energy is E(X) − E* = ‖X − X*‖²_H =
+  //! rᵀH⁻¹r ≤ rᵀM⁻¹r = rᵀz, a bound CG has for free (Saad §6.11.3: H ≥ M). The data rows of the
+  //! fit are scaled by 1/(√n · diagonal), so √(rᵀz) bounds the rms displacement of the fitted
+  //! surface at the sample points (relative to the diagonal) that more iterations could still
+  //! make. CG stops when rᵀz ≤ relative_energy_gap · E(X) (the sum of squares within that
+  //! relative gap of its minimum: rms within half of it) or rᵀz ≤ absolute_energy_gap (an
+  //! exact-data fit: surface displacement ≤ its square root, 1e-12 of the diagonal).
+  double relative_energy_gap = 1e-8;
+  double absolute_energy_gap = 1e-24;
   int max_iterations = 1000;
   int threads = 2;  //!< for the assembly and the coupled products
   bool is_valid(std::string* why = nullptr) const;
@@ -42,9 +51,13 @@ struct SplitLeastSquaresOptions {
 struct SplitLeastSquaresResult {
   std::vector<Vec3> solution;
   int iterations = 0;              //!< conjugate-gradient iterations (0 without coupled blocks)
-  double relative_residual = 0;    //!< ‖H X − B‖ / ‖B‖ at the solution, recomputed
+  double relative_residual = 0;    //!< ‖H X − B‖ / ‖B‖ at the solution, recomputed (diagnostic)
+  //! rᵀM⁻¹r for the recomputed residual r = B − H X: an upper bound on E(X) − E* (see the options).
+  double energy_gap_bound = 0;
   double energy = 0;               //!< the minimised sum of squares at the solution
-  bool ok = false;  //!< the relative residual reached the tolerance (within a factor 10)
+  //! energy_gap_bound ≤ max(relative_energy_gap · energy, absolute_energy_gap), recomputed from the
+  //! true residual after the iteration (not the recursively updated one).
+  bool ok = false;
   double assembly_seconds = 0, factor_seconds = 0, iteration_seconds = 0;
   std::string message;  //!< a one-line report
 };
