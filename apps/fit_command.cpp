@@ -1,4 +1,4 @@
-// msp fit SCAN [-o out.glb|out.step] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
+// msp fit SCAN [-o out.glb|out.step|out.igs] [--units mm|cm|m|in] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
 // The main job: a manifold spline (Powell–Sabin, DMS or the Loop baseline) fitted to a scan (spline/scan_fit.h).
 #include <nlohmann/json.hpp>
 
@@ -11,6 +11,8 @@
 #include "msp/io/atomic_file.h"
 #include "msp/core/errors.h"
 #include "msp/core/progress.h"
+#include "msp/io/gltf_writer.h"
+#include "msp/io/length_unit.h"
 #include "msp/io/step_writer.h"
 #include "msp/core/stopwatch.h"
 #include "msp/spline/scan_fit.h"
@@ -23,6 +25,7 @@ namespace {
 
 struct FitCommandOptions {
   std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
+  std::string units = "mm";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = SplineGltfOptions{}.colour_max;
   bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
@@ -32,6 +35,7 @@ struct FitCommandOptions {
 nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, double read_seconds) {
   nlohmann::json j;
   j["scan"] = o.scan;
+  j["units"] = o.units;
   j["scheme"] = r.scheme;
   j["degree"] = r.degree;
   j["ok"] = r.ok;
@@ -121,14 +125,22 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-//! The spline and hole patches as Bézier surfaces, sewn, in a STEP file; the report's "step".
-nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
+//! The spline and hole patches as B-spline surfaces on one shell (a solid when closed) in a STEP
+//! or IGES file; the report's "step" / "iges".
+nlohmann::json export_cad(const std::string& path, const ScanFitResult& r, LengthUnit unit, bool iges) {
+  const std::string format = iges ? "IGES" : "STEP";
   if (r.scheme == "loop")
-    throw InvalidInput("msp fit: -o " + path + ": STEP export is not implemented for the loop baseline");
+    throw InvalidInput("msp fit: -o " + path + ": " + format + " export is not implemented for the loop baseline");
   const SplineStepPatches p = spline_step_patches(*r.spline, r.fit.control, r.hole_fill);
-  const StepWriteReport w = write_step(path, p.patches);
+  StepWriteOptions wo;
+  wo.unit = unit;
+  const StepWriteReport w = iges ? write_iges(path, p.patches, wo) : write_step(path, p.patches, wo);
   return {{"file", path},
+          {"units", length_unit_name(unit)},
           {"faces", w.faces},
+          {"edges", w.edges},
+          {"vertices", w.vertices},
+          {"degenerated_edges", w.degenerated_edges},
           {"spline_faces", p.spline_patches},
           {"hole_faces", p.hole_patches},
           {"spline_exact", p.spline_exact},
@@ -137,18 +149,26 @@ nlohmann::json export_step(const std::string& path, const ScanFitResult& r) {
           {"hole_max_error", p.hole_max_error},
           {"free_edges", w.free_edges},
           {"multiple_edges", w.multiple_edges},
+          {"orientation_conflicts", w.orientation_conflicts},
+          {"closed", w.closed},
+          {"solid", w.solid},
           {"shells", w.shells},
-          {"sewing_tolerance", w.sewing_tolerance},
+          {"tolerance", w.tolerance},
+          {"max_edge_gap", w.max_edge_gap},
+          {"edges_over_tolerance", w.edges_over_tolerance},
+          {"knots_removed", w.knots_removed},
           {"bytes", w.bytes},
-          {"timings_s", {{"patches", p.seconds}, {"faces", w.build_seconds}, {"sewing", w.sew_seconds}, {"write", w.write_seconds}}}};
+          {"timings_s", {{"patches", p.seconds}, {"shell", w.build_seconds}, {"topology", w.topology_seconds}, {"orient", w.orient_seconds}, {"write", w.write_seconds}}}};
 }
 
 int run_fit(const FitCommandOptions& o) {
-  const bool step = ends_with(o.output, ".step") || ends_with(o.output, ".stp");
+  const bool iges = ends_with(o.output, ".igs") || ends_with(o.output, ".iges");
+  const bool step = ends_with(o.output, ".step") || ends_with(o.output, ".stp") || iges;
   if (!o.output.empty() && !step && !ends_with(o.output, ".glb") && !ends_with(o.output, ".gltf"))
-    throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb, .gltf, .step or .stp");
+    throw InvalidInput("msp fit: -o " + o.output + ": the output must end in .glb, .gltf, .step, .stp, .igs or .iges");
   if (step && !step_support_available())
-    throw IOError("msp fit: -o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
+    throw IOError("msp fit: -o " + o.output + ": STEP and IGES support was not built (msp was configured without OpenCASCADE)");
+  const LengthUnit unit = parse_length_unit(o.units);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = Clock::now();
   const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
@@ -170,8 +190,8 @@ int run_fit(const FitCommandOptions& o) {
   so.baseline = !o.no_baseline;
   so.progress = &progress;
   if (step && so.scheme == SplineScheme::loop)
-    throw InvalidInput("msp fit: -o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
-                       "(interpolated), not for the loop baseline");
+    throw InvalidInput("msp fit: -o " + o.output + ": STEP and IGES export are implemented for powell-sabin (exact) "
+                       "and dms (interpolated), not for the loop baseline");
   const ScanFitResult r = fit_scan(scan, so);
   if (!r.spline) {  // the metric failed: no surface to print or export, the report still written
     if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
@@ -191,17 +211,19 @@ int run_fit(const FitCommandOptions& o) {
                 r.baseline_vertices, r.baseline_rms_error, r.baseline_max_error,
                 r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0);
   nlohmann::json step_report;
-  if (step) step_report = export_step(o.output, r);
+  if (step) step_report = export_cad(o.output, r, unit, iges);
   if (!o.output.empty() && !step) {
     SplineGltfOptions eo;
     eo.checkerboard = o.checkerboard;
     eo.colour_max = o.colour_max;
     eo.control_net = !o.no_control_net;
-    write_gltf(o.output, spline_gltf_scene(r, eo));
+    GltfOptions go;
+    go.metres_per_unit = metres_per_unit(unit);
+    write_gltf(o.output, spline_gltf_scene(r, eo), go);
   }
   if (!o.json.empty()) {
     nlohmann::json j = report_json(o, r, read_seconds);
-    if (step) j["step"] = step_report;
+    if (step) j[iges ? "iges" : "step"] = step_report;
     write_file_atomically(o.json, j.dump(2) + "\n");
   }
   if (!r.ok) {
@@ -216,10 +238,13 @@ int run_fit(const FitCommandOptions& o) {
 Command add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* sub = app.add_subcommand("fit", "Fit a manifold spline surface to a scan (Powell-Sabin, DMS or Loop; one singular "
-                                            "point, none for tori and open surfaces) and export it as glTF or STEP");
+                                            "point, none for tori and open surfaces) and export it as glTF, STEP or IGES");
   sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl): one connected, oriented, manifold surface")->required();
   sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf), or the exact "
-                  "spline as sewn Bezier surfaces (.step, .stp)");
+                  "spline as B-spline faces of one shell, a solid when closed (.step, .stp; .igs, .iges)");
+  sub->add_option("--units", o->units, "Length unit of the scan's coordinates, recorded in the output: STEP/IGES unit, "
+                  "glTF node scale (glTF is metres); coordinates are never changed (default mm)")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}));
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_option("--scheme", o->scheme, "Spline: powell-sabin (C1 quadratic, default), dms (triangular B-splines of "
                   "--degree, C^(degree-1)) or loop (OpenSubdiv Loop limit surface on the domain mesh: the baseline)")

@@ -191,6 +191,7 @@ class ModelBuilder {
   }
 
   //! A mesh with one primitive, and a root node showing it.
+  double node_scale = 1.0;  //!< every root node's uniform scale (GltfOptions::metres_per_unit)
   void add_mesh_node(const std::string& name, tinygltf::Primitive primitive) {
     tinygltf::Mesh mesh;
     mesh.name = name;
@@ -199,6 +200,7 @@ class ModelBuilder {
     tinygltf::Node node;
     node.name = name;
     node.mesh = static_cast<int>(model_.meshes.size() - 1);
+    if (node_scale != 1.0) node.scale = {node_scale, node_scale, node_scale};
     model_.nodes.push_back(node);
     model_.scenes[0].nodes.push_back(static_cast<int>(model_.nodes.size() - 1));
   }
@@ -239,6 +241,7 @@ tinygltf::Model build_model(const GltfScene& scene, const GltfOptions& options) 
   model.scenes.resize(1);
   model.defaultScene = 0;
   ModelBuilder builder(model);
+  builder.node_scale = options.metres_per_unit;
 
   if (!scene.triangles.empty()) {
     tinygltf::Primitive primitive;
@@ -291,6 +294,10 @@ void append_bytes(void* context, void* data, int size) {
 }  // namespace
 
 bool GltfOptions::is_valid(std::string* why) const {
+  if (!(metres_per_unit > 0) || !std::isfinite(metres_per_unit)) {
+    if (why) *why = "metres_per_unit " + std::to_string(metres_per_unit) + " must be positive and finite";
+    return false;
+  }
   if (!(roughness >= 0 && roughness <= 1)) {
     if (why) *why = "roughness " + std::to_string(roughness) + " is outside [0,1]";
     return false;

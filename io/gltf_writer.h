@@ -60,6 +60,10 @@ struct GltfOptions {
   bool pretty_print = true;             //!< indent the JSON of a `.gltf` (`.glb` is always compact)
   double roughness = 0.8;               //!< surface material roughnessFactor in [0,1]; metallic is 0
   std::string generator = "msp";        //!< asset.generator
+  //! glTF positions are metres (glTF 2.0 §3.4): a model whose unit is not the metre is written
+  //! unchanged with this uniform scale on every node (io/length_unit.h metres_per_unit: 0.001 for
+  //! a model in mm), so that viewers show it at its size. 1: no scale.
+  double metres_per_unit = 1.0;
 
   //! \return true if usable; otherwise false with the reason in *why (when given).
   bool is_valid(std::string* why = nullptr) const;

@@ -25,6 +25,36 @@ Eigen::MatrixXd bernstein_vandermonde(int n) {
   }
   return v;
 }
+//! Two Bézier patches of equal degrees meeting along a = u 1 row / b u = 0 row (join_u) as one
+//! B-spline patch with the inner knot `knot` of multiplicity degree (a C⁰ B-spline whose Bézier
+//! pieces are a and b on [0, knot] and [knot, 1]: exact). The shared row is a's.
+StepPatch join_u(const TensorBezierPatch& a, const TensorBezierPatch& b, double knot) {
+  const int p = a.degree_u, q = a.degree_v;
+  StepPatch out{p, q, {}, {0.0, knot, 1.0}, {}, {p + 1, p, p + 1}, {}};
+  for (int i = 0; i <= 2 * p; ++i)
+    for (int j = 0; j <= q; ++j) out.points.push_back(i <= p ? a.at(i, j) : b.at(i - p, j));
+  return out;
+}
+StepPatch join_v(const TensorBezierPatch& a, const TensorBezierPatch& b, double knot) {
+  const int p = a.degree_u, q = a.degree_v;
+  StepPatch out{p, q, {}, {}, {0.0, knot, 1.0}, {}, {q + 1, q, q + 1}};
+  for (int i = 0; i <= p; ++i)
+    for (int j = 0; j <= 2 * q; ++j) out.points.push_back(j <= q ? a.at(i, j) : b.at(i, j - q));
+  return out;
+}
+StepPatch bezier(const TensorBezierPatch& t) { return {t.degree_u, t.degree_v, t.points}; }
+
+//! The quadratic net of a mini-triangle (P0, P1, P2) as the net of (P2, P0, P1): Z first.
+std::vector<Vec3> z_first(const std::vector<Vec3>& ord) {
+  std::vector<Vec3> rot(ord.size());
+  for (int i = 0; i <= 2; ++i)
+    for (int j = 0; i + j <= 2; ++j) {
+      const int k = 2 - i - j;
+      rot[static_cast<std::size_t>(triangle_ordinate_index(2, k, i, j))] = ord[static_cast<std::size_t>(triangle_ordinate_index(2, i, j, k))];
+    }
+  return rot;
+}
+
 //! The hole patches as tensor patches (exact for chart_linear Hermite patches on Powell–Sabin).
 void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options, SplineStepPatches& out) {
   if (fill.n_patches() > 0) {
@@ -39,6 +69,8 @@ void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options,
     for (int h = 0; h < fill.n_patches(); ++h) {
       const double ts = fill.patches[static_cast<std::size_t>(h)].split_t;
       const int pieces = one_piece ? options.approximate_subdivision : 2;
+      const bool join = !one_piece && options.merge_patches;
+      std::vector<TensorBezierPatch> made;
       for (int piece = 0; piece < pieces; ++piece) {
         const double t0 = one_piece ? double(piece) / pieces : piece == 0 ? 0.0 : ts;
         const double t1 = one_piece ? double(piece + 1) / pieces : piece == 0 ? ts : 1.0;
@@ -67,13 +99,22 @@ void append_hole_patches(const HoleFill& fill, const SplineStepOptions& options,
             const double e = (p.evaluate(u, v) - fill.evaluate(h, t0 + (t1 - t0) * u, v)).norm() / scale;
             out.hole_max_error = std::max(out.hole_max_error, e);
           }
-        out.patches.push_back({p.degree_u, p.degree_v, p.points});
+        made.push_back(p);
+        if (join) continue;
+        out.patches.push_back(bezier(p));
         SplineStepSource src;
         src.hole = true;
         src.hole_patch = h;
         src.piece = piece;
         src.t0 = t0;
         src.t1 = t1;
+        out.source.push_back(src);
+      }
+      if (join) {  // both t-pieces in one patch: u = t, the inner knot at t_R
+        out.patches.push_back(join_u(made[0], made[1], ts));
+        SplineStepSource src;
+        src.hole = true;
+        src.hole_patch = h;
         out.source.push_back(src);
       }
     }
@@ -131,6 +172,11 @@ std::array<Eigen::Vector3d, 3> mini_triangle_barycentrics(const PowellSabinSpace
   return {r, vn, z};
 }
 
+Eigen::Vector3d merged_patch_barycentric(const PowellSabinSpace& space, int face, int corner, double u, double v) {
+  const int n = (corner + 1) % 3;
+  return (1 - u) * space.incenter(face) + u * ((1 - v) * Eigen::Vector3d::Unit(corner) + v * Eigen::Vector3d::Unit(n));
+}
+
 SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::vector<Vec3>& control,
                                       const HoleFill& fill, const SplineStepOptions& options) {
   const auto start = Clock::now();
@@ -139,13 +185,30 @@ SplineStepPatches spline_step_patches(const PowellSabinSpace& space, const std::
   for (int f = 0; f < space.n_faces(); ++f) {
     if (!space.in_domain(f)) continue;
     const std::array<Vec3, 19> b = space.ordinates(control, f);
+    if (options.merge_patches) {
+      for (int i = 0; i < 3; ++i) {  // minis 2i, 2i+1 as one patch of (Z, V_i, V_{i+1}); u = 0 at Z
+        std::array<TensorBezierPatch, 2> half;
+        for (int m = 0; m < 2; ++m) {
+          const std::array<int, 6> net = mini_triangle_net(2 * i + m);
+          std::array<Vec3, 6> q;
+          for (int k = 0; k < 6; ++k) q[static_cast<std::size_t>(k)] = b[static_cast<std::size_t>(net[static_cast<std::size_t>(k)])];
+          half[static_cast<std::size_t>(m)] = triangle_to_tensor_bezier(2, z_first(quadratic_net_ordinates(q)));
+        }
+        out.patches.push_back(join_v(half[0], half[1], space.split_parameter(f, i)));
+        SplineStepSource src;
+        src.face = f;
+        src.corner = i;
+        out.source.push_back(src);
+      }
+      continue;
+    }
     for (int mini = 0; mini < 6; ++mini) {
       const std::array<int, 6> net = mini_triangle_net(mini);
       std::array<Vec3, 6> q;
       for (int k = 0; k < 6; ++k)
         q[static_cast<std::size_t>(k)] = b[static_cast<std::size_t>(net[static_cast<std::size_t>(k)])];
       const TensorBezierPatch t = triangle_to_tensor_bezier(2, quadratic_net_ordinates(q));
-      out.patches.push_back({t.degree_u, t.degree_v, t.points});
+      out.patches.push_back(bezier(t));
       SplineStepSource src;
       src.face = f;
       src.mini = mini;
@@ -206,7 +269,7 @@ SplineStepPatches spline_step_patches(const SplineSpace& space, const std::vecto
           out.spline_max_error = std::max(out.spline_max_error, e);
         }
       const TensorBezierPatch t = triangle_to_tensor_bezier(d, ordinates);
-      out.patches.push_back({t.degree_u, t.degree_v, t.points});
+      out.patches.push_back(bezier(t));
       SplineStepSource src;
       src.face = f;
       out.source.push_back(src);
