@@ -54,6 +54,7 @@ nlohmann::json report_json(const FitCommandOptions& o, const ScanFitResult& r, d
   j["atlas_ok"] = r.atlas.ok;
   j["atlas_message"] = r.atlas.message;
   j["flips"] = r.atlas.metric.flow.n_flips;
+  j["singular_vertex_retries"] = r.singular_vertex_retries;
   // Null when the metric failed and no spline was built.
   j["control_points"] = r.spline ? nlohmann::json(r.spline->n_control_points()) : nlohmann::json();
   j["degrees_of_freedom"] = r.spline ? nlohmann::json(3 * r.spline->n_control_points()) : nlohmann::json();

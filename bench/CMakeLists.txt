@@ -29,3 +29,7 @@ msp_add_bench(msp_bench_fit fit_bench.cpp LIBS msp_spline msp_atlas msp_io)
 # DMS of degree 2..5, Loop) on the repository's eight.off and torus.obj; DMS as a multiple of PS.
 msp_add_bench(msp_bench_spline_eval spline_eval_bench.cpp LIBS msp_spline msp_atlas msp_io)
 target_compile_definitions(msp_bench_spline_eval PRIVATE MSP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# msp_bench_cad_export: STEP/IGES export time (shell from the patches' topology, then OCCT's
+# writers) and read-back time against the number of faces: linear, seconds per 10k faces.
+msp_add_bench(msp_bench_cad_export cad_export_bench.cpp LIBS msp_io)

@@ -22,6 +22,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <algorithm>
+#include <tuple>
 #include <unordered_map>
 
 #include "msp/core/errors.h"
@@ -156,7 +158,12 @@ void build_topology(const std::vector<StepPatch>& patches, double tol, bool knot
   t.surfaces.resize(n);
   t.corner.resize(n);
   t.edge.resize(n);
-  std::unordered_multimap<std::uint64_t, int> by_vertices;
+  struct Side {
+    int face, side, a, b;
+    Vec3 mid;
+  };
+  std::vector<Side> sides;
+  std::unordered_map<std::uint64_t, std::vector<int>> groups;
   constexpr int kSamples = 9;
   for (std::size_t p = 0; p < n; ++p) {
     t.surfaces[p] = bspline_surface(patches[p]);
@@ -177,35 +184,53 @@ void build_topology(const std::vector<StepPatch>& patches, double tol, bool knot
         continue;
       }
       const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
-      const Vec3 mid = side_point(s, k, 0.5);
-      int found = -1;
-      double best = std::numeric_limits<double>::infinity();
-      for (auto [it, end] = by_vertices.equal_range(key); it != end; ++it) {
-        const EdgeRecord& e = t.edges[static_cast<std::size_t>(it->second)];
-        const double d = (to_vec(e.curve->Value(0.5)) - mid).norm();
-        if (d < best) best = d, found = it->second;
-      }
-      if (found < 0 || (t.edges[static_cast<std::size_t>(found)].uses.size() >= 2 && best > tol)) {
-        EdgeRecord e;
-        e.v0 = a;
-        e.v1 = b;
-        e.curve = side_curve(s, k);
-        e.uses.push_back({static_cast<int>(p), k, true});
-        t.edges.push_back(e);
-        found = static_cast<int>(t.edges.size()) - 1;
-        by_vertices.emplace(key, found);
-      } else {
-        EdgeRecord& e = t.edges[static_cast<std::size_t>(found)];
-        const bool forward = e.v0 == a && (a != b || (side_point(s, k, 0.25) - to_vec(e.curve->Value(0.25))).norm() <=
-                                                         (side_point(s, k, 0.75) - to_vec(e.curve->Value(0.25))).norm());
-        e.uses.push_back({static_cast<int>(p), k, forward});
-        for (int i = 0; i <= kSamples + 1; ++i) {
-          const double u = double(i) / (kSamples + 1);
-          e.gap = std::max(e.gap, (side_point(s, k, forward ? u : 1 - u) - to_vec(e.curve->Value(u))).norm());
-        }
-      }
-      t.edge[p][static_cast<std::size_t>(k)] = found;
+      sides.push_back({static_cast<int>(p), k, a, b, side_point(s, k, 0.5)});
+      groups[key].push_back(static_cast<int>(sides.size()) - 1);
     }
+  }
+  // Sides between the same two vertices are one edge; where more than two (rare: a side of the
+  // hole along a domain edge), they pair up by the distance of their midpoints, nearest first.
+  std::vector<char> done(sides.size(), 0);
+  auto new_edge = [&](const std::vector<int>& members) {
+    const Side& first = sides[static_cast<std::size_t>(members[0])];
+    EdgeRecord e;
+    e.v0 = first.a;
+    e.v1 = first.b;
+    e.curve = side_curve(t.surfaces[static_cast<std::size_t>(first.face)], first.side);
+    const int id = static_cast<int>(t.edges.size());
+    for (int m : members) {
+      const Side& sd = sides[static_cast<std::size_t>(m)];
+      const Handle(Geom_BSplineSurface)& s = t.surfaces[static_cast<std::size_t>(sd.face)];
+      const bool forward = sd.a == e.v0 && (sd.a != sd.b || (side_point(s, sd.side, 0.25) - to_vec(e.curve->Value(0.25))).norm() <=
+                                                                 (side_point(s, sd.side, 0.75) - to_vec(e.curve->Value(0.25))).norm());
+      e.uses.push_back({sd.face, sd.side, forward});
+      for (int i = 0; i <= kSamples + 1; ++i) {
+        const double u = double(i) / (kSamples + 1);
+        e.gap = std::max(e.gap, (side_point(s, sd.side, forward ? u : 1 - u) - to_vec(e.curve->Value(u))).norm());
+      }
+      t.edge[static_cast<std::size_t>(sd.face)][static_cast<std::size_t>(sd.side)] = id;
+      done[static_cast<std::size_t>(m)] = 1;
+    }
+    t.edges.push_back(e);
+  };
+  for (std::size_t i = 0; i < sides.size(); ++i) {
+    if (done[i]) continue;
+    const Side& sd = sides[i];
+    const std::uint64_t key = (static_cast<std::uint64_t>(std::min(sd.a, sd.b)) << 32) | static_cast<std::uint32_t>(std::max(sd.a, sd.b));
+    const std::vector<int>& g = groups[key];
+    if (g.size() <= 2) {
+      new_edge(g);
+      continue;
+    }
+    std::vector<std::tuple<double, int, int>> pairs;
+    for (std::size_t x = 0; x < g.size(); ++x)
+      for (std::size_t y = x + 1; y < g.size(); ++y)
+        pairs.emplace_back((sides[static_cast<std::size_t>(g[x])].mid - sides[static_cast<std::size_t>(g[y])].mid).norm(), g[x], g[y]);
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& [d, x, y] : pairs)
+      if (!done[static_cast<std::size_t>(x)] && !done[static_cast<std::size_t>(y)]) new_edge({x, y});
+    for (int x : g)
+      if (!done[static_cast<std::size_t>(x)]) new_edge({x});
   }
 }
 

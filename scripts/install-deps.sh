@@ -13,7 +13,8 @@ packages=(
   # CHOLMOD uses whatever libblas.so.3 points to; Ceres pulls in the generic ATLAS. OpenBLAS
   # takes over the alternative and makes the flow's factorisations ~1.6x faster (bench/).
   libopenblas0-pthread
-  # OpenCASCADE 7.6: STEP export of the fitted spline (io/step_writer.cpp; optional at build time,
+  # OpenCASCADE 7.6: STEP and IGES export of the fitted spline (io/step_writer.cpp, io/cad_shell.cpp;
+  # TKSTEP and TKIGES are in libocct-data-exchange-dev; optional at build time,
   # but installed so CI builds and tests it). OCCT's CMake config needs libtbb-dev.
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-visualization-dev libocct-ocaf-dev libtbb-dev
 )

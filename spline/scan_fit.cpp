@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "msp/atlas/metric/singular_vertex_selection.h"
 #include "msp/core/errors.h"
@@ -64,6 +65,27 @@ bool usable_layout(const FlatAtlasResult& a) {
          a.layout.max_relative_edge_error < 1e-6;
 }
 
+//! The singular star's boundary in the domain is one loop through distinct vertices. On coarse
+//! domains the star can touch itself (a link vertex reached twice around v*): then the hole's
+//! boundary is not one simple loop (find_hole_boundary: "more than one loop") and that vertex's
+//! domain faces form two fans (PowellSabinSpace refuses it). No hole: true. why: the reason.
+bool simple_hole(const FlatAtlasResult& a, const TriangleMesh& domain_mesh, std::string* why = nullptr) {
+  if (!a.metric.ok) return true;
+  try {
+    const HoleBoundary h = find_hole_boundary(a, domain_mesh);
+    std::set<int> seen;
+    for (const HoleEdge& e : h.edges)
+      if (!seen.insert(e.vertex_a).second) {
+        if (why) *why = "the singular star touches itself at vertex " + std::to_string(e.vertex_a);
+        return false;
+      }
+    return true;
+  } catch (const InvalidInput& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+}
+
 //! rms and max of the points' distances to a triangle mesh (closest points, through its BVH),
 //! divided by diag; each point's distance / diag into `each` when given.
 void distance_to_mesh(const std::vector<Vec3>& points, const TriangleBvh& bvh, double diag, double& rms, double& max,
@@ -91,12 +113,15 @@ void phase(Progress* p, const char* name, std::size_t total = 0) {
 //! unusable (a boundary face that violates a triangle inequality: a boundary edge cannot be
 //! flipped; seen on genus 0 next to the removed star) has the next singular-vertex candidates
 //! tried (atlas/metric/singular_vertex_selection.h's ranking), r.singular_vertex_retries counting.
+//! So does a singular star that touches itself (simple_hole): another vertex's star, ranked by
+//! the same prediction, is tried instead of refining the domain around it.
 void build_atlas(ScanFitResult& r, BoundaryMode boundary, Progress* progress) {
   FlatAtlasOptions aopt;
   aopt.metric.flow.progress = progress;
   aopt.metric.boundary = boundary;
   r.atlas = compute_flat_atlas(r.domain.mesh, aopt);
-  if (!r.atlas.metric.ok || usable_layout(r.atlas) || r.atlas.metric.singular_vertices.empty()) return;
+  auto acceptable = [&](const FlatAtlasResult& a) { return usable_layout(a) && simple_hole(a, r.domain.mesh); };
+  if (!r.atlas.metric.ok || acceptable(r.atlas) || r.atlas.metric.singular_vertices.empty()) return;
   const SingularVertexChoice choice =
       choose_singular_vertex(IntrinsicTriangulation::from_mesh(r.domain.mesh), aopt.metric.singular_vertex_candidates);
   std::vector<SingularVertexCandidate> ranked = choice.candidates;
@@ -105,10 +130,10 @@ void build_atlas(ScanFitResult& r, BoundaryMode boundary, Progress* progress) {
   });
   for (const SingularVertexCandidate& c : ranked) {
     if (c.vertex == r.atlas.metric.singular_vertices.front().vertex) continue;
-    if (++r.singular_vertex_retries > 4) break;
+    if (++r.singular_vertex_retries > 8) break;
     aopt.metric.singular_vertex = c.vertex;
     FlatAtlasResult retry = compute_flat_atlas(r.domain.mesh, aopt);
-    if (retry.metric.ok && usable_layout(retry)) {
+    if (retry.metric.ok && acceptable(retry)) {
       r.atlas = std::move(retry);
       break;
     }
@@ -139,8 +164,12 @@ bool atlas_stage(ScanFitResult& r, const ScanFitOptions& options) {
     build_atlas(r, BoundaryMode::fixed, options.progress);
   }
   const std::string domain = "the flat metric of the " + std::to_string(r.domain.mesh.n_vertices()) + "-vertex domain";
+  std::string why;
   if (r.atlas.metric.ok && !usable_layout(r.atlas))
     r.message = domain + " has no usable layout (" + r.atlas.layout.message + ")";
+  else if (r.atlas.metric.ok && !simple_hole(r.atlas, r.domain.mesh, &why))
+    r.message = domain + ": no singular vertex tried (" + std::to_string(r.singular_vertex_retries + 1) +
+                ") has a star that leaves a simple hole: " + why;
   else if (!r.atlas.metric.ok)
     r.message = domain + " did not converge: " + r.atlas.metric.message;
   return r.message.empty();

@@ -91,7 +91,7 @@ struct ScanFitResult {
   SplineTessellation surface;      //!< the exported surface (spline + hole patches)
   ContinuityReport continuity;
 
-  int singular_vertex_retries = 0;  //!< other singular vertices tried (a degenerate boundary face)
+  int singular_vertex_retries = 0;  //!< other singular vertices tried (a degenerate boundary face, a star touching itself)
   //! DMS on an open scan whose free-boundary metric left a boundary vertex at an angle ≥ 2π: the
   //! times every boundary edge of the domain was split (spline/spline_domain.h,
   //! split_boundary_edges), and the boundary mode of the metric then ("fixed"; else "free").

@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
+#include "msp/atlas/flat/flat_atlas.h"
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
 #include "msp/core/repair.h"
@@ -53,6 +55,46 @@ TEST(ScanFit, OpenScanDemosthenes) {
 TEST(ScanFitCorpus, Genus3) {
   const std::string path = test::corpus_mesh("3holes.off").string();
   expect_targets(fit_path(path));
+}
+
+//! Whether the default singular vertex's star, on the domain the fit built, leaves a hole whose
+//! boundary is not one loop through distinct vertices (find_hole_boundary throws, or a vertex
+//! repeats): the case the fit must avoid by choosing another vertex.
+bool default_star_touches_itself(const ScanFitResult& r) {
+  const FlatAtlasResult a = compute_flat_atlas(r.domain.mesh, {});
+  if (!a.metric.ok) return false;
+  try {
+    const HoleBoundary h = find_hole_boundary(a, r.domain.mesh);
+    std::set<int> seen;
+    for (const HoleEdge& e : h.edges)
+      if (!seen.insert(e.vertex_a).second) return true;
+    return false;
+  } catch (const InvalidInput&) {
+    return true;
+  }
+}
+
+//! A coarse domain on which the first singular vertex's star touches itself: the fit tries the
+//! next candidates, never throws, and the hole it fills is one simple loop.
+void expect_self_touching_star_avoided(const std::string& path, int domain_vertices) {
+  ScanFitOptions o;
+  o.baseline = false;
+  o.domain_vertices = domain_vertices;
+  ScanFitResult r;
+  ASSERT_NO_THROW(r = fit_path(path, false, o));
+  ASSERT_TRUE(default_star_touches_itself(r)) << "the case is not built: the default star is simple";
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_GE(r.singular_vertex_retries, 1);
+  ASSERT_FALSE(r.hole.empty());
+  std::set<int> seen;
+  for (const HoleEdge& e : r.hole.edges) EXPECT_TRUE(seen.insert(e.vertex_a).second) << "hole vertex " << e.vertex_a << " twice";
+  EXPECT_TRUE(r.watertight);
+  EXPECT_LT(r.continuity.max_jacobian_jump, 1e-9);
+}
+
+TEST(ScanFit, SelfTouchingStarOnACoarseGenus2Domain) { expect_self_touching_star_avoided(test::data_path("eight.off"), 30); }
+TEST(ScanFitCorpus, SelfTouchingStarOnACoarseGenus4Domain) {
+  expect_self_touching_star_avoided(test::corpus_mesh("fertility.off").string(), 150);
 }
 
 // The glTF scene of a fit (spline/spline_gltf_scene.h): one triangle per output triangle, a
