@@ -159,7 +159,7 @@ nlohmann::json export_cad(const std::string& path, const ScanFitResult& r, Lengt
           {"edges_over_tolerance", w.edges_over_tolerance},
           {"knots_removed", w.knots_removed},
           {"bytes", w.bytes},
-          {"timings_s", {{"patches", p.seconds}, {"shell", w.build_seconds}, {"topology", w.topology_seconds}, {"orient", w.orient_seconds}, {"write", w.write_seconds}}}};
+          {"timings_s", {{"patches", p.seconds}, {"shell", w.build_seconds}, {"topology", w.topology_seconds}, {"orient", w.orient_seconds}, {"write", w.write_seconds}, {"transfer", w.transfer_seconds}}}};
 }
 
 int run_fit(const FitCommandOptions& o) {

@@ -58,19 +58,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::filesystem::create_directories(dir);
-  std::printf("| faces | edges | vertices | solid | shell s | STEP write s | STEP s / 10k faces | STEP MB | IGES write s | "
-              "IGES s / 10k faces | STEP read s | read s / 10k faces | valid | free edges |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| faces | edges | vertices | solid | shell s | STEP transfer s | STEP total s | STEP s / 10k faces | STEP MB | "
+              "IGES total s | IGES s / 10k faces | STEP read s | read s / 10k faces | valid | free edges |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : sizes) {
     const std::vector<msp::StepPatch> patches = torus_patches(n);
     const std::filesystem::path step = std::filesystem::path(dir) / "torus.step", iges = std::filesystem::path(dir) / "torus.igs";
-    std::vector<double> shell, write, iges_write, read;
+    std::vector<double> shell, write, transfer, iges_write, read;
     msp::StepWriteReport w;
     msp::CadShapeAnalysis a;
     for (int r = 0; r < repeat; ++r) {
       w = msp::write_step(step, patches);
       shell.push_back(w.build_seconds);
       write.push_back(w.build_seconds + w.write_seconds);
+      transfer.push_back(w.transfer_seconds);
       const auto t = Clock::now();
       msp::write_iges(iges, patches);
       iges_write.push_back(since(t));
@@ -86,8 +87,8 @@ int main(int argc, char** argv) {
     if (was_read)
       std::snprintf(read_cells, sizeof read_cells, "%.2f | %.2f | %s | %d", msp::bench::median(read),
                     msp::bench::median(read) * per, a.valid ? "yes" : "no", a.free_edges);
-    std::printf("| %d | %d | %d | %s | %.3f | %.2f | %.2f | %.1f | %.2f | %.2f | %s |\n", w.faces, w.edges, w.vertices,
-                w.solid ? "yes" : "no", msp::bench::median(shell), msp::bench::median(write),
+    std::printf("| %d | %d | %d | %s | %.3f | %.2f | %.2f | %.2f | %.1f | %.2f | %.2f | %s |\n", w.faces, w.edges, w.vertices,
+                w.solid ? "yes" : "no", msp::bench::median(shell), msp::bench::median(transfer), msp::bench::median(write),
                 msp::bench::median(write) * per, static_cast<double>(w.bytes) / 1e6, msp::bench::median(iges_write),
                 msp::bench::median(iges_write) * per, read_cells);
     std::fflush(stdout);

@@ -163,6 +163,7 @@ StepWriteReport write_cad(const std::filesystem::path& path, const std::vector<S
       STEPControl_Writer writer;
       if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
         throw IOError(path.string() + ": write_step: the STEP translator refused the shape");
+      rep.transfer_seconds = since(t);
       if (writer.Write(file.temp_path().c_str()) != IFSelect_RetDone)
         throw IOError(path.string() + ": write_step: cannot write (disk full or permissions?)");
     } else {
@@ -172,6 +173,7 @@ StepWriteReport write_cad(const std::filesystem::path& path, const std::vector<S
       IGESControl_Writer writer(options.unit == LengthUnit::inch ? "IN" : occt_unit(options.unit), 1);
       if (!writer.AddShape(shape)) throw IOError(path.string() + ": write_iges: the IGES translator refused the shape");
       writer.ComputeModel();
+      rep.transfer_seconds = since(t);
       if (!writer.Write(file.temp_path().c_str()))
         throw IOError(path.string() + ": write_iges: cannot write (disk full or permissions?)");
     }

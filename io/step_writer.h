@@ -71,7 +71,8 @@ struct StepWriteReport {
   int edges_over_tolerance = 0; //!< shared edges whose gap exceeds the tolerance
   std::uintmax_t bytes = 0;     //!< file size
   //! build = topology (surfaces, knot reduction, vertices, edges) + OpenCASCADE shape (incl. orient).
-  double build_seconds = 0, topology_seconds = 0, orient_seconds = 0, write_seconds = 0;
+  //! write = transfer (OCCT's translation into STEP/IGES entities) + writing the text.
+  double build_seconds = 0, topology_seconds = 0, orient_seconds = 0, write_seconds = 0, transfer_seconds = 0;
 };
 
 //! True when msp was built with OpenCASCADE.
