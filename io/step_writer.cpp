@@ -253,11 +253,11 @@ CadShapeAnalysis StepModel::analyse() const {
     for (const TopoDS_Compound& c : {free.GetClosedWires(), free.GetOpenWires()})
       for (TopExp_Explorer e(c, TopAbs_EDGE); e.More(); e.Next()) ++a.free_edges;
     GProp_GProps area;
-    BRepGProp::SurfaceProperties(shape, area, 1e-9);  // adaptive, to a relative 1e-9 per face
+    BRepGProp::SurfaceProperties(shape, area, 1e-8);  // adaptive, to a relative 1e-8 per face
     a.area = area.Mass() * impl_->scale * impl_->scale;
     if (a.solids > 0) {
       GProp_GProps volume;
-      BRepGProp::VolumeProperties(shape, volume, 1e-9);
+      BRepGProp::VolumeProperties(shape, volume, 1e-8);
       a.volume = volume.Mass() * impl_->scale * impl_->scale * impl_->scale;
     }
   } catch (const Standard_Failure& e) {

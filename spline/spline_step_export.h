@@ -47,7 +47,7 @@ struct SplineStepOptions {
   //! pieces are not polynomial on the faces (DMS: polynomial on the cells of its knot lines).
   int approximate_degree_face = 6;
   //! Each such face is first split uniformly into k² sub-triangles (k = approximate_subdivision),
-  //! one patch each. A larger k hardly helps and multiplies the faces to sew: the fitted DMS
+  //! one patch each. A larger k hardly helps and multiplies the faces: the fitted DMS
   //! surface bends within the knot clouds' radius around each vertex, a scale neither resolves.
   int approximate_subdivision = 1;
   //! Powell–Sabin: three B-spline patches per domain face and one per hole patch (see above),

@@ -2,6 +2,7 @@
 // with tinygltf's loader (an independent JSON/GLB parser and stb PNG decoder), checked by the
 // Khronos glTF-Validator, and refused (with nothing written) on bad input.
 #include "msp/io/gltf_writer.h"
+#include "msp/io/length_unit.h"
 
 #include "msp/core/errors.h"
 #include "tests/test_support.h"
@@ -169,6 +170,34 @@ TEST(GltfWriter, GlbReadsBackWithTinyGltf) {
   ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (dir / "torus.glb").string())) << err;
   EXPECT_EQ(warn, "");
   check_model(model, scene);
+}
+
+// A model in mm is written unchanged with a node scale of 0.001 (glTF is metres); the default
+// (metres) has no scale; a non-positive unit size is refused.
+TEST(GltfWriter, UnitIsANodeScale) {
+  test::ScratchDir dir;
+  const GltfScene scene = make_scene();
+  for (double unit : {1.0, metres_per_unit(LengthUnit::mm), metres_per_unit(LengthUnit::inch)}) {
+    GltfOptions o;
+    o.metres_per_unit = unit;
+    write_gltf(dir / "u.glb", scene, o);
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (dir / "u.glb").string())) << err;
+    ASSERT_FALSE(model.nodes.empty());
+    for (const tinygltf::Node& n : model.nodes) {
+      if (unit == 1.0) {
+        EXPECT_TRUE(n.scale.empty());
+      } else {
+        EXPECT_EQ(n.scale, (std::vector<double>{unit, unit, unit}));
+      }
+    }
+    check_model(model, scene);  // positions unchanged
+  }
+  GltfOptions bad;
+  bad.metres_per_unit = 0;
+  EXPECT_THROW(write_gltf(dir / "bad.glb", scene, bad), InvalidInput);
 }
 
 TEST(GltfWriter, GltfIsOneSelfContainedFile) {

@@ -132,9 +132,9 @@ void round_trip(const std::string& name, const ScanFitResult& r, const test::Scr
   EXPECT_LT(std::abs(a.volume - v32), 0.25 * std::abs(a.volume - v8) + 1e-9 * a.volume) << "no O(h²) convergence: " << v32;
   EXPECT_LT(std::abs(a.area - a8), 2e-3 * a.area) << a8 << " vs " << a.area;
   EXPECT_LT(std::abs(a.area - a32), 0.25 * std::abs(a.area - a8) + 1e-9 * a.area) << "no O(h²) convergence: " << a32;
-  std::printf("%s: %d faces, STEP %.2f s (shell %.2f s), read %.2f s; volume OCCT %.9g, tessellation K=8 %.9g, K=32 "
+  std::printf("%s: %d faces, STEP %.2f s (shell %.2f s), read %.2f s, check %.2f s; volume OCCT %.9g, tessellation K=8 %.9g, K=32 "
               "%.9g; area %.9g, %.9g, %.9g\n",
-              name.c_str(), w.faces, w.build_seconds + w.write_seconds, w.build_seconds, m.read_seconds, a.volume, v8,
+              name.c_str(), w.faces, w.build_seconds + w.write_seconds, w.build_seconds, m.read_seconds, a.seconds, a.volume, v8,
               v32, a.area, a8, a32);
 
   // IGES: the same solid.
@@ -191,7 +191,7 @@ TEST(StepExport, TorusRoundTrip) {
   EXPECT_EQ(a.solids, 0);
   EXPECT_EQ(a.free_edges, 3);
 
-  // Without merging: six Bézier patches per face, the same surface (area to 1e-9).
+  // Without merging: six Bézier patches per face, the same surface (area and volume to 1e-7).
   SplineStepOptions six;
   six.merge_patches = false;
   const SplineStepPatches sp6 = spline_step_patches(*r.powell_sabin, r.fit.control, r.hole_fill, six);
@@ -201,8 +201,8 @@ TEST(StepExport, TorusRoundTrip) {
   const CadShapeAnalysis a6 = read_step_surfaces(dir / "torus-six.step").analyse();
   const CadShapeAnalysis a3 = read_step_surfaces(dir / "torus.step").analyse();
   EXPECT_TRUE(a6.valid);
-  EXPECT_NEAR(a6.area, a3.area, 1e-9 * a3.area);
-  EXPECT_NEAR(a6.volume, a3.volume, 1e-9 * a3.volume);
+  EXPECT_NEAR(a6.area, a3.area, 1e-7 * a3.area);  // BRepGProp integrates to a relative 1e-8
+  EXPECT_NEAR(a6.volume, a3.volume, 1e-7 * a3.volume);
 }
 
 // The unit is recorded, the coordinates unchanged: read back in the same unit the poles are the
