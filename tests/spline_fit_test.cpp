@@ -163,14 +163,19 @@ TEST(SplineFit, SplitSolveMatchesCeres) {
     ASSERT_TRUE(ceres.ok && split.ok) << ceres.message << split.message;
     // The controls are determined only up to the weak fairing (λ = 1e-12) in some directions;
     // the surface at the data and the energy are what the least squares fixes.
-    double worst = 0;
+    double sum2 = 0;
     for (const SplineSample& sm : samples)
-      worst = std::max(worst, (s.space->evaluate(ceres.control, sm.face, sm.barycentric).position -
-                               s.space->evaluate(split.control, sm.face, sm.barycentric).position).norm() / 6.0);
+      sum2 += (s.space->evaluate(ceres.control, sm.face, sm.barycentric).position -
+               s.space->evaluate(split.control, sm.face, sm.barycentric).position).squaredNorm() / 36.0;
+    const double rms = std::sqrt(sum2 / static_cast<double>(samples.size()));
     const double e_ceres = ceres.rounds[0].energy, e_split = split.rounds[0].energy;
-    // α = 0.1 leaves tangential slides cheap: the surfaces agree less closely than the energies.
-    EXPECT_LT(worst, 1e-9);
-    EXPECT_NEAR(e_split, e_ceres, 1e-12 * e_ceres);
+    // The split solve stops when E − E* ≤ 1e-8 E (split_least_squares.h). The data rows weigh
+    // |Δ|² by at least α/(n · diagonal²) (α = 0.1: tangential slides are cheap), so the rms
+    // displacement of the surface at the samples, relative to the diagonal, is at most
+    // √(1e-8 E / α) away from the optimum (Ceres's direct solve).
+    EXPECT_LE(rms, std::sqrt(1e-8 * e_split / o.tangent_weight)) << "rms displacement";
+    EXPECT_GE(e_split, e_ceres * (1 - 1e-12));
+    EXPECT_LE(e_split, e_ceres * (1 + 1e-8));
   }
 }
 
