@@ -1,4 +1,4 @@
-// msp fit SCAN [-o out.glb|out.step] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
+// msp fit SCAN [-o out.glb|out.step|out.igs] [--units mm|cm|m|in] [--json FILE] [--domain-vertices N] [--fairing λ] [--tessellation K]
 // The main job: a manifold spline (Powell–Sabin, DMS or the Loop baseline) fitted to a scan (spline/scan_fit.h).
 #include <nlohmann/json.hpp>
 
@@ -13,6 +13,8 @@
 #include "apps/fit_options.h"
 #include "apps/load_mesh.h"
 #include "msp/io/atomic_file.h"
+#include "msp/io/gltf_writer.h"
+#include "msp/io/length_unit.h"
 #include "msp/core/errors.h"
 #include "msp/core/progress.h"
 #include "msp/io/step_writer.h"
@@ -33,9 +35,9 @@ struct FitCommandOptions : FitCliOptions {
 //! The option combinations fit refuses (exit 2) or ignores (a warning), all before any work.
 void check_fit_options(const FitCommandOptions& o, const CLI::App& sub, bool step, RunContext& ctx) {
   if (step && !step_support_available())
-    throw UsageError("-o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
+    throw UsageError("-o " + o.output + ": STEP and IGES support was not built (msp was configured without OpenCASCADE)");
   if (step && o.scheme == "loop")
-    throw UsageError("-o " + o.output + ": STEP export is implemented for powell-sabin (exact) and dms "
+    throw UsageError("-o " + o.output + ": STEP and IGES export are implemented for powell-sabin (exact) and dms "
                      "(interpolated), not for the loop baseline");
   if (o.grid_fairing && o.scheme != "dms") throw UsageError("--grid-fairing applies to --scheme dms only");
   if (o.scheme != "dms") ctx.warn_ignored(sub, "--degree", "it applies to --scheme dms only (" + o.scheme + " has its own degree)");
@@ -47,7 +49,8 @@ void check_fit_options(const FitCommandOptions& o, const CLI::App& sub, bool ste
 int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
   std::string ext = std::filesystem::path(o.output).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool step = ext == ".step" || ext == ".stp";  // the extension was checked at parse time
+  const bool iges = ext == ".igs" || ext == ".iges";
+  const bool step = ext == ".step" || ext == ".stp" || iges;  // STEP or IGES; the extension was checked at parse time
   RunContext ctx("fit", o.common, o.json);
   check_fit_options(o, sub, step, ctx);
   Progress& progress = ctx.progress();
@@ -75,17 +78,19 @@ int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
                 r.baseline_vertices, r.baseline_rms_error, r.baseline_max_error,
                 r.baseline_rms_error > 0 ? r.rms_error / r.baseline_rms_error : 0.0);
   nlohmann::json step_report;
-  if (step) step_report = export_step_json(o.output, r);
+  if (step) step_report = export_cad_json(o.output, r, o.units);
   if (!o.output.empty() && !step) {
     SplineGltfOptions eo;
     eo.checkerboard = o.checkerboard;
     eo.colour_max = o.colour_max;
     eo.control_net = !o.no_control_net;
-    write_gltf(o.output, spline_gltf_scene(r, eo));
+    GltfOptions go;
+    go.metres_per_unit = metres_per_unit(parse_length_unit(o.units));
+    write_gltf(o.output, spline_gltf_scene(r, eo), go);
   }
   if (!o.json.empty()) {
     nlohmann::json j = fit_report_json(o.scan, o, r, read_seconds);
-    if (step) j["step"] = step_report;
+    if (step) j[iges ? "iges" : "step"] = step_report;
     ctx.write_report(j);
   }
   if (!r.ok) {
@@ -100,13 +105,16 @@ int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
 Command add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitCommandOptions>();
   CLI::App* sub = app.add_subcommand("fit", "Fit a manifold spline surface to a scan (Powell-Sabin, DMS or Loop; one singular "
-                                            "point, none for tori and open surfaces) and export it as glTF or STEP");
+                                            "point, none for tori and open surfaces) and export it as glTF, STEP or IGES");
   sub->add_option("scan", o->scan, "The scan (.obj, .off, .ply, .stl; - reads standard input, with --format): one "
                                    "connected, oriented, manifold surface")->required();
   add_stdin_format(sub, o->format);
   sub->add_option("-o,--output", o->output, "Write the tessellated spline surface, deviation colours and control net (.glb, .gltf), or the exact "
-                  "spline as sewn Bezier surfaces (.step, .stp)")
-      ->check(output_file({".glb", ".gltf", ".step", ".stp"}));
+                  "spline as B-spline faces of one shell, a solid when closed (.step, .stp; .igs, .iges)")
+      ->check(output_file({".glb", ".gltf", ".step", ".stp", ".igs", ".iges"}));
+  sub->add_option("--units", o->units, "Length unit of the scan's coordinates, recorded in the output: STEP/IGES unit, "
+                  "glTF node scale (glTF is metres); coordinates are never changed")
+      ->check(CLI::IsMember({"mm", "cm", "m", "in"}));
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
   sub->add_option("--scheme", o->scheme, "Spline: powell-sabin (C1 quadratic, default), dms (triangular B-splines of "

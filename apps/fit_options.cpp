@@ -1,6 +1,9 @@
 #include "apps/fit_options.h"
 
+#include <cctype>
+
 #include "msp/core/errors.h"
+#include "msp/io/length_unit.h"
 #include "msp/io/step_writer.h"
 #include "msp/spline/spline_step_export.h"
 
@@ -13,11 +16,11 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 bool check_fit_output(const std::string& output) {
-  const bool step = ends_with(output, ".step") || ends_with(output, ".stp");
+  const bool step = ends_with(output, ".step") || ends_with(output, ".stp") || is_iges_output(output);
   if (!output.empty() && !step && !ends_with(output, ".glb") && !ends_with(output, ".gltf"))
-    throw InvalidInput("msp fit: -o " + output + ": the output must end in .glb, .gltf, .step or .stp");
+    throw InvalidInput("msp fit: -o " + output + ": the output must end in .glb, .gltf, .step, .stp, .igs or .iges");
   if (step && !step_support_available())
-    throw IOError("msp fit: -o " + output + ": STEP support was not built (msp was configured without OpenCASCADE)");
+    throw IOError("msp fit: -o " + output + ": STEP and IGES support was not built (msp was configured without OpenCASCADE)");
   return step;
 }
 
@@ -44,6 +47,7 @@ ScanFitOptions to_scan_fit_options(const FitCliOptions& o, Progress* progress) {
 nlohmann::json fit_report_json(const std::string& scan, const FitCliOptions& o, const ScanFitResult& r, double read_seconds) {
   nlohmann::json j;
   j["scan"] = scan;
+  j["units"] = o.units;
   j["scheme"] = r.scheme;
   j["degree"] = r.degree;
   j["ok"] = r.ok;
@@ -62,6 +66,7 @@ nlohmann::json fit_report_json(const std::string& scan, const FitCliOptions& o, 
   j["atlas_ok"] = r.atlas.ok;
   j["atlas_message"] = r.atlas.message;
   j["flips"] = r.atlas.metric.flow.n_flips;
+  j["singular_vertex_retries"] = r.singular_vertex_retries;
   // Null when the metric failed and no spline was built.
   j["control_points"] = r.spline ? nlohmann::json(r.spline->n_control_points()) : nlohmann::json();
   j["degrees_of_freedom"] = r.spline ? nlohmann::json(3 * r.spline->n_control_points()) : nlohmann::json();
@@ -129,13 +134,28 @@ nlohmann::json fit_report_json(const std::string& scan, const FitCliOptions& o, 
   return j;
 }
 
-nlohmann::json export_step_json(const std::string& path, const ScanFitResult& r) {
+bool is_iges_output(const std::string& output) {
+  std::string e = output.size() >= 5 ? output.substr(output.size() - 5) : output;
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ends_with(e, ".igs") || ends_with(e, ".iges");
+}
+
+nlohmann::json export_cad_json(const std::string& path, const ScanFitResult& r, const std::string& units) {
+  const LengthUnit unit = parse_length_unit(units);
+  const bool iges = is_iges_output(path);
+  const std::string format = iges ? "IGES" : "STEP";
   if (r.scheme == "loop")
-    throw InvalidInput("msp fit: -o " + path + ": STEP export is not implemented for the loop baseline");
+    throw InvalidInput("msp fit: -o " + path + ": " + format + " export is not implemented for the loop baseline");
   const SplineStepPatches p = spline_step_patches(*r.spline, r.fit.control, r.hole_fill);
-  const StepWriteReport w = write_step(path, p.patches);
+  StepWriteOptions wo;
+  wo.unit = unit;
+  const StepWriteReport w = iges ? write_iges(path, p.patches, wo) : write_step(path, p.patches, wo);
   return {{"file", path},
+          {"units", length_unit_name(unit)},
           {"faces", w.faces},
+          {"edges", w.edges},
+          {"vertices", w.vertices},
+          {"degenerated_edges", w.degenerated_edges},
           {"spline_faces", p.spline_patches},
           {"hole_faces", p.hole_patches},
           {"spline_exact", p.spline_exact},
@@ -144,10 +164,16 @@ nlohmann::json export_step_json(const std::string& path, const ScanFitResult& r)
           {"hole_max_error", p.hole_max_error},
           {"free_edges", w.free_edges},
           {"multiple_edges", w.multiple_edges},
+          {"orientation_conflicts", w.orientation_conflicts},
+          {"closed", w.closed},
+          {"solid", w.solid},
           {"shells", w.shells},
-          {"sewing_tolerance", w.sewing_tolerance},
+          {"tolerance", w.tolerance},
+          {"max_edge_gap", w.max_edge_gap},
+          {"edges_over_tolerance", w.edges_over_tolerance},
+          {"knots_removed", w.knots_removed},
           {"bytes", w.bytes},
-          {"timings_s", {{"patches", p.seconds}, {"faces", w.build_seconds}, {"sewing", w.sew_seconds}, {"write", w.write_seconds}}}};
+          {"timings_s", {{"patches", p.seconds}, {"shell", w.build_seconds}, {"topology", w.topology_seconds}, {"orient", w.orient_seconds}, {"write", w.write_seconds}, {"transfer", w.transfer_seconds}}}};
 }
 
 }  // namespace msp::cli

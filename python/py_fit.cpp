@@ -8,6 +8,7 @@
 #include "apps/fit_options.h"
 #include "msp/core/errors.h"
 #include "msp/io/gltf_writer.h"
+#include "msp/io/length_unit.h"
 #include "msp/spline/scan_fit.h"
 #include "msp/spline/spline_evaluation.h"
 #include "msp/spline/spline_gltf_scene.h"
@@ -106,16 +107,18 @@ pyb::tuple tessellate_py(const Fit& fit, const pyb::object& subdivisions) {
   return pyb::make_tuple(points_array(t.mesh.points), triangles_array(t.mesh.triangles));
 }
 
-pyb::dict export_py(const Fit& fit, const pyb::object& path_obj, bool checker, double colour_max, bool no_control_net) {
+pyb::dict export_py(const Fit& fit, const pyb::object& path_obj, bool checker, double colour_max, bool no_control_net,
+                    const std::string& units) {
   std::string path;
   if (!is_path(path_obj, &path)) throw InvalidInput("export: path must be a str or os.PathLike");
   const bool step = cli::check_fit_output(path);
+  const double metres = metres_per_unit(parse_length_unit(units));
   fit.spline();
   if (!(colour_max > 0)) throw InvalidInput("colour_max must be positive");
   if (step) {
     const nlohmann::json j = [&] {
       pyb::gil_scoped_release release;
-      return cli::export_step_json(path, fit.r());
+      return cli::export_cad_json(path, fit.r(), units);
     }();
     return json_to_python(j);
   }
@@ -125,7 +128,9 @@ pyb::dict export_py(const Fit& fit, const pyb::object& path_obj, bool checker, d
   eo.control_net = !no_control_net;
   {
     pyb::gil_scoped_release release;
-    write_gltf(path, spline_gltf_scene(fit.r(), eo));
+    GltfOptions go;
+    go.metres_per_unit = metres;
+    write_gltf(path, spline_gltf_scene(fit.r(), eo), go);
   }
   pyb::dict d;
   d["file"] = path;
@@ -158,9 +163,10 @@ void bind_fit(pyb::module_& m) {
            "(V, F) of the tessellated surface (spline and hole patches): the fit's own (subdivisions=None: its "
            "tessellation option) or K² triangles per domain face.")
       .def("export", &export_py, "path"_a, pyb::kw_only(), "checker"_a = d.checkerboard, "colour_max"_a = d.colour_max,
-           "no_control_net"_a = d.no_control_net,
-           "Write glTF (.glb, .gltf: surface, deviation colours, control net) or STEP (.step, .stp: sewn Bezier "
-           "patches). Returns {'file': path}, or the STEP report (the 'step' keys of `msp fit --json`).");
+           "no_control_net"_a = d.no_control_net, "units"_a = d.units,
+           "Write glTF (.glb, .gltf: surface, deviation colours, control net), STEP (.step, .stp) or IGES (.igs, "
+           ".iges): B-spline faces of one shell, a solid when closed; units (mm, cm, m, in) is recorded in the file. "
+           "Returns {'file': path}, or the CAD report (the 'step' / 'iges' keys of `msp fit --json`).");
   m.def(
       "fit",
       [](const pyb::object& mesh, const pyb::object& F, const std::string& scheme, int degree, bool grid_fairing,
