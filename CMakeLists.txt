@@ -48,6 +48,7 @@ find_package(Stb REQUIRED)                   # cmake/FindStb.cmake (libstb-dev: 
 find_package(Ceres 2.1 REQUIRED)
 include(cmake/CeresBlas.cmake)           # CHOLMOD on libblas.so.3, not Ceres's ATLAS
 find_package(CHOLMOD REQUIRED)               # cmake/FindCHOLMOD.cmake
+find_package(ExtendedPrecision REQUIRED)     # cmake/FindExtendedPrecision.cmake: QD::QD, MPFR::MPFR
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 # Optional: STEP export (io/step_writer.cpp). Asking for DataExchange alone fails (toolchain.md).
@@ -100,7 +101,7 @@ list(REMOVE_DUPLICATES _msp_components)
 foreach(_c IN LISTS _msp_components)
   install(EXPORT msp-${_c}-targets NAMESPACE msp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp COMPONENT ${_c})
 endforeach()
-install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/CeresBlas.cmake
+install(FILES cmake/FindOpenSubdiv.cmake cmake/FindCHOLMOD.cmake cmake/FindExtendedPrecision.cmake cmake/CeresBlas.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)
 configure_package_config_file(cmake/mspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mspConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/msp)

@@ -15,6 +15,7 @@
 #include "msp/io/atomic_file.h"
 #include "msp/io/cut_file.h"
 #include "msp/core/errors.h"
+#include "msp/core/precision.h"
 #include "msp/core/progress.h"
 
 namespace msp::cli {
@@ -22,7 +23,7 @@ namespace msp::cli {
 namespace {
 
 struct AtlasCommandOptions {
-  std::string mesh, json, output, picture, cut;
+  std::string mesh, json, output, picture, cut, precision = "auto";
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
   bool repair = false, quiet = false;
@@ -50,6 +51,11 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
   j["boundary_word"] = r.cut.check.boundary_word;
   j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
   j["flipped_triangles"] = r.layout.flipped_triangles;
+  j["precision"] = to_string(r.precision);
+  j["precision_reason"] = r.precision.reason;
+  j["layout_dynamic_range"] = r.layout.dynamic_range;
+  j["layout_glue_edge_error"] = r.layout.glue_max_relative_edge_error;
+  j["layout_polish_accepted"] = r.layout.polish_accepted;
   j["deck_transformations"] = nlohmann::json::array();
   for (const DeckTransformation& d : r.deck.loops)
     j["deck_transformations"].push_back({{"loop", d.loop},
@@ -84,6 +90,7 @@ int run_atlas(const AtlasCommandOptions& o) {
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
   ao.metric = to_flat_metric_options(o.flow, &progress);
+  ao.precision = parse_precision_policy(o.precision);
   if (!o.cut.empty()) {
     CutFile cut = read_cut_file(o.cut);
     ao.cut_loops = std::move(cut.loops);
@@ -130,6 +137,17 @@ Command add_atlas_command(CLI::App& app) {
   add_flow_options(sub, o->flow);
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or an msp atlas report's "
                                    "cut_loops (JSON)");
+  sub->add_option("--precision", o->precision,
+                  "Arithmetic of the layout and charts: auto (chosen from the layout's dynamic range, default), "
+                  "double, double-double, mpfr or mpfr-<bits>")
+      ->check([](const std::string& text) {
+        try {
+          parse_precision_policy(text);
+          return std::string();
+        } catch (const InvalidInput& e) {
+          return std::string(e.what());
+        }
+      });
   sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)");
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies");
   sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")

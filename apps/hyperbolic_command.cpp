@@ -48,6 +48,9 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["scheme"] = to_string(r.metric.scheme);
   j["ok"] = r.ok;
   j["message"] = r.message;
+  // The hyperbolic flow, Klein layout and Fuchsian group have no extended-precision path (yet).
+  j["precision"] = "double";
+  j["precision_reason"] = "the hyperbolic pipeline computes in double only";
   j["converged"] = r.flow.ok;
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;

@@ -81,6 +81,8 @@ nlohmann::json mesh_report(const std::string& path, const HyperbolicAtlasResult&
   m["ok"] = r.ok;
   m["message"] = r.message;
   m["relation_residual"] = r.group.relation_residual;
+  m["precision"] = "double";  // the holonomies and lengths have no extended-precision path (yet)
+  m["precision_reason"] = "the hyperbolic pipeline computes in double only";
   m["seconds"] = r.timings.total;
   return m;
 }

@@ -3,6 +3,7 @@
 #include "msp/core/errors.h"
 #include "msp/core/topology.h"
 #include "msp/core/union_find.h"
+#include "msp/core/stopwatch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -61,7 +62,7 @@ std::vector<int> weld_map(const std::vector<Vec3>& points, double tolerance) {
 RepairResult repair_mesh(const TriangleMesh& mesh, const RepairOptions& options) {
   if (!(options.weld_tolerance >= 0.0) || !std::isfinite(options.weld_tolerance))
     throw InvalidInput("weld tolerance must be a finite non-negative number, got " +
-                       std::to_string(options.weld_tolerance));
+                       format_g(options.weld_tolerance));
   RepairResult r;
   const std::size_t n = mesh.n_vertices();
   std::vector<int> map(n);

@@ -6,6 +6,7 @@
 
 #include "msp/io/atomic_file.h"
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 #ifdef MSP_HAVE_OCCT
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -56,7 +57,7 @@ void check_patches(const std::filesystem::path& path, const std::vector<StepPatc
 
 bool StepWriteOptions::is_valid(std::string* why) const {
   if (!(relative_sewing_tolerance > 0) || !(relative_sewing_tolerance < 1)) {
-    if (why) *why = "relative_sewing_tolerance must lie in (0, 1), got " + std::to_string(relative_sewing_tolerance);
+    if (why) *why = "relative_sewing_tolerance must lie in (0, 1), got " + format_g(relative_sewing_tolerance);
     return false;
   }
   return true;

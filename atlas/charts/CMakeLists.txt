@@ -2,4 +2,4 @@
 msp_add_layer(msp_atlas_charts FOLDER atlas/charts EXPORT_NAME atlas_charts COMPONENT atlas
   SOURCES atlas_verification.cpp chart_atlas.cpp homography_fit.cpp planar_layout.cpp rigid_motion.cpp
   PUBLIC msp_atlas_topology
-  PRIVATE CHOLMOD::CHOLMOD)
+  PRIVATE CHOLMOD::CHOLMOD QD::QD MPFR::MPFR)

@@ -10,17 +10,20 @@
 #include "msp/atlas/charts/homography_fit.h"
 #include "msp/atlas/charts/rigid_motion.h"
 #include "msp/core/errors.h"
+#include "msp/core/extended_real.h"
 #include "msp/core/stopwatch.h"
 
 namespace msp {
 
 namespace {
 
+using ::dd_real;
+
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 int rank(TransitionKind k) { return static_cast<int>(k); }
 
-TransitionCheck check_transition(const ChartAtlas& atlas, int index) {
+TransitionCheck check_transition_double(const ChartAtlas& atlas, int index) {
   const AtlasTransition& t = atlas.transitions[at(index)];
   const AtlasChart &ca = atlas.charts[at(t.chart_a)], &cb = atlas.charts[at(t.chart_b)];
   std::vector<Eigen::Vector2d> p, q;
@@ -59,6 +62,48 @@ TransitionCheck check_transition(const ChartAtlas& atlas, int index) {
   return c;
 }
 
+//! Corner coordinates of chart face i in double-double (hi + lo of an extended atlas).
+std::array<xr::DD2, 3> dd_corners(const AtlasChart& chart, std::size_t i) {
+  return {xr::dd2(chart.corner_uv[i][0], chart.corner_uv_lo[i][0]), xr::dd2(chart.corner_uv[i][1], chart.corner_uv_lo[i][1]),
+          xr::dd2(chart.corner_uv[i][2], chart.corner_uv_lo[i][2])};
+}
+
+//! The rigid-model check of an extended atlas: the affine fit on the double-double-centred
+//! corners (so a one-face overlap far from the origin is fitted from its own digits), the
+//! residuals of the fit and of the atlas's matrix (with its translation's low part) in
+//! double-double. fitted_dd: the fit with its translation in double-double (for the cocycle).
+TransitionCheck check_transition_extended(const ChartAtlas& atlas, int index, xr::DdRigid& fitted_dd) {
+  const AtlasTransition& t = atlas.transitions[at(index)];
+  const AtlasChart &ca = atlas.charts[at(t.chart_a)], &cb = atlas.charts[at(t.chart_b)];
+  std::vector<xr::DD2> p, q;
+  for (int f : t.faces) {
+    const auto ua = dd_corners(ca, at(atlas.local_face(t.chart_a, f)));
+    const auto ub = dd_corners(cb, at(atlas.local_face(t.chart_b, f)));
+    p.insert(p.end(), ua.begin(), ua.end());
+    q.insert(q.end(), ub.begin(), ub.end());
+  }
+  TransitionCheck c;
+  c.transition = index;
+  c.shared_points = static_cast<int>(p.size());
+  const xr::DD2 pc = xr::centroid(p), qc = xr::centroid(q);
+  const std::vector<Eigen::Vector2d> pt = xr::centred(p, pc), qt = xr::centred(q, qc);
+  const Eigen::Matrix3d local = fit_affine_map(pt, qt);  // centred frame → centred frame
+  fitted_dd.r = local.topLeftCorner<2, 2>();
+  const xr::DD2 ap = xr::apply(xr::DdRigid{fitted_dd.r, {dd_real(0.0), dd_real(0.0)}}, pc);
+  fitted_dd.b = {qc.x - ap.x + local(0, 2), qc.y - ap.y + local(1, 2)};
+  c.fitted = xr::hi_matrix(fitted_dd);
+  const xr::DdRigid matrix = xr::dd_rigid(t.matrix, t.translation_lo);
+  const double diam = std::max({ca.diameter, cb.diameter, 1e-300});
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    c.fit_residual = std::max(c.fit_residual, (apply_motion(local, pt[i]) - qt[i]).norm() / diam);
+    c.matrix_residual = std::max(c.matrix_residual, xr::hi(xr::apply(matrix, p[i]) - q[i]).norm() / diam);
+  }
+  c.affine_fit_residual = c.fit_residual;
+  const Eigen::Matrix2d l = fitted_dd.r;
+  c.orthogonality_residual = (l.transpose() * l - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
+  return c;
+}
+
 //! Max seam of one chart: coordinates of an interior edge's end points from its two faces.
 double chart_seam(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, int chart_index) {
   const AtlasChart& chart = atlas.charts[at(chart_index)];
@@ -76,7 +121,12 @@ double chart_seam(const IntrinsicTriangulation& tri, const ChartAtlas& atlas, in
       const Eigen::Vector2d& head_f = chart.corner_uv[i][at((k + 1) % 3)];
       const Eigen::Vector2d& head_g = chart.corner_uv[at(j)][at(kt)];
       const Eigen::Vector2d& tail_g = chart.corner_uv[at(j)][at((kt + 1) % 3)];
-      seam = std::max({seam, (tail_f - tail_g).norm(), (head_f - head_g).norm()});
+      Eigen::Vector2d d_tail = tail_f - tail_g, d_head = head_f - head_g;
+      if (!chart.corner_uv_lo.empty()) {  // extended: the low parts' difference too
+        d_tail += chart.corner_uv_lo[i][at(k)] - chart.corner_uv_lo[at(j)][at((kt + 1) % 3)];
+        d_head += chart.corner_uv_lo[i][at((k + 1) % 3)] - chart.corner_uv_lo[at(j)][at(kt)];
+      }
+      seam = std::max({seam, d_tail.norm(), d_head.norm()});
     }
   }
   return seam / std::max(chart.diameter, 1e-300);
@@ -161,8 +211,10 @@ AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const Ch
   AtlasVerification v;
   v.model = atlas.model;
   int group = rank(TransitionKind::translation);
+  const bool extended = atlas.extended && atlas.model == MotionModel::rigid;
+  std::vector<xr::DdRigid> fitted_dd(extended ? atlas.transitions.size() : 0);
   for (int t = 0; t < static_cast<int>(atlas.transitions.size()); ++t) {
-    TransitionCheck c = check_transition(atlas, t);
+    TransitionCheck c = extended ? check_transition_extended(atlas, t, fitted_dd[at(t)]) : check_transition_double(atlas, t);
     const AtlasChart& cb = atlas.charts[at(atlas.transitions[at(t)].chart_b)];
     c.fitted_kind = classify_transition(c.fitted, cb.diameter, options.tolerance);
     group = std::max(group, rank(c.fitted_kind));
@@ -185,6 +237,15 @@ AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const Ch
       for (std::size_t j = i + 1; j < fc.size(); ++j)
         for (std::size_t k = j + 1; k < fc.size(); ++k) {
           const int a = fc[i][0], b = fc[j][0], c = fc[k][0];
+          if (extended) {
+            auto dd = [&](int x, int y) { return fitted_dd[at(atlas.transition_index(x, y, f))]; };
+            const xr::DdRigid lhs = xr::compose(dd(b, c), dd(a, b)), rhs = dd(a, c);
+            const double diam = std::max(atlas.charts[at(a)].diameter, 1e-300);
+            for (const xr::DD2& p : dd_corners(atlas.charts[at(a)], at(fc[i][1])))
+              v.max_cocycle_residual =
+                  std::max(v.max_cocycle_residual, xr::hi(xr::apply(lhs, p) - xr::apply(rhs, p)).norm() / diam);
+            continue;
+          }
           const Eigen::Matrix3d lhs = fitted(b, c, f) * fitted(a, b, f), rhs = fitted(a, c, f);
           const double diam = std::max(atlas.charts[at(a)].diameter, 1e-300);
           for (const Eigen::Vector2d& p : atlas.charts[at(a)].corner_uv[at(fc[i][1])])
@@ -196,7 +257,9 @@ AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const Ch
     v.max_chart_seam = std::max(v.max_chart_seam, chart_seam(tri, atlas, c));
     if (atlas.charts[at(c)].diameter > 0) smallest_chart = std::min(smallest_chart, atlas.charts[at(c)].diameter);
   }
-  v.precision_floor = std::numeric_limits<double>::epsilon() * atlas.layout_diameter / std::max(smallest_chart, 1e-300);
+  // ε of the arithmetic the chart coordinates are held in: double, or double-double (2^-104).
+  const double eps = extended ? std::ldexp(1.0, -104) : std::numeric_limits<double>::epsilon();
+  v.precision_floor = eps * atlas.layout_diameter / std::max(smallest_chart, 1e-300);
   check_cover(tri, atlas, v);
   const double tol = options.tolerance;
   auto g = [](double x) {
@@ -216,7 +279,8 @@ AtlasVerification verify_chart_atlas(const IntrinsicTriangulation& tri, const Ch
     v.message = std::to_string(v.uncovered_vertices) + " vertices and " + std::to_string(v.uncovered_edges) +
                 " edges are not interior to any chart";
   if (!v.message.empty() && v.precision_floor > 1e-10)
-    v.message += " (double precision floor " + g(v.precision_floor) + " on this metric's dynamic range)";
+    v.message += std::string(" (") + (extended ? "double-double" : "double") + " precision floor " + g(v.precision_floor) +
+                 " on this metric's dynamic range)";
   v.ok = v.message.empty();
   v.seconds = seconds_since(start);
   return v;

@@ -59,12 +59,14 @@ struct AtlasVerification {
   int triple_overlap_faces = 0;  //!< faces in ≥ 3 charts (where the cocycle was tested)
   double max_chart_seam = 0;     //!< relative to the chart's diameter
   int uncovered_vertices = 0, uncovered_edges = 0;
-  //! Where double precision ends: every chart coordinate is a layout position stored in the
-  //! fundamental domain's one global frame, so it carries an absolute error of about
-  //! ε·(layout diameter); relative to the smallest chart that is
-  //! precision_floor = ε · layout diameter / smallest chart diameter (ε = 2.2e-16). Residuals
-  //! near or above the tolerance with a floor above ~1e-11 are the limit of double precision on
-  //! this metric's dynamic range (high genus, one cone), not a flaw of the atlas.
+  //! Where the arithmetic of the chart coordinates ends: every chart coordinate is a layout
+  //! position (in the fundamental domain's one global frame) moved by a chart motion, so it
+  //! carries an absolute error of about ε·(layout diameter); relative to the smallest chart that is
+  //! precision_floor = ε · layout diameter / smallest chart diameter, ε = 2.2e-16 for a double
+  //! atlas and 2^-104 for an extended one (ChartAtlas::extended: coordinates, motions and the
+  //! fits here in double-double). Residuals near or above the tolerance with a floor above
+  //! ~1e-11 are the limit of the arithmetic on this metric's dynamic range; with a floor far
+  //! below they are the layout's (the metric's closure error after the polish).
   double precision_floor = 0;
   //! "translation", "rigid", "affine" or "projective": the largest kind among the fitted maps.
   std::string transition_group;

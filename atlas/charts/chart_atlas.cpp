@@ -8,11 +8,14 @@
 #include <map>
 
 #include "msp/core/errors.h"
+#include "msp/core/extended_real.h"
 #include "msp/core/stopwatch.h"
 
 namespace msp {
 
 namespace {
+
+using ::dd_real;
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
@@ -33,6 +36,8 @@ struct AtlasContext {
   std::vector<int> chain_of_edge, walk_half;
   std::vector<Eigen::Matrix3d> chain_motion;          // per chain: M for its walk halfedges
   std::vector<Eigen::Matrix3d> chain_motion_inverse;  // per chain: M⁻¹ (projective model only)
+  bool extended = false;                              // layout lo parts present, rigid model
+  std::vector<xr::DdRigid> chain_dd;                  // per chain: M in double-double (extended)
 
   bool is_cut(int e) const { return cut_edge[at(e)] != 0; }
 
@@ -49,7 +54,16 @@ struct AtlasContext {
     if (options.model == MotionModel::rigid) return rigid_inverse(forward ? chain_motion[k] : rigid_inverse(chain_motion[k]));
     return forward ? chain_motion_inverse[k] : chain_motion[k];
   }
+  xr::DdRigid crossing_dd(int h) const {  //!< the same in double-double (extended)
+    const std::size_t k = at(chain_of_edge[at(tri.edge(h))]);
+    return h == walk_half[at(tri.edge(h))] ? xr::inverse(chain_dd[k]) : chain_dd[k];
+  }
+  xr::DD2 corner(int h) const { return xr::dd2(layout.corner_uv[at(h)], layout.corner_uv_lo[at(h)]); }
 };
+
+xr::DdRigid face_dd(const AtlasChart& chart, std::size_t i) {
+  return xr::dd_rigid(chart.face_motion[i], chart.face_motion_lo[i]);
+}
 
 Eigen::Matrix3d inverse_motion(MotionModel model, const Eigen::Matrix3d& m) {
   return model == MotionModel::rigid ? rigid_inverse(m) : projective_inverse(m);
@@ -66,7 +80,9 @@ void add_edge_pairs(const AtlasContext& c, int h, std::vector<Eigen::Vector2d>& 
 
 AtlasContext make_context(const IntrinsicTriangulation& tri, const CutGraph& cut, const PlanarLayout& layout,
                           const ChartAtlasOptions& options) {
-  AtlasContext c{tri, cut, layout, options, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  AtlasContext c{tri, cut, layout, options, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, false, {}};
+  c.extended = options.model == MotionModel::rigid && layout.corner_uv_lo.size() == layout.corner_uv.size() &&
+               !layout.corner_uv_lo.empty();
   c.excluded.assign(at(tri.n_faces()), 0);
   c.out_begin.assign(at(tri.n_vertices() + 1), 0);
   for (int h = 0; h < tri.n_halfedges(); ++h) ++c.out_begin[at(tri.tail(h) + 1)];
@@ -94,12 +110,35 @@ void set_corners(const AtlasContext& c, AtlasChart& chart, int f, const Eigen::M
   chart.interior_edge.push_back({0, 0, 0});
 }
 
+//! The same in double-double (extended atlas): T(f) = motion, corners and lo parts mapped exactly.
+void set_corners(const AtlasContext& c, AtlasChart& chart, int f, const xr::DdRigid& motion) {
+  const std::array<int, 3> hs = c.tri.face_halfedges(f);
+  std::array<Eigen::Vector2d, 3> uv, uv_lo;
+  for (int k = 0; k < 3; ++k) {
+    const xr::DD2 p = xr::apply(motion, c.corner(hs[at(k)]));
+    uv[at(k)] = xr::hi(p);
+    uv_lo[at(k)] = xr::lo(p);
+  }
+  chart.faces.push_back(f);
+  chart.face_motion.push_back(xr::hi_matrix(motion));
+  chart.face_motion_lo.push_back(xr::lo(motion.b));
+  chart.corner_uv.push_back(uv);
+  chart.corner_uv_lo.push_back(uv_lo);
+  chart.interior_edge.push_back({0, 0, 0});
+}
+
+void set_identity_corners(const AtlasContext& c, AtlasChart& chart, int f) {
+  if (c.extended)
+    set_corners(c, chart, f, xr::DdRigid{});
+  else
+    set_corners(c, chart, f, Eigen::Matrix3d::Identity());
+}
 
 AtlasChart central_chart(const AtlasContext& c) {
   AtlasChart chart;
   chart.kind = ChartKind::central;
   for (int f : c.layout.face_order)
-    if (!c.excluded[at(f)]) set_corners(c, chart, f, Eigen::Matrix3d::Identity());
+    if (!c.excluded[at(f)]) set_identity_corners(c, chart, f);
   std::vector<int> local(at(c.tri.n_faces()), -1);
   for (std::size_t i = 0; i < chart.faces.size(); ++i) local[at(chart.faces[i])] = static_cast<int>(i);
   for (std::size_t i = 0; i < chart.faces.size(); ++i) {
@@ -136,7 +175,7 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
   std::deque<int> queue;
   if (!region.empty()) {
     c.region_slot[at(region.front())] = 0;
-    set_corners(c, chart, region.front(), Eigen::Matrix3d::Identity());
+    set_identity_corners(c, chart, region.front());
     queue.push_back(region.front());
   }
   while (!queue.empty()) {
@@ -154,7 +193,11 @@ bool grow_star_chart(AtlasContext& c, const std::vector<int>& centre, AtlasChart
                                          : chart.face_motion[at(i)];
       if (c.region_slot[at(g)] == -2) {
         c.region_slot[at(g)] = static_cast<int>(chart.faces.size());
-        set_corners(c, chart, g, motion);
+        if (c.extended)
+          set_corners(c, chart, g,
+                      c.is_cut(tri.edge(h)) ? xr::compose(face_dd(chart, at(i)), c.crossing_dd(h)) : face_dd(chart, at(i)));
+        else
+          set_corners(c, chart, g, motion);
         queue.push_back(g);
       } else {  // reached before: its coordinates of the shared edge must agree
         const Eigen::Matrix3d& reached = chart.face_motion[at(c.region_slot[at(g)])];
@@ -194,6 +237,34 @@ Eigen::Matrix3d fitted_chain_motion(const AtlasContext& c, const std::vector<int
   if (classify_transition(m, c.layout.diameter) > TransitionKind::rigid || m.row(2) != Eigen::RowVector3d(0, 0, 1))
     throw InvalidInput(where + "the fitter returned a motion that is not rigid, with the rigid model");
   return m;
+}
+
+//! Extended atlas: the chain motions refitted in double-double, in the same edge order. Kabsch on
+//! the double-double-centred points (small vectors, exact in double) gives R to rounding; the
+//! translation q̄ − R p̄ is formed in double-double. Replaces c.chain_motion by the hi parts.
+void fit_chain_motions_dd(AtlasContext& c, std::size_t n_chains) {
+  std::vector<std::vector<xr::DD2>> p(n_chains), q(n_chains);
+  for (int e = 0; e < c.tri.n_edges(); ++e) {
+    if (c.chain_of_edge[at(e)] < 0) continue;
+    const std::size_t k = at(c.chain_of_edge[at(e)]);
+    const int h = c.walk_half[at(e)], t = c.tri.twin(h);
+    p[k].push_back(c.corner(h));
+    q[k].push_back(c.corner(c.tri.next(t)));
+    p[k].push_back(c.corner(c.tri.next(h)));
+    q[k].push_back(c.corner(t));
+  }
+  c.chain_dd.assign(n_chains, xr::DdRigid{});
+  for (std::size_t k = 0; k < n_chains; ++k) {
+    if (p[k].empty()) continue;
+    const xr::DD2 pc = xr::centroid(p[k]), qc = xr::centroid(q[k]);
+    const Eigen::Matrix3d m0 = fit_rigid_motion(xr::centred(p[k], pc), xr::centred(q[k], qc));
+    xr::DdRigid m;
+    m.r = m0.topLeftCorner<2, 2>();
+    const xr::DD2 rp = xr::apply(xr::DdRigid{m.r, {dd_real(0.0), dd_real(0.0)}}, pc);
+    m.b = {qc.x - rp.x + m0(0, 2), qc.y - rp.y + m0(1, 2)};
+    c.chain_dd[k] = m;
+    c.chain_motion[k] = xr::hi_matrix(m);
+  }
 }
 
 //! Also fills c.chain_of_edge, c.walk_half and c.chain_motion.
@@ -257,6 +328,7 @@ ChainDecomposition decompose_cut_graph(AtlasContext& c) {
     for (int e = 0; e < tri.n_edges(); ++e)
       if (c.chain_of_edge[at(e)] >= 0) add_edge_pairs(c, c.walk_half[at(e)], p[at(c.chain_of_edge[at(e)])], q[at(c.chain_of_edge[at(e)])]);
     for (std::size_t k = 0; k < d.chains.size(); ++k) c.chain_motion.push_back(fit_rigid_motion(p[k], q[k]));
+    if (c.extended) fit_chain_motions_dd(c, d.chains.size());
   } else {
     for (std::size_t k = 0; k < d.chains.size(); ++k) c.chain_motion.push_back(fitted_chain_motion(c, d.walk[k], k));
   }
@@ -310,7 +382,11 @@ void build_transitions(const IntrinsicTriangulation& tri, ChartAtlas& atlas) {
       t.chart_a = a;
       t.chart_b = b;
       const int la = atlas.local_face(a, f0), lb = atlas.local_face(b, f0);
-      if (atlas.model == MotionModel::rigid)
+      if (atlas.extended) {
+        const xr::DdRigid m = xr::compose(face_dd(cb, at(lb)), xr::inverse(face_dd(ca, at(la))));
+        t.matrix = xr::hi_matrix(m);
+        t.translation_lo = xr::lo(m.b);
+      } else if (atlas.model == MotionModel::rigid)
         t.matrix = cb.face_motion[at(lb)] * rigid_inverse(ca.face_motion[at(la)]);
       else
         t.matrix = normalize_homography(cb.face_motion[at(lb)] * projective_inverse(ca.face_motion[at(la)]));
@@ -435,6 +511,7 @@ ChartAtlas build_chart_atlas(const IntrinsicTriangulation& tri, const CutGraph& 
   atlas.singular_vertex = options.singular_vertex;
   atlas.excluded_face = c.excluded;
   atlas.layout_diameter = layout.diameter;
+  atlas.extended = c.extended;
   atlas.stats.excluded_faces = static_cast<int>(std::count(c.excluded.begin(), c.excluded.end(), 1));
   atlas.charts.push_back(central_chart(c));
   const ChainDecomposition d = decompose_cut_graph(c);

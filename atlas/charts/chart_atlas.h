@@ -105,6 +105,10 @@ struct AtlasChart {
   //! Per chart face: corner coordinates, corner c at tail of the c-th halfedge of the face
   //! starting from IntrinsicTriangulation::face_halfedge(f).
   std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
+  //! ChartAtlas::extended only (else empty): per chart face, the low parts of its corner
+  //! coordinates (corner_uv + corner_uv_lo to 106 bits) and of T(f)'s translation.
+  std::vector<std::array<Eigen::Vector2d, 3>> corner_uv_lo;
+  std::vector<Eigen::Vector2d> face_motion_lo;
   //! Per chart face, per corner halfedge slot: whether the edge of that halfedge is interior to
   //! the chart (both faces in it, coordinates glued across it).
   std::vector<std::array<char, 3>> interior_edge;
@@ -117,6 +121,7 @@ struct AtlasTransition {
   //! Homogeneous: [A b; 0 0 1] for the rigid model; a homography scaled to determinant 1 for
   //! the projective one (the chart motions are composed, then φ is normalised once).
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  Eigen::Vector2d translation_lo = Eigen::Vector2d::Zero();  //!< low part of the translation (extended atlas)
   TransitionKind kind = TransitionKind::identity;
 };
 
@@ -132,6 +137,10 @@ struct ChartAtlas {
   int singular_vertex = -1;
   std::vector<char> excluded_face;  //!< per face: in the singular vertex's star
   double layout_diameter = 0;
+  //! Built from a layout in extended precision (PlanarLayout::corner_uv_lo, rigid model): the
+  //! chain motions fitted, the chart motions composed and the corners mapped in double-double
+  //! (translations to 106 bits), so a small chart far from the origin keeps its digits.
+  bool extended = false;
   ChartAtlasStats stats;
 
   // ---- lookup ----

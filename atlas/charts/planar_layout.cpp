@@ -9,22 +9,40 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "msp/atlas/topology/cut_disk_development.h"
 #include "msp/core/errors.h"
+#include "msp/core/extended_real.h"
 
 namespace msp {
 namespace {
 
+using ::dd_real;
 
-struct P2 {  // a point in long double: placements are chained, so they are computed one notch wider
-  long double x = 0, y = 0;
+
+//! A point in the arithmetic T: long double on the double path (placements are chained, so they
+//! are computed one notch wider than the double they are stored in), dd_real or Mpfr where the
+//! precision policy escalates (core/precision.h).
+template <class T>
+struct P2T {
+  T x = T(0.0), y = T(0.0);
 };
-P2 operator+(P2 a, P2 b) { return {a.x + b.x, a.y + b.y}; }
-P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
-P2 operator*(long double s, P2 a) { return {s * a.x, s * a.y}; }
-long double norm(P2 a) { return std::hypot(a.x, a.y); }
-long double cross(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
+template <class T>
+P2T<T> operator+(const P2T<T>& a, const P2T<T>& b) { return {a.x + b.x, a.y + b.y}; }
+template <class T>
+P2T<T> operator-(const P2T<T>& a, const P2T<T>& b) { return {a.x - b.x, a.y - b.y}; }
+template <class T>
+P2T<T> operator*(const T& s, const P2T<T>& a) { return {s * a.x, s * a.y}; }
+long double norm(const P2T<long double>& a) { return std::hypot(a.x, a.y); }
+template <class T>
+T norm(const P2T<T>& a) { return sqrt(a.x * a.x + a.y * a.y); }
+template <class T>
+T cross(const P2T<T>& a, const P2T<T>& b) { return a.x * b.y - a.y * b.x; }
+template <class T>
+Eigen::Vector2d to_vector(const P2T<T>& a) { return {xr::to_double(a.x), xr::to_double(a.y)}; }
+using P2 = P2T<long double>;
 
 //! Third vertex c of the face of h (a = tail h, b = head h, counter-clockwise a, b, c), from the
 //! placed a and b and the corner angles at a and b: the mean of the placement from a (ray at
@@ -47,25 +65,59 @@ P2 place_third(const IntrinsicTriangulation& tri, int h, P2 a, P2 b) {
   return 0.5L * (from_a + from_b);
 }
 
+//! The same in an extended arithmetic, from the three lengths alone (no angle, whose double
+//! rounding would cap the accuracy): c = a + x̂·u + ŷ·u⊥ along u = (b − a)/|b − a|, with
+//! x̂ = (ℓ_ab² + ℓ_ac² − ℓ_bc²) / 2ℓ_ab and ŷ = 2·area / ℓ_ab, the area by Kahan's Heron formula on the sorted sides ("Miscalculating area
+//! and angles of a needle-like triangle", 2014, §2), so needles keep their relative accuracy.
+template <class T>
+P2T<T> place_third_exact(const std::vector<double>& len, const IntrinsicTriangulation& tri, int h, const P2T<T>& a,
+                         const P2T<T>& b) {
+  const T l0(len[tri.edge(h)]), l1(len[tri.edge(tri.next(h))]), l2(len[tri.edge(tri.prev(h))]);  // ab, bc, ca
+  T s0 = l0, s1 = l1, s2 = l2;
+  if (s0 < s1) std::swap(s0, s1);
+  if (s1 < s2) std::swap(s1, s2);
+  if (s0 < s1) std::swap(s0, s1);
+  const T q = (s0 + (s1 + s2)) * (s2 - (s0 - s1)) * (s2 + (s0 - s1)) * (s0 + (s1 - s2));
+  const T cx = (l0 * l0 + (l2 - l1) * (l2 + l1)) / (T(2.0) * l0);
+  const T cy = q > T(0.0) ? T(0.5) * sqrt(q) / l0 : T(0.0);
+  // As place_third: the mean of the placements from a and from b, so that where |b − a| differs
+  // from ℓ_ab by the closure error of the development the difference is split between the face's
+  // other two edges: (a + b)/2 + (x̂ − ℓ_ab/2)·u + ŷ·u⊥, u = (b − a)/|b − a|.
+  const P2T<T> d = b - a;
+  const T n = norm(d);
+  const P2T<T> u{d.x / n, d.y / n};
+  const T sx = cx - T(0.5) * l0;
+  return T(0.5) * (a + b) + P2T<T>{sx * u.x - cy * u.y, sx * u.y + cy * u.x};
+}
+
+template <class T>
+P2T<T> place(const std::vector<double>& len, const IntrinsicTriangulation& tri, int h, const P2T<T>& a, const P2T<T>& b) {
+  if constexpr (std::is_same_v<T, long double>)
+    return place_third(tri, h, a, b);
+  else
+    return place_third_exact(len, tri, h, a, b);
+}
+
 struct Measure {
   double max_edge_error = 0;
   int flipped = 0;
 };
 
 //! len: per edge, tri.length(e) (cached: each call of length() is an exp).
+template <class T>
 Measure measure(const IntrinsicTriangulation& tri, const std::vector<double>& len, const std::vector<int>& corner_copy,
-                const std::vector<P2>& x) {
+                const std::vector<P2T<T>>& x) {
   Measure m;
   for (int h = 0; h < tri.n_halfedges(); ++h) {
     // The difference in long double (positions are far larger than edges), the rest in double.
-    const P2 d = x[corner_copy[tri.next(h)]] - x[corner_copy[h]];
-    const double l = std::hypot(static_cast<double>(d.x), static_cast<double>(d.y));
+    const Eigen::Vector2d d = to_vector(x[corner_copy[tri.next(h)]] - x[corner_copy[h]]);
+    const double l = std::hypot(d.x(), d.y());
     m.max_edge_error = std::max(m.max_edge_error, std::abs(l / len[tri.edge(h)] - 1.0));
   }
   for (int f = 0; f < tri.n_faces(); ++f) {
     const int h = tri.face_halfedge(f);
-    const P2 a = x[corner_copy[h]], b = x[corner_copy[tri.next(h)]], c = x[corner_copy[tri.prev(h)]];
-    if (!(cross(b - a, c - a) > 0)) ++m.flipped;
+    const P2T<T> &a = x[corner_copy[h]], &b = x[corner_copy[tri.next(h)]], &c = x[corner_copy[tri.prev(h)]];
+    if (!(cross(b - a, c - a) > T(0.0))) ++m.flipped;
   }
   return m;
 }
@@ -189,7 +241,8 @@ FaceFrames face_frames(const IntrinsicTriangulation& tri, const std::vector<doub
 
 //! Local step (the best rotation of each face onto its current edge vectors), the residual
 //! Σ w (R ê − (x_j − x_i)) per endpoint into res, and the max relative edge error of x, in one pass.
-double local_step(const FaceFrames& F, const std::vector<P2>& x, std::vector<Eigen::Vector2d>& res) {
+template <class T>
+double local_step(const FaceFrames& F, const std::vector<P2T<T>>& x, std::vector<Eigen::Vector2d>& res) {
   std::fill(res.begin(), res.end(), Eigen::Vector2d::Zero());
   double error = 0;
   const std::size_t nf = F.copy.size() / 3;
@@ -198,8 +251,7 @@ double local_step(const FaceFrames& F, const std::vector<P2>& x, std::vector<Eig
     Eigen::Vector2d d[3];
     double sc = 0, ss = 0;
     for (int c = 0; c < 3; ++c) {
-      const P2 dl = x[F.copy[k + (c + 1) % 3]] - x[F.copy[k + c]];
-      d[c] = Eigen::Vector2d(static_cast<double>(dl.x), static_cast<double>(dl.y));
+      d[c] = to_vector(x[F.copy[k + (c + 1) % 3]] - x[F.copy[k + c]]);
       const Eigen::Vector2d& e = F.frame[k + c];
       sc += F.w[k + c] * (e.x() * d[c].x() + e.y() * d[c].y());
       ss += F.w[k + c] * (e.x() * d[c].y() - e.y() * d[c].x());
@@ -220,9 +272,10 @@ double local_step(const FaceFrames& F, const std::vector<P2>& x, std::vector<Eig
   return error;
 }
 
+template <class T>
 PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>& len,
                     const std::vector<int>& corner_copy, int n_copies, int pinned, int max_iterations,
-                    std::vector<P2>& x) {
+                    std::vector<P2T<T>>& x) {
   PolishResult result;
   const FaceFrames F = face_frames(tri, len, corner_copy);
   // Unknown index per copy (−1 for the pinned one).
@@ -241,7 +294,7 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
   chol.compute(copy_laplacian(F.copy, F.w, index, n));
   if (chol.info() != Eigen::Success) return result;
 
-  std::vector<P2> best = x;
+  std::vector<P2T<T>> best = x;
   double best_error = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd g(n, 2);
   std::vector<Eigen::Vector2d> res(n_copies);
@@ -257,7 +310,7 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
     const Eigen::MatrixXd delta = chol.solve(g);
     if (chol.info() != Eigen::Success) return result;
     for (int c = 0; c < n_copies; ++c)
-      if (index[c] >= 0) x[c] = x[c] + P2{delta(index[c], 0), delta(index[c], 1)};
+      if (index[c] >= 0) x[c] = x[c] + P2T<T>{T(delta(index[c], 0)), T(delta(index[c], 1))};
   }
   x.swap(best);
   result.ok = true;
@@ -267,19 +320,20 @@ PolishResult polish(const IntrinsicTriangulation& tri, const std::vector<double>
 //! Places the root face, then every face of order from its placed neighbour; fills x (per copy),
 //! R.parent_halfedge and R.face_order. Returns the largest distance between a closing corner's
 //! placement and the copy already there.
-long double glue_faces(const IntrinsicTriangulation& tri, const std::vector<GluingStep>& order, PlanarLayout& R,
-                       std::vector<P2>& x) {
+template <class T>
+double glue_faces(const IntrinsicTriangulation& tri, const std::vector<double>& len, const std::vector<GluingStep>& order,
+                  PlanarLayout& R, std::vector<P2T<T>>& x) {
   const int nf = tri.n_faces();
   std::vector<char> placed_copy(x.size(), 0);
   R.parent_halfedge.assign(nf, -1);
   R.face_order.reserve(nf);
-  long double max_mismatch = 0;
+  double max_mismatch = 0;
   {
     const int h = tri.face_halfedge(R.root_face);
-    const P2 a{0, 0}, b{tri.length(tri.edge(h)), 0};
+    const P2T<T> a{T(0.0), T(0.0)}, b{T(len[tri.edge(h)]), T(0.0)};
     x[R.corner_copy[h]] = a;
     x[R.corner_copy[tri.next(h)]] = b;
-    x[R.corner_copy[tri.prev(h)]] = place_third(tri, h, a, b);
+    x[R.corner_copy[tri.prev(h)]] = place(len, tri, h, a, b);
     for (int k = 0, g = h; k < 3; ++k, g = tri.next(g)) placed_copy[R.corner_copy[g]] = 1;
     R.face_order.push_back(R.root_face);
   }
@@ -287,9 +341,9 @@ long double glue_faces(const IntrinsicTriangulation& tri, const std::vector<Glui
     const int f = order[i].face, h = order[i].halfedge;
     // tail(h), head(h) are the copies of the placed neighbour's side of the edge.
     const int ca = R.corner_copy[h], cb = R.corner_copy[tri.next(h)], cc = R.corner_copy[tri.prev(h)];
-    const P2 c = place_third(tri, h, x[ca], x[cb]);
+    const P2T<T> c = place(len, tri, h, x[ca], x[cb]);
     if (placed_copy[cc]) {
-      max_mismatch = std::max(max_mismatch, norm(c - x[cc]));
+      max_mismatch = std::max(max_mismatch, to_vector(c - x[cc]).norm());
     } else {
       x[cc] = c;
       placed_copy[cc] = 1;
@@ -300,33 +354,107 @@ long double glue_faces(const IntrinsicTriangulation& tri, const std::vector<Glui
   return max_mismatch;
 }
 
-//! The measured layout in R (errors, uv per copy and corner, diameter, ok and message).
-void export_layout(const IntrinsicTriangulation& tri, const std::vector<P2>& x, const Measure& m, long double max_mismatch,
-                   const PlanarLayoutOptions& options, PlanarLayout& R) {
-  const int n_copies = static_cast<int>(x.size()), nh = tri.n_halfedges();
-  R.max_relative_edge_error = m.max_edge_error;
-  R.flipped_triangles = m.flipped;
-  R.copy_uv.resize(n_copies);
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int c = 0; c < n_copies; ++c) {
-    R.copy_uv[c] = Eigen::Vector2d(static_cast<double>(x[c].x), static_cast<double>(x[c].y));
-    lo = lo.cwiseMin(R.copy_uv[c]);
-    hi = hi.cwiseMax(R.copy_uv[c]);
-  }
-  R.diameter = (hi - lo).norm();
-  R.max_corner_mismatch = R.diameter > 0 ? static_cast<double>(max_mismatch / R.diameter) : 0.0;
-  R.corner_uv.resize(nh);
-  for (int h = 0; h < nh; ++h) R.corner_uv[h] = R.copy_uv[R.corner_copy[h]];
+//! R.ok and R.message from the measured errors.
+void export_message(const PlanarLayoutOptions& options, PlanarLayout& R) {
   R.ok = R.flipped_triangles == 0 && R.max_relative_edge_error <= options.edge_tolerance;
+  R.message.clear();
   if (!R.ok) {
     R.message = std::to_string(R.flipped_triangles) + " flipped triangles, max relative edge error " +
-                format_g(R.max_relative_edge_error) + " (tolerance " + format_g(options.edge_tolerance) + ")";
+                format_g(R.max_relative_edge_error) + " (tolerance " + format_g(options.edge_tolerance) + ", " +
+                to_string(R.precision) + ")";
   }
   if (!R.is_disk) {
     R.message += (R.message.empty() ? "" : "; ") +
                  std::string("the sliced surface is not a disk (Euler characteristic ") +
                  std::to_string(R.euler_characteristic) + ")";
   }
+}
+
+//! The measured layout in R (errors, uv per copy and corner, diameter, ok and message); on an
+//! extended arithmetic also the low parts (copy_uv_lo, corner_uv_lo).
+template <class T>
+void export_layout(const IntrinsicTriangulation& tri, const std::vector<P2T<T>>& x, const Measure& m, double max_mismatch,
+                   const PlanarLayoutOptions& options, PlanarLayout& R) {
+  const int n_copies = static_cast<int>(x.size()), nh = tri.n_halfedges();
+  constexpr bool extended = !std::is_same_v<T, long double>;
+  R.max_relative_edge_error = m.max_edge_error;
+  R.flipped_triangles = m.flipped;
+  R.copy_uv.resize(n_copies);
+  R.copy_uv_lo.assign(extended ? n_copies : 0, Eigen::Vector2d::Zero());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int c = 0; c < n_copies; ++c) {
+    if constexpr (extended) {
+      const auto [xh, xl] = xr::split(x[c].x);
+      const auto [yh, yl] = xr::split(x[c].y);
+      R.copy_uv[c] = Eigen::Vector2d(xh, yh);
+      R.copy_uv_lo[c] = Eigen::Vector2d(xl, yl);
+    } else {
+      R.copy_uv[c] = to_vector(x[c]);
+    }
+    lo = lo.cwiseMin(R.copy_uv[c]);
+    hi = hi.cwiseMax(R.copy_uv[c]);
+  }
+  R.diameter = (hi - lo).norm();
+  R.max_corner_mismatch = R.diameter > 0 ? max_mismatch / R.diameter : 0.0;
+  R.corner_uv.resize(nh);
+  for (int h = 0; h < nh; ++h) R.corner_uv[h] = R.copy_uv[R.corner_copy[h]];
+  R.corner_uv_lo.clear();
+  if (extended) {
+    R.corner_uv_lo.resize(nh);
+    for (int h = 0; h < nh; ++h) R.corner_uv_lo[h] = R.copy_uv_lo[R.corner_copy[h]];
+  }
+  export_message(options, R);
+}
+
+//! Glue, polish and export in the arithmetic T (the gluing order and slices are in R already).
+template <class T>
+void develop(const IntrinsicTriangulation& tri, const std::vector<double>& len, const std::vector<GluingStep>& order,
+             const PlanarLayoutOptions& options, PlanarLayout& R) {
+  const int n_copies = static_cast<int>(R.copy_vertex.size());
+  auto t = Clock::now();
+  std::vector<P2T<T>> x(n_copies);
+  R.face_order.clear();
+  const double max_mismatch = glue_faces(tri, len, order, R, x);
+  R.timings.glue += seconds_since(t);
+
+  t = Clock::now();
+  Measure m = measure(tri, len, R.corner_copy, x);
+  R.glue_max_relative_edge_error = m.max_edge_error;
+  R.polish_run = R.polish_accepted = false;
+  R.polish_iterations = 0;
+  // With no closure event (the non-cut dual graph is a tree) every face was placed from its own
+  // lengths and the gluing is exact up to rounding: nothing to spread.
+  if (options.polish && options.polish_iterations > 0 && max_mismatch > 0) {
+    std::vector<P2T<T>> y = x;
+    // In extended precision the rounds may go on 4× longer (they still stop at the first one
+    // that does not improve): there the polish, not the arithmetic, sets the edge error.
+    const int rounds = std::is_same_v<T, long double> ? options.polish_iterations : 4 * options.polish_iterations;
+    const PolishResult p =
+        polish(tri, len, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)], rounds, y);
+    R.polish_run = p.ok;
+    R.polish_iterations = p.iterations;
+    if (R.polish_run) {
+      const Measure mp = measure(tri, len, R.corner_copy, y);
+      if (mp.flipped <= m.flipped && mp.max_edge_error < m.max_edge_error) {
+        x.swap(y);
+        m = mp;
+        R.polish_accepted = true;
+      }
+    }
+  }
+  R.timings.polish += seconds_since(t);
+
+  t = Clock::now();
+  export_layout(tri, x, m, max_mismatch, options, R);
+  R.timings.measure += seconds_since(t);
+}
+
+//! Layout diameter over its smallest edge: the dynamic range the positions must resolve.
+double layout_dynamic_range(const PlanarLayout& R, const std::vector<double>& len) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double l : len)
+    if (l > 0) smallest = std::min(smallest, l);
+  return std::isfinite(smallest) ? R.diameter / smallest : 1.0;
 }
 
 }  // namespace
@@ -339,6 +467,8 @@ bool PlanarLayoutOptions::is_valid(std::string* why) const {
   if (root_face < -1) return fail("root_face must be -1 or a face index");
   if (polish_iterations < 0) return fail("polish_iterations must be >= 0");
   if (!(edge_tolerance >= 0.0) || !std::isfinite(edge_tolerance)) return fail("edge_tolerance must be >= 0 and finite");
+  std::string policy_why;
+  if (!precision.is_valid(&policy_why)) return fail("precision: " + policy_why);
   return true;
 }
 
@@ -363,7 +493,6 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
   R.corner_copy = std::move(slices.corner_copy);
   R.copy_vertex = std::move(slices.copy_vertex);
   R.euler_characteristic = slices.euler_characteristic;
-  const int n_copies = static_cast<int>(R.copy_vertex.size());
   R.timings.slice = seconds_since(t);
 
   // ---- order: the root is the face farthest from the cut; Dijkstra front keyed by lever arm ----
@@ -374,40 +503,37 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
   const std::vector<GluingStep> order = gluing_order(tri, is_cut_edge, len, R.root_face, "layout_cut_disk");
   R.timings.order = seconds_since(t);
 
-  // ---- glue ----
-  t = Clock::now();
-  std::vector<P2> x(n_copies);
-  const long double max_mismatch = glue_faces(tri, order, R, x);
+  // ---- glue, polish, measure: in double (long double placements) unless the policy escalates ----
   R.is_disk = R.euler_characteristic == 1;
-  R.timings.glue = seconds_since(t);
-
-  // ---- polish ----
-  t = Clock::now();
-  Measure m = measure(tri, len, R.corner_copy, x);
-  R.glue_max_relative_edge_error = m.max_edge_error;
-  // With no closure event (the non-cut dual graph is a tree) every face was placed from its own
-  // lengths and the gluing is exact up to rounding: nothing to spread.
-  if (options.polish && options.polish_iterations > 0 && max_mismatch > 0) {
-    std::vector<P2> y = x;
-    const PolishResult p = polish(tri, len, R.corner_copy, n_copies, R.corner_copy[tri.face_halfedge(R.root_face)],
-                                  options.polish_iterations, y);
-    R.polish_run = p.ok;
-    R.polish_iterations = p.iterations;
-    if (R.polish_run) {
-      const Measure mp = measure(tri, len, R.corner_copy, y);
-      if (mp.flipped <= m.flipped && mp.max_edge_error < m.max_edge_error) {
-        x.swap(y);
-        m = mp;
-        R.polish_accepted = true;
-      }
-    }
+  const PrecisionPolicy& policy = options.precision;
+  // The estimate: positions of size D carry an absolute error ~ c·u·D, which relative to the
+  // smallest edge ℓ is c·u·D/ℓ (core/precision.h); c = 2^6 covers the chained placements and
+  // the polish, 1/10 of the tolerance leaves room for the metric's own closure error. D is known
+  // after a double development, which is the result wherever double suffices.
+  auto choose = [&] {
+    R.dynamic_range = layout_dynamic_range(R, len);
+    return choose_precision(R.dynamic_range, 0.1 * options.edge_tolerance, 64.0, "layout diameter / smallest edge",
+                            policy);
+  };
+  const bool forced_bits = !policy.automatic && (policy.forced == Precision::double_double ||
+                                                 (policy.forced == Precision::mpfr && policy.mpfr_bits > 0));
+  if (!forced_bits) {
+    develop<long double>(tri, len, order, options, R);
+    R.precision = choose();
+  } else {
+    R.precision.precision = policy.forced;
+    R.precision.bits = policy.forced == Precision::mpfr ? policy.mpfr_bits : 106;
   }
-  R.timings.polish = seconds_since(t);
-
-  // ---- measure and export ----
-  t = Clock::now();
-  export_layout(tri, x, m, max_mismatch, options, R);
-  R.timings.measure = seconds_since(t);
+  if (R.precision.precision == Precision::double_double) {
+    develop<dd_real>(tri, len, order, options, R);
+  } else if (R.precision.precision == Precision::mpfr) {
+    const xr::MpfrBits bits(R.precision.bits);
+    develop<xr::Mpfr>(tri, len, order, options, R);
+  }
+  if (forced_bits) {
+    R.precision = choose();  // the same forced choice, with the estimate of the layout it made
+    if (!R.ok) export_message(options, R);
+  }
   R.timings.total = seconds_since(t_total);
   return R;
 }

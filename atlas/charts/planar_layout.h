@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
+#include "msp/core/precision.h"
 
 namespace msp {
 
@@ -32,10 +33,16 @@ struct PlanarLayoutOptions {
   bool polish = true;
   //! Most local/global rounds (each: a rotation fit and one linear solve; one factorisation
   //! serves all). They stop early at the first round that does not lower the max relative edge
-  //! error, which is then dropped (the best iterate is the polish).
+  //! error, which is then dropped (the best iterate is the polish). A development in extended
+  //! precision (below) may run 4× as many.
   int polish_iterations = 4;
   //! PlanarLayout::ok requires max_relative_edge_error ≤ this (dimensionless).
   double edge_tolerance = 1e-9;
+  //! The arithmetic of the development (core/precision.h). Automatic: developed in double (long
+  //! double placements), then, if layout diameter / smallest edge asks for more than double's
+  //! 53 bits to reach edge_tolerance / 10, developed again in double-double or MPFR (lengths
+  //! then placed by Kahan's Heron formula instead of the double corner angles).
+  PrecisionPolicy precision;
   bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -52,7 +59,12 @@ struct PlanarLayout {
   //! Per halfedge: the vertex copy (vertex of the sliced surface) its corner belongs to.
   std::vector<int> corner_copy;
   std::vector<int> copy_vertex;          //!< per copy: the vertex of the triangulation it copies
-  std::vector<Eigen::Vector2d> copy_uv;  //!< per copy: its position
+  std::vector<Eigen::Vector2d> copy_uv;  //!< per copy: its position (rounded to double)
+  //! Extended precision only (else empty): per copy, the rest of its position, copy_uv + copy_uv_lo
+  //! being the position to 106 bits (a double-double as an unevaluated sum); per halfedge likewise.
+  std::vector<Eigen::Vector2d> copy_uv_lo, corner_uv_lo;
+  PrecisionChoice precision;  //!< the arithmetic it was developed in, and why
+  double dynamic_range = 0;   //!< diameter / smallest edge length (the estimate behind precision)
   std::vector<int> face_order;           //!< faces in the order they were glued (root first)
   std::vector<int> parent_halfedge;  //!< per face: the halfedge (of that face) it was glued across; −1 for the root
   int root_face = -1;

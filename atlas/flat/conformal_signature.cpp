@@ -122,7 +122,7 @@ bool ConformalSignatureOptions::is_valid(std::string* why) const {
   if (!flow.fixed_vertices.empty()) return fail("fixed vertices do not apply (the metric is the uniform flat metric)");
   if (circle_fit_iterations < 0) return fail("circle_fit_iterations " + std::to_string(circle_fit_iterations) + " < 0");
   if (!(translation_angle_tolerance >= 0) || !std::isfinite(translation_angle_tolerance))
-    return fail("translation_angle_tolerance " + std::to_string(translation_angle_tolerance) + " is not >= 0");
+    return fail("translation_angle_tolerance " + format_g(translation_angle_tolerance) + " is not >= 0");
   return true;
 }
 

@@ -45,6 +45,7 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
   r.metric = compute_flat_metric(mesh, options.metric);
   r.timings.metric = seconds_since(t);
   if (!r.metric.ok) {
+    r.precision.reason = "double: no layout (the flat metric did not converge)";
     r.message = "the flat metric did not converge: " + r.metric.message;
     return r;
   }
@@ -68,7 +69,10 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
   r.base_vertex = r.cut.base_vertex;
   r.timings.cut = seconds_since(t);
   t = Clock::now();
-  r.layout = layout_cut_disk(tri, r.cut.is_cut_edge, options.layout);
+  PlanarLayoutOptions layout_options = options.layout;
+  layout_options.precision = options.precision;
+  r.layout = layout_cut_disk(tri, r.cut.is_cut_edge, layout_options);
+  r.precision = r.layout.precision;
   r.timings.layout = seconds_since(t);
   t = Clock::now();
   r.deck = compute_deck_transformations(tri, r.cut, r.layout);
@@ -102,9 +106,9 @@ FlatAtlasResult compute_flat_atlas(const TriangleMesh& mesh, const FlatAtlasOpti
   else if (!r.layout.ok)
     r.message = "layout: " + r.layout.message;
   else if (r.deck.relation_checked && r.deck.relation_residual > 1e-8)
-    r.message = "deck transformations: relation residual " + std::to_string(r.deck.relation_residual);
+    r.message = "deck transformations: relation residual " + format_g(r.deck.relation_residual) + " (tolerance 1e-08)";
   else if (!r.canonical.a.empty() && r.canonical_relation_residual > 1e-8)
-    r.message = "canonical generators: relation residual " + std::to_string(r.canonical_relation_residual);
+    r.message = "canonical generators: relation residual " + format_g(r.canonical_relation_residual) + " (tolerance 1e-08)";
   else if (!r.verification.ok)
     r.message = "atlas: " + r.verification.message;
   r.ok = r.message.empty();

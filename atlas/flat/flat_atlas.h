@@ -30,6 +30,9 @@ struct FlatAtlasOptions {
   std::vector<std::string> cut_kinds;  //!< per user loop "handle" / "boundary" / "" (see cut_graph_from_loops)
   PlanarLayoutOptions layout;
   AtlasVerificationOptions verification;
+  //! The arithmetic of the layout and the chart coordinates (core/precision.h); replaces
+  //! layout.precision. Automatic: double unless the layout's dynamic range asks for more.
+  PrecisionPolicy precision;
 };
 
 struct FlatAtlasTimings {  //!< seconds
@@ -49,6 +52,9 @@ struct FlatAtlasResult {
   DeckTransformations deck;
   ChartAtlas atlas;
   AtlasVerification verification;
+  //! The arithmetic the layout and the charts were computed in, and why (PlanarLayout::precision;
+  //! "double" with the metric's message when the flow did not converge).
+  PrecisionChoice precision;
   //! Closed surfaces (genus ≥ 1): canonical generators a_i, b_i as words in the cut loops
   //! (atlas/topology/canonical_generators.h), their deck matrices and the canonical relation
   //! [A1, B1] ⋯ [Ag, Bg] = I measured like DeckTransformations::relation_residual.

@@ -2,6 +2,7 @@
 
 #include "msp/core/errors.h"
 #include "msp/core/tolerances.h"
+#include "msp/core/stopwatch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -89,7 +90,7 @@ void check_targets(const IntrinsicTriangulation& tri, const std::vector<double>&
   if (std::abs(residual) > tolerance::gauss_bonnet)
     throw InvalidInput(what + ": the target curvatures sum to " + std::to_string(sum) + " but Gauss-Bonnet requires 2πχ = " +
                        std::to_string(2 * pi * tri.euler_characteristic()) + " (χ = " +
-                       std::to_string(tri.euler_characteristic()) + "; residual " + std::to_string(residual) + ")");
+                       std::to_string(tri.euler_characteristic()) + "; residual " + format_g(residual) + ")");
 }
 
 }  // namespace msp

@@ -4,6 +4,7 @@
 #include "msp/atlas/metric/target_curvature.h"
 #include "msp/atlas/metric/vertex_scaling_energy.h"
 #include "msp/core/errors.h"
+#include "msp/core/stopwatch.h"
 
 #include <Eigen/SparseLU>
 
@@ -172,16 +173,16 @@ UniformFlatMetricResult uniform_flat_metric(const IntrinsicTriangulation& tri, c
     r.error_history.push_back(s.max_error);
     if (options.progress)
       options.progress->line("uniform flat metric: iteration " + std::to_string(r.iterations + 1) + ", max |K - K_target| = " +
-                             std::to_string(s.max_error) + ", step " + std::to_string(accepted ? step : 0.0));
+                             format_g(s.max_error) + ", step " + format_g(accepted ? step : 0.0));
     if (!accepted) {
-      r.message = "line search failed at max |K - K_target| = " + std::to_string(s.max_error);
+      r.message = "line search failed at max |K - K_target| = " + format_g(s.max_error);
       ++r.iterations;
       break;
     }
   }
   r.ok = std::isfinite(s.max_error) && s.max_error < options.tolerance;
   if (r.ok) r.message = "converged";
-  else if (r.message.empty()) r.message = "iteration budget spent at max |K - K_target| = " + std::to_string(s.max_error);
+  else if (r.message.empty()) r.message = "iteration budget spent at max |K - K_target| = " + format_g(s.max_error);
   r.u = u;
   r.target_curvature = s.target;
   r.triangulation = std::move(s.tri);
