@@ -507,12 +507,14 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
   R.is_disk = R.euler_characteristic == 1;
   const PrecisionPolicy& policy = options.precision;
   // The estimate: positions of size D carry an absolute error ~ c·u·D, which relative to the
-  // smallest edge ℓ is c·u·D/ℓ (core/precision.h); c = 2^6 covers the chained placements and
-  // the polish, 1/10 of the tolerance leaves room for the metric's own closure error. D is known
+  // smallest edge ℓ is c·u·D/ℓ (core/precision.h), and a map fitted on the few faces of a small
+  // overlap inherits it. Measured on the corpus and the voxel plates in double, the worst
+  // orthogonality residual was 0.85·u·D/ℓ (3holes: 6.6e-11 at D/ℓ = 7.1e5), so c = 1, against
+  // 1/10 of the tolerance (the margin, and room for the metric's own closure error). D is known
   // after a double development, which is the result wherever double suffices.
   auto choose = [&] {
     R.dynamic_range = layout_dynamic_range(R, len);
-    return choose_precision(R.dynamic_range, 0.1 * options.edge_tolerance, 64.0, "layout diameter / smallest edge",
+    return choose_precision(R.dynamic_range, 0.1 * options.edge_tolerance, 1.0, "layout diameter / smallest edge",
                             policy);
   };
   const bool forced_bits = !policy.automatic && (policy.forced == Precision::double_double ||
