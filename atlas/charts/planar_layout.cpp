@@ -510,11 +510,11 @@ PlanarLayout layout_cut_disk(const IntrinsicTriangulation& tri, const std::vecto
   // smallest edge ℓ is c·u·D/ℓ (core/precision.h), and a map fitted on the few faces of a small
   // overlap inherits it. Measured on the corpus and the voxel plates in double, the worst
   // orthogonality residual was 0.85·u·D/ℓ (3holes: 6.6e-11 at D/ℓ = 7.1e5), so c = 1, against
-  // 1/10 of the tolerance (the margin, and room for the metric's own closure error). D is known
-  // after a double development, which is the result wherever double suffices.
+  // half the tolerance (the margin). D is known after a double development, which is the result
+  // wherever double suffices: a mesh that verifies in double is not developed twice.
   auto choose = [&] {
     R.dynamic_range = layout_dynamic_range(R, len);
-    return choose_precision(R.dynamic_range, 0.1 * options.edge_tolerance, 1.0, "layout diameter / smallest edge",
+    return choose_precision(R.dynamic_range, 0.5 * options.edge_tolerance, 1.0, "layout diameter / smallest edge",
                             policy);
   };
   const bool forced_bits = !policy.automatic && (policy.forced == Precision::double_double ||

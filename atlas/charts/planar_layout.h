@@ -40,7 +40,7 @@ struct PlanarLayoutOptions {
   double edge_tolerance = 1e-9;
   //! The arithmetic of the development (core/precision.h). Automatic: developed in double (long
   //! double placements), then, if layout diameter / smallest edge asks for more than double's
-  //! 53 bits to reach edge_tolerance / 10, developed again in double-double or MPFR (lengths
+  //! 53 bits to reach edge_tolerance / 2, developed again in double-double or MPFR (lengths
   //! then placed by Kahan's Heron formula instead of the double corner angles).
   PrecisionPolicy precision;
   bool is_valid(std::string* why = nullptr) const;
