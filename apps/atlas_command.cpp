@@ -16,6 +16,7 @@
 #include "msp/io/atomic_file.h"
 #include "msp/io/cut_file.h"
 #include "msp/core/errors.h"
+#include "msp/core/precision.h"
 #include "msp/core/progress.h"
 
 namespace msp::cli {
@@ -23,7 +24,7 @@ namespace msp::cli {
 namespace {
 
 struct AtlasCommandOptions {
-  std::string mesh, format, json, output, picture, cut;
+  std::string mesh, format, json, output, picture, cut, precision = "auto";
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
   CommonOptions common;
@@ -39,6 +40,7 @@ int run_atlas(const AtlasCommandOptions& o, const CLI::App& sub) {
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
   ao.metric = to_flat_metric_options(o.flow, &ctx.progress());
+  ao.precision = parse_precision_policy(o.precision);
   if (!o.cut.empty()) {
     CutFile cut = read_cut_file(o.cut);
     ao.cut_loops = std::move(cut.loops);
@@ -80,6 +82,17 @@ Command add_atlas_command(CLI::App& app) {
   add_flow_options(sub, o->flow);
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or an msp atlas report's "
                                    "cut_loops (JSON)");
+  sub->add_option("--precision", o->precision,
+                  "Arithmetic of the layout and charts: auto (chosen from the layout's dynamic range, default), "
+                  "double, double-double, mpfr or mpfr-<bits>")
+      ->check([](const std::string& text) {
+        try {
+          parse_precision_policy(text);
+          return std::string();
+        } catch (const InvalidInput& e) {
+          return std::string(e.what());
+        }
+      });
   sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)")
       ->check(output_file({".glb", ".gltf"}));
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies")

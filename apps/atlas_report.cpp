@@ -1,5 +1,7 @@
 #include "apps/atlas_report.h"
 
+#include "msp/core/precision.h"
+
 #include <cctype>
 #include <filesystem>
 
@@ -87,6 +89,11 @@ nlohmann::json flat_atlas_report_json(const std::string& mesh, const FlatAtlasRe
   j["boundary_word"] = r.cut.check.boundary_word;
   j["layout_max_edge_error"] = r.layout.max_relative_edge_error;
   j["flipped_triangles"] = r.layout.flipped_triangles;
+  j["precision"] = to_string(r.precision);
+  j["precision_reason"] = r.precision.reason;
+  j["layout_dynamic_range"] = r.layout.dynamic_range;
+  j["layout_glue_edge_error"] = r.layout.glue_max_relative_edge_error;
+  j["layout_polish_accepted"] = r.layout.polish_accepted;
   j["deck_transformations"] = nlohmann::json::array();
   for (const DeckTransformation& d : r.deck.loops)
     j["deck_transformations"].push_back({{"loop", d.loop},

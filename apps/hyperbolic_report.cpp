@@ -68,6 +68,9 @@ nlohmann::json hyperbolic_report_json(const std::string& mesh, const HyperbolicA
   j["scheme"] = to_string(r.metric.scheme);
   j["ok"] = r.ok;
   j["message"] = r.message;
+  // The hyperbolic pipeline has no precision policy of its own yet (docs/method/hyperbolic.md).
+  j["precision"] = "double";
+  j["precision_reason"] = "the metric, the Poincare-disk layout and the Klein charts compute in double; the Fuchsian group's holonomies and side pairings are composed chart to chart in double-double (libqd)";
   j["converged"] = r.flow.ok;
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;

@@ -49,6 +49,8 @@ nlohmann::json mesh_report(const std::string& path, const HyperbolicAtlasResult&
   m["descriptor_of"] = topology.boundaries > 0 ? "double" : "surface";
   if (topology.boundaries > 0) m["double"] = bordered;
   m["mesh"] = path;
+  m["precision"] = "double";  // as the hyperbolic report: holonomies in double-double, the rest in double
+  m["precision_reason"] = "the metric, the Poincare-disk layout and the Klein charts compute in double; the Fuchsian group's holonomies and side pairings are composed chart to chart in double-double (libqd)";
   m["faces"] = r.faces;
   m["ok"] = r.ok;
   m["message"] = r.message;

@@ -8,6 +8,7 @@
 #include "msp/core/errors.h"
 #include "msp/io/atomic_file.h"
 #include "msp/io/cad_shell.h"
+#include "msp/core/stopwatch.h"
 
 #ifdef MSP_HAVE_OCCT
 #include <BRepCheck_Analyzer.hxx>
@@ -90,7 +91,7 @@ void check_patches(const std::filesystem::path& path, const std::vector<StepPatc
 
 bool StepWriteOptions::is_valid(std::string* why) const {
   if (!(relative_tolerance > 0) || !(relative_tolerance < 1)) {
-    if (why) *why = "relative_tolerance must lie in (0, 1), got " + std::to_string(relative_tolerance);
+    if (why) *why = "relative_tolerance must lie in (0, 1), got " + format_g(relative_tolerance);
     return false;
   }
   return true;
