@@ -278,9 +278,55 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_TRUE(g.all_hyperbolic);
   ASSERT_EQ(g.boundary_length.size(), 1u);
   EXPECT_NEAR(g.boundary_translation_length[0], g.boundary_length[0], 1e-12 * g.boundary_length[0]);
-  EXPECT_THROW(develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word,
-                                       LoopSide::right),
-               InvalidInput);  // the boundary loop has no right side
+  // The boundary loop has no right side: there it is developed through its left faces, the
+  // same class, so the same holonomy.
+  const LoopHolonomyDevelopment right =
+      develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word, LoopSide::right);
+  ASSERT_EQ(right.loop.size(), g.developed.loop.size());
+  for (std::size_t k = 0; k < right.loop.size(); ++k)
+    EXPECT_NEAR(std::abs(static_cast<double>(right.loop[k].trace())),
+                std::abs(static_cast<double>(g.developed.loop[k].trace())),
+                1e-10 * std::abs(static_cast<double>(g.developed.loop[k].trace())))
+        << k;
+}
+
+// A sphere with 7 holes (the unit disk minus 6 round holes: genus 0, χ = −5). Its cut loops run
+// along boundaries both ways (boundary halfedges backwards, faces on their right), which the
+// loop development must follow through the faces on their other side. Checked against the free
+// group: the cut-disk word is ±I, and each boundary loop's holonomy translates by exactly the
+// boundary geodesic's length.
+TEST(HyperbolicAtlas, SphereWithSevenHolesDevelopsEveryLoop) {
+  std::vector<test::Disk2> holes;
+  for (int k = 0; k < 6; ++k)  // six round holes on a ring
+    holes.push_back({0.5 * std::cos(k * std::numbers::pi / 3), 0.5 * std::sin(k * std::numbers::pi / 3), 0.2});
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(test::make_circle_domain(holes, 0.06, 7));
+  ASSERT_EQ(r.boundary_loops, 7);
+  ASSERT_EQ(r.euler_characteristic, -5);
+  ASSERT_TRUE(r.flow.ok) << r.flow.message;
+  EXPECT_NEAR(r.flow.hyperbolic_area, 10 * std::numbers::pi, 1e-8 * 10 * std::numbers::pi);
+  bool backwards = false;  // the case the development must handle
+  for (const auto& loop : r.cut.loops)
+    for (int s : loop) backwards = backwards || s < 0;
+  EXPECT_TRUE(backwards);
+  const OpenSurfaceGroup& g = r.open_group;
+  ASSERT_TRUE(g.ok) << g.message;
+  EXPECT_EQ(g.developed.loop.size(), 7u);
+  // The loops walk along boundaries (matrix entries up to ~6e3): the word is ±I to 7.9e-9 in
+  // double-double from the double metric (1e-4 when developed by placing points in long double).
+  EXPECT_LE(g.relation_residual, FuchsianGroupOptions{}.tolerance);
+  // Pushed to the other side where there is one: the same classes through other faces.
+  const LoopHolonomyDevelopment right =
+      develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word, LoopSide::right);
+  for (std::size_t k = 0; k < right.loop.size(); ++k) {
+    const double t = std::abs(static_cast<double>(g.developed.loop[k].trace()));
+    EXPECT_NEAR(std::abs(static_cast<double>(right.loop[k].trace())), t, 1e-10 * t) << k;
+  }
+  EXPECT_TRUE(g.all_hyperbolic);
+  ASSERT_EQ(g.boundary_length.size(), 7u);
+  EXPECT_LT(g.max_boundary_length_error, 1e-10);
+  // Not asserted: the projective atlas's transitions (Klein charts) reach 1.4e-9 here, above
+  // their 1e-9 tolerance, so r.ok is false for that reason alone.
+  EXPECT_EQ(r.message.find("loop holonomies"), std::string::npos) << r.message;
 }
 
 // lionstatue.obj (genus 3, one boundary loop) has a boundary vertex in one face only, where no

@@ -1,12 +1,11 @@
 #include "msp/atlas/hyperbolic/loop_holonomy.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <complex>
 #include <limits>
 
 #include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
+#include "msp/atlas/hyperbolic/dd_sl2.h"
 #include "msp/atlas/hyperbolic/hyperbolic_placement.h"
 #include "msp/core/errors.h"
 
@@ -14,40 +13,79 @@ namespace msp {
 namespace {
 
 using ld = long double;
-using cld = std::complex<ld>;
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-//! The developing state: one face and its corners (slot k = tail of the k-th halfedge).
-struct Developed {
-  int face = -1;
-  std::array<HyperbolicPoint, 3> corner;
-};
+//! Per halfedge h: the corner angle at tail(h) in its face, in double-double from the (double)
+//! lengths, by the half-angle formula of hyperbolic trigonometry,
+//! tan²(θ_k/2) = sinh(s−l_j) sinh(s−l_i) / (sinh s sinh(s−l_k)) (l_k the side opposite, s the
+//! half perimeter; hyperbolic_triangle_angles is the double version).
+std::vector<dd_real> corner_angles_dd(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
+                                      const std::string& who) {
+  (void)hyperbolic_corner_angles(tri, edge_lengths, who);  // throws, naming the face, if one is invalid
+  std::vector<dd_real> angle(at(tri.n_halfedges()));
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    const auto h = tri.face_halfedges(f);
+    dd_real l[3], sm[3], sh[3];  // corner tail(h_k) is opposite side h_{k+1}
+    for (int k = 0; k < 3; ++k) l[k] = edge_lengths[at(tri.edge(h[(k + 1) % 3]))];
+    const dd_real s = (l[0] + l[1] + l[2]) / 2.0, shs = sinh(s);
+    for (int k = 0; k < 3; ++k) {
+      sm[k] = s - l[k];
+      sh[k] = sinh(sm[k]);
+    }
+    for (int k = 0; k < 3; ++k)
+      angle[at(h[k])] = 2.0 * atan(sqrt(sh[(k + 1) % 3] * sh[(k + 2) % 3] / (shs * sh[k])));
+  }
+  return angle;
+}
 
-//! The isometry taking the reference placement (corner `a` at the origin, the next corner on the
-//! positive real axis) to the placement with those corners at a2, b2, as SL(2,R):
-//! M = T_{a2} ∘ R_θ with θ = arg τ_{a2}(b2), i.e. SU(1,1) a = e^{iθ/2}/√s, b = a2 e^{−iθ/2}/√s,
-//! s = 1 − |a2|², then Cayley (atlas/hyperbolic/hyperbolic_geometry.h, sl2r_from_su11).
-Matrix2ld holonomy_from_placement(const HyperbolicPoint& a2, const HyperbolicPoint& b2) {
-  const cld d = move_to_origin(a2, b2);
-  const cld half = std::polar(ld(1), std::arg(d) / 2);
-  const ld root = std::sqrt(a2.s());
-  const cld a = half / root, b = a2.z() / half / root;
-  Matrix2ld m;
-  m << a.real() + b.real(), a.imag() - b.imag(), -a.imag() - b.imag(), a.real() - b.real();
+//! The frame of halfedge h (its tail at the origin, h along the positive real axis) in the frame
+//! of its face (halfedge face_halfedge(f) in that position), as an isometry: the product of
+//! translations along the sides and rotations by π − θ at the corners passed.
+dd::Sl2 edge_in_face(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                     const std::vector<dd_real>& angle, int h) {
+  dd::Sl2 m;
+  for (int g = tri.face_halfedge(tri.face(h)); g != h; g = tri.next(g)) {
+    m = m * dd::translation(dd_real(lengths[at(tri.edge(g))])) * dd::rotation(dd_real::_pi - angle[at(tri.next(g))]);
+  }
   return m;
 }
 
-//! \throw InvalidInput unless `sides` is a closed path of halfedges starting at `base`.
+//! \throw InvalidInput unless `sides` is a closed path of sides (atlas/topology/cut_graph.h: a
+//! halfedge, or ~h for boundary halfedge h run backwards) starting at `base`.
 void check_loop_path(const IntrinsicTriangulation& tri, const std::vector<int>& sides, int base,
                      const std::string& where) {
   if (sides.empty()) throw InvalidInput(where + " is empty");
   for (std::size_t j = 0; j < sides.size(); ++j) {
-    const int h = sides[j];
-    if (h < 0 || h >= tri.n_halfedges()) throw InvalidInput(where + " side " + std::to_string(j) + " is not a halfedge");
-    if (tri.head(h) != tri.tail(sides[(j + 1) % sides.size()]))
+    const int s = sides[j], h = s >= 0 ? s : ~s;
+    if (h >= tri.n_halfedges() || (s < 0 && tri.twin(h) >= 0))
+      throw InvalidInput(where + " side " + std::to_string(j) + " (" + std::to_string(s) +
+                         ") is neither a halfedge nor a boundary halfedge run backwards");
+  }
+  for (std::size_t j = 0; j < sides.size(); ++j) {
+    if (side_head(tri, sides[j]) != side_tail(tri, sides[(j + 1) % sides.size()]))
       throw InvalidInput(where + " is not a closed path at side " + std::to_string(j));
   }
-  if (tri.tail(sides[0]) != base) throw InvalidInput(where + " does not start at the base vertex");
+  if (side_tail(tri, sides[0]) != base) throw InvalidInput(where + " does not start at the base vertex");
+}
+
+//! The face a loop's side s is developed through: the face on the preferred side of s (left:
+//! face(s) of a halfedge; right: face(twin s)), or the one on its other side where the boundary
+//! leaves no choice (a boundary edge has one face). Given as its outgoing halfedges at the
+//! side's tail and head (the corners the development rotates around).
+struct SideFace {
+  int at_tail = -1, at_head = -1;
+};
+SideFace side_face(const IntrinsicTriangulation& tri, int s, LoopSide side) {
+  int same = -1, opposite = -1;  // halfedge of s's face on its left (same direction) / right
+  if (s >= 0) {
+    same = s;
+    opposite = tri.twin(s);
+  } else {
+    opposite = ~s;  // a boundary halfedge run backwards: its face is on the side's right
+  }
+  const bool use_same = side == LoopSide::left ? same >= 0 : opposite < 0;
+  if (use_same) return {same, tri.next(same)};
+  return {tri.next(opposite), opposite};
 }
 
 }  // namespace
@@ -73,61 +111,34 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     throw InvalidInput(who + ": edge_lengths has " + std::to_string(edge_lengths.size()) + " entries, the triangulation " +
                        std::to_string(tri.n_edges()) + " edges");
   if (cut.loops.empty() || cut.loops[0].empty()) throw InvalidInput(who + ": the cut graph has no loops");
-  const std::vector<double> angle = hyperbolic_corner_angles(tri, edge_lengths, who);
-  auto len = [&](int h) -> ld { return edge_lengths[at(tri.edge(h))]; };
+  const std::vector<dd_real> angle = corner_angles_dd(tri, edge_lengths, who);
 
   LoopHolonomyDevelopment out;
-  const int o0 = cut.loops[0][0];
+  const int base = side_tail(tri, cut.loops[0][0]);
+  // F₀ and its outgoing halfedge at the base vertex: the same for both sides (one frame).
+  const int o0 = side_face(tri, cut.loops[0][0], LoopSide::left).at_tail;
   out.reference_face = tri.face(o0);
-  Developed start;
-  start.face = out.reference_face;
-  {
-    const int k = tri.face_slot(o0);
-    HyperbolicPoint& b = start.corner[at((k + 1) % 3)];
-    b.x = std::sinh(len(o0));
-    b.t = std::cosh(len(o0));
-    start.corner[at((k + 2) % 3)] = place_third(angle[at(o0)], angle[at(tri.next(o0))], len(tri.prev(o0)),
-                                                len(tri.next(o0)), start.corner[at(k)], b);
-  }
+  // Chart to chart: A maps the frame of the current face into the reference frame (o0's edge
+  // frame: the base corner at the origin, o0 along the positive real axis). Crossing h from its
+  // face into face(twin h) composes the transition E_h T(ℓ_h) R(π) E_t⁻¹ built from the two
+  // faces' own lengths and angles (entries ~cosh ℓ), never a position in a global disk.
+  const dd::Sl2 reference = edge_in_face(tri, edge_lengths, angle, o0);
+  std::vector<dd::Sl2> exact;  // the loops' holonomies before rounding
   for (std::size_t li = 0; li < cut.loops.size(); ++li) {
     const std::vector<int>& sides = cut.loops[li];
     const std::string where = who + ": loop " + std::to_string(li);
-    check_loop_path(tri, sides, tri.tail(o0), where);
-    Developed s = start;
+    check_loop_path(tri, sides, base, where);
+    dd::Sl2 A = dd::inverse(reference);
     int faces = 0;
-    // Cross halfedge o of the current face (o in s.face) into face(twin o).
+    // Cross halfedge o of the current face into face(twin o).
     auto cross = [&](int o) {
-      if (tri.twin(o) < 0)
-        throw InvalidInput(where + ": its " + (side == LoopSide::left ? "left" : "right") +
-                           " side is cut by the boundary at halfedge " + std::to_string(o));
-      const int t = tri.twin(o), kt = tri.face_slot(t), ko = tri.face_slot(o);
-      Developed n;
-      n.face = tri.face(t);
-      n.corner[at(kt)] = s.corner[at((ko + 1) % 3)];        // tail(t) = head(o)
-      n.corner[at((kt + 1) % 3)] = s.corner[at(ko)];        // head(t) = tail(o)
-      n.corner[at((kt + 2) % 3)] = place_third(angle[at(t)], angle[at(tri.next(t))], len(tri.prev(t)), len(tri.next(t)),
-                                               n.corner[at(kt)], n.corner[at((kt + 1) % 3)]);
-      s = n;
+      const int t = tri.twin(o);
+      A = A * edge_in_face(tri, edge_lengths, angle, o) * dd::translation(dd_real(edge_lengths[at(tri.edge(o))])) *
+          dd::rotation(dd_real::_pi) * dd::inverse(edge_in_face(tri, edge_lengths, angle, t));
       ++faces;
     };
-    // Rotate around tail(o) from outgoing halfedge o (in the current face) to `target`: clockwise
-    // (across o itself) or counterclockwise (across prev o).
-    auto rotate_in = [&](int o, int target, bool clockwise) {
-      for (int guard = 0; o != target; ++guard) {
-        if (guard > tri.n_halfedges()) throw InvalidInput(where + ": side " + std::to_string(target) + " not around its tail");
-        if (clockwise) {
-          cross(o);
-          o = tri.next(tri.twin(o));
-        } else {
-          cross(tri.prev(o));
-          o = tri.twin(tri.prev(o));
-        }
-      }
-    };
-    const bool clockwise = side == LoopSide::left;  // the left side's fans run clockwise
-    auto rotate = [&](int o, int target) { rotate_in(o, target, clockwise); };
-    // Around the base vertex any arc within its star will do; on a boundary vertex the star is
-    // a half disk, so go the way that does not meet the boundary.
+    // Whether rotating around tail(o) from outgoing halfedge o to `target`, clockwise (across o
+    // itself) or counterclockwise (across prev o), stays inside the surface.
     auto reaches = [&](int o, int target, bool cw) {
       for (int guard = 0; o != target; ++guard) {
         const int crossed = cw ? o : tri.prev(o);
@@ -136,27 +147,46 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
       }
       return true;
     };
-    auto rotate_at_base = [&](int o, int target) { rotate_in(o, target, reaches(o, target, clockwise) ? clockwise : !clockwise); };
-    if (side == LoopSide::left) {
-      rotate_at_base(o0, sides[0]);
-      for (std::size_t j = 0; j + 1 < sides.size(); ++j) rotate(tri.next(sides[j]), sides[j + 1]);
-      rotate_at_base(tri.next(sides.back()), o0);
-    } else {  // along face(twin h_j), whose outgoing halfedge at head(h_j) is twin(h_j)
-      if (tri.twin(sides[0]) < 0) throw InvalidInput(where + ": its right side is the boundary");
-      rotate_at_base(o0, tri.next(tri.twin(sides[0])));
-      for (std::size_t j = 0; j + 1 < sides.size(); ++j) {
-        if (tri.twin(sides[j + 1]) < 0) throw InvalidInput(where + ": its right side is the boundary");
-        rotate(tri.twin(sides[j]), tri.next(tri.twin(sides[j + 1])));
+    // Rotate from o (in the current face) to target around their common tail. Any arc within a
+    // vertex's star will do (the star is a disk, or a half disk at a boundary vertex, so all
+    // arcs with the same ends are homotopic): the side's own direction (the left side's fans
+    // run clockwise), or the other way where that meets the boundary.
+    const bool clockwise = side == LoopSide::left;
+    auto rotate = [&](int o, int target) {
+      const bool cw = reaches(o, target, clockwise) ? clockwise : !clockwise;
+      if (!reaches(o, target, cw))
+        throw InvalidInput(where + ": no way round vertex " + std::to_string(tri.tail(o)) + " from halfedge " +
+                           std::to_string(o) + " to halfedge " + std::to_string(target) + " inside the surface");
+      while (o != target) {
+        if (cw) {
+          cross(o);
+          o = tri.next(tri.twin(o));
+        } else {
+          cross(tri.prev(o));
+          o = tri.twin(tri.prev(o));
+        }
       }
-      rotate_at_base(tri.twin(sides.back()), o0);
-    }
-    const int k = tri.face_slot(o0);
-    out.loop.push_back(holonomy_from_placement(s.corner[at(k)], s.corner[at((k + 1) % 3)]));
+    };
+    rotate(o0, side_face(tri, sides[0], side).at_tail);
+    for (std::size_t j = 0; j + 1 < sides.size(); ++j)
+      rotate(side_face(tri, sides[j], side).at_head, side_face(tri, sides[j + 1], side).at_tail);
+    rotate(side_face(tri, sides.back(), side).at_head, o0);
+    // F₀ arrives at A·reference: the image of the reference placement, the holonomy.
+    exact.push_back(dd::normalised(A * reference));
+    out.loop.push_back(dd::to_matrix<ld>(exact.back()));
     out.strip_faces.push_back(faces);
   }
-  out.boundary_word_residual = boundary_word.empty() ? std::numeric_limits<ld>::infinity()
-                                                     : distance_from_plus_minus_identity(
-                                                           evaluate_holonomy_word(out.loop, boundary_word));
+  if (boundary_word.empty()) {
+    out.boundary_word_residual = std::numeric_limits<ld>::infinity();
+  } else {  // the word in double-double, then rounded
+    dd::Sl2 w;
+    for (int x : boundary_word) {
+      const dd::Sl2& g = exact.at(at(std::abs(x) - 1));
+      w = w * (x > 0 ? g : dd::inverse(g));
+    }
+    const dd_real r = dd::distance_from_plus_minus_identity(w);
+    out.boundary_word_residual = static_cast<ld>(r.x[0]) + static_cast<ld>(r.x[1]);
+  }
   return out;
 }
 

@@ -53,12 +53,15 @@ struct LoopHolonomyDevelopment {
 //!        the residual is not computed.
 //! \pre cut a cut graph of tri (loops through cut.base_vertex), edge_lengths a hyperbolic metric
 //!      (K ≡ 0; geodesic boundary).
-//! Surfaces with boundary: a boundary loop runs along its boundary with the faces on its left,
-//! so only LoopSide::left develops it; at the base vertex the rotation goes the way round that
-//! stays inside the surface.
-//! \throw InvalidInput if the sizes do not match, a loop is not a closed path of halfedges
-//!        through the base vertex, the chosen side of a loop meets the boundary, or a face
-//!        violates the triangle inequality.
+//! Surfaces with boundary: a loop's sides may include boundary halfedges run backwards (~h, face
+//! on the right; atlas/topology/cut_graph.h) and boundary halfedges (face on the left only), so
+//! each side is developed through the face on the chosen side where there is one and through the
+//! face on its other side where the boundary leaves no choice; around a vertex the rotation goes
+//! the way that stays inside the surface. Every such arc runs inside the star of a vertex (a disk
+//! or a half disk), so the class of the loop is unchanged. On a surface with boundary the two
+//! sides therefore share faces and are not independent.
+//! \throw InvalidInput if the sizes do not match, a loop is not a closed path of sides through the
+//!        base vertex, or a face violates the triangle inequality.
 LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tri,
                                                 const std::vector<double>& edge_lengths, const CutGraph& cut,
                                                 const GroupWord& boundary_word, LoopSide side = LoopSide::left);
