@@ -26,7 +26,7 @@ struct HyperbolicCommandOptions {
   double tolerance = 1e-12;
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
-  bool repair = false, quiet = false;
+  bool repair = false, quiet = false, no_flips = false;
 };
 
 nlohmann::json element_json(const FuchsianElement& e) {
@@ -52,6 +52,7 @@ nlohmann::json report_json(const HyperbolicCommandOptions& o, const HyperbolicAt
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;
   j["ear_flips"] = r.ear_flips;
+  j["flips"] = r.flow_flips;
   j["mesh_attempt"] = r.mesh_attempt;
   j["iterations"] = r.flow.iterations;
   j["error_history"] = r.flow.error_history;
@@ -131,6 +132,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
   ho.start = o.start == "mesh"       ? HyperbolicStart::mesh
              : o.start == "delaunay" ? HyperbolicStart::intrinsic_delaunay
                                      : HyperbolicStart::automatic;
+  ho.delaunay_flips = !o.no_flips;
   ho.flow.tolerance = o.tolerance;
   ho.flow.max_iterations = o.max_iterations;
   ho.flow.progress = &progress;
@@ -149,8 +151,9 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
     if (r.start_triangulation == HyperbolicStart::intrinsic_delaunay)
       std::printf("  on the intrinsic Delaunay triangulation (%zu flips)%s%s\n", r.delaunay_flips,
                   r.mesh_attempt.empty() ? "" : "; ", r.mesh_attempt.c_str());
-    std::printf("  %s metric: %d iterations, max|K| %.3g, area %.12g (-2 pi chi %.12g)\n", to_string(r.metric.scheme),
-                r.flow.iterations, r.flow.max_curvature_error, r.flow.hyperbolic_area, r.flow.target_area);
+    std::printf("  %s metric: %d iterations, %zu Delaunay (Ptolemy) flips, max|K| %.3g, area %.12g (-2 pi chi %.12g)\n",
+                to_string(r.metric.scheme), r.flow.iterations, r.flow_flips, r.flow.max_curvature_error,
+                r.flow.hyperbolic_area, r.flow.target_area);
     std::printf("  layout edge error %.3g, %d flipped, min 1-|z| %.3g; generators %zu, side residual %.3g, relation "
                 "residual %.3g\n",
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.layout.min_one_minus_radius,
@@ -204,6 +207,8 @@ Command add_hyperbolic_command(CLI::App& app) {
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental polygon and its tiling of the Poincare disk");
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: group words up to this length")
       ->check(CLI::Range(0, 4));
+  sub->add_flag("--no-flips", o->no_flips,
+                "Vertex scaling on a fixed triangulation (--start), without Delaunay flips inside the flow");
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");

@@ -102,6 +102,17 @@ void compute_metric(IntrinsicTriangulation& input, const HyperbolicAtlasOptions&
   r.start_triangulation = HyperbolicStart::mesh;
   if (input.has_boundary()) r.ear_flips = flip_ears(input);
   if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
+  if (options.delaunay_flips && options.scheme == HyperbolicScheme::vertex_scaling && options.cut_loops.empty()) {
+    const double scale = uniformization_length_scale(input);
+    r.metric = make_hyperbolic_metric(input, options.scheme, scale);
+    HyperbolicDelaunayFlowResult flow =
+        hyperbolic_delaunay_flow(input, scale, std::vector<double>(input.n_vertices(), 0.0), options.flow);
+    r.flow_flips = flow.n_flips;
+    // The flipped connectivity (same vertices) carries the metric from here on.
+    input = with_lengths(flow.triangulation, flow.edge_lengths);
+    r.flow = std::move(flow);
+    return;
+  }
   const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
   HyperbolicFlowOptions first = options.flow;
   if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;

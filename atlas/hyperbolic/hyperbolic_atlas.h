@@ -22,6 +22,7 @@
 #include "msp/atlas/topology/cut_graph.h"
 #include "msp/atlas/hyperbolic/fuchsian_group.h"
 #include "msp/atlas/hyperbolic/hyperbolic_layout.h"
+#include "msp/atlas/hyperbolic/hyperbolic_delaunay_flow.h"
 #include "msp/atlas/hyperbolic/hyperbolic_metric.h"
 #include "msp/atlas/mesh/intrinsic_triangulation.h"
 #include "msp/atlas/hyperbolic/klein_chart_frames.h"
@@ -53,6 +54,12 @@ struct HyperbolicAtlasOptions {
   //! metric is conformal to the mesh's own, which the Teichmüller descriptors are about.
   //! Circle packing is the papers' scheme; its intersection angles are clamped on real meshes.
   HyperbolicScheme scheme = HyperbolicScheme::vertex_scaling;
+  //! Vertex scaling: Delaunay (Ptolemy) flips of the λ-lengths sinh(l/2) inside the Newton
+  //! iteration (atlas/hyperbolic/hyperbolic_delaunay_flow.h), so that no triangle inequality stops
+  //! the flow; the metric then lives on the flipped triangulation. Off (and always with a user cut
+  //! graph, whose vertex loops need the mesh's edges, or with circle packing, whose metrics are not
+  //! flip-compatible): the fixed-triangulation flow with the start options below.
+  bool delaunay_flips = true;
   //! Flow controls; the default tolerance is tighter than the Euclidean one so that the layout
   //! and group residuals reach 1e-9.
   HyperbolicFlowOptions flow = [] {
@@ -104,6 +111,9 @@ struct HyperbolicAtlasResult {
   int vertices = 0, faces = 0;
   HyperbolicStart start_triangulation = HyperbolicStart::mesh;  //!< mesh or intrinsic_delaunay: what was used
   std::size_t delaunay_flips = 0;
+  //! Ptolemy flips of the λ-lengths done inside the flow (HyperbolicAtlasOptions::delaunay_flips),
+  //! of the accepted iterates.
+  std::size_t flow_flips = 0;
   //! Surfaces with boundary: interior edges flipped first because the boundary vertex opposite
   //! them lay in one face only, where no geodesic boundary can exist (the same surface).
   std::size_t ear_flips = 0;
