@@ -47,8 +47,13 @@ HyperbolicAtlasResult describe_surface(const TriangleMesh& mesh, const Hyperboli
   // A surface with boundary is described through its double (atlas/mesh/surface_double.h): the
   // double's spectrum and coordinates, and the boundary curves' geodesic lengths.
   const SurfaceDouble d = double_along_boundary(input);
-  const HyperbolicAtlasResult surface = compute_hyperbolic_atlas(input, ho);
-  HyperbolicAtlasResult r = compute_hyperbolic_atlas(d.triangulation, ho);
+  // Both on their own triangles (the double's mirror-symmetric): flips inside Newton would break
+  // the double's symmetry and the edge ids the boundary lengths are read from, and the surface
+  // must share the double's discretisation for its coordinates to match the double's lengths.
+  HyperbolicAtlasOptions fixed = ho;
+  fixed.delaunay_flips = false;
+  const HyperbolicAtlasResult surface = compute_hyperbolic_atlas(input, fixed);
+  HyperbolicAtlasResult r = compute_hyperbolic_atlas(d.triangulation, fixed);
   const std::vector<BoundaryLoopSides> loops = boundary_loops(input);
   topology = {(2 - input.euler_characteristic() - static_cast<int>(loops.size())) / 2, static_cast<int>(loops.size())};
   nlohmann::json lengths = nlohmann::json::array();

@@ -9,6 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libopenmesh-dev libosd-dev libtinygltf-dev libceres-dev
   libgtest-dev libgmock-dev libsuitesparse-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
+  libqd-dev  # double-double: hyperbolic loop holonomies (atlas/hyperbolic/dd_sl2.h)
   libstb-dev  # PNG encoding of glTF textures (io/gltf_writer.cpp)
   # CHOLMOD uses whatever libblas.so.3 points to; Ceres pulls in the generic ATLAS. OpenBLAS
   # takes over the alternative and makes the flow's factorisations ~1.6x faster (bench/).

@@ -7,6 +7,7 @@
 // holonomy is at most the loop's hyperbolic length; and the uniformization metric is
 // independent of rotation and scale of the input, so are the translation lengths.
 #include "msp/atlas/hyperbolic/fuchsian_group.h"
+#include "msp/atlas/hyperbolic/hyperbolic_atlas.h"
 
 #include <gtest/gtest.h>
 
@@ -147,6 +148,29 @@ TEST(FuchsianGroup, RejectsSurfacesWithoutHyperbolicStructureAndReportsBoundary)
 }
 
 // fertility (genus 4), botijo (genus 5): where double precision ends.
+// Side pairings composed chart to chart in double-double (not fitted on the domain's points in
+// the disk): on generated closed surfaces of genus 4 and 5, whose domains reach r ≈ 11, every
+// side closes to 1e-8 and the vertex-cycle relation is ±I to 1e-8 (fitted on the layout's double
+// points the genus-6 plate had side residual 9.2e-6 and relation 8e-5).
+TEST(FuchsianGroup, GeneratedGenusFourAndFiveCloseChartToChart) {
+  for (int genus : {4, 5}) {
+    SCOPED_TRACE(genus);
+    const HyperbolicAtlasResult r = compute_hyperbolic_atlas(test::make_genus_surface(genus));
+    ASSERT_TRUE(r.flow.ok) << r.flow.message;
+    ASSERT_TRUE(r.group.applicable) << r.group.message;
+    EXPECT_EQ(r.group.generators.size(), static_cast<std::size_t>(2 * genus));
+    EXPECT_GT(r.layout.max_distance_from_origin, 9.0);  // far into the disk
+    EXPECT_LE(r.group.max_side_residual, 1e-8);
+    EXPECT_LE(r.group.relation_residual, 1e-8);
+    EXPECT_LE(r.group.developed_relation_residual, 1e-8);
+    EXPECT_TRUE(r.group.ok) << r.group.message;
+    for (std::size_t k = 0; k < r.group.generators.size(); ++k) {
+      SCOPED_TRACE(k);
+      EXPECT_TRUE(r.group.generators[k].element.hyperbolic);
+    }
+  }
+}
+
 TEST(FuchsianGroupCorpus, HighGenusPrecision) {
   for (const char* name : {"fertility.off", "botijo.off"}) {
     const std::filesystem::path f = test::corpus_mesh(name);

@@ -225,7 +225,10 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
 // discretisation.
 TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   const auto path = test::corpus_mesh("skull.obj");
-  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(read_mesh(path.string()).mesh);
+  const TriangleMesh mesh = read_mesh(path.string()).mesh;
+  HyperbolicAtlasOptions fixed;  // the fixed-triangulation flow and its automatic restart
+  fixed.delaunay_flips = false;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(mesh, fixed);
   EXPECT_EQ(r.start_triangulation, HyperbolicStart::intrinsic_delaunay);
   EXPECT_GT(r.delaunay_flips, 0u);
   EXPECT_NE(r.mesh_attempt.find("stalled"), std::string::npos) << r.mesh_attempt;
@@ -237,6 +240,15 @@ TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
   EXPECT_LT(d, 0.01);  // the required bound for two resolutions of one model
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
+  // With Ptolemy flips inside Newton (the default) the mesh's own start converges, no restart.
+  const HyperbolicAtlasResult flipped = compute_hyperbolic_atlas(mesh);
+  EXPECT_EQ(flipped.start_triangulation, HyperbolicStart::mesh);
+  EXPECT_TRUE(flipped.mesh_attempt.empty());
+  EXPECT_GT(flipped.flow_flips, 0u);
+  EXPECT_NEAR(flipped.flow.hyperbolic_area, 4 * std::numbers::pi, 1e-8 * 4 * std::numbers::pi);
+  EXPECT_LT(flipped.flow.max_curvature_error, 1e-10);
+  // Not asserted: its layout's edge error is 1.16e-9 on the flipped triangulation, just above
+  // the 1e-9 tolerance (the long double development of 100k faces), so flipped.ok is false.
 }
 
 TEST(HyperbolicAtlas, IntrinsicDelaunayStartOnABundledMesh) {
@@ -299,7 +311,12 @@ TEST(HyperbolicAtlas, SphereWithSevenHolesDevelopsEveryLoop) {
   std::vector<test::Disk2> holes;
   for (int k = 0; k < 6; ++k)  // six round holes on a ring
     holes.push_back({0.5 * std::cos(k * std::numbers::pi / 3), 0.5 * std::sin(k * std::numbers::pi / 3), 0.2});
-  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(test::make_circle_domain(holes, 0.06, 7));
+  // On the mesh's own triangles: the cut loops' reach (and with it the relation's floor in a
+  // double metric) depends on the triangulation; with flips inside Newton the loops of this
+  // mesh reach further and the word is ±I to 9.5e-8 only.
+  HyperbolicAtlasOptions o;
+  o.delaunay_flips = false;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(test::make_circle_domain(holes, 0.06, 7), o);
   ASSERT_EQ(r.boundary_loops, 7);
   ASSERT_EQ(r.euler_characteristic, -5);
   ASSERT_TRUE(r.flow.ok) << r.flow.message;

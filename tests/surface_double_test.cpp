@@ -45,6 +45,7 @@ TEST(SurfaceDouble, HyperbolicMetricRestrictsToTheGeodesicBoundaryMetric) {
   const SurfaceDouble d = double_along_boundary(t);
   HyperbolicAtlasOptions o;
   o.start = HyperbolicStart::mesh;  // the same triangles in both
+  o.delaunay_flips = false;          // (flips would break the mirror symmetry of the double)
   const HyperbolicAtlasResult whole = compute_hyperbolic_atlas(d.triangulation, o);
   const HyperbolicAtlasResult half = compute_hyperbolic_atlas(t, o);
   ASSERT_TRUE(whole.flow.ok && half.flow.ok);

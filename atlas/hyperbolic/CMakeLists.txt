@@ -6,5 +6,5 @@ msp_add_layer(msp_atlas_hyperbolic FOLDER atlas/hyperbolic EXPORT_NAME atlas_hyp
   SOURCES dirichlet_domain.cpp fuchsian_group.cpp hyperbolic_atlas.cpp hyperbolic_delaunay_flow.cpp hyperbolic_geometry.cpp hyperbolic_layout.cpp hyperbolic_metric.cpp hyperbolic_placement.cpp hyperbolic_triangle.cpp klein_chart_frames.cpp length_spectrum.cpp loop_holonomy.cpp orbit_index.cpp teichmuller_coordinates.cpp
   PUBLIC msp_atlas_charts msp_atlas_metric
   PRIVATE ${MSP_QD_LIBRARY} CHOLMOD::CHOLMOD
-  INTERNAL_HEADERS dd_sl2.h dirichlet_domain.h hyperbolic_placement.h orbit_index.h)
+  INTERNAL_HEADERS dd_development.h dd_sl2.h dirichlet_domain.h hyperbolic_placement.h orbit_index.h)
 target_include_directories(msp_atlas_hyperbolic SYSTEM PRIVATE ${MSP_QD_INCLUDE_DIR})

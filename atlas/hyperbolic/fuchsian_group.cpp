@@ -1,5 +1,7 @@
 #include "msp/atlas/hyperbolic/fuchsian_group.h"
 
+#include "msp/atlas/hyperbolic/dd_development.h"
+
 #include "msp/core/stopwatch.h"
 
 #include <algorithm>
@@ -15,9 +17,6 @@ namespace msp {
 namespace {
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
-
-//! The image of a point under a Lorentz matrix, put back on the hyperboloid (t from x, y).
-Eigen::Vector3d hyperboloid_of(const Eigen::Vector3d& v) { return hyperboloid_point(v.x(), v.y()); }
 
 double max_entry_from_identity(const Eigen::Matrix3d& m) {
   return (m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
@@ -99,14 +98,32 @@ void check_fuchsian_group_input(const IntrinsicTriangulation& tri, const std::ve
                        " has no hyperbolic structure (χ < 0 needed)");
 }
 
-//! Generator g of cut loop k: the two-point alignment of the chain of its closing side (the
-//! maximal run of its sides through the closing side whose inner vertices have cut degree 2,
-//! the chains compute_deck_transformations picks) and its side residual over the whole chain.
-//! Returns the Lorentz matrix; none when the loop has no interior closing side.
-std::optional<Eigen::Matrix3d> fit_side_pairing(const IntrinsicTriangulation& tri, const CutGraph& cut,
-                                                const HyperbolicLayout& layout, const std::vector<int>& degree, int k,
-                                                FuchsianGenerator& g) {
-  auto point = [&](int h) -> const Eigen::Vector3d& { return layout.copy_point[at(layout.corner_copy[at(h)])]; };
+//! The placement of every face of the layout (its frame, atlas/hyperbolic/dd_development.h, in the
+//! layout's frame: the root face's first halfedge from the origin along the positive real axis,
+//! as layout_hyperbolic_disk puts it), composed chart to chart along the layout's gluing tree in
+//! double-double: a face glued across h (h in the new face) is P_{face(twin h)} · across(twin h).
+std::vector<dd::Sl2> face_placements(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                                     const std::vector<dd_real>& angle, const HyperbolicLayout& layout) {
+  std::vector<dd::Sl2> P(at(tri.n_faces()));
+  for (int f : layout.face_order) {
+    const int h = layout.parent_halfedge[at(f)];
+    if (h >= 0) P[at(f)] = P[at(tri.face(tri.twin(h)))] * dd::across(tri, lengths, angle, tri.twin(h));
+  }
+  return P;
+}
+
+//! Generator g of cut loop k, chart to chart: with h its closing side (left copy face(h), right
+//! copy face(twin h)), a point y of the edge sits at P_{face h} y on the left and at
+//! P_{face twin h} across(h)⁻¹ y on the right, so g = P_{face twin h} across(h)⁻¹ P_{face h}⁻¹
+//! (double-double). side_residual then measures g on every vertex copy of the chain of the
+//! closing side (the maximal run of the loop's sides through it whose inner vertices have cut
+//! degree 2, the chains compute_deck_transformations picks), also in double-double: the closure
+//! of the developed metric across the cut, free of the domain's distance from the origin.
+//! Returns the pairing; none when the loop has no interior closing side.
+std::optional<dd::Sl2> fit_side_pairing(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                                        const std::vector<dd_real>& angle, const std::vector<dd::Sl2>& P,
+                                        const CutGraph& cut, const std::vector<int>& degree, int k,
+                                        FuchsianGenerator& g) {
   g.loop = k;
   const std::vector<int>& sides = cut.loops[at(k)];
   const int closing = cut.loop_closing_side[at(k)];
@@ -120,45 +137,55 @@ std::optional<Eigen::Matrix3d> fit_side_pairing(const IntrinsicTriangulation& tr
   int lo = c, hi = c;
   while (hi + 1 < m && degree[at(tri.head(sides[at(hi)]))] == 2 && chain_side(hi + 1)) ++hi;
   while (lo > 0 && degree[at(tri.tail(sides[at(lo)]))] == 2 && chain_side(lo - 1)) --lo;
-  const int h_lo = sides[at(lo)], h_hi = sides[at(hi)];
-  // Left copies (face(h)) of the chain's end points onto their right copies (face(twin h)).
-  const Eigen::Vector3d& p0 = point(h_lo);
-  const Eigen::Vector3d& q0 = point(tri.next(h_hi));
-  const Eigen::Vector3d& p1 = point(tri.next(tri.twin(h_lo)));
-  const Eigen::Vector3d& q1 = point(tri.twin(h_hi));
-  const Eigen::Matrix3d L = isometry_from_two_points(p0, q0, p1, q1);
-  g.element = fuchsian_element(L);
+  const dd::Sl2 G = dd::normalised(P[at(tri.face(tri.twin(closing)))] *
+                                   dd::inverse(dd::across(tri, lengths, angle, closing)) *
+                                   dd::inverse(P[at(tri.face(closing))]));
+  g.element = element_from_sl2r(dd::to_matrix<double>(G));
   g.side_edges = hi - lo + 1;
-  g.end_point_distance_mismatch = std::abs(hyperbolic_distance(p0, q0) - hyperbolic_distance(p1, q1));
+  // The corner at tail(x) in face(x): frame P_{face x} E_x (its origin is the corner).
+  auto corner = [&](int x) { return P[at(tri.face(x))] * dd::edge_in_face(tri, lengths, angle, x); };
+  dd_real residual = 0.0;
   for (int i = lo; i <= hi; ++i) {
     const int h = sides[at(i)], o = tri.twin(h);
-    g.side_residual = std::max(g.side_residual, hyperbolic_distance(hyperboloid_of(L * point(h)), point(tri.next(o))));
-    g.side_residual = std::max(g.side_residual, hyperbolic_distance(hyperboloid_of(L * point(tri.next(h))), point(o)));
+    const dd_real a = dd::distance(G * corner(h), corner(tri.next(o)));  // tail(h)
+    const dd_real b = dd::distance(G * corner(tri.next(h)), corner(o));  // head(h)
+    if (a > residual) residual = a;
+    if (b > residual) residual = b;
   }
-  return L;
+  g.side_residual = to_double(residual);
+  const int h_lo = sides[at(lo)], h_hi = sides[at(hi)];
+  g.end_point_distance_mismatch =
+      std::abs(to_double(dd::distance(corner(h_lo), corner(tri.next(h_hi))) -
+                         dd::distance(corner(tri.next(tri.twin(h_lo))), corner(tri.twin(h_hi)))));
+  return G;
 }
 
 //! The generators of every cut loop (out.generators, applicable, all_hyperbolic, min_trace,
 //! max_side_residual); returns their Lorentz matrices, the identity for a loop not fitted.
-std::vector<Eigen::Matrix3d> fit_side_pairings(const IntrinsicTriangulation& tri, const CutGraph& cut,
-                                               const HyperbolicLayout& layout, FuchsianGroup& out) {
+std::vector<Eigen::Matrix3d> fit_side_pairings(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
+                                               const CutGraph& cut, const HyperbolicLayout& layout, FuchsianGroup& out,
+                                               std::vector<dd::Sl2>& exact) {
   std::vector<int> degree(at(tri.n_vertices()), 0);  // cut degree
   for (int h = 0; h < tri.n_halfedges(); ++h)
     if (cut.is_cut_edge[at(tri.edge(h))]) ++degree[at(tri.tail(h))];
+  const std::vector<dd_real> angle = dd::corner_angles(tri, lengths, "compute_fuchsian_group");
+  const std::vector<dd::Sl2> P = face_placements(tri, lengths, angle, layout);
   const int n_loops = static_cast<int>(cut.loops.size());
   out.generators.resize(at(n_loops));
   out.applicable = n_loops > 0;
   out.all_hyperbolic = n_loops > 0;
   out.min_trace = n_loops > 0 ? std::numeric_limits<double>::infinity() : 0.0;
   std::vector<Eigen::Matrix3d> pairings(at(n_loops), Eigen::Matrix3d::Identity());
+  exact.assign(at(n_loops), dd::Sl2{});
   for (int k = 0; k < n_loops; ++k) {
     FuchsianGenerator& g = out.generators[at(k)];
-    const std::optional<Eigen::Matrix3d> L = fit_side_pairing(tri, cut, layout, degree, k, g);
-    if (!L) {
+    const std::optional<dd::Sl2> G = fit_side_pairing(tri, lengths, angle, P, cut, degree, k, g);
+    if (!G) {
       out.applicable = false;
       continue;
     }
-    pairings[at(k)] = *L;
+    exact[at(k)] = *G;
+    pairings[at(k)] = g.element.lorentz;
     out.max_side_residual = std::max(out.max_side_residual, g.side_residual);
     out.all_hyperbolic = out.all_hyperbolic && g.element.hyperbolic;
     out.min_trace = std::min(out.min_trace, g.element.trace);
@@ -243,7 +270,8 @@ void canonical_elements(const IntrinsicTriangulation& tri, const std::vector<dou
 
 //! The vertex-cycle relation in the side pairings (layout frame): relation_word, its products
 //! and residuals (FuchsianGroup); left at their defaults when the word is no one-vertex schema.
-void vertex_cycle_relation(const std::vector<Eigen::Matrix3d>& pairings, FuchsianGroup& out) {
+void vertex_cycle_relation(const std::vector<Eigen::Matrix3d>& pairings, const std::vector<dd::Sl2>& exact,
+                           FuchsianGroup& out) {
   const int n = static_cast<int>(out.boundary_word.size());
   if (n != 2 * static_cast<int>(pairings.size()) || n == 0) return;
   std::vector<int> partner(at(n), -1);
@@ -252,23 +280,22 @@ void vertex_cycle_relation(const std::vector<Eigen::Matrix3d>& pairings, Fuchsia
       if (out.boundary_word[at(j)] == -out.boundary_word[at(i)]) partner[at(i)] = j;
   if (std::count(partner.begin(), partner.end(), -1) != 0) return;
   Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
-  Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
+  dd::Sl2 Q;  // in double-double from the chart-to-chart pairings, then rounded
   int i = 0, steps = 0;
   do {
     const int x = out.boundary_word[at(i)];
     const Eigen::Matrix3d& g = pairings[at(std::abs(x) - 1)];
-    const Eigen::Matrix2d& a = out.generators[at(std::abs(x) - 1)].element.sl2r;
+    const dd::Sl2& a = exact[at(std::abs(x) - 1)];
     P = P * (x > 0 ? lorentz_inverse(g) : g);
-    Q = Q * (x > 0 ? Eigen::Matrix2d(a.inverse()) : a);
+    Q = Q * (x > 0 ? dd::inverse(a) : a);
     out.relation_word.push_back(-x);
     i = (partner[at(i)] + 1) % n;
     ++steps;
   } while (i != 0 && steps <= n);
   out.lorentz_relation_product = P;
-  out.relation_product = Q;
-  const double plus = (Q - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
-  const double minus = (Q + Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff();
-  out.relation_residual = steps == n ? std::min(plus, minus) : std::numeric_limits<double>::infinity();
+  out.relation_product = dd::to_matrix<double>(Q);
+  out.relation_residual =
+      steps == n ? to_double(dd::distance_from_plus_minus_identity(Q)) : std::numeric_limits<double>::infinity();
   out.lorentz_relation_residual = steps == n ? max_entry_from_identity(P) : std::numeric_limits<double>::infinity();
 }
 
@@ -308,7 +335,8 @@ FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const st
   }
 
   auto t = Clock::now();
-  const std::vector<Eigen::Matrix3d> pairings = fit_side_pairings(tri, cut, layout, out);
+  std::vector<dd::Sl2> exact;
+  const std::vector<Eigen::Matrix3d> pairings = fit_side_pairings(tri, edge_lengths, cut, layout, out, exact);
   out.timings.generators = seconds_since(t);
   if (!out.applicable) {
     out.message = "a cut loop has no interior closing side";
@@ -329,7 +357,7 @@ FuchsianGroup compute_fuchsian_group(const IntrinsicTriangulation& tri, const st
   out.holonomies = loop_holonomies(out.boundary_word, based, lorentz);
   out.canonical = canonical_generators(out.boundary_word);
   if (out.holonomies.ok && out.canonical.ok) canonical_elements(tri, edge_lengths, cut, out);
-  vertex_cycle_relation(pairings, out);
+  vertex_cycle_relation(pairings, exact, out);
   out.timings.canonical = seconds_since(t);
 
   if (!out.holonomies.ok || !out.canonical.ok)

@@ -9,10 +9,14 @@
 //! (atlas/flat/deck_transformations.h), so that the combinatorics is shared: loop k's generator g_k
 //! carries the left copy (face(h)) of its sides onto the right copy (face(twin h)), and the side
 //! it is fitted on is the cut-graph chain of the loop's closing edge (the maximal run of the
-//! loop's sides through the closing side whose inner vertices have cut degree 2). g_k is the
-//! paper's two-point alignment of the chain's end points (isometry_from_two_points: exact on
-//! the first end point and the direction to the second); side_residual then measures it on
-//! *every* vertex copy of the chain, which the alignment did not use.
+//! loop's sides through the closing side whose inner vertices have cut degree 2). g_k is composed
+//! chart to chart in double-double (atlas/hyperbolic/dd_development.h): the placements of the
+//! closing side's two faces along the layout's gluing tree, each a product of face-to-face
+//! transitions built from local lengths and angles, and the transition across the side, so
+//! g_k = P_right · across(h)⁻¹ · P_left⁻¹ — never fitted on the domain's double points, which
+//! carry ε e^r far into the disk. side_residual measures it on *every* vertex copy of the chain
+//! (in the same arithmetic): the closure of the developed metric across the cut; the vertex-cycle
+//! relation is multiplied in double-double too. Rounded to double for the three forms below.
 //!
 //! Canonical generators: the cut loops' holonomies around the base vertex
 //! (loop_holonomies of atlas/flat/flat_atlas.h with Lorentz inverses) evaluated on the words a_i, b_i

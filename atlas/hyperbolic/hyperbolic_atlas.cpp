@@ -287,6 +287,9 @@ HyperbolicAtlasResult compute_hyperbolic_atlas(const IntrinsicTriangulation& mes
   r.timings.metric = seconds_since(t);
   if (!r.flow.ok) {
     r.message = "the hyperbolic metric did not converge: " + r.flow.message;
+    if (options.scheme == HyperbolicScheme::circle_packing)
+      r.message += " (circle packing keeps its triangulation: its metrics are not flip-compatible, so a triangle "
+                   "inequality can stop it; vertex scaling flips to Delaunay inside Newton)";
     r.timings.total = seconds_since(t_total);
     return r;
   }

@@ -40,7 +40,7 @@ void check_layout_input(const IntrinsicTriangulation& tri, const std::vector<dou
   for (int e = 0; e < tri.n_edges(); ++e)
     if (!(edge_lengths[static_cast<std::size_t>(e)] > 0) || !std::isfinite(edge_lengths[static_cast<std::size_t>(e)]))
       throw InvalidInput(who + ": edge " + std::to_string(e) + " has length " +
-                         std::to_string(edge_lengths[static_cast<std::size_t>(e)]) + " (must be positive and finite)");
+                         format_g(edge_lengths[static_cast<std::size_t>(e)]) + " (must be positive and finite)");
 }
 
 //! Places every copy by gluing the faces in `order` (R.corner_copy set); fills R.parent_halfedge,

@@ -118,7 +118,7 @@ HyperbolicMetric make_hyperbolic_metric(const IntrinsicTriangulation& tri, Hyper
                                         double length_scale) {
   if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
     throw InvalidInput("hyperbolic metric: length_scale must be positive and finite, got " +
-                       std::to_string(length_scale));
+                       format_g(length_scale));
   }
   const int nv = tri.n_vertices(), ne = tri.n_edges();
   HyperbolicMetric m;

@@ -1,5 +1,6 @@
 #include "msp/atlas/hyperbolic/hyperbolic_placement.h"
 
+#include "msp/core/stopwatch.h"
 #include <cmath>
 
 #include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
@@ -61,7 +62,7 @@ std::vector<double> hyperbolic_corner_angles(const IntrinsicTriangulation& tri, 
     const HyperbolicTriangleAngles A = hyperbolic_triangle_angles(len(h1), len(h2), len(h0));
     if (!A.valid)
       throw InvalidInput(who + ": face " + std::to_string(f) + " violates the triangle inequality (lengths " +
-                         std::to_string(len(h0)) + ", " + std::to_string(len(h1)) + ", " + std::to_string(len(h2)) + ")");
+                         format_g(len(h0)) + ", " + format_g(len(h1)) + ", " + format_g(len(h2)) + ")");
     corner_angle[static_cast<std::size_t>(h0)] = A.angle[0];
     corner_angle[static_cast<std::size_t>(h1)] = A.angle[1];
     corner_angle[static_cast<std::size_t>(h2)] = A.angle[2];

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "msp/atlas/hyperbolic/hyperbolic_geometry.h"
-#include "msp/atlas/hyperbolic/dd_sl2.h"
+#include "msp/atlas/hyperbolic/dd_development.h"
 #include "msp/atlas/hyperbolic/hyperbolic_placement.h"
 #include "msp/core/errors.h"
 
@@ -14,41 +14,6 @@ namespace {
 
 using ld = long double;
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
-
-//! Per halfedge h: the corner angle at tail(h) in its face, in double-double from the (double)
-//! lengths, by the half-angle formula of hyperbolic trigonometry,
-//! tan²(θ_k/2) = sinh(s−l_j) sinh(s−l_i) / (sinh s sinh(s−l_k)) (l_k the side opposite, s the
-//! half perimeter; hyperbolic_triangle_angles is the double version).
-std::vector<dd_real> corner_angles_dd(const IntrinsicTriangulation& tri, const std::vector<double>& edge_lengths,
-                                      const std::string& who) {
-  (void)hyperbolic_corner_angles(tri, edge_lengths, who);  // throws, naming the face, if one is invalid
-  std::vector<dd_real> angle(at(tri.n_halfedges()));
-  for (int f = 0; f < tri.n_faces(); ++f) {
-    const auto h = tri.face_halfedges(f);
-    dd_real l[3], sm[3], sh[3];  // corner tail(h_k) is opposite side h_{k+1}
-    for (int k = 0; k < 3; ++k) l[k] = edge_lengths[at(tri.edge(h[(k + 1) % 3]))];
-    const dd_real s = (l[0] + l[1] + l[2]) / 2.0, shs = sinh(s);
-    for (int k = 0; k < 3; ++k) {
-      sm[k] = s - l[k];
-      sh[k] = sinh(sm[k]);
-    }
-    for (int k = 0; k < 3; ++k)
-      angle[at(h[k])] = 2.0 * atan(sqrt(sh[(k + 1) % 3] * sh[(k + 2) % 3] / (shs * sh[k])));
-  }
-  return angle;
-}
-
-//! The frame of halfedge h (its tail at the origin, h along the positive real axis) in the frame
-//! of its face (halfedge face_halfedge(f) in that position), as an isometry: the product of
-//! translations along the sides and rotations by π − θ at the corners passed.
-dd::Sl2 edge_in_face(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
-                     const std::vector<dd_real>& angle, int h) {
-  dd::Sl2 m;
-  for (int g = tri.face_halfedge(tri.face(h)); g != h; g = tri.next(g)) {
-    m = m * dd::translation(dd_real(lengths[at(tri.edge(g))])) * dd::rotation(dd_real::_pi - angle[at(tri.next(g))]);
-  }
-  return m;
-}
 
 //! \throw InvalidInput unless `sides` is a closed path of sides (atlas/topology/cut_graph.h: a
 //! halfedge, or ~h for boundary halfedge h run backwards) starting at `base`.
@@ -111,7 +76,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     throw InvalidInput(who + ": edge_lengths has " + std::to_string(edge_lengths.size()) + " entries, the triangulation " +
                        std::to_string(tri.n_edges()) + " edges");
   if (cut.loops.empty() || cut.loops[0].empty()) throw InvalidInput(who + ": the cut graph has no loops");
-  const std::vector<dd_real> angle = corner_angles_dd(tri, edge_lengths, who);
+  const std::vector<dd_real> angle = dd::corner_angles(tri, edge_lengths, who);
 
   LoopHolonomyDevelopment out;
   const int base = side_tail(tri, cut.loops[0][0]);
@@ -122,7 +87,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
   // frame: the base corner at the origin, o0 along the positive real axis). Crossing h from its
   // face into face(twin h) composes the transition E_h T(ℓ_h) R(π) E_t⁻¹ built from the two
   // faces' own lengths and angles (entries ~cosh ℓ), never a position in a global disk.
-  const dd::Sl2 reference = edge_in_face(tri, edge_lengths, angle, o0);
+  const dd::Sl2 reference = dd::edge_in_face(tri, edge_lengths, angle, o0);
   std::vector<dd::Sl2> exact;  // the loops' holonomies before rounding
   for (std::size_t li = 0; li < cut.loops.size(); ++li) {
     const std::vector<int>& sides = cut.loops[li];
@@ -132,9 +97,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     int faces = 0;
     // Cross halfedge o of the current face into face(twin o).
     auto cross = [&](int o) {
-      const int t = tri.twin(o);
-      A = A * edge_in_face(tri, edge_lengths, angle, o) * dd::translation(dd_real(edge_lengths[at(tri.edge(o))])) *
-          dd::rotation(dd_real::_pi) * dd::inverse(edge_in_face(tri, edge_lengths, angle, t));
+      A = A * dd::across(tri, edge_lengths, angle, o);
       ++faces;
     };
     // Whether rotating around tail(o) from outgoing halfedge o to `target`, clockwise (across o

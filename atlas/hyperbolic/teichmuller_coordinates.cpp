@@ -1,5 +1,6 @@
 #include "msp/atlas/hyperbolic/teichmuller_coordinates.h"
 
+#include "msp/core/stopwatch.h"
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -38,8 +39,8 @@ double abs_trace(const LoopHolonomyDevelopment& d, const GroupWord& loop_word) {
 
 void check_loop_relation(double residual, const TeichmullerCoordinateOptions& options, const std::string& who) {
   if (!(residual <= options.loop_relation_tolerance))
-    throw InvalidInput(who + "the cut-disk relation fails by " + std::to_string(residual) +
-                       " in the developed loop holonomies (tolerance " + std::to_string(options.loop_relation_tolerance) + ")");
+    throw InvalidInput(who + "the cut-disk relation fails by " + format_g(residual) +
+                       " in the developed loop holonomies (tolerance " + format_g(options.loop_relation_tolerance) + ")");
 }
 
 }  // namespace
@@ -132,7 +133,7 @@ TeichmullerCoordinates teichmuller_coordinates(const std::vector<Eigen::Matrix2d
     c.word = w;
     c.abs_trace = std::abs(evaluate_word(g, w.word).trace());
     if (!(c.abs_trace > 2.0))
-      throw InvalidInput("teichmuller_coordinates: the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+      throw InvalidInput("teichmuller_coordinates: the word " + w.name + " has |tr| = " + format_g(c.abs_trace) +
                          " ≤ 2: the generators are not a Fuchsian surface group");
     c.length = translation_length_from_trace(c.abs_trace);
     out.coordinates.push_back(c);
@@ -164,7 +165,7 @@ TeichmullerCoordinates teichmuller_coordinates_from_loops(const LoopHolonomyDeve
     c.length = translation_length_from_trace(c.abs_trace);
     const double right_length = translation_length_from_trace(right_trace);
     if (!(c.abs_trace > 2.0) || !(right_trace > 2.0))
-      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + format_g(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian surface group");
     c.error_estimate = std::abs(c.length - right_length);
     out.max_error_estimate = std::max(out.max_error_estimate, c.error_estimate);
@@ -195,7 +196,7 @@ TeichmullerCoordinates bordered_teichmuller_coordinates_from_loops(const LoopHol
     c.loop_word = word_in_loops(w.word, canonical);
     c.abs_trace = abs_trace(left, c.loop_word);
     if (!(c.abs_trace > 2.0))
-      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + std::to_string(c.abs_trace) +
+      throw InvalidInput(who + "the word " + w.name + " has |tr| = " + format_g(c.abs_trace) +
                          " ≤ 2: the holonomies are not a Fuchsian group of the surface");
     c.length = translation_length_from_trace(c.abs_trace);
     c.error_estimate = std::numeric_limits<double>::quiet_NaN();
