@@ -7,7 +7,8 @@
 //! The basepoint x₀ lies in a reference face F₀ at the cut's base vertex, which is placed in
 //! the Poincaré disk with its base corner at the origin and its next corner on the positive real
 //! axis. A loop (sides h₁ … h_m from the base vertex back to it) is developed face by face
-//! across edges (atlas/hyperbolic/hyperbolic_placement.h, long double): from F₀ around the base vertex to
+//! across edges, chart to chart (atlas/hyperbolic/dd_development.h: each crossing composes the SL(2,R)
+//! transition between the two faces' own frames, in double-double): from F₀ around the base vertex to
 //! face(h₁), then at every vertex v_j = head(h_j) around v_j from face(h_j) to face(h_{j+1})
 //! through the faces on the loop's left, finally around the base vertex back to F₀. F₀ arrives
 //! at a new placement, image of the first by one isometry H_γ: the holonomy. Developing is
@@ -20,10 +21,11 @@
 //! face(twin h_{j+1})) is homotopic to it with the same arcs at the base vertex, so it must give
 //! the same holonomy from a disjoint set of faces: LoopSide::right, an independent check.
 //!
-//! Precision. Each placement adds ε_ld e^r at distance r from F₀ (atlas/hyperbolic/hyperbolic_placement.h),
-//! and a loop's strip stays within about its length ℓ of F₀, so H_γ carries ε_ld e^ℓ — where a
-//! product of side pairings fitted in a fundamental domain of radius R carries ε e^{2R} per
-//! factor (README, "Where double precision ends").
+//! Precision. The product of transitions along a strip reaching distance r from F₀ has entries
+//! ~e^{r/2}; in double-double (~1e-32) its rounding stays far below the double metric's own
+//! closure (K ≈ 1e-15 per vertex, weighted by e^r), which is then the floor of the relation —
+//! where placing the strip's points in long double added ε_ld e^r per face, and a product of side
+//! pairings fitted in a fundamental domain of radius R carries ε e^{2R} per factor.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
