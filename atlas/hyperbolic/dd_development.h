@@ -42,24 +42,45 @@ inline std::vector<dd_real> corner_angles(const IntrinsicTriangulation& tri, con
   return angle;
 }
 
-//! The frame of halfedge h (its tail at the origin, h along the positive real axis) in the frame
-//! of its face (halfedge face_halfedge(f) in that position), as an isometry: the product of
-//! translations along the sides and rotations by π − θ at the corners passed.
-inline Sl2 edge_in_face(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
-                     const std::vector<dd_real>& angle, int h) {
-  Sl2 m;
-  for (int g = tri.face_halfedge(tri.face(h)); g != h; g = tri.next(g)) {
-    m = m * translation(dd_real(lengths[idx(tri.edge(g))])) * rotation(dd_real::_pi - angle[idx(tri.next(g))]);
+//! Every halfedge's frame in its face (edge_in_face) and every edge's T(ℓ) R(π), computed once:
+//! the transcendental functions of double-double are slow, the products are not.
+class Frames {
+ public:
+  Frames(const IntrinsicTriangulation& tri, const std::vector<double>& lengths, const std::string& who)
+      : tri_(&tri), frame_(idx(tri.n_halfedges())), flip_(idx(tri.n_edges())) {
+    (void)hyperbolic_corner_angles(tri, lengths, who);  // throws, naming the face, if one is invalid
+    for (int f = 0; f < tri.n_faces(); ++f) {
+      const auto h = tri.face_halfedges(f);
+      // τ_k = tan(θ_k/2) at corner tail(h_k), opposite side h_{k+1} (half-angle formula above);
+      // R(π − θ) = [[sin θ/2, cos θ/2], [−cos θ/2, sin θ/2]] from τ without an angle.
+      dd_real l[3], sh[3];
+      for (int k = 0; k < 3; ++k) l[k] = lengths[idx(tri.edge(h[(k + 1) % 3]))];
+      const dd_real s = (l[0] + l[1] + l[2]) / 2.0, shs = sinh(s);
+      for (int k = 0; k < 3; ++k) sh[k] = sinh(s - l[k]);
+      Sl2 turn[3];
+      for (int k = 0; k < 3; ++k) {
+        const dd_real tau = sqrt(sh[(k + 1) % 3] * sh[(k + 2) % 3] / (shs * sh[k]));
+        const dd_real c = 1.0 / sqrt(1.0 + tau * tau);  // cos θ/2
+        turn[k] = {tau * c, c, -c, tau * c};
+      }
+      Sl2 m;
+      for (int k = 0; k < 3; ++k) {
+        frame_[idx(h[k])] = m;
+        m = m * translation(dd_real(lengths[idx(tri.edge(h[k]))])) * turn[(k + 1) % 3];
+      }
+    }
+    const Sl2 half_turn{0.0, 1.0, -1.0, 0.0};  // R(π) exactly
+    for (int e = 0; e < tri.n_edges(); ++e) flip_[idx(e)] = translation(dd_real(lengths[idx(e)])) * half_turn;
   }
-  return m;
-}
+  //! The frame of halfedge h (tail at the origin, h along the axis) in its face's frame.
+  const Sl2& edge_in_face(int h) const { return frame_[idx(h)]; }
+  //! The transition across interior halfedge h: face(twin h)'s frame in face(h)'s frame.
+  Sl2 across(int h) const { return frame_[idx(h)] * flip_[idx(tri_->edge(h))] * inverse(frame_[idx(tri_->twin(h))]); }
 
-//! The transition across h: face(twin h)'s frame in face(h)'s frame.
-inline Sl2 across(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
-                  const std::vector<dd_real>& angle, int h) {
-  return edge_in_face(tri, lengths, angle, h) * translation(dd_real(lengths[idx(tri.edge(h))])) *
-         rotation(dd_real::_pi) * inverse(edge_in_face(tri, lengths, angle, tri.twin(h)));
-}
+ private:
+  const IntrinsicTriangulation* tri_;
+  std::vector<Sl2> frame_, flip_;
+};
 
 //! d(A·o, B·o) for the disk's origin o (i in the upper half plane): with C = B⁻¹A,
 //! 2 cosh d = tr(CᵀC), so sinh(d/2) = ½ √((a − d)² + (b + c)²), which keeps small distances.

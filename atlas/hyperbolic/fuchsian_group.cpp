@@ -102,12 +102,12 @@ void check_fuchsian_group_input(const IntrinsicTriangulation& tri, const std::ve
 //! layout's frame: the root face's first halfedge from the origin along the positive real axis,
 //! as layout_hyperbolic_disk puts it), composed chart to chart along the layout's gluing tree in
 //! double-double: a face glued across h (h in the new face) is P_{face(twin h)} · across(twin h).
-std::vector<dd::Sl2> face_placements(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
-                                     const std::vector<dd_real>& angle, const HyperbolicLayout& layout) {
+std::vector<dd::Sl2> face_placements(const IntrinsicTriangulation& tri, const dd::Frames& frames,
+                                     const HyperbolicLayout& layout) {
   std::vector<dd::Sl2> P(at(tri.n_faces()));
   for (int f : layout.face_order) {
     const int h = layout.parent_halfedge[at(f)];
-    if (h >= 0) P[at(f)] = P[at(tri.face(tri.twin(h)))] * dd::across(tri, lengths, angle, tri.twin(h));
+    if (h >= 0) P[at(f)] = P[at(tri.face(tri.twin(h)))] * frames.across(tri.twin(h));
   }
   return P;
 }
@@ -120,8 +120,8 @@ std::vector<dd::Sl2> face_placements(const IntrinsicTriangulation& tri, const st
 //! degree 2, the chains compute_deck_transformations picks), also in double-double: the closure
 //! of the developed metric across the cut, free of the domain's distance from the origin.
 //! Returns the pairing; none when the loop has no interior closing side.
-std::optional<dd::Sl2> fit_side_pairing(const IntrinsicTriangulation& tri, const std::vector<double>& lengths,
-                                        const std::vector<dd_real>& angle, const std::vector<dd::Sl2>& P,
+std::optional<dd::Sl2> fit_side_pairing(const IntrinsicTriangulation& tri, const dd::Frames& frames,
+                                        const std::vector<dd::Sl2>& P,
                                         const CutGraph& cut, const std::vector<int>& degree, int k,
                                         FuchsianGenerator& g) {
   g.loop = k;
@@ -138,12 +138,12 @@ std::optional<dd::Sl2> fit_side_pairing(const IntrinsicTriangulation& tri, const
   while (hi + 1 < m && degree[at(tri.head(sides[at(hi)]))] == 2 && chain_side(hi + 1)) ++hi;
   while (lo > 0 && degree[at(tri.tail(sides[at(lo)]))] == 2 && chain_side(lo - 1)) --lo;
   const dd::Sl2 G = dd::normalised(P[at(tri.face(tri.twin(closing)))] *
-                                   dd::inverse(dd::across(tri, lengths, angle, closing)) *
+                                   dd::inverse(frames.across(closing)) *
                                    dd::inverse(P[at(tri.face(closing))]));
   g.element = element_from_sl2r(dd::to_matrix<double>(G));
   g.side_edges = hi - lo + 1;
   // The corner at tail(x) in face(x): frame P_{face x} E_x (its origin is the corner).
-  auto corner = [&](int x) { return P[at(tri.face(x))] * dd::edge_in_face(tri, lengths, angle, x); };
+  auto corner = [&](int x) { return P[at(tri.face(x))] * frames.edge_in_face(x); };
   dd_real residual = 0.0;
   for (int i = lo; i <= hi; ++i) {
     const int h = sides[at(i)], o = tri.twin(h);
@@ -168,8 +168,8 @@ std::vector<Eigen::Matrix3d> fit_side_pairings(const IntrinsicTriangulation& tri
   std::vector<int> degree(at(tri.n_vertices()), 0);  // cut degree
   for (int h = 0; h < tri.n_halfedges(); ++h)
     if (cut.is_cut_edge[at(tri.edge(h))]) ++degree[at(tri.tail(h))];
-  const std::vector<dd_real> angle = dd::corner_angles(tri, lengths, "compute_fuchsian_group");
-  const std::vector<dd::Sl2> P = face_placements(tri, lengths, angle, layout);
+  const dd::Frames frames(tri, lengths, "compute_fuchsian_group");
+  const std::vector<dd::Sl2> P = face_placements(tri, frames, layout);
   const int n_loops = static_cast<int>(cut.loops.size());
   out.generators.resize(at(n_loops));
   out.applicable = n_loops > 0;
@@ -179,7 +179,7 @@ std::vector<Eigen::Matrix3d> fit_side_pairings(const IntrinsicTriangulation& tri
   exact.assign(at(n_loops), dd::Sl2{});
   for (int k = 0; k < n_loops; ++k) {
     FuchsianGenerator& g = out.generators[at(k)];
-    const std::optional<dd::Sl2> G = fit_side_pairing(tri, lengths, angle, P, cut, degree, k, g);
+    const std::optional<dd::Sl2> G = fit_side_pairing(tri, frames, P, cut, degree, k, g);
     if (!G) {
       out.applicable = false;
       continue;

@@ -76,7 +76,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     throw InvalidInput(who + ": edge_lengths has " + std::to_string(edge_lengths.size()) + " entries, the triangulation " +
                        std::to_string(tri.n_edges()) + " edges");
   if (cut.loops.empty() || cut.loops[0].empty()) throw InvalidInput(who + ": the cut graph has no loops");
-  const std::vector<dd_real> angle = dd::corner_angles(tri, edge_lengths, who);
+  const dd::Frames frames(tri, edge_lengths, who);
 
   LoopHolonomyDevelopment out;
   const int base = side_tail(tri, cut.loops[0][0]);
@@ -87,7 +87,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
   // frame: the base corner at the origin, o0 along the positive real axis). Crossing h from its
   // face into face(twin h) composes the transition E_h T(ℓ_h) R(π) E_t⁻¹ built from the two
   // faces' own lengths and angles (entries ~cosh ℓ), never a position in a global disk.
-  const dd::Sl2 reference = dd::edge_in_face(tri, edge_lengths, angle, o0);
+  const dd::Sl2 reference = frames.edge_in_face(o0);
   std::vector<dd::Sl2> exact;  // the loops' holonomies before rounding
   for (std::size_t li = 0; li < cut.loops.size(); ++li) {
     const std::vector<int>& sides = cut.loops[li];
@@ -97,7 +97,7 @@ LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tr
     int faces = 0;
     // Cross halfedge o of the current face into face(twin o).
     auto cross = [&](int o) {
-      A = A * dd::across(tri, edge_lengths, angle, o);
+      A = A * frames.across(o);
       ++faces;
     };
     // Whether rotating around tail(o) from outgoing halfedge o to `target`, clockwise (across o
