@@ -240,8 +240,10 @@ TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
   EXPECT_LT(d, 0.01);  // the required bound for two resolutions of one model
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
-  // With Ptolemy flips inside Newton (the default) the mesh's own start converges, no restart.
-  const HyperbolicAtlasResult flipped = compute_hyperbolic_atlas(mesh);
+  // With Ptolemy flips inside Newton from the mesh's own start: it converges there, no restart.
+  HyperbolicAtlasOptions on_mesh;
+  on_mesh.start = HyperbolicStart::mesh;
+  const HyperbolicAtlasResult flipped = compute_hyperbolic_atlas(mesh, on_mesh);
   EXPECT_EQ(flipped.start_triangulation, HyperbolicStart::mesh);
   EXPECT_TRUE(flipped.mesh_attempt.empty());
   EXPECT_GT(flipped.flow_flips, 0u);

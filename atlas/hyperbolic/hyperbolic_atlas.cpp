@@ -102,25 +102,37 @@ void compute_metric(IntrinsicTriangulation& input, const HyperbolicAtlasOptions&
   r.start_triangulation = HyperbolicStart::mesh;
   if (input.has_boundary()) r.ear_flips = flip_ears(input);
   if (options.start == HyperbolicStart::intrinsic_delaunay) flip_to_delaunay();
-  if (options.delaunay_flips && options.scheme == HyperbolicScheme::vertex_scaling && options.cut_loops.empty()) {
+  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
+  HyperbolicFlowOptions first = options.flow;
+  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
+  const bool flips = options.delaunay_flips && options.scheme == HyperbolicScheme::vertex_scaling &&
+                     options.cut_loops.empty();
+  // Vertex scaling with Ptolemy flips inside Newton (hyperbolic_delaunay_flow), on `input` as it
+  // is now; the flipped connectivity (same vertices) carries the metric from here on.
+  auto run_flipping_flow = [&] {
     const double scale = uniformization_length_scale(input);
     r.metric = make_hyperbolic_metric(input, options.scheme, scale);
     HyperbolicDelaunayFlowResult flow =
         hyperbolic_delaunay_flow(input, scale, std::vector<double>(input.n_vertices(), 0.0), options.flow);
     r.flow_flips = flow.n_flips;
-    // The flipped connectivity (same vertices) carries the metric from here on.
     input = with_lengths(flow.triangulation, flow.edge_lengths);
     r.flow = std::move(flow);
+  };
+  if (flips && !may_retry) {  // an explicit start: flips inside Newton from there
+    run_flipping_flow();
     return;
   }
-  const bool may_retry = options.start == HyperbolicStart::automatic && options.cut_loops.empty();
-  HyperbolicFlowOptions first = options.flow;
-  if (may_retry && first.stall_window == 0) first.stall_window = automatic_stall_window;
   run_flow(first);
   if (!r.flow.ok && may_retry) {
     r.mesh_attempt = "on the mesh's own triangulation: " + r.flow.message;
     flip_to_delaunay();
     run_flow(options.flow);
+    // Automatic start, last: where the fixed intrinsic Delaunay triangulation stalls too, the
+    // flow with flips inside Newton (the same surface), which no triangle inequality stops.
+    if (!r.flow.ok && flips) {
+      r.mesh_attempt += "; on the intrinsic Delaunay triangulation: " + r.flow.message;
+      run_flipping_flow();
+    }
   }
 }
 

@@ -56,9 +56,12 @@ struct HyperbolicAtlasOptions {
   HyperbolicScheme scheme = HyperbolicScheme::vertex_scaling;
   //! Vertex scaling: Delaunay (Ptolemy) flips of the λ-lengths sinh(l/2) inside the Newton
   //! iteration (atlas/hyperbolic/hyperbolic_delaunay_flow.h), so that no triangle inequality stops
-  //! the flow; the metric then lives on the flipped triangulation. Off (and always with a user cut
-  //! graph, whose vertex loops need the mesh's edges, or with circle packing, whose metrics are not
-  //! flip-compatible): the fixed-triangulation flow with the start options below.
+  //! the flow; the metric then lives on the flipped triangulation. With an explicit start (mesh,
+  //! intrinsic_delaunay) the flow flips from there; with the automatic start it is the last
+  //! resort, after the fixed mesh and fixed intrinsic Delaunay triangulations stalled (so every
+  //! mesh that converged before keeps its triangulation and its checks). Off (and always with a
+  //! user cut graph, whose vertex loops need the mesh's edges, or with circle packing, whose
+  //! metrics are not flip-compatible): the fixed-triangulation flow only.
   bool delaunay_flips = true;
   //! Flow controls; the default tolerance is tighter than the Euclidean one so that the layout
   //! and group residuals reach 1e-9.
