@@ -28,7 +28,7 @@ struct HyperbolicCommandOptions {
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
   CommonOptions common;
-  bool repair = false;
+  bool repair = false, no_flips = false;
 };
 
 int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
@@ -39,6 +39,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
   const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HyperbolicAtlasOptions ho = hyperbolic_atlas_options(o.scheme, o.start, o.tolerance, o.max_iterations, &progress);
+  ho.delaunay_flips = !o.no_flips;
   if (!o.cut.empty()) {
     CutFile cut = read_cut_file(o.cut);
     ho.cut_loops = std::move(cut.loops);
@@ -54,8 +55,9 @@ int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
     if (r.start_triangulation == HyperbolicStart::intrinsic_delaunay)
       std::printf("  on the intrinsic Delaunay triangulation (%zu flips)%s%s\n", r.delaunay_flips,
                   r.mesh_attempt.empty() ? "" : "; ", r.mesh_attempt.c_str());
-    std::printf("  %s metric: %d iterations, max|K| %.3g, area %.12g (-2 pi chi %.12g)\n", to_string(r.metric.scheme),
-                r.flow.iterations, r.flow.max_curvature_error, r.flow.hyperbolic_area, r.flow.target_area);
+    std::printf("  %s metric: %d iterations, %zu Delaunay (Ptolemy) flips, max|K| %.3g, area %.12g (-2 pi chi %.12g)\n",
+                to_string(r.metric.scheme), r.flow.iterations, r.flow_flips, r.flow.max_curvature_error,
+                r.flow.hyperbolic_area, r.flow.target_area);
     std::printf("  layout edge error %.3g, %d flipped, min 1-|z| %.3g; generators %zu, side residual %.3g, relation "
                 "residual %.3g\n",
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.layout.min_one_minus_radius,
@@ -108,6 +110,8 @@ Command add_hyperbolic_command(CLI::App& app) {
       ->check(output_file({".svg"}));
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: group words up to this length")
       ->check(integer_range(0, 4));
+  sub->add_flag("--no-flips", o->no_flips,
+                "Vertex scaling on a fixed triangulation (--start), without Delaunay flips inside the flow");
   sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));

@@ -74,6 +74,7 @@ nlohmann::json hyperbolic_report_json(const std::string& mesh, const HyperbolicA
   j["converged"] = r.flow.ok;
   j["start_triangulation"] = to_string(r.start_triangulation);
   j["delaunay_flips"] = r.delaunay_flips;
+  j["flips"] = r.flow_flips;
   j["ear_flips"] = r.ear_flips;
   j["mesh_attempt"] = r.mesh_attempt;
   j["iterations"] = r.flow.iterations;

@@ -225,7 +225,10 @@ TEST(HyperbolicAtlas, RefiningTheMeshChangesTheSpectrumByLessThanOnePercent) {
 // discretisation.
 TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   const auto path = test::corpus_mesh("skull.obj");
-  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(read_mesh(path.string()).mesh);
+  const TriangleMesh mesh = read_mesh(path.string()).mesh;
+  HyperbolicAtlasOptions fixed;  // the fixed-triangulation flow and its automatic restart
+  fixed.delaunay_flips = false;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(mesh, fixed);
   EXPECT_EQ(r.start_triangulation, HyperbolicStart::intrinsic_delaunay);
   EXPECT_GT(r.delaunay_flips, 0u);
   EXPECT_NE(r.mesh_attempt.find("stalled"), std::string::npos) << r.mesh_attempt;
@@ -237,6 +240,17 @@ TEST(HyperbolicAtlasCorpus, FullResolutionSkullNeedsTheIntrinsicDelaunayStart) {
   for (std::size_t k = 0; k < 20; ++k) worst = std::max(worst, std::abs(r.spectrum.lengths[k] / low.spectrum.lengths[k] - 1));
   EXPECT_LT(d, 0.01);  // the required bound for two resolutions of one model
   EXPECT_LT(worst, 0.02);  // single lengths: the systole moves 1.45% between the two remeshes
+  // With Ptolemy flips inside Newton from the mesh's own start: it converges there, no restart.
+  HyperbolicAtlasOptions on_mesh;
+  on_mesh.start = HyperbolicStart::mesh;
+  const HyperbolicAtlasResult flipped = compute_hyperbolic_atlas(mesh, on_mesh);
+  EXPECT_EQ(flipped.start_triangulation, HyperbolicStart::mesh);
+  EXPECT_TRUE(flipped.mesh_attempt.empty());
+  EXPECT_GT(flipped.flow_flips, 0u);
+  EXPECT_NEAR(flipped.flow.hyperbolic_area, 4 * std::numbers::pi, 1e-8 * 4 * std::numbers::pi);
+  EXPECT_LT(flipped.flow.max_curvature_error, 1e-10);
+  // Not asserted: its layout's edge error is 1.16e-9 on the flipped triangulation, just above
+  // the 1e-9 tolerance (the long double development of 100k faces), so flipped.ok is false.
 }
 
 TEST(HyperbolicAtlas, IntrinsicDelaunayStartOnABundledMesh) {
@@ -278,9 +292,60 @@ TEST(HyperbolicAtlas, OpenSurfaceGetsAGeodesicBoundaryMetricAndALayout) {
   EXPECT_TRUE(g.all_hyperbolic);
   ASSERT_EQ(g.boundary_length.size(), 1u);
   EXPECT_NEAR(g.boundary_translation_length[0], g.boundary_length[0], 1e-12 * g.boundary_length[0]);
-  EXPECT_THROW(develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word,
-                                       LoopSide::right),
-               InvalidInput);  // the boundary loop has no right side
+  // The boundary loop has no right side: there it is developed through its left faces, the
+  // same class, so the same holonomy.
+  const LoopHolonomyDevelopment right =
+      develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word, LoopSide::right);
+  ASSERT_EQ(right.loop.size(), g.developed.loop.size());
+  for (std::size_t k = 0; k < right.loop.size(); ++k)
+    EXPECT_NEAR(std::abs(static_cast<double>(right.loop[k].trace())),
+                std::abs(static_cast<double>(g.developed.loop[k].trace())),
+                1e-10 * std::abs(static_cast<double>(g.developed.loop[k].trace())))
+        << k;
+}
+
+// A sphere with 7 holes (the unit disk minus 6 round holes: genus 0, χ = −5). Its cut loops run
+// along boundaries both ways (boundary halfedges backwards, faces on their right), which the
+// loop development must follow through the faces on their other side. Checked against the free
+// group: the cut-disk word is ±I, and each boundary loop's holonomy translates by exactly the
+// boundary geodesic's length.
+TEST(HyperbolicAtlas, SphereWithSevenHolesDevelopsEveryLoop) {
+  std::vector<test::Disk2> holes;
+  for (int k = 0; k < 6; ++k)  // six round holes on a ring
+    holes.push_back({0.5 * std::cos(k * std::numbers::pi / 3), 0.5 * std::sin(k * std::numbers::pi / 3), 0.2});
+  // On the mesh's own triangles: the cut loops' reach (and with it the relation's floor in a
+  // double metric) depends on the triangulation; with flips inside Newton the loops of this
+  // mesh reach further and the word is ±I to 9.5e-8 only.
+  HyperbolicAtlasOptions o;
+  o.delaunay_flips = false;
+  const HyperbolicAtlasResult r = compute_hyperbolic_atlas(test::make_circle_domain(holes, 0.06, 7), o);
+  ASSERT_EQ(r.boundary_loops, 7);
+  ASSERT_EQ(r.euler_characteristic, -5);
+  ASSERT_TRUE(r.flow.ok) << r.flow.message;
+  EXPECT_NEAR(r.flow.hyperbolic_area, 10 * std::numbers::pi, 1e-8 * 10 * std::numbers::pi);
+  bool backwards = false;  // the case the development must handle
+  for (const auto& loop : r.cut.loops)
+    for (int s : loop) backwards = backwards || s < 0;
+  EXPECT_TRUE(backwards);
+  const OpenSurfaceGroup& g = r.open_group;
+  ASSERT_TRUE(g.ok) << g.message;
+  EXPECT_EQ(g.developed.loop.size(), 7u);
+  // The loops walk along boundaries (matrix entries up to ~6e3): the word is ±I to 7.9e-9 in
+  // double-double from the double metric (1e-4 when developed by placing points in long double).
+  EXPECT_LE(g.relation_residual, FuchsianGroupOptions{}.tolerance);
+  // Pushed to the other side where there is one: the same classes through other faces.
+  const LoopHolonomyDevelopment right =
+      develop_loop_holonomies(r.triangulation, r.flow.edge_lengths, r.cut, r.cut.check.boundary_word, LoopSide::right);
+  for (std::size_t k = 0; k < right.loop.size(); ++k) {
+    const double t = std::abs(static_cast<double>(g.developed.loop[k].trace()));
+    EXPECT_NEAR(std::abs(static_cast<double>(right.loop[k].trace())), t, 1e-10 * t) << k;
+  }
+  EXPECT_TRUE(g.all_hyperbolic);
+  ASSERT_EQ(g.boundary_length.size(), 7u);
+  EXPECT_LT(g.max_boundary_length_error, 1e-10);
+  // Not asserted: the projective atlas's transitions (Klein charts) reach 1.4e-9 here, above
+  // their 1e-9 tolerance, so r.ok is false for that reason alone.
+  EXPECT_EQ(r.message.find("loop holonomies"), std::string::npos) << r.message;
 }
 
 // lionstatue.obj (genus 3, one boundary loop) has a boundary vertex in one face only, where no

@@ -7,7 +7,8 @@
 //! The basepoint x₀ lies in a reference face F₀ at the cut's base vertex, which is placed in
 //! the Poincaré disk with its base corner at the origin and its next corner on the positive real
 //! axis. A loop (sides h₁ … h_m from the base vertex back to it) is developed face by face
-//! across edges (atlas/hyperbolic/hyperbolic_placement.h, long double): from F₀ around the base vertex to
+//! across edges, chart to chart (atlas/hyperbolic/dd_development.h: each crossing composes the SL(2,R)
+//! transition between the two faces' own frames, in double-double): from F₀ around the base vertex to
 //! face(h₁), then at every vertex v_j = head(h_j) around v_j from face(h_j) to face(h_{j+1})
 //! through the faces on the loop's left, finally around the base vertex back to F₀. F₀ arrives
 //! at a new placement, image of the first by one isometry H_γ: the holonomy. Developing is
@@ -20,10 +21,11 @@
 //! face(twin h_{j+1})) is homotopic to it with the same arcs at the base vertex, so it must give
 //! the same holonomy from a disjoint set of faces: LoopSide::right, an independent check.
 //!
-//! Precision. Each placement adds ε_ld e^r at distance r from F₀ (atlas/hyperbolic/hyperbolic_placement.h),
-//! and a loop's strip stays within about its length ℓ of F₀, so H_γ carries ε_ld e^ℓ — where a
-//! product of side pairings fitted in a fundamental domain of radius R carries ε e^{2R} per
-//! factor (README, "Where double precision ends").
+//! Precision. The product of transitions along a strip reaching distance r from F₀ has entries
+//! ~e^{r/2}; in double-double (~1e-32) its rounding stays far below the double metric's own
+//! closure (K ≈ 1e-15 per vertex, weighted by e^r), which is then the floor of the relation —
+//! where placing the strip's points in long double added ε_ld e^r per face, and a product of side
+//! pairings fitted in a fundamental domain of radius R carries ε e^{2R} per factor.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -53,12 +55,15 @@ struct LoopHolonomyDevelopment {
 //!        the residual is not computed.
 //! \pre cut a cut graph of tri (loops through cut.base_vertex), edge_lengths a hyperbolic metric
 //!      (K ≡ 0; geodesic boundary).
-//! Surfaces with boundary: a boundary loop runs along its boundary with the faces on its left,
-//! so only LoopSide::left develops it; at the base vertex the rotation goes the way round that
-//! stays inside the surface.
-//! \throw InvalidInput if the sizes do not match, a loop is not a closed path of halfedges
-//!        through the base vertex, the chosen side of a loop meets the boundary, or a face
-//!        violates the triangle inequality.
+//! Surfaces with boundary: a loop's sides may include boundary halfedges run backwards (~h, face
+//! on the right; atlas/topology/cut_graph.h) and boundary halfedges (face on the left only), so
+//! each side is developed through the face on the chosen side where there is one and through the
+//! face on its other side where the boundary leaves no choice; around a vertex the rotation goes
+//! the way that stays inside the surface. Every such arc runs inside the star of a vertex (a disk
+//! or a half disk), so the class of the loop is unchanged. On a surface with boundary the two
+//! sides therefore share faces and are not independent.
+//! \throw InvalidInput if the sizes do not match, a loop is not a closed path of sides through the
+//!        base vertex, or a face violates the triangle inequality.
 LoopHolonomyDevelopment develop_loop_holonomies(const IntrinsicTriangulation& tri,
                                                 const std::vector<double>& edge_lengths, const CutGraph& cut,
                                                 const GroupWord& boundary_word, LoopSide side = LoopSide::left);
