@@ -1,4 +1,4 @@
-// msp atlas MESH [-o atlas.glb] [--picture domain.svg] [--json FILE] [flow options]
+// msp atlas MESH [-o atlas.glb|atlas.obj] [--picture domain.svg] [--json FILE] [flow options]
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -77,7 +77,7 @@ nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& 
 }
 
 int run_atlas(const AtlasCommandOptions& o) {
-  check_output_names(o.output, o.picture);
+  check_output_names(o.output, o.picture, true);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
@@ -107,7 +107,10 @@ int run_atlas(const AtlasCommandOptions& o) {
   }
   AtlasPictureOptions pictures = o.picture_options;
   if (r.deck.all_translations && pictures.tile_depth < 2) pictures.tile_depth = 2;  // the 8 lattice neighbours
-  if (!o.output.empty()) write_gltf(o.output, atlas_gltf_scene(r, r.metric.mesh, pictures));
+  if (!o.output.empty() && output_is_obj(o.output))
+    write_file_atomically(o.output, atlas_obj_text(r, r.metric.mesh));
+  else if (!o.output.empty())
+    write_gltf(o.output, atlas_gltf_scene(r, r.metric.mesh, pictures));
   if (!o.picture.empty()) {
     SvgOptions so;
     so.background = SvgColour(1, 1, 1);
@@ -130,7 +133,7 @@ Command add_atlas_command(CLI::App& app) {
   add_flow_options(sub, o->flow);
   sub->add_option("--cut", o->cut, "Use this cut graph: loops as vertex lists, one per line, or an msp atlas report's "
                                    "cut_loops (JSON)");
-  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)");
+  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates: glTF (.glb, .gltf) with a checkerboard, or OBJ (.obj) with `vt` per corner (17 digits)");
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies");
   sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")
       ->check(CLI::PositiveNumber);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -166,6 +167,28 @@ GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, c
   scene.checkerboard = GltfCheckerboard{};
   scene.lines = cut_loop_lines(tri, r.cut, mesh);
   return scene;
+}
+
+std::string atlas_obj_text(const FlatAtlasResult& r, const TriangleMesh& mesh) {
+  const IntrinsicTriangulation& tri = r.metric.flow.triangulation;
+  const PlanarLayout& L = r.layout;
+  std::string out = "# msp atlas: the fundamental domain's layout coordinates as texture coordinates\n";
+  char line[128];
+  for (int v = 0; v < tri.n_vertices(); ++v) {
+    const Vec3& p = mesh.points[at(v)];
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+    out += line;
+  }
+  for (const Eigen::Vector2d& uv : L.copy_uv) {
+    std::snprintf(line, sizeof line, "vt %.17g %.17g\n", uv.x(), uv.y());
+    out += line;
+  }
+  for (int f = 0; f < tri.n_faces(); ++f) {
+    out += "f";
+    for (int h : tri.face_halfedges(f)) out += " " + std::to_string(tri.tail(h) + 1) + "/" + std::to_string(L.corner_copy[at(h)] + 1);
+    out += "\n";
+  }
+  return out;
 }
 
 SvgPicture atlas_svg_picture(const FlatAtlasResult& r, const AtlasPictureOptions& o) {

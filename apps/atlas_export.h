@@ -8,6 +8,7 @@
 #include "msp/io/svg_picture.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace msp::cli {
@@ -23,6 +24,12 @@ struct AtlasPictureOptions {
 //! scaled so the checkerboard shows checker_squares squares across the domain, one line mesh
 //! per cut loop.
 GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o);
+
+//! The surface as the flat metric's triangulation in Wavefront OBJ: `v` per vertex (mesh.points),
+//! `vt` per layout copy (the fundamental domain's planar coordinates, the chart coordinates of
+//! the cut-disk development, so the cut's two sides are the seams and their transitions the deck
+//! transformations), `f v/vt` per face; numbers with 17 significant digits (read back exactly).
+std::string atlas_obj_text(const FlatAtlasResult& r, const TriangleMesh& mesh);
 
 //! The fundamental domain (filled), its copies under the deck group words of length ≤
 //! tile_depth (lighter), the cut loops in colour on both sides of the cut, the singular

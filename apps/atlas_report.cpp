@@ -65,14 +65,20 @@ void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerif
   j["uncovered_edges"] = v.uncovered_edges;
 }
 
-void check_output_names(const std::string& gltf, const std::string& svg) {
-  auto extension = [](const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return e;
-  };
-  if (!gltf.empty() && extension(gltf) != ".glb" && extension(gltf) != ".gltf")
-    throw IOError(gltf + ": unknown output format (expected .glb or .gltf)");
+namespace {
+std::string extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return e;
+}
+}  // namespace
+
+bool output_is_obj(const std::string& path) { return extension(path) == ".obj"; }
+
+void check_output_names(const std::string& gltf, const std::string& svg, bool obj_allowed) {
+  if (!gltf.empty() && extension(gltf) != ".glb" && extension(gltf) != ".gltf" && !(obj_allowed && output_is_obj(gltf)))
+    throw IOError(gltf + (obj_allowed ? ": unknown output format (expected .glb, .gltf or .obj)"
+                                      : ": unknown output format (expected .glb or .gltf)"));
   if (!svg.empty() && extension(svg) != ".svg") throw IOError(svg + ": unknown picture format (expected .svg)");
 }
 

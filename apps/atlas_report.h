@@ -24,7 +24,11 @@ nlohmann::json cut_loops_json(const IntrinsicTriangulation& tri, const CutGraph&
 void add_atlas_json(nlohmann::json& j, const ChartAtlas& atlas, const AtlasVerification& v);
 
 //! Refuse output names msp cannot write before any work is done: the glTF must be .glb or
-//! .gltf, the picture .svg (empty names are not checked). \throw IOError naming the file.
-void check_output_names(const std::string& gltf, const std::string& svg);
+//! .gltf (or .obj where obj_allowed), the picture .svg (empty names are not checked).
+//! \throw IOError naming the file.
+void check_output_names(const std::string& gltf, const std::string& svg, bool obj_allowed = false);
+
+//! The output name ends in .obj (any case).
+bool output_is_obj(const std::string& path);
 
 }  // namespace msp::cli

@@ -20,5 +20,6 @@ Command add_atlas_command(CLI::App& app);
 Command add_hyperbolic_command(CLI::App& app);
 Command add_teichmuller_command(CLI::App& app);
 Command add_fit_command(CLI::App& app);
+Command add_check_atlas_command(CLI::App& app);
 
 }  // namespace msp::cli

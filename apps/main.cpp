@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   const std::vector<msp::cli::Command> commands{msp::cli::add_inspect_command(app), msp::cli::add_flow_command(app),
                                               msp::cli::add_atlas_command(app), msp::cli::add_signature_command(app),
                                               msp::cli::add_hyperbolic_command(app), msp::cli::add_teichmuller_command(app),
-                                              msp::cli::add_fit_command(app)};
+                                              msp::cli::add_fit_command(app), msp::cli::add_check_atlas_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,7 @@
 # optional), SVG pictures, cone/cut/metric files, atomic writes. The only layer that knows those
 # libraries; none of their types is in a header.
 msp_add_layer(msp_io FOLDER io EXPORT_NAME io COMPONENT io
-  SOURCES atomic_file.cpp cone_file.cpp cut_file.cpp file_precheck.cpp gltf_writer.cpp metric_file.cpp
+  SOURCES atomic_file.cpp cone_file.cpp cut_file.cpp file_precheck.cpp gltf_writer.cpp metric_file.cpp uv_mesh_file.cpp
           read_mesh.cpp step_writer.cpp svg_picture.cpp write_mesh.cpp
   PUBLIC msp_core
   PRIVATE OpenMeshCore $<BUILD_INTERFACE:TinyGLTF::TinyGLTF> $<BUILD_INTERFACE:Stb::Stb>
