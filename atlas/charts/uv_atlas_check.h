@@ -30,6 +30,14 @@
 //!     then the separating-axis test); angle and area distortion of the map surface → UV per face
 //!     (singular values σ₁ ≥ σ₂ of its Jacobian: conformal distortion σ₁/σ₂, area ratio σ₁σ₂
 //!     normalised by total UV area / total surface area).
+//!
+//! Not guaranteed: a seam whose points do not determine its true transition (a straight seam:
+//! affine maps look like similarities; a one-edge seam: two points, which a translation may fit
+//! exactly) gets the most special class that fits its points, and the cocycle around its end
+//! vertices then composes that class's map, which shows as a cocycle failure or a false
+//! singular vertex when the true map is more general. The counts `points` and the `determined`
+//! flags say where this can happen. Overlaps between different charts are not looked for
+//! (packed charts may legitimately share UV space in some pipelines).
 #include <Eigen/Core>
 #include <array>
 #include <string>
