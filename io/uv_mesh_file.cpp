@@ -148,7 +148,7 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
   std::map<std::array<double, 3>, int> weld;  // bit-identical positions → one mesh vertex
   for (const tinygltf::Mesh& mesh : m.meshes)
     for (const tinygltf::Primitive& prim : mesh.primitives) {
-      if (prim.mode != -1 && prim.mode != TINYGLTF_MODE_TRIANGLES) throw IOError(path + ": a primitive is not TRIANGLES");
+      if (prim.mode != -1 && prim.mode != TINYGLTF_MODE_TRIANGLES) continue;  // lines, points: no surface
       const tinygltf::Accessor& pos = attribute(m, prim, "POSITION", path);
       const tinygltf::Accessor& tex = attribute(m, prim, "TEXCOORD_0", path);
       if (tex.count != pos.count) throw IOError(path + ": TEXCOORD_0 and POSITION differ in count");
@@ -177,7 +177,7 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
         f.corner_uv.insert(f.corner_uv.end(), {uv[index[i]], uv[index[i + 1]], uv[index[i + 2]]});
       }
     }
-  if (f.mesh.triangles.empty()) throw IOError(path + ": no triangles");
+  if (f.mesh.triangles.empty()) throw IOError(path + ": no triangle primitives");
   return f;
 }
 

@@ -6,7 +6,7 @@
 //!     std::from_chars, i.e. correctly rounded to double (no 32-bit detour), so a layout written
 //!     with 17 significant digits reads back bit-exactly.
 //!   * glTF 2.0 (.gltf, .glb) through tinygltf: every triangle primitive's POSITION, TEXCOORD_0
-//!     and indices, in the mesh's own coordinates (node transforms are not applied). glTF
+//!     and indices (line and point primitives are skipped), in the mesh's own coordinates (node transforms are not applied). glTF
 //!     splits vertices along UV seams; vertices with bit-identical positions are welded back
 //!     into one, so a seam shares its mesh vertices and differs only in the corners' UVs.
 #include <Eigen/Core>
@@ -30,7 +30,7 @@ struct UvMeshFile {
 //! \throw IOError naming the file (and for OBJ the line) and the problem: missing file,
 //!        unknown extension, an unparsable or non-finite number, an index out of range, a face
 //!        corner without a texture coordinate, a face with fewer than 3 corners, no faces,
-//!        a glTF without TEXCOORD_0 or with non-triangle primitives.
+//!        a glTF triangle primitive without TEXCOORD_0, a glTF without triangles.
 UvMeshFile read_uv_mesh(const std::string& path);
 
 }  // namespace msp

@@ -53,6 +53,7 @@ msp_add_test(shared_meshes_test shared_meshes_test.cpp)
 msp_add_test(inspect_command_test inspect_command_test.cpp CLI)
 msp_add_test(toolchain_test toolchain_test.cpp LIBS msp_atlas msp_spline CHOLMOD::CHOLMOD Ceres::ceres OpenSubdiv::osdCPU TinyGLTF::TinyGLTF)
 msp_add_test(svg_picture_test svg_picture_test.cpp)
+msp_add_test(uv_mesh_file_test uv_mesh_file_test.cpp)
 # Reads its output back with tinygltf and stb, and runs the Khronos glTF-Validator on it.
 msp_add_test(gltf_writer_test gltf_writer_test.cpp LIBS TinyGLTF::TinyGLTF Stb::Stb)
 

@@ -18,6 +18,7 @@ msp_add_test(signature_command_test signature_command_test.cpp LIBS msp_atlas CL
 msp_add_test(chart_atlas_test chart_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(flat_atlas_test flat_atlas_test.cpp LIBS msp_atlas)
 msp_add_test(atlas_command_test atlas_command_test.cpp CLI)
+msp_add_test(check_atlas_command_test check_atlas_command_test.cpp CLI)
 msp_add_test(canonical_generators_test canonical_generators_test.cpp LIBS msp_atlas)
 msp_add_test(hyperbolic_triangle_test hyperbolic_triangle_test.cpp LIBS msp_atlas)
 msp_add_test(hyperbolic_metric_test hyperbolic_metric_test.cpp LIBS msp_atlas)
