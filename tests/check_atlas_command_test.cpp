@@ -121,6 +121,8 @@ TEST(CheckAtlasCommand, GlbAtlasChecksAtFloatPrecision) {
   EXPECT_EQ(x.check["transition_group"], "translation");
   EXPECT_EQ(x.check["transitions"].size(), 2u);
   EXPECT_EQ(x.check["vertices"], x.atlas["vertices"]);  // welded back at the seams
+  EXPECT_TRUE(x.check["singular_vertices"].empty());
+  EXPECT_GT(x.check["max_transition_residual"].get<double>(), 1e-9);  // float32, scaled: not exact
 }
 
 TEST(CheckAtlasCommand, PerturbedLayoutVertexIsCaughtWithItsSeam) {

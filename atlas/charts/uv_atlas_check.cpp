@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -50,6 +51,12 @@ Adjacency build_adjacency(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k)
       if (a.edges.face_edge[3 * f + at(k)] < 0) throw InvalidInput("face " + std::to_string(f) + " repeats a vertex");
   return a;
+}
+
+std::string sci(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
 }
 
 int find(std::vector<int>& parent, int i) {
@@ -336,13 +343,13 @@ UvAtlasCheck check_uv_atlas(const TriangleMesh& mesh, const std::vector<Eigen::V
       failures.push_back("seam " + std::to_string(i) + " (edge " + std::to_string(s.edges[0][0]) + "-" +
                          std::to_string(s.edges[0][1]) + ", " + std::to_string(s.edges.size()) + " edges) is " +
                          to_string(s.kind) + ", not " + to_string(o.required) + " (residual " +
-                         std::to_string(s.fits[at(static_cast<int>(o.required))].residual) + ")");
+                         sci(s.fits[at(static_cast<int>(o.required))].residual) + ")");
       break;
     }
   if (!r.cocycle_failures.empty())
     failures.push_back(std::to_string(r.cocycle_failures.size()) + " vertices where the cocycle does not close (first: " +
                        std::to_string(r.cocycle_failures[0].vertex) + ", residual " +
-                       std::to_string(r.cocycle_failures[0].residual) + ")");
+                       sci(r.cocycle_failures[0].residual) + ")");
   if (r.flipped_triangles) failures.push_back(std::to_string(r.flipped_triangles) + " flipped triangles (first: face " +
                                               std::to_string(r.flipped[0]) + ")");
   if (r.overlapping_pairs)

@@ -56,7 +56,10 @@ SeamClass seam_class_from_string(const std::string& name);
 
 struct UvAtlasCheckOptions {
   double tolerance = 1e-9;        //!< residuals relative to the layout's bounding-box diagonal
-  double angle_tolerance = 1e-6;  //!< radians: developed angles within this of 2π are regular
+  //! Radians: developed angles within this of 2π are regular (and their cocycle is tested
+  //! against tolerance, so a smaller cone shows as a cocycle failure). Wide enough for float32
+  //! UVs (glTF), where angles carry errors of ~1e-5.
+  double angle_tolerance = 1e-3;
   //! ok requires every seam's class at most this one (in the order of SeamClass).
   SeamClass required = SeamClass::affine;
   int max_listed = 100;  //!< most flipped triangles and overlapping pairs listed (all are counted)
