@@ -111,6 +111,11 @@ TEST(CheckAtlasCommand, GenusTwoSingleConeAtlasIsRigidWithTheConeSingular) {
   EXPECT_LT(c["max_transition_residual"].get<double>(), 1e-9);
   EXPECT_EQ(c["flipped_triangles"], x.atlas["flipped_triangles"]);
   expect_seams_are_deck_transformations(x);
+  // Rotations are not translations: --require translation fails, naming a seam.
+  const test::CommandResult r = test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require translation");
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("is rigid, not translation"), std::string::npos) << r.output;
+  EXPECT_EQ(test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require rigid").exit_code, 0);
 }
 
 TEST(CheckAtlasCommand, GlbAtlasChecksAtFloatPrecision) {
@@ -123,6 +128,11 @@ TEST(CheckAtlasCommand, GlbAtlasChecksAtFloatPrecision) {
   EXPECT_EQ(x.check["vertices"], x.atlas["vertices"]);  // welded back at the seams
   EXPECT_TRUE(x.check["singular_vertices"].empty());
   EXPECT_GT(x.check["max_transition_residual"].get<double>(), 1e-9);  // float32, scaled: not exact
+  // The same from a .gltf (JSON with an embedded buffer).
+  const Reports y = atlas_then_check(dir, "torus.obj", ".gltf", "--tolerance 1e-5");
+  ASSERT_EQ(y.check_exit, 0) << y.check_output;
+  EXPECT_EQ(y.check["transition_group"], "translation");
+  EXPECT_EQ(y.check["class_counts"]["translation"].get<int>(), 2);
 }
 
 TEST(CheckAtlasCommand, PerturbedLayoutVertexIsCaughtWithItsSeam) {

@@ -226,6 +226,53 @@ void fit_seam(UvSeam& seam, const std::vector<Vec2>& p, const std::vector<Vec2>&
     }
 }
 
+//! ok and message: every failed check, the first failing seam named.
+void judge(const UvAtlasCheckOptions& o, UvAtlasCheck& r) {
+  std::vector<std::string> failures;
+  for (std::size_t i = 0; i < r.seams.size(); ++i)
+    if (r.seams[i].kind > o.required) {
+      const UvSeam& s = r.seams[i];
+      failures.push_back("seam " + std::to_string(i) + " (edge " + std::to_string(s.edges[0][0]) + "-" +
+                         std::to_string(s.edges[0][1]) + ", " + std::to_string(s.edges.size()) + " edges) is " +
+                         to_string(s.kind) + ", not " + to_string(o.required) + " (residual " +
+                         sci(s.fits[at(static_cast<int>(o.required))].residual) + ")");
+      break;
+    }
+  if (!r.cocycle_failures.empty())
+    failures.push_back(std::to_string(r.cocycle_failures.size()) + " vertices where the cocycle does not close (first: " +
+                       std::to_string(r.cocycle_failures[0].vertex) + ", residual " +
+                       sci(r.cocycle_failures[0].residual) + ")");
+  if (r.flipped_triangles) failures.push_back(std::to_string(r.flipped_triangles) + " flipped triangles (first: face " +
+                                              std::to_string(r.flipped[0]) + ")");
+  if (r.overlapping_pairs)
+    failures.push_back(std::to_string(r.overlapping_pairs) + " overlapping triangle pairs (first: faces " +
+                       std::to_string(r.overlaps[0][0]) + ", " + std::to_string(r.overlaps[0][1]) + ")");
+  r.ok = failures.empty();
+  for (const std::string& f : failures) r.message += (r.message.empty() ? "" : "; ") + f;
+}
+
+//! The seam totals in msp atlas's keys.
+void summarise_seams(UvAtlasCheck& r) {
+  for (const UvSeam& s : r.seams) {
+    ++r.class_counts[at(static_cast<int>(s.kind))];
+    r.transition_class = std::max(r.transition_class, s.kind);
+    const int used = std::min(static_cast<int>(s.kind), static_cast<int>(SeamClass::projective));
+    r.max_transition_residual = std::max(r.max_transition_residual, s.fits[at(used)].residual);
+    r.max_affine_fit_residual =
+        std::max(r.max_affine_fit_residual, s.fits[at(static_cast<int>(SeamClass::affine))].residual);
+    const bool determined = s.fits[at(static_cast<int>(SeamClass::affine))].determined;
+    if (determined) r.max_orthogonality_residual = std::max(r.max_orthogonality_residual, s.orthogonality_residual);
+    r.underdetermined_fits += !determined;
+  }
+  switch (r.transition_class) {
+    case SeamClass::translation: r.transition_group = "translation"; break;
+    case SeamClass::rotation: case SeamClass::rigid: r.transition_group = "rigid"; break;
+    case SeamClass::similarity: case SeamClass::affine: r.transition_group = "affine"; break;
+    case SeamClass::projective: r.transition_group = "projective"; break;
+    case SeamClass::none: r.transition_group = "none"; break;
+  }
+}
+
 // The cocycle, overlaps and distortion are below check_uv_atlas.
 void check_cocycles(const Layout& L, const std::vector<UvSeam>& seams, const std::vector<int>& seam_of_slot,
                     const UvAtlasCheckOptions& o, UvAtlasCheck& r);
@@ -313,50 +360,11 @@ UvAtlasCheck check_uv_atlas(const TriangleMesh& mesh, const std::vector<Eigen::V
     r.seam_edges += static_cast<int>(edges.size());
     r.seams.push_back(std::move(seam));
   }
-  // Summary of the seams, in msp atlas's keys.
-  for (const UvSeam& s : r.seams) {
-    ++r.class_counts[at(static_cast<int>(s.kind))];
-    r.transition_class = std::max(r.transition_class, s.kind);
-    const int used = std::min(static_cast<int>(s.kind), static_cast<int>(SeamClass::projective));
-    r.max_transition_residual = std::max(r.max_transition_residual, s.fits[at(used)].residual);
-    r.max_affine_fit_residual =
-        std::max(r.max_affine_fit_residual, s.fits[at(static_cast<int>(SeamClass::affine))].residual);
-    const bool determined = s.fits[at(static_cast<int>(SeamClass::affine))].determined;
-    if (determined) r.max_orthogonality_residual = std::max(r.max_orthogonality_residual, s.orthogonality_residual);
-    r.underdetermined_fits += !determined;
-  }
-  switch (r.transition_class) {
-    case SeamClass::translation: r.transition_group = "translation"; break;
-    case SeamClass::rotation: case SeamClass::rigid: r.transition_group = "rigid"; break;
-    case SeamClass::similarity: case SeamClass::affine: r.transition_group = "affine"; break;
-    case SeamClass::projective: r.transition_group = "projective"; break;
-    case SeamClass::none: r.transition_group = "none"; break;
-  }
+  summarise_seams(r);
   check_cocycles(L, r.seams, seam_of_slot, o, r);
   check_overlaps(L, o, r);
   measure_distortion(L, r);
-  // Verdict.
-  std::vector<std::string> failures;
-  for (std::size_t i = 0; i < r.seams.size(); ++i)
-    if (r.seams[i].kind > o.required) {
-      const UvSeam& s = r.seams[i];
-      failures.push_back("seam " + std::to_string(i) + " (edge " + std::to_string(s.edges[0][0]) + "-" +
-                         std::to_string(s.edges[0][1]) + ", " + std::to_string(s.edges.size()) + " edges) is " +
-                         to_string(s.kind) + ", not " + to_string(o.required) + " (residual " +
-                         sci(s.fits[at(static_cast<int>(o.required))].residual) + ")");
-      break;
-    }
-  if (!r.cocycle_failures.empty())
-    failures.push_back(std::to_string(r.cocycle_failures.size()) + " vertices where the cocycle does not close (first: " +
-                       std::to_string(r.cocycle_failures[0].vertex) + ", residual " +
-                       sci(r.cocycle_failures[0].residual) + ")");
-  if (r.flipped_triangles) failures.push_back(std::to_string(r.flipped_triangles) + " flipped triangles (first: face " +
-                                              std::to_string(r.flipped[0]) + ")");
-  if (r.overlapping_pairs)
-    failures.push_back(std::to_string(r.overlapping_pairs) + " overlapping triangle pairs (first: faces " +
-                       std::to_string(r.overlaps[0][0]) + ", " + std::to_string(r.overlaps[0][1]) + ")");
-  r.ok = failures.empty();
-  for (const std::string& f : failures) r.message += (r.message.empty() ? "" : "; ") + f;
+  judge(o, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
