@@ -21,6 +21,7 @@ namespace {
 struct CheckAtlasOptions {
   std::string mesh, json, require = "affine";
   UvAtlasCheckOptions check;
+  UvMeshReadOptions read;
 };
 
 nlohmann::json seam_json(const UvSeam& s, std::size_t index) {
@@ -59,6 +60,8 @@ nlohmann::json report_json(const CheckAtlasOptions& o, const UvMeshFile& file, c
   j["vertices"] = file.mesh.n_vertices();
   j["faces"] = file.mesh.n_faces();
   j["polygons_triangulated"] = file.polygons_triangulated;
+  j["welded_vertices"] = file.welded_vertices;
+  j["boundary_edges"] = r.boundary_edges;
   j["tolerance"] = o.check.tolerance;
   j["required"] = o.require;
   j["ok"] = r.ok;
@@ -96,14 +99,14 @@ nlohmann::json report_json(const CheckAtlasOptions& o, const UvMeshFile& file, c
 int run_check_atlas(CheckAtlasOptions o) {
   o.check.required = seam_class_from_string(o.require);  // CLI11 has checked the name already
   const auto t0 = std::chrono::steady_clock::now();
-  const UvMeshFile file = read_uv_mesh(o.mesh);
+  const UvMeshFile file = read_uv_mesh(o.mesh, o.read);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<Eigen::Vector2d> corner_uv;
   corner_uv.reserve(file.corner_uv.size());
   for (int i : file.corner_uv) corner_uv.push_back(file.uvs[static_cast<std::size_t>(i)]);
   const UvAtlasCheck r = check_uv_atlas(file.mesh, corner_uv, o.check);
-  std::printf("%s: %d charts, %zu seams (%d edges): %s\n", o.mesh.c_str(), r.charts, r.seams.size(), r.seam_edges,
-              r.ok ? "atlas checked" : r.message.c_str());
+  std::printf("%s: %d charts, %zu seams (%d edges), %d boundary edges: %s\n", o.mesh.c_str(), r.charts, r.seams.size(),
+              r.seam_edges, r.boundary_edges, r.ok ? "atlas checked" : r.message.c_str());
   std::printf("  transitions %s (", to_string(r.transition_class));
   for (int c = 0, shown = 0; c < seam_class_count; ++c)
     if (r.class_counts[static_cast<std::size_t>(c)])
@@ -127,6 +130,7 @@ Command add_check_atlas_command(CLI::App& app) {
                                                     "transition map, cocycles, flipped and overlapping triangles, distortion");
   sub->add_option("mesh", o->mesh, "Mesh with texture coordinates (.obj, .gltf, .glb)")->required();
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_flag("--weld", o->read.weld, "OBJ: merge vertices with bit-identical positions first (files with one v per vt)");
   sub->add_option("--tolerance", o->check.tolerance, "Residuals accepted, relative to the layout's diagonal")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

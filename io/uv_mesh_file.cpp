@@ -158,6 +158,7 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
         for (int c = 0; c < 3; ++c) x[static_cast<std::size_t>(c)] = accessor_value(m, pos, i, c, 3, path);
         const auto [it, fresh] = weld.emplace(x, static_cast<int>(f.mesh.points.size()));
         if (fresh) f.mesh.points.emplace_back(x[0], x[1], x[2]);
+        else ++f.welded_vertices;
         vertex[i] = it->second;
         uv[i] = static_cast<int>(f.uvs.size());
         f.uvs.emplace_back(accessor_value(m, tex, i, 0, 2, path), accessor_value(m, tex, i, 1, 2, path));
@@ -181,13 +182,34 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
   return f;
 }
 
+//! Merge vertices with bit-identical positions (the first of each keeps its index order).
+void weld_positions(UvMeshFile& f) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<int> to(f.mesh.points.size());
+  std::vector<Vec3> points;
+  for (std::size_t v = 0; v < f.mesh.points.size(); ++v) {
+    const Vec3& p = f.mesh.points[v];
+    const auto [it, fresh] = index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(points.size()));
+    if (fresh) points.push_back(p);
+    to[v] = it->second;
+  }
+  f.welded_vertices += f.mesh.points.size() - points.size();
+  f.mesh.points = std::move(points);
+  for (Triangle& t : f.mesh.triangles)
+    for (int& v : t) v = to[static_cast<std::size_t>(v)];
+}
+
 }  // namespace
 
-UvMeshFile read_uv_mesh(const std::string& path) {
+UvMeshFile read_uv_mesh(const std::string& path, const UvMeshReadOptions& options) {
   if (std::filesystem::is_directory(path)) throw IOError(path + ": is a directory, not a mesh file");
   if (!std::filesystem::exists(path)) throw IOError(path + ": no such file");
   const std::string e = lower_extension(path);
-  if (e == ".obj") return read_obj(path);
+  if (e == ".obj") {
+    UvMeshFile f = read_obj(path);
+    if (options.weld) weld_positions(f);
+    return f;
+  }
   if (e == ".gltf" || e == ".glb") return read_gltf(path, e == ".glb");
   throw IOError(path + ": unsupported extension '" + e + "' for a mesh with UVs (expected .obj, .gltf or .glb)");
 }

@@ -24,6 +24,13 @@ struct UvMeshFile {
   std::vector<Eigen::Vector2d> uvs;   //!< the distinct texture coordinates of the file
   std::vector<int> corner_uv;         //!< 3 per triangle: index into uvs of each corner
   std::size_t polygons_triangulated = 0;  //!< OBJ faces with more than 3 corners
+  std::size_t welded_vertices = 0;        //!< vertices merged into others (glTF; OBJ with weld)
+};
+
+struct UvMeshReadOptions {
+  //! OBJ: merge vertices with bit-identical positions first (for files that write one `v` per
+  //! `vt`, where the seams would otherwise be boundaries). glTF is always welded.
+  bool weld = false;
 };
 
 //! Read an OBJ, glTF or GLB mesh with texture coordinates (format from the extension).
@@ -31,6 +38,6 @@ struct UvMeshFile {
 //!        unknown extension, an unparsable or non-finite number, an index out of range, a face
 //!        corner without a texture coordinate, a face with fewer than 3 corners, no faces,
 //!        a glTF triangle primitive without TEXCOORD_0, a glTF without triangles.
-UvMeshFile read_uv_mesh(const std::string& path);
+UvMeshFile read_uv_mesh(const std::string& path, const UvMeshReadOptions& options = {});
 
 }  // namespace msp

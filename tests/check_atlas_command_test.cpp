@@ -118,6 +118,48 @@ TEST(CheckAtlasCommand, GenusTwoSingleConeAtlasIsRigidWithTheConeSingular) {
   EXPECT_EQ(test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require rigid").exit_code, 0);
 }
 
+TEST(CheckAtlasCommand, ObjSplitAtItsSeamsNeedsWeld) {
+  // The eight atlas rewritten with one v per vt (as some tools write OBJ): the seams become
+  // boundary edges, which the report shows; --weld restores them.
+  test::ScratchDir dir;
+  const Reports x = atlas_then_check(dir, "eight.off");
+  ASSERT_EQ(x.check_exit, 0) << x.check_output;
+  std::ifstream in(dir / "atlas.obj");
+  std::vector<std::string> v, vt, f;
+  for (std::string l; std::getline(in, l);) (l.rfind("v ", 0) == 0 ? v : l.rfind("vt ", 0) == 0 ? vt : f).push_back(l);
+  std::vector<int> vertex_of_vt(vt.size(), -1);
+  for (const std::string& l : f) {
+    if (l.rfind("f ", 0) != 0) continue;
+    std::istringstream s(l.substr(2));
+    for (std::string c; s >> c;) vertex_of_vt[static_cast<std::size_t>(std::stoi(c.substr(c.find('/') + 1)) - 1)] = std::stoi(c) - 1;
+  }
+  std::string text;
+  for (int p : vertex_of_vt) text += v[static_cast<std::size_t>(p)] + "\n";  // vertex k = copy k
+  for (const std::string& l : vt) text += l + "\n";
+  for (const std::string& l : f) {
+    if (l.rfind("f ", 0) != 0) continue;
+    std::istringstream s(l.substr(2));
+    text += "f";
+    for (std::string c; s >> c;) {
+      const std::string t = c.substr(c.find('/') + 1);
+      text += " " + t + "/" + t;
+    }
+    text += "\n";
+  }
+  const fs::path split = dir / "split.obj", a = dir / "a.json", b = dir / "b.json";
+  test::write_text(split, text);
+  ASSERT_EQ(test::run_msp("check-atlas '" + split.string() + "' --json '" + a.string() + "'").exit_code, 0);
+  const nlohmann::json plain = test::load_json(a);
+  EXPECT_TRUE(plain["transitions"].empty());
+  EXPECT_EQ(plain["boundary_edges"].get<int>(), 2 * x.check["seam_edges"].get<int>());
+  ASSERT_EQ(test::run_msp("check-atlas '" + split.string() + "' --weld --json '" + b.string() + "'").exit_code, 0);
+  const nlohmann::json welded = test::load_json(b);
+  EXPECT_EQ(welded["boundary_edges"].get<int>(), 0);
+  EXPECT_EQ(welded["class_counts"], x.check["class_counts"]);
+  EXPECT_EQ(welded["singular_vertices"].size(), 1u);
+  EXPECT_EQ(welded["max_transition_residual"], x.check["max_transition_residual"]);
+}
+
 TEST(CheckAtlasCommand, GlbAtlasChecksAtFloatPrecision) {
   // The glTF's TEXCOORD_0 are float32 (and scaled): translations to ~1e-7, not to 1e-9.
   test::ScratchDir dir;

@@ -67,6 +67,7 @@ TEST(UvAtlasCheck, GridTorusSeamsAreTheTwoTranslations) {
   EXPECT_EQ(r.charts, 1);
   ASSERT_EQ(r.seams.size(), 2u);
   EXPECT_EQ(r.seam_edges, n + m);
+  EXPECT_EQ(r.boundary_edges, 0);
   EXPECT_EQ(r.class_counts[0], 2);
   EXPECT_EQ(r.transition_group, "translation");
   for (const UvSeam& s : r.seams) {
@@ -209,6 +210,7 @@ TEST(UvAtlasCheck, StripWoundPastACircleOverlapsWithoutFlips) {
   const UvAtlasCheck r = check_uv_atlas(g.mesh, g.uv);
   EXPECT_EQ(r.charts, 1);
   EXPECT_TRUE(r.seams.empty());
+  EXPECT_EQ(r.boundary_edges, 2 * (n + m));
   EXPECT_EQ(r.flipped_triangles, 0);
   // 0.2 turn of 80 · 1/1.2 columns per turn lies over the start: 13.3 columns of 2 × 2 faces.
   EXPECT_GT(r.overlapping_pairs, 2 * 13);

@@ -45,6 +45,27 @@ TEST(UvMeshFile, ObjCornersQuadsNegativeIndicesAndExactDoubles) {
   EXPECT_EQ(f.uvs[3].x(), 2.5e-300);   // far below float's range
 }
 
+TEST(UvMeshFile, WeldMergesBitIdenticalPositions) {
+  test::ScratchDir dir;
+  const auto path = dir / "split.obj";
+  // Two triangles along the edge x = 1, written with their own copies of its end points.
+  test::write_text(path,
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 0 0\nv 2 0 0\nv 1 1 0\nv 1 1 1e-17\n"
+                   "vt 0 0\nvt 1 0\nvt 1 1\nvt 5 0\nvt 6 0\nvt 5 1\n"
+                   "f 1/1 2/2 3/3\nf 4/4 5/5 6/6\nf 3/3 6/6 7/6\n");
+  const UvMeshFile plain = read_uv_mesh(path.string());
+  EXPECT_EQ(plain.mesh.n_vertices(), 7u);
+  EXPECT_EQ(plain.welded_vertices, 0u);
+  UvMeshReadOptions o;
+  o.weld = true;
+  const UvMeshFile welded = read_uv_mesh(path.string(), o);
+  EXPECT_EQ(welded.mesh.n_vertices(), 5u);  // (1,0,0) and (1,1,0) merged; (1,1,1e-17) is not (1,1,0)
+  EXPECT_EQ(welded.welded_vertices, 2u);
+  EXPECT_EQ(welded.mesh.triangles[1], (Triangle{1, 3, 2}));
+  EXPECT_EQ(welded.mesh.triangles[2], (Triangle{2, 2, 4}));
+  EXPECT_EQ(welded.corner_uv, plain.corner_uv);
+}
+
 TEST(UvMeshFile, RefusalsNameFileAndLine) {
   test::ScratchDir dir;
   auto refused = [&](const std::string& name, const std::string& text, const std::string& expected) {

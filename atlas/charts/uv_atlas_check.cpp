@@ -318,7 +318,10 @@ UvAtlasCheck check_uv_atlas(const TriangleMesh& mesh, const std::vector<Eigen::V
   std::iota(parent.begin(), parent.end(), 0);
   for (int s = 0; s < static_cast<int>(corner_uv.size()); ++s) {
     const int t = L.adj.twin[at(s)];
-    if (t < 0) continue;
+    if (t < 0) {
+      ++r.boundary_edges;
+      continue;
+    }
     const bool seam = L.corner(s) != L.corner(Layout::next(t)) || L.corner(Layout::next(s)) != L.corner(t);
     L.seam_slot[at(s)] = seam;
     if (!seam) parent[at(find(parent, s / 3))] = find(parent, t / 3);

@@ -93,6 +93,7 @@ struct UvAtlasCheck {
   int charts = 0;
   std::vector<int> face_chart;  //!< per face
   int seam_edges = 0;
+  int boundary_edges = 0;  //!< edges in one face (a file that splits its vertices at seams has only these)
   std::vector<UvSeam> seams;
   std::array<int, seam_class_count> class_counts{};  //!< seams per SeamClass
   SeamClass transition_class = SeamClass::translation;  //!< the least special seam class
