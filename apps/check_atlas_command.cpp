@@ -1,10 +1,9 @@
 // msp check-atlas MESH [--json FILE] [--tolerance T] [--require CLASS]: check a UV layout msp did
 // not build (atlas/charts/uv_atlas_check.h) — seams, transition classes, cocycles, flips, overlaps.
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "apps/atlas_report.h"
 #include "apps/commands.h"
@@ -90,8 +89,10 @@ nlohmann::json report_json(const CheckAtlasOptions& o, const UvMeshFile& file, c
   j["overlapping_faces"] = nlohmann::json::array();
   for (const auto& p : r.overlaps) j["overlapping_faces"].push_back({p[0], p[1]});
   j["layout_diagonal"] = r.layout_diagonal;
-  j["distortion"] = {{"max_conformal", r.max_conformal_distortion}, {"mean_conformal", r.mean_conformal_distortion},
-                     {"min_area_ratio", r.min_area_ratio}, {"max_area_ratio", r.max_area_ratio}};
+  j["distortion"] = {{"max_conformal", r.max_conformal_distortion},
+                     {"mean_conformal", r.mean_conformal_distortion},
+                     {"min_area_ratio", r.min_area_ratio},
+                     {"max_area_ratio", r.max_area_ratio}};
   j["timings_s"] = {{"read", read_s}, {"check", r.seconds}};
   return j;
 }
@@ -110,7 +111,8 @@ int run_check_atlas(CheckAtlasOptions o) {
   std::printf("  transitions %s (", to_string(r.transition_class));
   for (int c = 0, shown = 0; c < seam_class_count; ++c)
     if (r.class_counts[static_cast<std::size_t>(c)])
-      std::printf("%s%d %s", shown++ ? ", " : "", r.class_counts[static_cast<std::size_t>(c)], to_string(static_cast<SeamClass>(c)));
+      std::printf("%s%d %s", shown++ ? ", " : "", r.class_counts[static_cast<std::size_t>(c)],
+                  to_string(static_cast<SeamClass>(c)));
   std::printf("), max residual %.3g, cocycle %.3g, %zu singular vertices, %d flipped, %d overlapping pairs\n",
               r.max_transition_residual, r.max_cocycle_residual, r.singular_vertices.size(), r.flipped_triangles,
               r.overlapping_pairs);
@@ -126,23 +128,27 @@ int run_check_atlas(CheckAtlasOptions o) {
 
 Command add_check_atlas_command(CLI::App& app) {
   auto o = std::make_shared<CheckAtlasOptions>();
-  CLI::App* sub = app.add_subcommand("check-atlas", "Check a UV layout (OBJ vt, glTF TEXCOORD_0): seams, the class of every "
-                                                    "transition map, cocycles, flipped and overlapping triangles, distortion");
+  CLI::App* sub = app.add_subcommand("check-atlas",
+                                     "Check a UV layout (OBJ vt, glTF TEXCOORD_0): seams, the class of every "
+                                     "transition map, cocycles, flipped and overlapping triangles, distortion");
   sub->add_option("mesh", o->mesh, "Mesh with texture coordinates (.obj, .gltf, .glb)")->required();
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  sub->add_flag("--weld", o->read.weld, "OBJ: merge vertices with bit-identical positions first (files with one v per vt)");
+  sub->add_flag("--weld", o->read.weld,
+                "OBJ: merge vertices with bit-identical positions first (files with one v per vt)");
   sub->add_option("--tolerance", o->check.tolerance, "Residuals accepted, relative to the layout's diagonal")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("--angle-tolerance", o->check.angle_tolerance, "Radians: developed angles this close to 2π are regular")
+  sub->add_option("--angle-tolerance", o->check.angle_tolerance,
+                  "Radians: developed angles this close to 2π are regular")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--require", o->require, "Least special transition class accepted")
       ->check(CLI::IsMember({"translation", "rotation", "rigid", "similarity", "affine", "projective"}))
       ->capture_default_str();
-  sub->footer("Exit status: 0 every seam of the required class or better and no cocycle failure, flipped or overlapping "
-              "triangle; 5 a check failed (the report is still written); 3 file errors; 4 unusable mesh; 2 bad "
-              "command line.");
+  sub->footer(
+      "Exit status: 0 every seam of the required class or better and no cocycle failure, flipped or overlapping "
+      "triangle; 5 a check failed (the report is still written); 3 file errors; 4 unusable mesh; 2 bad "
+      "command line.");
   return {sub, [o] { return run_check_atlas(*o); }};
 }
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -62,7 +62,8 @@ struct ObjParser {
       fail(std::string("bad ") + what + " index '" + std::string(s) + "'");
     const long n = static_cast<long>(count), k = i > 0 ? i - 1 : n + i;
     if (k < 0 || k >= n)
-      fail(std::string(what) + " index " + std::to_string(i) + " out of range (" + std::to_string(n) + " defined so far)");
+      fail(std::string(what) + " index " + std::to_string(i) + " out of range (" + std::to_string(n) +
+           " defined so far)");
     return static_cast<int>(k);
   }
 };
@@ -93,7 +94,8 @@ UvMeshFile read_obj(const std::string& path) {
         if (s1 == std::string_view::npos || s1 + 1 >= c.size() || c[s1 + 1] == '/')
           p.fail("face corner '" + std::string(c) + "' has no texture coordinate (expected v/vt or v/vt/vn)");
         const std::size_t s2 = c.find('/', s1 + 1);
-        const std::string_view vt = c.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+        const std::string_view vt =
+            c.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
         corners.push_back({p.index(c.substr(0, s1), f.mesh.points.size(), "vertex"),
                            p.index(vt, f.uvs.size(), "texture coordinate")});
       }
@@ -117,14 +119,29 @@ double accessor_value(const tinygltf::Model& m, const tinygltf::Accessor& a, std
   const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
   const std::size_t stride = v.byteStride ? v.byteStride : static_cast<std::size_t>(size * n_components);
   const std::size_t at = v.byteOffset + a.byteOffset + i * stride + static_cast<std::size_t>(c * size);
-  if (size <= 0 || at + static_cast<std::size_t>(size) > b.data.size()) throw IOError(path + ": accessor outside its buffer");
+  if (size <= 0 || at + static_cast<std::size_t>(size) > b.data.size())
+    throw IOError(path + ": accessor outside its buffer");
   const unsigned char* d = b.data.data() + at;
   switch (a.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float x; std::memcpy(&x, d, 4); return x; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? d[0] / 255.0 : d[0];
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t x; std::memcpy(&x, d, 2); return a.normalized ? x / 65535.0 : x; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t x; std::memcpy(&x, d, 4); return x; }
-    default: throw IOError(path + ": unsupported accessor component type " + std::to_string(a.componentType));
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float x;
+      std::memcpy(&x, d, 4);
+      return x;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return a.normalized ? d[0] / 255.0 : d[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t x;
+      std::memcpy(&x, d, 2);
+      return a.normalized ? x / 65535.0 : x;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t x;
+      std::memcpy(&x, d, 4);
+      return x;
+    }
+    default:
+      throw IOError(path + ": unsupported accessor component type " + std::to_string(a.componentType));
   }
 }
 
@@ -141,7 +158,8 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model m;
   std::string err, warn;
-  const bool loaded = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
+  const bool loaded =
+      binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
   if (!loaded) throw IOError(path + ": cannot read glTF: " + err);
   UvMeshFile f;
   f.path = path;
@@ -157,8 +175,10 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
         std::array<double, 3> x{};
         for (int c = 0; c < 3; ++c) x[static_cast<std::size_t>(c)] = accessor_value(m, pos, i, c, 3, path);
         const auto [it, fresh] = weld.emplace(x, static_cast<int>(f.mesh.points.size()));
-        if (fresh) f.mesh.points.emplace_back(x[0], x[1], x[2]);
-        else ++f.welded_vertices;
+        if (fresh)
+          f.mesh.points.emplace_back(x[0], x[1], x[2]);
+        else
+          ++f.welded_vertices;
         vertex[i] = it->second;
         uv[i] = static_cast<int>(f.uvs.size());
         f.uvs.emplace_back(accessor_value(m, tex, i, 0, 2, path), accessor_value(m, tex, i, 1, 2, path));
@@ -166,14 +186,16 @@ UvMeshFile read_gltf(const std::string& path, bool binary) {
       std::vector<std::size_t> index;
       if (prim.indices >= 0) {
         const tinygltf::Accessor& ia = m.accessors.at(static_cast<std::size_t>(prim.indices));
-        for (std::size_t i = 0; i < ia.count; ++i) index.push_back(static_cast<std::size_t>(accessor_value(m, ia, i, 0, 1, path)));
+        for (std::size_t i = 0; i < ia.count; ++i)
+          index.push_back(static_cast<std::size_t>(accessor_value(m, ia, i, 0, 1, path)));
       } else {
         for (std::size_t i = 0; i < pos.count; ++i) index.push_back(i);
       }
       if (index.size() % 3 != 0) throw IOError(path + ": triangle index count not a multiple of 3");
       for (std::size_t i = 0; i < index.size(); i += 3) {
         for (std::size_t k = 0; k < 3; ++k)
-          if (index[i + k] >= pos.count) throw IOError(path + ": index " + std::to_string(index[i + k]) + " out of range");
+          if (index[i + k] >= pos.count)
+            throw IOError(path + ": index " + std::to_string(index[i + k]) + " out of range");
         f.mesh.triangles.push_back({vertex[index[i]], vertex[index[i + 1]], vertex[index[i + 2]]});
         f.corner_uv.insert(f.corner_uv.end(), {uv[index[i]], uv[index[i + 1]], uv[index[i + 2]]});
       }

@@ -6,9 +6,9 @@
 //!     std::from_chars, i.e. correctly rounded to double (no 32-bit detour), so a layout written
 //!     with 17 significant digits reads back bit-exactly.
 //!   * glTF 2.0 (.gltf, .glb) through tinygltf: every triangle primitive's POSITION, TEXCOORD_0
-//!     and indices (line and point primitives are skipped), in the mesh's own coordinates (node transforms are not applied). glTF
-//!     splits vertices along UV seams; vertices with bit-identical positions are welded back
-//!     into one, so a seam shares its mesh vertices and differs only in the corners' UVs.
+//!     and indices (line and point primitives are skipped), in the mesh's own coordinates (node transforms are not
+//!     applied). glTF splits vertices along UV seams; vertices with bit-identical positions are welded back into one,
+//!     so a seam shares its mesh vertices and differs only in the corners' UVs.
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
@@ -20,9 +20,9 @@ namespace msp {
 
 struct UvMeshFile {
   std::string path;
-  TriangleMesh mesh;                  //!< positions and triangles (position indices)
-  std::vector<Eigen::Vector2d> uvs;   //!< the distinct texture coordinates of the file
-  std::vector<int> corner_uv;         //!< 3 per triangle: index into uvs of each corner
+  TriangleMesh mesh;                      //!< positions and triangles (position indices)
+  std::vector<Eigen::Vector2d> uvs;       //!< the distinct texture coordinates of the file
+  std::vector<int> corner_uv;             //!< 3 per triangle: index into uvs of each corner
   std::size_t polygons_triangulated = 0;  //!< OBJ faces with more than 3 corners
   std::size_t welded_vertices = 0;        //!< vertices merged into others (glTF; OBJ with weld)
 };

@@ -39,12 +39,13 @@ struct Reports {
 Reports atlas_then_check(const test::ScratchDir& dir, const std::string& mesh, const std::string& ext = ".obj",
                          const std::string& check_options = "") {
   const fs::path out = dir / ("atlas" + ext), a = dir / "atlas.json", c = dir / "check.json";
-  const test::CommandResult r = test::run_msp("atlas '" + test::data_path(mesh) + "' -q -o '" + out.string() +
-                                              "' --json '" + a.string() + "'");
+  const test::CommandResult r =
+      test::run_msp("atlas '" + test::data_path(mesh) + "' -q -o '" + out.string() + "' --json '" + a.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   Reports x;
   x.atlas = test::load_json(a);
-  const test::CommandResult k = test::run_msp("check-atlas '" + out.string() + "' --json '" + c.string() + "' " + check_options);
+  const test::CommandResult k =
+      test::run_msp("check-atlas '" + out.string() + "' --json '" + c.string() + "' " + check_options);
   x.check_exit = k.exit_code;
   x.check_output = k.output;
   if (fs::exists(c)) x.check = test::load_json(c);
@@ -88,8 +89,8 @@ TEST(CheckAtlasCommand, TorusAtlasSeamsAreTranslations) {
   EXPECT_EQ(c["overlapping_pairs"].get<int>(), 0);
   EXPECT_EQ(c["interior_vertices"], x.atlas["vertices"]);
   for (const char* key : {"transitions", "transition_group", "max_transition_residual", "max_orthogonality_residual",
-                          "max_affine_fit_residual", "underdetermined_fits", "max_cocycle_residual", "flipped_triangles",
-                          "class_counts", "distortion", "cocycle_failures", "overlapping_faces"})
+                          "max_affine_fit_residual", "underdetermined_fits", "max_cocycle_residual",
+                          "flipped_triangles", "class_counts", "distortion", "cocycle_failures", "overlapping_faces"})
     EXPECT_TRUE(c.contains(key)) << key;
   expect_seams_are_deck_transformations(x);
 }
@@ -103,7 +104,8 @@ TEST(CheckAtlasCommand, GenusTwoSingleConeAtlasIsRigidWithTheConeSingular) {
   EXPECT_EQ(c["transition_group"], x.atlas["transition_group"]);
   EXPECT_EQ(c["transitions"].size(), 4u);
   EXPECT_EQ(c["class_counts"]["rigid"].get<int>(), 4);
-  for (const auto& t : c["transitions"]) EXPECT_GT(t["residuals"]["rotation"].get<double>(), 1e-6);  // not quarter turns
+  for (const auto& t : c["transitions"])
+    EXPECT_GT(t["residuals"]["rotation"].get<double>(), 1e-6);  // not quarter turns
   ASSERT_EQ(c["singular_vertices"].size(), 1u);
   EXPECT_EQ(c["singular_vertices"][0]["vertex"], x.atlas["singular_vertex"]);
   EXPECT_NEAR(c["singular_vertices"][0]["angle"].get<double>(), 6 * std::numbers::pi, 1e-8);
@@ -112,7 +114,8 @@ TEST(CheckAtlasCommand, GenusTwoSingleConeAtlasIsRigidWithTheConeSingular) {
   EXPECT_EQ(c["flipped_triangles"], x.atlas["flipped_triangles"]);
   expect_seams_are_deck_transformations(x);
   // Rotations are not translations: --require translation fails, naming a seam.
-  const test::CommandResult r = test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require translation");
+  const test::CommandResult r =
+      test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require translation");
   EXPECT_EQ(r.exit_code, 5) << r.output;
   EXPECT_NE(r.output.find("is rigid, not translation"), std::string::npos) << r.output;
   EXPECT_EQ(test::run_msp("check-atlas '" + (dir / "atlas.obj").string() + "' --require rigid").exit_code, 0);
@@ -131,7 +134,8 @@ TEST(CheckAtlasCommand, ObjSplitAtItsSeamsNeedsWeld) {
   for (const std::string& l : f) {
     if (l.rfind("f ", 0) != 0) continue;
     std::istringstream s(l.substr(2));
-    for (std::string c; s >> c;) vertex_of_vt[static_cast<std::size_t>(std::stoi(c.substr(c.find('/') + 1)) - 1)] = std::stoi(c) - 1;
+    for (std::string c; s >> c;)
+      vertex_of_vt[static_cast<std::size_t>(std::stoi(c.substr(c.find('/') + 1)) - 1)] = std::stoi(c) - 1;
   }
   std::string text;
   for (int p : vertex_of_vt) text += v[static_cast<std::size_t>(p)] + "\n";  // vertex k = copy k
@@ -231,7 +235,8 @@ TEST(CheckAtlasCommand, PerturbedLayoutVertexIsCaughtWithItsSeam) {
 TEST(CheckAtlasCommand, BadInputExitCodesAndNoReport) {
   test::ScratchDir dir;
   const fs::path json = dir / "r.json", obj = dir / "no_vt.obj";
-  test::CommandResult r = test::run_msp("check-atlas '" + (dir / "missing.obj").string() + "' --json '" + json.string() + "'");
+  test::CommandResult r =
+      test::run_msp("check-atlas '" + (dir / "missing.obj").string() + "' --json '" + json.string() + "'");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("missing.obj"), std::string::npos) << r.output;
   test::write_text(obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");

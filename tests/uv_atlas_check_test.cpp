@@ -4,6 +4,8 @@
 // and a determined affine map), a layout with one seam vertex moved by 1e-4 (caught, the seam
 // named), a folded vertex (flipped and overlapping triangles) and a strip wound more than once
 // around a circle (overlaps without any flip).
+#include "msp/atlas/charts/uv_atlas_check.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -11,7 +13,6 @@
 #include <functional>
 #include <numbers>
 
-#include "msp/atlas/charts/uv_atlas_check.h"
 #include "msp/core/errors.h"
 
 namespace msp {
@@ -88,9 +89,7 @@ TEST(UvAtlasCheck, GridTorusSeamsAreTheTwoTranslations) {
 //! The grid torus with the quads i ≥ n/2 + (j mod 2) moved by x ↦ A x + c: two charts and a
 //! zigzag seam between them whose transition is exactly [A c] (or its inverse).
 GridLayout two_chart_torus(int n, int m, const Eigen::Matrix2d& a, const Vec2& c) {
-  return grid_torus(n, m, [=](int i, int j, const Vec2& p) {
-    return i >= n / 2 + j % 2 ? Vec2(a * p + c) : p;
-  });
+  return grid_torus(n, m, [=](int i, int j, const Vec2& p) { return i >= n / 2 + j % 2 ? Vec2(a * p + c) : p; });
 }
 
 void expect_zigzag(const UvAtlasCheck& r, const Eigen::Matrix2d& a, const Vec2& c, SeamClass expected) {
@@ -151,9 +150,8 @@ TEST(UvAtlasCheck, QuarterTurnSimilarityAndShearSeams) {
 TEST(UvAtlasCheck, PerturbedSeamVertexIsCaughtAndNamed) {
   const int n = 12, m = 8;
   // Vertex (0, 3) on the seam along the tube, its copy at u = 0 moved along the seam by 1e-4.
-  const GridLayout g = grid_torus(n, m, [&](int, int, const Vec2& p) {
-    return p == Vec2(0, 3) ? Vec2(0, 3 + 1e-4) : p;
-  });
+  const GridLayout g =
+      grid_torus(n, m, [&](int, int, const Vec2& p) { return p == Vec2(0, 3) ? Vec2(0, 3 + 1e-4) : p; });
   const UvAtlasCheck r = check_uv_atlas(g.mesh, g.uv);
   EXPECT_FALSE(r.ok);
   int broken = -1;

@@ -1,12 +1,13 @@
 // Tests of read_uv_mesh: OBJ with v/vt/vn corners, negative indices, quads, exact doubles (a
 // 17-digit value reads back bit for bit), and every refusal naming the file and the line.
+#include "msp/io/uv_mesh_file.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "msp/core/errors.h"
-#include "msp/io/uv_mesh_file.h"
 #include "tests/test_support.h"
 
 namespace msp {
@@ -41,8 +42,8 @@ TEST(UvMeshFile, ObjCornersQuadsNegativeIndicesAndExactDoubles) {
   ASSERT_EQ(f.corner_uv.size(), 9u);
   EXPECT_EQ(f.corner_uv[6], 0);
   EXPECT_EQ(f.corner_uv[8], 3);
-  EXPECT_EQ(f.uvs[0].x(), 0.1);        // correctly rounded, not through float
-  EXPECT_EQ(f.uvs[3].x(), 2.5e-300);   // far below float's range
+  EXPECT_EQ(f.uvs[0].x(), 0.1);       // correctly rounded, not through float
+  EXPECT_EQ(f.uvs[3].x(), 2.5e-300);  // far below float's range
 }
 
 TEST(UvMeshFile, WeldMergesBitIdenticalPositions) {
@@ -77,7 +78,8 @@ TEST(UvMeshFile, RefusalsNameFileAndLine) {
   };
   refused("no_vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\n", ":5: face corner '1' has no texture coordinate");
   refused("vn_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n", ":5: face corner");
-  refused("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", ":5: texture coordinate index 2 out of range");
+  refused("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n",
+          ":5: texture coordinate index 2 out of range");
   refused("nan.obj", "v 0 0 0\nv nan 0 0\n", ":2: not a finite number: 'nan'");
   refused("garbage.obj", "v 0 0 0\nvt 0 0x1\n", ":2: not a finite number: '0x1'");
   refused("two.obj", "v 0 0 0\nv 1 0 0\nvt 0 0\nf 1/1 2/1\n", ":4: a face needs at least 3 corners");

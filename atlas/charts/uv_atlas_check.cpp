@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <numeric>
 #include <set>
@@ -38,8 +38,8 @@ Adjacency build_adjacency(const TriangleMesh& mesh) {
   a.edges = build_edge_table(mesh);
   a.twin.assign(3 * mesh.n_faces(), -1);
   for (std::size_t e = 0; e < a.edges.n_edges(); ++e) {
-    const std::string name = "edge (" + std::to_string(a.edges.vertices[e][0]) + ", " +
-                             std::to_string(a.edges.vertices[e][1]) + ")";
+    const std::string name =
+        "edge (" + std::to_string(a.edges.vertices[e][0]) + ", " + std::to_string(a.edges.vertices[e][1]) + ")";
     if (a.edges.n_uses(e) > 2) throw InvalidInput(name + " is in more than two faces (non-manifold)");
     if (a.edges.n_uses(e) < 2) continue;
     const EdgeUse &u = a.edges.uses_begin(e)[0], &v = a.edges.uses_begin(e)[1];
@@ -239,11 +239,12 @@ void judge(const UvAtlasCheckOptions& o, UvAtlasCheck& r) {
       break;
     }
   if (!r.cocycle_failures.empty())
-    failures.push_back(std::to_string(r.cocycle_failures.size()) + " vertices where the cocycle does not close (first: " +
-                       std::to_string(r.cocycle_failures[0].vertex) + ", residual " +
-                       sci(r.cocycle_failures[0].residual) + ")");
-  if (r.flipped_triangles) failures.push_back(std::to_string(r.flipped_triangles) + " flipped triangles (first: face " +
-                                              std::to_string(r.flipped[0]) + ")");
+    failures.push_back(
+        std::to_string(r.cocycle_failures.size()) + " vertices where the cocycle does not close (first: " +
+        std::to_string(r.cocycle_failures[0].vertex) + ", residual " + sci(r.cocycle_failures[0].residual) + ")");
+  if (r.flipped_triangles)
+    failures.push_back(std::to_string(r.flipped_triangles) + " flipped triangles (first: face " +
+                       std::to_string(r.flipped[0]) + ")");
   if (r.overlapping_pairs)
     failures.push_back(std::to_string(r.overlapping_pairs) + " overlapping triangle pairs (first: faces " +
                        std::to_string(r.overlaps[0][0]) + ", " + std::to_string(r.overlaps[0][1]) + ")");
@@ -265,11 +266,23 @@ void summarise_seams(UvAtlasCheck& r) {
     r.underdetermined_fits += !determined;
   }
   switch (r.transition_class) {
-    case SeamClass::translation: r.transition_group = "translation"; break;
-    case SeamClass::rotation: case SeamClass::rigid: r.transition_group = "rigid"; break;
-    case SeamClass::similarity: case SeamClass::affine: r.transition_group = "affine"; break;
-    case SeamClass::projective: r.transition_group = "projective"; break;
-    case SeamClass::none: r.transition_group = "none"; break;
+    case SeamClass::translation:
+      r.transition_group = "translation";
+      break;
+    case SeamClass::rotation:
+    case SeamClass::rigid:
+      r.transition_group = "rigid";
+      break;
+    case SeamClass::similarity:
+    case SeamClass::affine:
+      r.transition_group = "affine";
+      break;
+    case SeamClass::projective:
+      r.transition_group = "projective";
+      break;
+    case SeamClass::none:
+      r.transition_group = "none";
+      break;
   }
 }
 
@@ -292,9 +305,12 @@ SeamClass seam_class_from_string(const std::string& name) {
 
 bool UvAtlasCheckOptions::is_valid(std::string* why) const {
   const char* problem = nullptr;
-  if (!(tolerance > 0) || !std::isfinite(tolerance)) problem = "tolerance must be positive";
-  else if (!(angle_tolerance > 0) || !std::isfinite(angle_tolerance)) problem = "angle_tolerance must be positive";
-  else if (max_listed < 0) problem = "max_listed must be >= 0";
+  if (!(tolerance > 0) || !std::isfinite(tolerance))
+    problem = "tolerance must be positive";
+  else if (!(angle_tolerance > 0) || !std::isfinite(angle_tolerance))
+    problem = "angle_tolerance must be positive";
+  else if (max_listed < 0)
+    problem = "max_listed must be >= 0";
   if (problem && why) *why = problem;
   return problem == nullptr;
 }
@@ -440,7 +456,6 @@ void check_cocycles(const Layout& L, const std::vector<UvSeam>& seams, const std
   }
 }
 
-
 //! Interiors of the triangles intersect by more than eps: no edge normal of either separates them
 //! (separating-axis theorem for convex polygons).
 bool overlap(const std::array<Vec2, 3>& a, const std::array<Vec2, 3>& b, double eps) {
@@ -520,7 +535,8 @@ void measure_distortion(const Layout& L, UvAtlasCheck& r) {
   std::vector<std::array<double, 2>> face;  // (surface area, σ₁σ₂) of the faces with σ₂ > 0
   for (std::size_t f = 0; f < L.mesh.n_faces(); ++f) {
     const Triangle& t = L.mesh.triangles[f];
-    const Vec3 e1 = L.mesh.points[at(t[1])] - L.mesh.points[at(t[0])], e2 = L.mesh.points[at(t[2])] - L.mesh.points[at(t[0])];
+    const Vec3 e1 = L.mesh.points[at(t[1])] - L.mesh.points[at(t[0])],
+               e2 = L.mesh.points[at(t[2])] - L.mesh.points[at(t[0])];
     const double area = 0.5 * e1.cross(e2).norm();
     if (!(area > 0)) continue;
     const Vec3 x = e1.normalized(), y = (e2 - e2.dot(x) * x).normalized();

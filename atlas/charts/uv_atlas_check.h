@@ -55,7 +55,7 @@ const char* to_string(SeamClass c);
 SeamClass seam_class_from_string(const std::string& name);
 
 struct UvAtlasCheckOptions {
-  double tolerance = 1e-9;        //!< residuals relative to the layout's bounding-box diagonal
+  double tolerance = 1e-9;  //!< residuals relative to the layout's bounding-box diagonal
   //! Radians: developed angles within this of 2π are regular (and their cocycle is tested
   //! against tolerance, so a smaller cone shows as a cocycle failure). Wide enough for float32
   //! UVs (glTF), where angles carry errors of ~1e-5.
@@ -73,14 +73,14 @@ struct SeamFit {
 };
 
 struct UvSeam {
-  int chart_a = -1, chart_b = -1;              //!< charts of its two sides
-  std::vector<std::array<int, 2>> edges;       //!< mesh vertex pairs of its edges
-  std::vector<std::array<int, 2>> faces;       //!< per edge: (face on side a, face on side b)
-  int points = 0;                              //!< distinct corresponding points fitted
-  std::array<SeamFit, 6> fits;                 //!< per class translation .. projective
-  int quarter_turns = 0;                       //!< k of the best rotation by kπ/2 (0..3)
-  double orthogonality_residual = 0;           //!< max |AᵀA − I| of the affine fit's linear part
-  SeamClass kind = SeamClass::none;            //!< first class with residual ≤ tolerance
+  int chart_a = -1, chart_b = -1;         //!< charts of its two sides
+  std::vector<std::array<int, 2>> edges;  //!< mesh vertex pairs of its edges
+  std::vector<std::array<int, 2>> faces;  //!< per edge: (face on side a, face on side b)
+  int points = 0;                         //!< distinct corresponding points fitted
+  std::array<SeamFit, 6> fits;            //!< per class translation .. projective
+  int quarter_turns = 0;                  //!< k of the best rotation by kπ/2 (0..3)
+  double orthogonality_residual = 0;      //!< max |AᵀA − I| of the affine fit's linear part
+  SeamClass kind = SeamClass::none;       //!< first class with residual ≤ tolerance
 };
 
 struct VertexCocycle {
@@ -95,23 +95,23 @@ struct UvAtlasCheck {
   int seam_edges = 0;
   int boundary_edges = 0;  //!< edges in one face (a file that splits its vertices at seams has only these)
   std::vector<UvSeam> seams;
-  std::array<int, seam_class_count> class_counts{};  //!< seams per SeamClass
+  std::array<int, seam_class_count> class_counts{};     //!< seams per SeamClass
   SeamClass transition_class = SeamClass::translation;  //!< the least special seam class
   //! msp atlas's vocabulary: "translation", "rigid" (rotations, rigid), "affine" (similarity,
   //! affine), "projective"; "none" when a seam fits no class.
   std::string transition_group;
-  double max_transition_residual = 0;     //!< over seams: the residual of its class's fit (of the projective fit for none)
+  double max_transition_residual = 0;  //!< over seams: the residual of its class's fit (of the projective fit for none)
   double max_affine_fit_residual = 0;
   double max_orthogonality_residual = 0;  //!< over seams whose affine fit is determined
   int underdetermined_fits = 0;           //!< seams whose affine fit is not determined
   int interior_vertices = 0;
-  double max_cocycle_residual = 0;        //!< over interior vertices with developed angle 2π
+  double max_cocycle_residual = 0;               //!< over interior vertices with developed angle 2π
   std::vector<VertexCocycle> cocycle_failures;   //!< regular by angle, residual > tolerance
   std::vector<VertexCocycle> singular_vertices;  //!< developed angle ≠ 2π
   int flipped_triangles = 0;
-  std::vector<int> flipped;                       //!< the first max_listed
+  std::vector<int> flipped;  //!< the first max_listed
   int overlapping_pairs = 0;
-  std::vector<std::array<int, 2>> overlaps;       //!< the first max_listed face pairs
+  std::vector<std::array<int, 2>> overlaps;  //!< the first max_listed face pairs
   double layout_diagonal = 0;
   double max_conformal_distortion = 0, mean_conformal_distortion = 0;  //!< σ₁/σ₂; mean by surface area
   double min_area_ratio = 0, max_area_ratio = 0;
