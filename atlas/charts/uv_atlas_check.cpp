@@ -487,7 +487,10 @@ void check_overlaps(const Layout& L, const UvAtlasCheckOptions& o, UvAtlasCheck&
     }
   }
   std::vector<std::vector<int>> chart_faces(at(r.charts));
-  for (int f = 0; f < nf; ++f) chart_faces[at(r.face_chart[at(f)])].push_back(f);
+  for (int f = 0; f < nf; ++f) {  // a zero-area triangle has no interior (and is counted as flipped)
+    const std::array<Vec2, 3> t = tri(f);
+    if (cross2(t[1] - t[0], t[2] - t[0]) != 0) chart_faces[at(r.face_chart[at(f)])].push_back(f);
+  }
   const double eps = o.tolerance * r.layout_diagonal;
   std::vector<int> stamp(at(nf), -1);
   for (const std::vector<int>& faces : chart_faces) {
