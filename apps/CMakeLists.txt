@@ -9,7 +9,7 @@ target_link_libraries(msp_cli_support PUBLIC msp_io msp_atlas msp_spline CLI11::
 
 # The one CLI binary: one file per subcommand; parsing, calling the library, reporting.
 add_executable(msp main.cpp flow_command.cpp atlas_command.cpp inspect_command.cpp signature_command.cpp
-  hyperbolic_command.cpp teichmuller_command.cpp fit_command.cpp)
+  hyperbolic_command.cpp teichmuller_command.cpp fit_command.cpp check_atlas_command.cpp)
 target_compile_definitions(msp PRIVATE MSP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(msp PRIVATE msp_cli_support msp_options)
 install(TARGETS msp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-// msp atlas MESH [-o atlas.glb] [--picture domain.svg] [--json FILE] [flow options]
+// msp atlas MESH [-o atlas.glb|atlas.obj] [--picture domain.svg] [--json FILE] [flow options]
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -93,8 +93,8 @@ Command add_atlas_command(CLI::App& app) {
           return std::string(e.what());
         }
       });
-  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates and a checkerboard as glTF (.glb, .gltf)")
-      ->check(output_file({".glb", ".gltf"}));
+  sub->add_option("-o,--output", o->output, "Write the surface with atlas coordinates: glTF (.glb, .gltf) with a checkerboard, or OBJ (.obj) with `vt` per corner (17 digits)")
+      ->check(output_file({".glb", ".gltf", ".obj"}));
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental domain and its neighbouring copies")
       ->check(output_file({".svg"}));
   sub->add_option("--checker", o->picture_options.checker_squares, "Checkerboard squares across the domain")

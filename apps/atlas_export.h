@@ -25,9 +25,15 @@ struct AtlasPictureOptions {
 //! per cut loop.
 GltfScene atlas_gltf_scene(const FlatAtlasResult& r, const TriangleMesh& mesh, const AtlasPictureOptions& o);
 
-//! The files of `msp atlas -o GLTF --picture SVG` (empty names: not written); a torus's picture
+//! The files of `msp atlas -o GLTF|OBJ --picture SVG` (empty names: not written; OBJ by the extension); a torus's picture
 //! shows at least the 8 lattice neighbours. \pre r.metric.ok. \throw IOError as the writers.
 void write_atlas_files(const FlatAtlasResult& r, const std::string& gltf, const std::string& svg, AtlasPictureOptions o);
+
+//! The surface as the flat metric's triangulation in Wavefront OBJ: `v` per vertex (mesh.points),
+//! `vt` per layout copy (the fundamental domain's planar coordinates, the chart coordinates of
+//! the cut-disk development, so the cut's two sides are the seams and their transitions the deck
+//! transformations), `f v/vt` per face; numbers with 17 significant digits (read back exactly).
+std::string atlas_obj_text(const FlatAtlasResult& r, const TriangleMesh& mesh);
 
 //! The fundamental domain (filled), its copies under the deck group words of length ≤
 //! tile_depth (lighter), the cut loops in colour on both sides of the cut, the singular

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   const std::vector<msp::cli::Command> commands{msp::cli::add_inspect_command(app), msp::cli::add_flow_command(app),
                                               msp::cli::add_atlas_command(app), msp::cli::add_signature_command(app),
                                               msp::cli::add_hyperbolic_command(app), msp::cli::add_teichmuller_command(app),
-                                              msp::cli::add_fit_command(app)};
+                                              msp::cli::add_fit_command(app), msp::cli::add_check_atlas_command(app)};
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     for (const CLI::App* s : app.get_subcommands({})) known = known || s->check_name(argv[1]);

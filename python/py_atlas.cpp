@@ -56,7 +56,7 @@ pyb::dict atlas_py(const pyb::object& mesh, const pyb::object& F, cli::FlowCliOp
   check_flow_options(o);
   check_positive("checker", pictures.checker_squares);
   check_tiles(pictures.tile_depth);
-  cli::check_output_names(files.output, files.picture);
+  cli::check_output_names(files.output, files.picture, true);
   std::string name;
   const TriangleMesh m = surface_argument(mesh, F, repair, &name);
   FlatAtlasOptions ao;
