@@ -7,6 +7,7 @@
 
 #include "apps/atlas_report.h"
 #include "apps/commands.h"
+#include "apps/cli_common.h"
 #include "apps/exit_codes.h"
 #include "msp/atlas/charts/uv_atlas_check.h"
 #include "msp/core/errors.h"
@@ -21,6 +22,7 @@ struct CheckAtlasOptions {
   std::string mesh, json, require = "affine";
   UvAtlasCheckOptions check;
   UvMeshReadOptions read;
+  CommonOptions common;
 };
 
 nlohmann::json seam_json(const UvSeam& s, std::size_t index) {
@@ -98,6 +100,7 @@ nlohmann::json report_json(const CheckAtlasOptions& o, const UvMeshFile& file, c
 }
 
 int run_check_atlas(CheckAtlasOptions o) {
+  RunContext ctx("check-atlas", o.common, o.json);
   o.check.required = seam_class_from_string(o.require);  // CLI11 has checked the name already
   const auto t0 = std::chrono::steady_clock::now();
   const UvMeshFile file = read_uv_mesh(o.mesh, o.read);
@@ -116,7 +119,7 @@ int run_check_atlas(CheckAtlasOptions o) {
   std::printf("), max residual %.3g, cocycle %.3g, %zu singular vertices, %d flipped, %d overlapping pairs\n",
               r.max_transition_residual, r.max_cocycle_residual, r.singular_vertices.size(), r.flipped_triangles,
               r.overlapping_pairs);
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, file, r, read_s).dump(2) + "\n");
+  ctx.write_report(report_json(o, file, r, read_s));
   if (!r.ok) {
     std::fprintf(stderr, "msp check-atlas: %s: %s\n", o.mesh.c_str(), r.message.c_str());
     return exit_code::solver_failed;
@@ -132,15 +135,16 @@ Command add_check_atlas_command(CLI::App& app) {
                                      "Check a UV layout (OBJ vt, glTF TEXCOORD_0): seams, the class of every "
                                      "transition map, cocycles, flipped and overlapping triangles, distortion");
   sub->add_option("mesh", o->mesh, "Mesh with texture coordinates (.obj, .gltf, .glb)")->required();
-  sub->add_option("--json", o->json, "Write the report as JSON to this file");
+  sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
+      ->check(output_file({".json"}, true));
   sub->add_flag("--weld", o->read.weld,
                 "OBJ: merge vertices with bit-identical positions first (files with one v per vt)");
   sub->add_option("--tolerance", o->check.tolerance, "Residuals accepted, relative to the layout's diagonal")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--angle-tolerance", o->check.angle_tolerance,
                   "Radians: developed angles this close to 2π are regular")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--require", o->require, "Least special transition class accepted")
       ->check(CLI::IsMember({"translation", "rotation", "rigid", "similarity", "affine", "projective"}))
@@ -149,6 +153,7 @@ Command add_check_atlas_command(CLI::App& app) {
       "Exit status: 0 every seam of the required class or better and no cocycle failure, flipped or overlapping "
       "triangle; 5 a check failed (the report is still written); 3 file errors; 4 unusable mesh; 2 bad "
       "command line.");
+  add_common_options(sub, o->common);
   return {sub, [o] { return run_check_atlas(*o); }};
 }
 
