@@ -29,3 +29,7 @@ msp_add_bench(msp_bench_fit fit_bench.cpp LIBS msp_spline msp_atlas msp_io)
 # DMS of degree 2..5, Loop) on the repository's eight.off and torus.obj; DMS as a multiple of PS.
 msp_add_bench(msp_bench_spline_eval spline_eval_bench.cpp LIBS msp_spline msp_atlas msp_io)
 target_compile_definitions(msp_bench_spline_eval PRIVATE MSP_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# msp_bench_read: read_mesh per format (OBJ, OFF, ASCII/binary PLY, binary STL) on a generated
+# ~100k-face torus, against reading the file's bytes alone.
+msp_add_bench(msp_bench_read read_bench.cpp LIBS msp_io)

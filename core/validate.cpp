@@ -9,13 +9,27 @@
 
 namespace msp {
 
+bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  if (!a.allFinite() || !b.allFinite() || !c.allFinite()) return false;
+  // The corner opposite the longest edge is the origin: the two shorter edges span the
+  // triangle, which keeps the cross product's rounding smallest.
+  const Vec3 ab = b - a, bc = c - b, ca = a - c;
+  const double lab = ab.norm(), lbc = bc.norm(), lca = ca.norm();
+  const double longest = std::max({lab, lbc, lca});
+  if (!(longest > 0)) return true;  // all three corners at one point
+  if (!std::isfinite(longest)) return false;
+  Vec3 u, v;
+  if (longest == lab) u = -ca, v = bc;       // from c: to a and to b
+  else if (longest == lbc) u = ab, v = -ca;  // from a: to b and to c
+  else u = bc, v = -ab;                      // from b: to c and to a
+  return (u / longest).cross(v / longest).norm() <= tolerance::degenerate_face_altitude;
+}
+
 ValidationReport validate_mesh(const TriangleMesh& mesh, const Topology& topology) {
   ValidationReport r;
   for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
     if (!mesh.points[v].allFinite()) r.non_finite_vertices.add({static_cast<int>(v)});
 
-  const double diag = bounding_box_diagonal(mesh);
-  const double min_area = tolerance::degenerate_face_area * diag * diag;
   for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
     const Triangle& t = mesh.triangles[f];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
@@ -25,8 +39,7 @@ ValidationReport validate_mesh(const TriangleMesh& mesh, const Topology& topolog
     const Vec3& a = mesh.points[static_cast<std::size_t>(t[0])];
     const Vec3& b = mesh.points[static_cast<std::size_t>(t[1])];
     const Vec3& c = mesh.points[static_cast<std::size_t>(t[2])];
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    if (std::isfinite(area) && area <= min_area) r.degenerate_faces.add({static_cast<int>(f)});
+    if (is_degenerate_triangle(a, b, c)) r.degenerate_faces.add({static_cast<int>(f)});
   }
 
   std::vector<int> order(mesh.n_vertices());
@@ -99,7 +112,7 @@ std::vector<std::string> ValidationReport::messages(const std::string& path, con
                     join_examples(s, kind, source_face) + ")");
   };
   say(non_finite_vertices, "vertices with NaN or infinite coordinates", "vertex", "error");
-  say(degenerate_faces, "degenerate (zero-area) faces", "face", "error");
+  say(degenerate_faces, "degenerate faces (coincident or collinear corners)", "face", "error");
   say(non_manifold_edges, "non-manifold edges (more than two faces)", "edge", "error");
   say(non_manifold_vertices, "non-manifold vertices (faces form several fans)", "vertex", "error");
   say(non_orientable_components, "non-orientable components (Moebius-like)", "component", "error");

@@ -14,7 +14,7 @@ namespace msp {
 struct ValidationReport {
   // Geometric defects (found here).
   DefectSample non_finite_vertices;  //!< {v}: NaN or Inf coordinates
-  DefectSample degenerate_faces;     //!< {f}: repeated vertex or area <= tolerance
+  DefectSample degenerate_faces;     //!< {f}: by shape (is_degenerate_triangle), never by size
   DefectSample duplicate_vertices;   //!< {v, earlier v}: exactly the same coordinates
   DefectSample isolated_vertices;    //!< {v}: referenced by no face
   // Structural defects (from the topology).
@@ -36,5 +36,13 @@ struct ValidationReport {
 };
 
 ValidationReport validate_mesh(const TriangleMesh& mesh, const Topology& topology);
+
+//! Shape-based degeneracy of a triangle with finite corners: true when two corners coincide or
+//! all three are collinear up to the relative tolerance, i.e. when its altitude h onto its
+//! longest edge L satisfies h <= tolerance::degenerate_face_altitude * L. Computed as
+//! |u x v| with u, v the two edges from the corner opposite L divided by L (|u x v| = h / L, no
+//! over- or underflow at any scale). Scale-invariant: a tiny well-shaped triangle is not
+//! degenerate, whatever its area. False when a corner is not finite (reported separately).
+bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace msp

@@ -1,19 +1,21 @@
 #include "msp/io/read_mesh.h"
 
 #include "msp/core/errors.h"
-#include "msp/io/file_precheck.h"
 #include "msp/core/progress.h"
+#include "msp/io/mesh_parsers.h"
 
-// OpenMesh: MeshIO.hh must come first (it registers the readers).
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 namespace msp {
@@ -30,86 +32,16 @@ const char* to_string(MeshFormat format) {
 
 namespace {
 
-namespace om = OpenMesh;
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw IOError(path + ": " + what); }
+using detail::fail;
+using detail::MeshSoup;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
-//! Collects what OpenMesh's readers find, exactly as stored: no welding, no face refused.
-class SoupImporter final : public om::IO::BaseImporter {
- public:
-  std::vector<Vec3> points;
-  std::vector<int> face_vertices;       // concatenated polygons
-  std::vector<std::size_t> face_start{0};
-  std::size_t expected_faces = 0;       // for the progress display only
-  Progress* progress = nullptr;
-
-  om::VertexHandle add_vertex(const om::Vec3f& p) override { return add_vertex(om::Vec3d(p)); }
-  om::VertexHandle add_vertex(const om::Vec3d& p) override {
-    points.emplace_back(p[0], p[1], p[2]);
-    return om::VertexHandle(static_cast<int>(points.size() - 1));
-  }
-  om::VertexHandle add_vertex() override { return add_vertex(om::Vec3d(0, 0, 0)); }
-  void set_point(om::VertexHandle vh, const om::Vec3f& p) override {  // ASCII PLY: add_vertex(), then set_point
-    if (vh.idx() >= 0 && static_cast<std::size_t>(vh.idx()) < points.size())
-      points[static_cast<std::size_t>(vh.idx())] = Vec3(p[0], p[1], p[2]);
-  }
-  om::FaceHandle add_face(const VHandles& indices) override {
-    for (const auto& vh : indices) face_vertices.push_back(vh.idx());
-    face_start.push_back(face_vertices.size());
-    const std::size_t n = face_start.size() - 1;
-    if (progress && (n & 0x3fff) == 0) progress->update(n);
-    return om::FaceHandle(static_cast<int>(n - 1));
-  }
-  std::size_t n_vertices() const override { return points.size(); }
-  std::size_t n_faces() const override { return face_start.size() - 1; }
-  std::size_t n_edges() const override { return 0; }
-  void reserve(unsigned int, unsigned int, unsigned int) override {}  // counts are untrusted
-  bool is_triangle_mesh() const override { return false; }
-
-  // Attributes msp does not use: accepted and ignored.
-  om::HalfedgeHandle add_edge(om::VertexHandle, om::VertexHandle) override { return om::HalfedgeHandle(-1); }
-  om::FaceHandle add_face(om::HalfedgeHandle) override { return om::FaceHandle(-1); }
-  void add_face_texcoords(om::FaceHandle, om::VertexHandle, const std::vector<om::Vec2f>&) override {}
-  void add_face_texcoords(om::FaceHandle, om::VertexHandle, const std::vector<om::Vec3f>&) override {}
-  void set_face_texindex(om::FaceHandle, int) override {}
-  void set_halfedge(om::VertexHandle, om::HalfedgeHandle) override {}
-  void set_normal(om::VertexHandle, const om::Vec3f&) override {}
-  void set_normal(om::VertexHandle, const om::Vec3d&) override {}
-  void set_color(om::VertexHandle, const om::Vec3uc&) override {}
-  void set_color(om::VertexHandle, const om::Vec4uc&) override {}
-  void set_color(om::VertexHandle, const om::Vec3f&) override {}
-  void set_color(om::VertexHandle, const om::Vec4f&) override {}
-  void set_texcoord(om::VertexHandle, const om::Vec2f&) override {}
-  void set_status(om::VertexHandle, const om::Attributes::StatusInfo&) override {}
-  void set_next(om::HalfedgeHandle, om::HalfedgeHandle) override {}
-  void set_face(om::HalfedgeHandle, om::FaceHandle) override {}
-  void request_face_texcoords2D() override {}
-  void set_texcoord(om::HalfedgeHandle, const om::Vec2f&) override {}
-  void set_texcoord(om::VertexHandle, const om::Vec3f&) override {}
-  void set_texcoord(om::HalfedgeHandle, const om::Vec3f&) override {}
-  void set_status(om::HalfedgeHandle, const om::Attributes::StatusInfo&) override {}
-  void set_color(om::EdgeHandle, const om::Vec3uc&) override {}
-  void set_color(om::EdgeHandle, const om::Vec4uc&) override {}
-  void set_color(om::EdgeHandle, const om::Vec3f&) override {}
-  void set_color(om::EdgeHandle, const om::Vec4f&) override {}
-  void set_status(om::EdgeHandle, const om::Attributes::StatusInfo&) override {}
-  void set_normal(om::FaceHandle, const om::Vec3f&) override {}
-  void set_normal(om::FaceHandle, const om::Vec3d&) override {}
-  void set_color(om::FaceHandle, const om::Vec3uc&) override {}
-  void set_color(om::FaceHandle, const om::Vec4uc&) override {}
-  void set_color(om::FaceHandle, const om::Vec3f&) override {}
-  void set_color(om::FaceHandle, const om::Vec4f&) override {}
-  void set_status(om::FaceHandle, const om::Attributes::StatusInfo&) override {}
-  void add_texture_information(int, std::string) override {}
-};
-
 //! Exact-coordinate welding of STL corners (STL stores every triangle with its own corners).
-void weld_stl_corners(SoupImporter& soup) {
+void weld_stl_corners(MeshSoup& soup) {
   std::map<std::array<double, 3>, int> index;
   std::vector<int> remap(soup.points.size());
   std::vector<Vec3> unique;
@@ -119,7 +51,7 @@ void weld_stl_corners(SoupImporter& soup) {
     if (inserted) unique.push_back(p);
     remap[i] = it->second;
   }
-  for (int& v : soup.face_vertices)
+  for (std::int64_t& v : soup.face_vertices)
     if (v >= 0 && static_cast<std::size_t>(v) < remap.size()) v = remap[static_cast<std::size_t>(v)];
   soup.points = std::move(unique);
 }
@@ -149,63 +81,50 @@ std::uint64_t check_readable_file(const std::string& path) {
   return size;
 }
 
-detail::FileExpectations precheck(const std::string& path, MeshFormat format, std::uint64_t size) {
-  switch (format) {
-    case MeshFormat::obj: return detail::precheck_obj(path);
-    case MeshFormat::off: return detail::precheck_off(path, size);
-    case MeshFormat::ply: return detail::precheck_ply(path, size);
-    case MeshFormat::stl: return detail::precheck_stl(path, size);
+//! The file's bytes, mapped read-only (no copy; the parsers work on the bytes).
+class MappedFile {
+ public:
+  MappedFile(const std::string& path, std::uint64_t size) : size_(static_cast<std::size_t>(size)) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail(path, std::string("cannot open the file for reading: ") + std::strerror(errno));
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    ::close(fd);
+    if (p == MAP_FAILED) fail(path, std::string("cannot map the file into memory: ") + std::strerror(errno));
+    data_ = static_cast<const char*>(p);
   }
-  return {};
-}
+  ~MappedFile() { ::munmap(const_cast<char*>(data_), size_); }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view bytes() const { return {data_, size_}; }
 
-// OpenMesh writes its complaints to its global log streams; msp reports its own errors,
-// so they are muted during the read and restored afterwards.
-struct MuteOpenMeshLog {
-  bool err = omerr().is_enabled(), log = omlog().is_enabled(), out = omout().is_enabled();
-  MuteOpenMeshLog() {
-    omerr().disable();
-    omlog().disable();
-    omout().disable();
-  }
-  ~MuteOpenMeshLog() {
-    if (err) omerr().enable();
-    if (log) omlog().enable();
-    if (out) omout().enable();
-  }
-  MuteOpenMeshLog(const MuteOpenMeshLog&) = delete;
-  MuteOpenMeshLog& operator=(const MuteOpenMeshLog&) = delete;
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_;
 };
 
-void read_with_openmesh(const MeshFile& file, SoupImporter& soup) {
-  om::IO::Options om_options;
-  bool ok = false;
-  {
-    MuteOpenMeshLog mute;
-    try {
-      ok = om::IO::IOManager().read(file.path, soup, om_options);
-    } catch (const std::exception& e) {
-      fail(file.path, std::string("the ") + to_string(file.format) + " reader failed: " + e.what());
-    }
-  }
-  if (!ok) {
-    std::string why = file.binary ? " (truncated or corrupt binary data?)" : "";
-    fail(file.path, std::string("cannot parse the file as ") + to_string(file.format) + why);
+void parse(const MeshFile& file, std::string_view bytes, Progress* progress, MeshSoup& soup) {
+  const detail::ParseInput in{file.path, bytes, progress};
+  switch (file.format) {
+    case MeshFormat::obj: return detail::parse_obj(in, soup);
+    case MeshFormat::off: return detail::parse_off(in, soup);
+    case MeshFormat::ply: return detail::parse_ply(in, soup);
+    case MeshFormat::stl: return detail::parse_stl(in, soup);
   }
 }
 
 //! What was read agrees with what the file declares, every face has ≥ 3 vertices in range.
-void check_soup(const MeshFile& file, const detail::FileExpectations& expect, const SoupImporter& soup) {
+void check_soup(const MeshFile& file, const MeshSoup& soup) {
   const std::string& path = file.path;
-  const std::size_t n_faces = soup.face_start.size() - 1;
-  const char* declared = file.format == MeshFormat::obj ? "has" : "declares";
-  if (expect.vertices && soup.points.size() != *expect.vertices && file.format != MeshFormat::stl)
-    fail(path, std::string("truncated or malformed: the file ") + declared + " " + std::to_string(*expect.vertices) +
-                   " vertices but " + std::to_string(soup.points.size()) + " could be read");
-  if (expect.faces && n_faces != *expect.faces)
-    fail(path, std::string("truncated or malformed: the file ") + declared + " " + std::to_string(*expect.faces) +
-                   " faces but " + std::to_string(n_faces) + " could be read");
+  const std::size_t n_faces = soup.n_faces();
+  if (soup.declared_vertices >= 0 && soup.points.size() != static_cast<std::size_t>(soup.declared_vertices))
+    fail(path, "truncated or malformed: the file declares " + std::to_string(soup.declared_vertices) + " vertices but " +
+                   std::to_string(soup.points.size()) + " could be read");
+  if (soup.declared_faces >= 0 && n_faces != static_cast<std::size_t>(soup.declared_faces))
+    fail(path, "truncated or malformed: the file declares " + std::to_string(soup.declared_faces) + " faces but " +
+                   std::to_string(n_faces) + " could be read");
   if (n_faces == 0) fail(path, "contains no faces (an empty mesh, a point cloud, or not a mesh file)");
+  if (soup.points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    fail(path, "has " + std::to_string(soup.points.size()) + " vertices, more than msp's 32-bit indices hold");
 
   for (std::size_t f = 0; f < n_faces; ++f) {
     const std::size_t b = soup.face_start[f], e = soup.face_start[f + 1];
@@ -213,39 +132,51 @@ void check_soup(const MeshFile& file, const detail::FileExpectations& expect, co
       fail(path, "face " + std::to_string(f) + " has " + std::to_string(e - b) +
                      " vertices (at least 3 needed; a truncated or malformed face line?)");
     for (std::size_t k = b; k < e; ++k) {
-      const int v = soup.face_vertices[k];
-      if (v < 0 || static_cast<std::size_t>(v) >= soup.points.size())
+      const std::int64_t v = soup.face_vertices[k];
+      if (v < 0 || static_cast<std::uint64_t>(v) >= soup.points.size())
         fail(path, "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + " but the file has " +
                        std::to_string(soup.points.size()) + " vertices (indices from 0)");
+      const std::int64_t t = soup.face_uv.empty() ? -1 : soup.face_uv[k];
+      if (!soup.face_uv.empty() && t != -1 && (t < 0 || static_cast<std::uint64_t>(t) >= soup.uv.size()))
+        fail(path, "face " + std::to_string(f) + " refers to texture coordinate " + std::to_string(t) +
+                       " but the file has " + std::to_string(soup.uv.size()) + " (indices from 0)");
     }
   }
 }
 
-//! Fan triangulation of polygons (quads along their shorter diagonal) into file.mesh.
-void triangulate_soup(SoupImporter& soup, MeshFile& file) {
-  const std::size_t n_faces = soup.face_start.size() - 1;
+//! Fan triangulation of polygons (quads along their shorter diagonal) into file.mesh, with each
+//! triangle corner's OBJ texture coordinate when the file has them.
+void triangulate_soup(MeshSoup& soup, MeshFile& file) {
+  const std::size_t n_faces = soup.n_faces();
   file.file_faces = n_faces;
   file.mesh.points = std::move(soup.points);
   auto& tris = file.mesh.triangles;
-  tris.reserve(n_faces);
-  file.source_face.reserve(n_faces);
+  tris.reserve(soup.face_vertices.size() - 2 * n_faces);
+  file.source_face.reserve(tris.capacity());
+  const bool uv = !soup.face_uv.empty();
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  auto add = [&](std::size_t f, std::size_t a, std::size_t b, std::size_t c) {  // corner positions in the soup
+    tris.push_back({static_cast<int>(soup.face_vertices[a]), static_cast<int>(soup.face_vertices[b]),
+                    static_cast<int>(soup.face_vertices[c])});
+    file.source_face.push_back(static_cast<int>(f));
+    if (!uv) return;
+    for (std::size_t k : {a, b, c}) {
+      const std::int64_t t = soup.face_uv[k];
+      file.corner_uv.push_back(t < 0 ? std::array<double, 2>{nan, nan} : soup.uv[static_cast<std::size_t>(t)]);
+    }
+  };
   for (std::size_t f = 0; f < n_faces; ++f) {
-    const int* v = soup.face_vertices.data() + soup.face_start[f];
-    const std::size_t n = soup.face_start[f + 1] - soup.face_start[f];
+    const std::size_t b = soup.face_start[f], n = soup.face_start[f + 1] - b;
     if (n > 3) ++file.polygons_triangulated;
     if (n == 4) {
       const auto& P = file.mesh.points;
-      const bool d02 = (P[v[0]] - P[v[2]]).squaredNorm() <= (P[v[1]] - P[v[3]]).squaredNorm();
-      const int s = d02 ? 0 : 1;
-      tris.push_back({v[s], v[s + 1], v[(s + 2) % 4]});
-      tris.push_back({v[s], v[(s + 2) % 4], v[(s + 3) % 4]});
-      file.source_face.insert(file.source_face.end(), 2, static_cast<int>(f));
+      auto at = [&](std::size_t k) { return P[static_cast<std::size_t>(soup.face_vertices[b + k])]; };
+      const std::size_t s = (at(0) - at(2)).squaredNorm() <= (at(1) - at(3)).squaredNorm() ? 0 : 1;
+      add(f, b + s, b + s + 1, b + (s + 2) % 4);
+      add(f, b + s, b + (s + 2) % 4, b + (s + 3) % 4);
       continue;
     }
-    for (std::size_t k = 1; k + 1 < n; ++k) {
-      tris.push_back({v[0], v[k], v[k + 1]});
-      file.source_face.push_back(static_cast<int>(f));
-    }
+    for (std::size_t k = 1; k + 1 < n; ++k) add(f, b, b + k, b + k + 1);
   }
 }
 
@@ -257,18 +188,16 @@ MeshFile read_mesh(const std::string& path, const ReadOptions& options) {
   file.path = path;
   file.format = format_of(path);
   const std::uint64_t size = check_readable_file(path);
+  MeshSoup soup;
+  {
+    const MappedFile bytes(path, size);
+    if (options.progress) options.progress->start("reading " + name, static_cast<std::size_t>(size));
+    parse(file, bytes.bytes(), options.progress, soup);
+    if (options.progress) options.progress->finish();
+  }
+  file.binary = soup.binary;
 
-  if (options.progress) options.progress->start("checking " + name);
-  const detail::FileExpectations expect = precheck(path, file.format, size);
-  file.binary = expect.binary;
-
-  SoupImporter soup;
-  soup.progress = options.progress;
-  if (options.progress) options.progress->start("reading " + name, expect.faces.value_or(0));
-  read_with_openmesh(file, soup);
-  if (options.progress) options.progress->finish();
-
-  check_soup(file, expect, soup);
+  check_soup(file, soup);
   if (file.format == MeshFormat::stl) weld_stl_corners(soup);
   triangulate_soup(soup, file);
   return file;

@@ -6,7 +6,7 @@
 
 #include "msp/core/errors.h"
 #include "msp/core/stopwatch.h"
-#include "msp/core/tolerances.h"
+#include "msp/core/validate.h"
 #include "msp/spline/triangle_bvh.h"
 
 namespace msp {
@@ -74,7 +74,6 @@ DomainFaces prepare_domain(const TriangleMesh& domain) {
   const std::size_t nf = domain.n_faces();
   const double diag = bounding_box_diagonal(domain);
   d.diagonal = diag;
-  const double min_area = tolerance::degenerate_face_area * diag * diag;
   d.usable.assign(nf, 0);
   d.normal.assign(nf, Vec3::Zero());
   double edge_sum = 0;
@@ -87,7 +86,7 @@ DomainFaces prepare_domain(const TriangleMesh& domain) {
     const Vec3 &a = domain.points[static_cast<std::size_t>(t[0])], &b = domain.points[static_cast<std::size_t>(t[1])],
                &c = domain.points[static_cast<std::size_t>(t[2])];
     const Vec3 n = (b - a).cross(c - a);
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || !(0.5 * n.norm() > min_area)) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || is_degenerate_triangle(a, b, c) || !(n.norm() > 0)) {
       ++d.skipped;
       continue;
     }

@@ -14,8 +14,8 @@
 //!    neighbours' faces only (same tests), using the first pass's faces of the neighbours.
 //! 3. A vertex that finds no face is unplaced, with the reason.
 //!
-//! Zero-area domain faces (repeated vertex, or area ≤ tolerance::degenerate_face_area · diagonal²)
-//! are never chosen. Faces marked in excluded_face may be chosen; the point is flagged.
+//! Degenerate domain faces (a repeated vertex, or degenerate by shape: is_degenerate_triangle in
+//! core/validate.h; never because they are small) are never chosen. Faces marked in excluded_face may be chosen; the point is flagged.
 //!
 //! Not guaranteed: the map from scan to domain need not be injective or continuous (it is a
 //! projection); the consistency pass repairs isolated outliers, not a cluster of vertices larger
@@ -76,7 +76,7 @@ struct ScanParameterization {
   std::size_t in_excluded = 0;  //!< placed on an excluded face
   std::size_t too_far = 0, normal_test_failed = 0, inconsistent = 0;  //!< unplaced, by reason
   std::size_t without_normal = 0;        //!< scan vertices projected without the normal test
-  std::size_t skipped_domain_faces = 0;  //!< zero-area domain faces
+  std::size_t skipped_domain_faces = 0;  //!< degenerate domain faces (by shape)
   double mean_edge_length = 0;           //!< of the usable domain faces, model units
   double max_distance = 0;               //!< the limit used: factor × mean edge length
   //! Over the placed points, relative to the domain's bounding-box diagonal (0 if none placed).

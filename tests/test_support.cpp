@@ -40,6 +40,31 @@ TriangleMesh make_torus(int n, int m, double R, double r) {
   return mesh;
 }
 
+TriangleMesh make_graded_torus(int n, int m, int levels) {
+  TriangleMesh mesh = make_torus(n, m);
+  const int c = 0;
+  std::vector<std::size_t> fan;
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f)
+    if (std::find(mesh.triangles[f].begin(), mesh.triangles[f].end(), c) != mesh.triangles[f].end()) fan.push_back(f);
+  for (int level = 0; level < levels; ++level) {
+    std::map<int, int> mid;  // ring vertex -> midpoint of its spoke
+    auto midpoint = [&](int w) {
+      auto [it, inserted] = mid.try_emplace(w, static_cast<int>(mesh.points.size()));
+      if (inserted) mesh.points.push_back(mesh.points[c] + 0.5 * (mesh.points[static_cast<std::size_t>(w)] - mesh.points[c]));
+      return it->second;
+    };
+    for (std::size_t f : fan) {
+      Triangle t = mesh.triangles[f];
+      std::rotate(t.begin(), std::find(t.begin(), t.end(), c), t.end());  // (c, p, q), same orientation
+      const int p = t[1], q = t[2], p2 = midpoint(p), q2 = midpoint(q);
+      mesh.triangles[f] = {c, p2, q2};
+      mesh.triangles.push_back({p2, p, q});
+      mesh.triangles.push_back({p2, q, q2});
+    }
+  }
+  return mesh;
+}
+
 TriangleMesh make_sphere(int n_lon, int n_lat, double radius) {
   TriangleMesh mesh;
   mesh.points.emplace_back(0, 0, -radius);  // south pole
@@ -253,7 +278,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 
 void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   for (const Vec3& p : mesh.points) s << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const Triangle& t : mesh.triangles) s << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
   write_text(path, s.str());
@@ -261,7 +286,7 @@ void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
 
 void write_off(const TriangleMesh& mesh, const std::filesystem::path& path) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   s << "OFF\n" << mesh.n_vertices() << ' ' << mesh.n_faces() << " 0\n";
   for (const Vec3& p : mesh.points) s << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const Triangle& t : mesh.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
@@ -273,7 +298,7 @@ void write_ply(const TriangleMesh& mesh, const std::filesystem::path& path, bool
   s << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\nelement vertex " << mesh.n_vertices()
     << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.n_faces()
     << "\nproperty list uchar int vertex_indices\nend_header\n";
-  s.precision(9);
+  s.precision(17);
   for (const Vec3& p : mesh.points) {
     if (binary) {
       const float xyz[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
@@ -296,7 +321,7 @@ void write_ply(const TriangleMesh& mesh, const std::filesystem::path& path, bool
 
 void write_stl(const TriangleMesh& mesh, const std::filesystem::path& path, bool binary) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   if (binary) {
     char header[80] = {};
     std::memcpy(header, "msp test binary stl", 19);

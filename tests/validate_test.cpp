@@ -70,7 +70,7 @@ TEST(Validate, NanInABinaryFileIsReadAndThenRefused) {
   EXPECT_TRUE(r.has_errors());
 }
 
-TEST(Validate, DegenerateFacesByAreaAndByRepeatedVertex) {
+TEST(Validate, DegenerateFacesByShapeAndByRepeatedVertex) {
   TriangleMesh m = test::make_disk(2, 8);
   const int a = 0, b = 1;
   m.points.push_back(0.5 * (m.points[a] + m.points[b]));  // collinear with a and b
@@ -79,6 +79,75 @@ TEST(Validate, DegenerateFacesByAreaAndByRepeatedVertex) {
   const ValidationReport r = check(m);
   EXPECT_EQ(r.degenerate_faces.count, 2u);
   EXPECT_TRUE(r.has_errors());
+  EXPECT_TRUE(mentions(r.messages("d.obj"), "2 degenerate faces (coincident or collinear corners)"));
+}
+
+// The rule (core/validate.h, docs/method/input.md): altitude onto the longest edge ≤ 1e-12 × that
+// edge, never a size. Triangles built with a known altitude ratio h / L on both sides of 1e-12.
+TEST(Validate, DegeneracyIsAShapeTestAtEveryScaleAndOffset) {
+  for (double scale : {1e-150, 1e-9, 1.0, 1e9, 1e150})
+    for (double offset : {0.0, 4e6}) {
+      SCOPED_TRACE(std::to_string(scale) + " offset " + std::to_string(offset));
+      const Vec3 o(offset, -offset, 0.5 * offset);
+      const Vec3 a = o, b = o + Vec3(scale, 0, 0);
+      if (offset > 0 && scale < 1e-6) continue;  // below the offset's resolution: not representable
+      // Equilateral: well shaped at any size.
+      EXPECT_FALSE(is_degenerate_triangle(a, b, o + scale * Vec3(0.5, std::sqrt(0.75), 0)));
+      // A needle with altitude 1e-9 of its longest edge: thin, but not degenerate.
+      EXPECT_FALSE(is_degenerate_triangle(a, b, o + scale * Vec3(0.3, 1e-9, 0)));
+      // A cap whose third corner is on the longest edge (exactly representable there).
+      EXPECT_TRUE(is_degenerate_triangle(a, b, o + Vec3(0.5 * scale, 0, 0)));
+      // Coincident corners (different vertices at the same point).
+      EXPECT_TRUE(is_degenerate_triangle(a, b, a));
+      EXPECT_TRUE(is_degenerate_triangle(a, a, a));
+    }
+  // Either side of the tolerance, in the unit cell.
+  const Vec3 a(0, 0, 0), b(1, 0, 0);
+  EXPECT_TRUE(is_degenerate_triangle(a, b, Vec3(0.4, 0.5e-12, 0)));
+  EXPECT_FALSE(is_degenerate_triangle(a, b, Vec3(0.4, 2e-12, 0)));
+  // Non-finite corners are reported as such, not as degenerate faces.
+  EXPECT_FALSE(is_degenerate_triangle(a, b, Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)));
+  EXPECT_FALSE(is_degenerate_triangle(a, b, Vec3(std::numeric_limits<double>::infinity(), 0, 0)));
+}
+
+TEST(Validate, TinyEquilateralTriangleIsValidCapAndNeedleAreNot) {
+  TriangleMesh m = test::make_torus(10, 6);
+  const double diag = bounding_box_diagonal(m);
+  const double e = 1e-6 * diag;  // area √3/4 · e² ≈ 4.3e-13 · diag²: "zero" by any area threshold
+  const int n = static_cast<int>(m.points.size());
+  const Vec3 o(0.1, 0.2, 0.3);
+  m.points.insert(m.points.end(), {o, o + Vec3(e, 0, 0), o + Vec3(0.5 * e, std::sqrt(0.75) * e, 0)});
+  m.triangles.push_back({n, n + 1, n + 2});
+  ValidationReport r = check(m);
+  EXPECT_EQ(r.degenerate_faces.count, 0u) << ::testing::PrintToString(r.messages("tiny.obj"));
+  EXPECT_FALSE(r.has_errors());
+
+  // A cap: three distinct vertices, the third on the segment of the first two.
+  TriangleMesh cap = m;
+  cap.points.push_back(o + Vec3(0.25 * e, 0, 0));
+  cap.triangles.push_back({n, n + 1, n + 3});
+  r = check(cap);
+  EXPECT_EQ(r.degenerate_faces.count, 1u);
+  EXPECT_EQ(r.degenerate_faces.examples[0], std::vector<int>{static_cast<int>(cap.n_faces()) - 1});
+  // A needle: two distinct vertices at the same point.
+  TriangleMesh needle = m;
+  needle.points.push_back(o + Vec3(e, 0, 0));
+  needle.triangles.push_back({n, n + 1, n + 3});
+  r = check(needle);
+  EXPECT_EQ(r.degenerate_faces.count, 1u);
+  EXPECT_EQ(r.duplicate_vertices.count, 1u);
+}
+
+TEST(Validate, GradedMeshWithTinyWellShapedTrianglesIsClean) {
+  const TriangleMesh m = test::make_graded_torus(12, 8, 18);
+  const double diag = bounding_box_diagonal(m);
+  double smallest = HUGE_VAL;
+  for (const Triangle& t : m.triangles)
+    smallest = std::min(smallest, (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm() / 2);
+  EXPECT_LT(smallest, 1e-12 * diag * diag) << "tiny: below the old area threshold";
+  const ValidationReport r = check(m);
+  EXPECT_TRUE(r.clean()) << ::testing::PrintToString(r.messages("graded.obj"));
+  EXPECT_EQ(compute_topology(m).genus, 1);
 }
 
 TEST(Validate, NonManifoldEdgeIsCountedNotDropped) {
