@@ -59,8 +59,10 @@ bool parse_int(std::string_view token, std::int64_t& x);
 //! space, tab, CR, LF; a token never crosses a line end.
 class TextCursor {
  public:
-  TextCursor(std::string_view data, bool backslash_continues_line)
-      : p_(data.data()), begin_(data.data()), end_(data.data() + data.size()), continuation_(backslash_continues_line) {}
+  //! \param first_line the line number of data's first line (data may start inside a file)
+  TextCursor(std::string_view data, bool backslash_continues_line, std::uint64_t first_line = 1)
+      : p_(data.data()), begin_(data.data()), end_(data.data() + data.size()), continuation_(backslash_continues_line),
+        line_(first_line) {}
   //! The next token on the current line, or empty at the line's end (or at a '#' comment when
   //! comments_end_line). Does not move to the next line.
   std::string_view token(bool comments_end_line = true);
@@ -82,7 +84,7 @@ class TextCursor {
   const char* begin_;
   const char* end_;
   bool continuation_;
-  std::uint64_t line_ = 1;
+  std::uint64_t line_;
 };
 
 //! Checks that `count` elements of at least `min_bytes` each fit in `available` bytes.

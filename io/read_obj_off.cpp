@@ -201,7 +201,8 @@ void parse_off(const ParseInput& in, MeshSoup& soup) {
   bool plain = true;
   if (!off_keyword(kw, plain))
     fail(in.path, "not an OFF file (the first word is not OFF, COFF, NOFF, CNOFF or STOFF; 4OFF and nOFF are not read)");
-  if (c.token() == "BINARY") {
+  if (TextCursor peek = c; peek.token() == "BINARY") {
+    c = peek;
     if (!plain) fail(in.path, "binary " + std::string(kw) + " is not supported (msp reads binary OFF without attributes)");
     soup.binary = true;
     parse_off_binary(in, c, soup);

@@ -269,7 +269,7 @@ void parse_ply_ascii_element(const ParseInput& in, TextCursor& c, const PlyEleme
 }
 
 void parse_ply_ascii(const ParseInput& in, const PlyHeader& h, MeshSoup& soup) {
-  TextCursor c(in.data.substr(h.body), false);
+  TextCursor c(in.data.substr(h.body), false, h.body_line);
   bool seen_vertex = false;
   for (const PlyElement& el : h.elements) {
     const bool vertex = el.name == "vertex" && !seen_vertex;

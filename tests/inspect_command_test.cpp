@@ -53,6 +53,28 @@ TEST(InspectCommand, JsonReportHasTheContractKeys) {
   EXPECT_NE(r.output.find("genus 2"), std::string::npos) << r.output;
 }
 
+// Tiny but well-shaped triangles (2^-18 of the torus's own, area below 1e-12 · diagonal²: what
+// marching cubes makes near a grid vertex) are valid input: no defect, and the commands that
+// need a clean surface run on it.
+TEST(InspectCommand, TinyWellShapedTrianglesAreValidInputForEveryCommand) {
+  test::ScratchDir dir;
+  const TriangleMesh m = test::make_graded_torus(12, 8, 18);
+  test::write_obj(m, dir / "graded.obj");
+  const std::string mesh = "'" + (dir / "graded.obj").string() + "'";
+  auto r = run_msp("inspect " + mesh + " --json '" + (dir / "i.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = test::load_json(dir / "i.json");
+  EXPECT_EQ(j["faces"], m.n_faces());
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["manifold"], true);
+  for (const auto& [k, v] : j["defects"].items()) EXPECT_EQ(v, 0) << k;
+  r = run_msp("flow " + mesh + " --json '" + (dir / "f.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::load_json(dir / "f.json")["converged"], true);
+  r = run_msp("atlas " + mesh + " --json '" + (dir / "a.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(InspectCommand, MissingAndBrokenFilesExitThreeWithoutOutput) {
   test::ScratchDir dir;
   auto r = run_msp("inspect '" + (dir / "none.obj").string() + "' --json '" + (dir / "r.json").string() + "'");

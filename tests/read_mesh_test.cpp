@@ -1,11 +1,17 @@
 // Reading every supported format, and every way a file can be broken.
 #include "msp/core/errors.h"
 #include "msp/io/read_mesh.h"
+#include "msp/io/write_mesh.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <random>
 
 namespace msp {
@@ -73,6 +79,168 @@ TEST(ReadMesh, PolygonsAreTriangulatedAndTraceBackToTheirFace) {
   for (const Triangle& t : file.mesh.triangles)
     area += 0.5 * (file.mesh.points[t[1]] - file.mesh.points[t[0]]).cross(file.mesh.points[t[2]] - file.mesh.points[t[0]]).z();
   EXPECT_NEAR(area, 1.0 + 1.0 + 0.25, 1e-12) << "triangulation keeps the polygons' area and orientation";
+}
+
+void expect_io_error(const std::filesystem::path& path, const std::string& fragment);
+
+bool same_bits(const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  return true;
+}
+
+//! A torus moved to large offsets with random fractional parts (a georeferenced scan).
+TriangleMesh large_offset_torus() {
+  TriangleMesh m = test::make_torus(12, 8);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> frac(0, 1);
+  for (Vec3& p : m.points) p = Vec3(4e6, 2.5e6, 1e3) + 10 * p + Vec3(frac(rng), frac(rng), frac(rng)) * 1e-3;
+  m.points[0] = Vec3(4000000.654321, 2500000.123456789, 1000.000001);
+  return m;
+}
+
+TEST(ReadMesh, LargeOffsetCoordinatesRoundTripExactly) {
+  ScratchDir dir;
+  const TriangleMesh m = large_offset_torus();
+  for (const char* name : {"r.obj", "r.off", "r.ply", "r.stl", "R.PLY"}) {
+    SCOPED_TRACE(name);
+    write_mesh(m, (dir / name).string());
+    const MeshFile f = read_mesh((dir / name).string());
+    ASSERT_EQ(f.mesh.n_faces(), m.n_faces());
+    ASSERT_EQ(f.mesh.n_vertices(), m.n_vertices());
+    if (f.format == MeshFormat::stl) {  // welded in order of first appearance: compare per corner
+      for (std::size_t t = 0; t < m.n_faces(); ++t)
+        for (int k = 0; k < 3; ++k)
+          ASSERT_TRUE(same_bits(f.mesh.points[static_cast<std::size_t>(f.mesh.triangles[t][k])],
+                                m.points[static_cast<std::size_t>(m.triangles[t][k])])) << "face " << t;
+      continue;
+    }
+    for (std::size_t v = 0; v < m.n_vertices(); ++v) ASSERT_TRUE(same_bits(f.mesh.points[v], m.points[v])) << "vertex " << v;
+    EXPECT_EQ(f.mesh.triangles, m.triangles);
+  }
+  std::ifstream ply(dir / "r.ply");
+  const std::string text((std::istreambuf_iterator<char>(ply)), {});
+  EXPECT_NE(text.find("property double x"), std::string::npos);
+  EXPECT_EQ(text.find("property float"), std::string::npos);
+}
+
+// Decimals in the file are read as the nearest double: the compiler's literal is that double.
+TEST(ReadMesh, DecimalsAreCorrectlyRoundedInEveryTextFormat) {
+  ScratchDir dir;
+  const Vec3 p0(4000000.654321, -0.1, 1e-300), p1(2.5e6, 0.30000000000000004, 7), p2(123456789.123456789, 1e22, -5e-324);
+  const std::string v0 = "4000000.654321 -0.1 1e-300", v1 = "+2.5e6 0.30000000000000004 7",
+                    v2 = "123456789.123456789 1E22 -5e-324";
+  test::write_text(dir / "d.obj", "v " + v0 + "\nv " + v1 + "\nv " + v2 + "\nf 1 2 3\n");
+  test::write_text(dir / "d.off", "OFF\n3 1 0\n" + v0 + "\n" + v1 + "\n" + v2 + "\n3 0 1 2\n");
+  test::write_text(dir / "d.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                                  "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+                                      v0 + "\n" + v1 + "\n" + v2 + "\n3 0 1 2\n");
+  test::write_text(dir / "d.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex " + v0 + "\nvertex " + v1 + "\nvertex " +
+                                      v2 + "\nendloop\nendfacet\nendsolid s\n");
+  for (const char* name : {"d.obj", "d.off", "d.ply", "d.stl"}) {
+    SCOPED_TRACE(name);
+    const MeshFile f = read_mesh((dir / name).string());
+    ASSERT_EQ(f.mesh.n_vertices(), 3u);
+    EXPECT_TRUE(same_bits(f.mesh.points[0], p0));
+    EXPECT_TRUE(same_bits(f.mesh.points[1], p1));
+    EXPECT_TRUE(same_bits(f.mesh.points[2], p2));
+  }
+}
+
+//! A binary PLY written here byte by byte: double or float coordinates, either byte order,
+//! with an extra property and an extra element, and a uint/ushort face list.
+std::string binary_ply(const TriangleMesh& m, bool big, bool doubles) {
+  std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\ncomment test\nelement vertex " + std::to_string(m.n_vertices()) + "\nproperty " +
+                  (doubles ? "double" : "float") + " x\nproperty uchar red\nproperty " + (doubles ? "float64" : "float32") +
+                  " y\nproperty " + (doubles ? "double" : "float") + " z\nelement face " + std::to_string(m.n_faces()) +
+                  "\nproperty list ushort uint vertex_indices\nproperty int flags\nelement edge 1\nproperty int a\nend_header\n";
+  auto put = [&](auto x) {
+    char b[sizeof x];
+    std::memcpy(b, &x, sizeof x);
+    if (big) std::reverse(b, b + sizeof x);
+    s.append(b, sizeof x);
+  };
+  for (const Vec3& p : m.points) {
+    if (doubles) put(p.x()), put(std::uint8_t{200}), put(p.y()), put(p.z());
+    else put(static_cast<float>(p.x())), put(std::uint8_t{200}), put(static_cast<float>(p.y())), put(static_cast<float>(p.z()));
+  }
+  for (const Triangle& t : m.triangles) {
+    put(std::uint16_t{3});
+    for (int v : t) put(static_cast<std::uint32_t>(v));
+    put(std::int32_t{-1});
+  }
+  put(std::int32_t{7});
+  return s;
+}
+
+TEST(ReadMesh, BinaryPlyInEitherByteOrderWithFloatOrDouble) {
+  ScratchDir dir;
+  const TriangleMesh m = large_offset_torus();
+  for (bool big : {false, true})
+    for (bool doubles : {false, true}) {
+      SCOPED_TRACE(std::string(big ? "big" : "little") + (doubles ? " double" : " float"));
+      test::write_text(dir / "b.ply", binary_ply(m, big, doubles));
+      const MeshFile f = read_mesh((dir / "b.ply").string());
+      EXPECT_TRUE(f.binary);
+      ASSERT_EQ(f.mesh.n_vertices(), m.n_vertices());
+      EXPECT_EQ(f.mesh.triangles, m.triangles);
+      for (std::size_t v = 0; v < m.n_vertices(); ++v) {
+        const Vec3 expected = doubles ? m.points[v] : m.points[v].cast<float>().cast<double>();
+        ASSERT_TRUE(same_bits(f.mesh.points[v], expected)) << "vertex " << v;
+      }
+    }
+}
+
+TEST(ReadMesh, ObjCornerFormsNegativeIndicesTextureCoordinatesAndContinuation) {
+  ScratchDir dir;
+  test::write_text(dir / "c.obj",
+                   "# a comment\nmtllib x.mtl\no square\nv 0 0 0\nv 1 0 0 # trailing comment\nv 1 1 0 1.0\n"
+                   "v 0 1 0 0.5 0.5 0.5\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\ns off\nusemtl m\n"
+                   "f 1/1/1 2/2/1 3/3/1\nf -4//1 -2//1 \\\n -1//1\nf 1/4 3/3 4\nl 1 2\n");
+  const MeshFile f = read_mesh((dir / "c.obj").string());
+  ASSERT_EQ(f.mesh.n_faces(), 3u);
+  EXPECT_EQ(f.mesh.triangles[0], (Triangle{0, 1, 2}));
+  EXPECT_EQ(f.mesh.triangles[1], (Triangle{0, 2, 3})) << "negative indices, continued line";
+  EXPECT_EQ(f.mesh.triangles[2], (Triangle{0, 2, 3}));
+  ASSERT_EQ(f.corner_uv.size(), 9u);
+  EXPECT_EQ(f.corner_uv[1], (std::array<double, 2>{1, 0}));
+  EXPECT_EQ(f.corner_uv[2], (std::array<double, 2>{1, 1}));
+  EXPECT_TRUE(std::isnan(f.corner_uv[3][0])) << "a corner without vt";
+  EXPECT_EQ(f.corner_uv[6], (std::array<double, 2>{0, 1}));
+  EXPECT_TRUE(std::isnan(f.corner_uv[8][1]));
+  test::write_text(dir / "n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(read_mesh((dir / "n.obj").string()).corner_uv.empty());
+  test::write_text(dir / "z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
+  expect_io_error(dir / "z.obj", "face 0 (line 4) has corner '0'");
+  test::write_text(dir / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
+  expect_io_error(dir / "t.obj", "refers to texture coordinate 1");
+  test::write_text(dir / "x.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+  expect_io_error(dir / "x.obj", "has corner 'x'");
+}
+
+TEST(ReadMesh, OffVariantsAndPlyAsciiWithOtherProperties) {
+  ScratchDir dir;
+  test::write_text(dir / "c.off", "COFF\n# comment\n3 1 3\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n"
+                                  "3 0 1 2 1 0 0\n");
+  test::write_text(dir / "n.off", "NOFF 3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n\n0 1 0 0 0 1\n3 0 1 2\n");
+  test::write_text(dir / "q.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                  "property float z\nproperty uchar red\nelement face 1\nproperty list uint int vertex_index\n"
+                                  "property float quality\nend_header\n0 0 0 9\n1 0 0 9\n1 1 0 9\n0 1 0 9\n4 0 1 2 3 0.5\n");
+  for (const char* name : {"c.off", "n.off", "q.ply"}) {
+    SCOPED_TRACE(name);
+    const MeshFile f = read_mesh((dir / name).string());
+    EXPECT_EQ(f.file_faces, 1u);
+    EXPECT_EQ(f.mesh.points[1], Vec3(1, 0, 0));
+  }
+  test::write_text(dir / "4.off", "4OFF\n3 1 0\n0 0 0 0\n1 0 0 0\n0 1 0 0\n3 0 1 2\n");
+  expect_io_error(dir / "4.off", "not an OFF file");
+  test::write_text(dir / "s.off", "OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n");
+  expect_io_error(dir / "s.off", "vertex 1 (line 4) has fewer than 3 coordinates");
+  test::write_text(dir / "s.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                  "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n");
+  expect_io_error(dir / "s.ply", "vertex 1 (line 11) has coordinate 'nan'");
 }
 
 // Every malformed file must end in an IOError whose message names the file and the problem.
