@@ -7,20 +7,20 @@
 // pays), and the largest coordinate error of what was read. Not a test: run it by hand.
 //
 //   msp_bench_read [--n N] [--m M] [--repeat N] [--format SUBSTRING]
-#include "bench_support.h"
-#include "msp/io/read_mesh.h"
-
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "bench_support.h"
+#include "msp/io/read_mesh.h"
 
 namespace {
 
@@ -48,7 +48,8 @@ Grid make_torus(int n, int m) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) {
       const double u = 2 * pi * i / n, v = 2 * pi * j / m;
-      g.points.push_back({4e6 + (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)});
+      g.points.push_back(
+          {4e6 + (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)});
     }
   auto id = [&](int i, int j) { return static_cast<std::int32_t>((i % n) * m + (j % m)); };
   for (int i = 0; i < n; ++i)
@@ -136,8 +137,9 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   std::printf("torus %d x %d: %zu vertices, %zu faces; median of %d reads\n\n", n, m, g.points.size(), g.faces.size(),
               repeat);
-  std::printf("| format | file MiB | read_mesh CPU s | read_mesh wall s | bytes only wall s | max abs error |\n"
-              "|---|---|---|---|---|---|\n");
+  std::printf(
+      "| format | file MiB | read_mesh CPU s | read_mesh wall s | bytes only wall s | max abs error |\n"
+      "|---|---|---|---|---|---|\n");
   int rc = 0;
   for (const std::string format : {"obj", "off", "ply ascii", "ply binary", "stl binary"}) {
     if (!filter.empty() && format.find(filter) == std::string::npos) continue;
@@ -148,33 +150,33 @@ int main(int argc, char** argv) {
     std::vector<double> t_read, t_bytes, cpu_read;
     double max_err = 0;
     try {
-    for (int k = 0; k < repeat; ++k) {
-      auto t0 = Clock::now();
-      {
-        std::ifstream in(path, std::ios::binary);
-        std::string all((std::istreambuf_iterator<char>(in)), {});
-        if (all.size() != bytes.size()) rc = 1;
+      for (int k = 0; k < repeat; ++k) {
+        auto t0 = Clock::now();
+        {
+          std::ifstream in(path, std::ios::binary);
+          std::string all((std::istreambuf_iterator<char>(in)), {});
+          if (all.size() != bytes.size()) rc = 1;
+        }
+        t_bytes.push_back(seconds_since(t0));
+        t0 = Clock::now();
+        const double c0 = cpu_seconds();
+        const msp::MeshFile f = msp::read_mesh(path.string());
+        cpu_read.push_back(cpu_seconds() - c0);
+        t_read.push_back(seconds_since(t0));
+        if (f.mesh.n_faces() != g.faces.size()) rc = 1;
+        if (k == 0 && format != "stl binary")  // STL's vertices are welded, in another order
+          for (std::size_t v = 0; v < g.points.size(); ++v)
+            for (int c = 0; c < 3; ++c)
+              max_err = std::max(max_err, std::abs(f.mesh.points[v][c] - g.points[v][static_cast<std::size_t>(c)]));
       }
-      t_bytes.push_back(seconds_since(t0));
-      t0 = Clock::now();
-      const double c0 = cpu_seconds();
-      const msp::MeshFile f = msp::read_mesh(path.string());
-      cpu_read.push_back(cpu_seconds() - c0);
-      t_read.push_back(seconds_since(t0));
-      if (f.mesh.n_faces() != g.faces.size()) rc = 1;
-      if (k == 0 && format != "stl binary")  // STL's vertices are welded, in another order
-        for (std::size_t v = 0; v < g.points.size(); ++v)
-          for (int c = 0; c < 3; ++c)
-            max_err = std::max(max_err, std::abs(f.mesh.points[v][c] - g.points[v][static_cast<std::size_t>(c)]));
-    }
     } catch (const std::exception& e) {
       std::printf("| %s | failed: %s |\n", format.c_str(), e.what());
       rc = 1;
       continue;
     }
-    std::printf("| %s | %.1f | %.4f | %.4f | %.4f | %s |\n", format.c_str(), static_cast<double>(bytes.size()) / (1 << 20),
-                msp::bench::median(cpu_read), msp::bench::median(t_read), msp::bench::median(t_bytes),
-                format == "stl binary" ? "float32" : error_text(max_err).c_str());
+    std::printf("| %s | %.1f | %.4f | %.4f | %.4f | %s |\n", format.c_str(),
+                static_cast<double>(bytes.size()) / (1 << 20), msp::bench::median(cpu_read), msp::bench::median(t_read),
+                msp::bench::median(t_bytes), format == "stl binary" ? "float32" : error_text(max_err).c_str());
   }
   fs::remove_all(dir);
   return rc;

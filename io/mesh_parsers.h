@@ -6,14 +6,14 @@
 //! width they store (float32 is widened exactly, double kept). Every malformed input ends in an
 //! IOError naming the file, the element (and line for text formats) and the problem; counts in
 //! headers are checked against the file size before anything is reserved.
-#include "msp/core/triangle_mesh.h"
-
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "msp/core/triangle_mesh.h"
 
 namespace msp {
 class Progress;
@@ -61,7 +61,10 @@ class TextCursor {
  public:
   //! \param first_line the line number of data's first line (data may start inside a file)
   TextCursor(std::string_view data, bool backslash_continues_line, std::uint64_t first_line = 1)
-      : p_(data.data()), begin_(data.data()), end_(data.data() + data.size()), continuation_(backslash_continues_line),
+      : p_(data.data()),
+        begin_(data.data()),
+        end_(data.data() + data.size()),
+        continuation_(backslash_continues_line),
         line_(first_line) {}
   //! The next token on the current line, or empty at the line's end (or at a '#' comment when
   //! comments_end_line). Does not move to the next line.

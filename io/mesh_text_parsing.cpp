@@ -1,12 +1,12 @@
 // Shared pieces of msp's mesh parsers (io/mesh_parsers.h): the text cursor, exact number
 // parsing (std::from_chars), and the messages every parser uses.
-#include "msp/core/errors.h"
-#include "msp/io/mesh_parsers.h"
-
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <system_error>
+
+#include "msp/core/errors.h"
+#include "msp/io/mesh_parsers.h"
 
 namespace msp::detail {
 
@@ -93,9 +93,9 @@ bool TextCursor::on_last_unterminated_line() const {
 void check_plausible(const std::string& path, const std::string& what, std::uint64_t count, std::uint64_t min_bytes,
                      std::uint64_t available) {
   if (min_bytes > 0 && count > available / min_bytes)
-    fail(path, "truncated or corrupt header: it declares " + std::to_string(count) + " " + what + ", which need at least " +
-                   std::to_string(count) + " x " + std::to_string(min_bytes) + " bytes, but the file has only " +
-                   std::to_string(available) + " bytes after the header");
+    fail(path, "truncated or corrupt header: it declares " + std::to_string(count) + " " + what +
+                   ", which need at least " + std::to_string(count) + " x " + std::to_string(min_bytes) +
+                   " bytes, but the file has only " + std::to_string(available) + " bytes after the header");
 }
 
 void fail_coordinate(const std::string& path, std::string_view token, std::uint64_t vertex, std::uint64_t line) {

@@ -8,10 +8,10 @@
 // (x y z first; normals, colours, texture coordinates after them are skipped), one face per line
 // (`n i_1 ... i_n`, colours after are skipped), `#` comments. `OFF BINARY`: int32 counts, float32
 // points, int32 faces, in little-endian byte order (as OpenMesh read them: host order on x86).
+#include <cstring>
+
 #include "msp/core/progress.h"
 #include "msp/io/mesh_parsers.h"
-
-#include <cstring>
 
 namespace msp::detail {
 
@@ -86,7 +86,8 @@ void parse_obj(const ParseInput& in, MeshSoup& soup) {
       for (int k = 0; k < 3; ++k) {
         const std::string_view tok = c.token();
         if (tok.empty())
-          fail(in.path, "vertex " + std::to_string(soup.points.size()) + at_line(c.line()) + " has fewer than 3 coordinates");
+          fail(in.path,
+               "vertex " + std::to_string(soup.points.size()) + at_line(c.line()) + " has fewer than 3 coordinates");
         if (!parse_double(tok, p[k])) fail_coordinate(in.path, tok, soup.points.size(), c.line());
       }
       soup.points.push_back(p);
@@ -132,7 +133,8 @@ void parse_off_binary(const ParseInput& in, TextCursor& c, MeshSoup& soup) {
   for (std::int32_t v = 0; v < nv; ++v) {
     float xyz[3];
     for (float& x : xyz)
-      if (!read_le(in.data, pos, x)) fail(in.path, "truncated binary OFF: the file ends in vertex " + std::to_string(v));
+      if (!read_le(in.data, pos, x))
+        fail(in.path, "truncated binary OFF: the file ends in vertex " + std::to_string(v));
     soup.points.emplace_back(xyz[0], xyz[1], xyz[2]);
   }
   for (std::int32_t f = 0; f < nf; ++f) {
@@ -145,7 +147,8 @@ void parse_off_binary(const ParseInput& in, TextCursor& c, MeshSoup& soup) {
       soup.face_vertices.push_back(i);
     }
     soup.face_start.push_back(soup.face_vertices.size());
-    if (!read_le(in.data, pos, colours) || colours < 0 || static_cast<std::uint64_t>(colours) > (in.data.size() - pos) / 4)
+    if (!read_le(in.data, pos, colours) || colours < 0 ||
+        static_cast<std::uint64_t>(colours) > (in.data.size() - pos) / 4)
       fail(in.path, "truncated or corrupt binary OFF: the file ends in face " + std::to_string(f));
     pos += 4 * static_cast<std::size_t>(colours);
   }
@@ -171,8 +174,8 @@ void parse_off_face(const ParseInput& in, TextCursor& c, MeshSoup& soup, std::ui
   std::int64_t n = 0;
   const std::string_view count = c.token();
   if (!parse_int(count, n))
-    fail(in.path, "face " + std::to_string(f) + at_line(c.line()) + " starts with '" + std::string(count.substr(0, 64)) +
-                      "', which is not a vertex count");
+    fail(in.path, "face " + std::to_string(f) + at_line(c.line()) + " starts with '" +
+                      std::string(count.substr(0, 64)) + "', which is not a vertex count");
   if (n < 3)
     fail(in.path, "face " + std::to_string(f) + at_line(c.line()) + " has " + std::to_string(n) +
                       " vertices (at least 3 needed; a truncated or malformed face line?)");
@@ -200,10 +203,12 @@ void parse_off(const ParseInput& in, MeshSoup& soup) {
   const std::string_view kw = c.token();
   bool plain = true;
   if (!off_keyword(kw, plain))
-    fail(in.path, "not an OFF file (the first word is not OFF, COFF, NOFF, CNOFF or STOFF; 4OFF and nOFF are not read)");
+    fail(in.path,
+         "not an OFF file (the first word is not OFF, COFF, NOFF, CNOFF or STOFF; 4OFF and nOFF are not read)");
   if (TextCursor peek = c; peek.token() == "BINARY") {
     c = peek;
-    if (!plain) fail(in.path, "binary " + std::string(kw) + " is not supported (msp reads binary OFF without attributes)");
+    if (!plain)
+      fail(in.path, "binary " + std::string(kw) + " is not supported (msp reads binary OFF without attributes)");
     soup.binary = true;
     parse_off_binary(in, c, soup);
     return;
@@ -239,7 +244,8 @@ void parse_off(const ParseInput& in, MeshSoup& soup) {
       for (int k = 0; k < 3; ++k) {
         const std::string_view tok = c.token();
         if (tok.empty() && c.on_last_unterminated_line()) fail_off_truncated(in, total, lines);
-        if (tok.empty()) fail(in.path, "vertex " + std::to_string(lines) + at_line(c.line()) + " has fewer than 3 coordinates");
+        if (tok.empty())
+          fail(in.path, "vertex " + std::to_string(lines) + at_line(c.line()) + " has fewer than 3 coordinates");
         if (!parse_double(tok, p[k])) {
           if (c.on_last_unterminated_line() && c.at_line_end()) fail_off_truncated(in, total, lines);
           fail_coordinate(in.path, tok, lines, c.line());

@@ -9,12 +9,12 @@
 // the format's definition, so a binary STL holds about 7 significant digits) when the file size
 // is exactly 84 + 50 n; ASCII (`solid ... facet ... outer loop vertex x y z ... endsolid`)
 // otherwise. Each facet's corners are separate points here; read_mesh welds them.
-#include "msp/core/progress.h"
-#include "msp/io/mesh_parsers.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+
+#include "msp/core/progress.h"
+#include "msp/io/mesh_parsers.h"
 
 namespace msp::detail {
 
@@ -36,11 +36,20 @@ PlyType ply_type(std::string_view t) {
 
 std::size_t ply_size(PlyType t) {
   switch (t) {
-    case PlyType::i8: case PlyType::u8: return 1;
-    case PlyType::i16: case PlyType::u16: return 2;
-    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
-    case PlyType::none: return 0;
+    case PlyType::i8:
+    case PlyType::u8:
+      return 1;
+    case PlyType::i16:
+    case PlyType::u16:
+      return 2;
+    case PlyType::i32:
+    case PlyType::u32:
+    case PlyType::f32:
+      return 4;
+    case PlyType::f64:
+      return 8;
+    case PlyType::none:
+      return 0;
   }
   return 0;
 }
@@ -65,8 +74,8 @@ enum class PlyFormat { ascii, little, big };
 struct PlyHeader {
   PlyFormat format = PlyFormat::ascii;
   std::vector<PlyElement> elements;
-  std::size_t body = 0;          //!< byte offset of the first element
-  std::uint64_t body_line = 1;   //!< its line (ASCII)
+  std::size_t body = 0;         //!< byte offset of the first element
+  std::uint64_t body_line = 1;  //!< its line (ASCII)
 };
 
 PlyHeader parse_ply_header(const ParseInput& in) {
@@ -80,16 +89,21 @@ PlyHeader parse_ply_header(const ParseInput& in) {
     if (key == "end_header") break;
     if (key == "format") {
       const std::string_view f = c.token(false);
-      if (f == "ascii") h.format = PlyFormat::ascii;
-      else if (f == "binary_little_endian") h.format = PlyFormat::little;
-      else if (f == "binary_big_endian") h.format = PlyFormat::big;
-      else fail(in.path, "PLY header: unknown format '" + std::string(f.substr(0, 64)) + "'");
+      if (f == "ascii")
+        h.format = PlyFormat::ascii;
+      else if (f == "binary_little_endian")
+        h.format = PlyFormat::little;
+      else if (f == "binary_big_endian")
+        h.format = PlyFormat::big;
+      else
+        fail(in.path, "PLY header: unknown format '" + std::string(f.substr(0, 64)) + "'");
     } else if (key == "element") {
       PlyElement el;
       el.name = std::string(c.token(false));
       std::int64_t n = -1;
       if (!parse_int(c.token(false), n) || n < 0)
-        fail(in.path, "malformed PLY header line " + std::to_string(c.line()) + ": 'element " + el.name + "' needs a count");
+        fail(in.path,
+             "malformed PLY header line " + std::to_string(c.line()) + ": 'element " + el.name + "' needs a count");
       el.count = static_cast<std::uint64_t>(n);
       h.elements.push_back(std::move(el));
     } else if (key == "property" && !h.elements.empty()) {
@@ -102,7 +116,8 @@ PlyHeader parse_ply_header(const ParseInput& in) {
           fail(in.path, "PLY header: unknown list type in line " + std::to_string(c.line()));
       } else {
         p.type = ply_type(type);
-        if (p.type == PlyType::none) fail(in.path, "PLY header: unknown property type '" + std::string(type.substr(0, 64)) + "'");
+        if (p.type == PlyType::none)
+          fail(in.path, "PLY header: unknown property type '" + std::string(type.substr(0, 64)) + "'");
       }
       p.name = std::string(c.token(false));
       h.elements.back().properties.push_back(std::move(p));
@@ -127,12 +142,14 @@ void prepare_ply(const ParseInput& in, PlyHeader& h, MeshSoup& soup) {
       const bool list = p.count_type != PlyType::none;
       if (vertex && !list && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z') p.role = p.name[0] - 'x';
       if (face && list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
-        if (!ply_integer(p.type)) fail(in.path, "PLY header: the face list '" + p.name + "' has a non-integer item type");
+        if (!ply_integer(p.type))
+          fail(in.path, "PLY header: the face list '" + p.name + "' has a non-integer item type");
         p.role = 3;
       }
       // A face lists at least 3 vertices; an ASCII value takes at least a digit and a separator.
       const std::uint64_t items = p.role == 3 ? 3 : 0;
-      min_bytes += ascii ? (list ? 2 * (1 + items) : 2) : (list ? ply_size(p.count_type) + items * ply_size(p.type) : ply_size(p.type));
+      min_bytes += ascii ? (list ? 2 * (1 + items) : 2)
+                         : (list ? ply_size(p.count_type) + items * ply_size(p.type) : ply_size(p.type));
     }
     if (vertex) {
       for (int k = 0; k < 3; ++k)
@@ -165,15 +182,32 @@ class BinaryReader {
     pos_ += n;
     if (swap_) std::reverse(b, b + n);
     switch (t) {
-      case PlyType::i8: i = static_cast<std::int8_t>(b[0]); break;
-      case PlyType::u8: i = b[0]; break;
-      case PlyType::i16: i = get<std::int16_t>(b); break;
-      case PlyType::u16: i = get<std::uint16_t>(b); break;
-      case PlyType::i32: i = get<std::int32_t>(b); break;
-      case PlyType::u32: i = get<std::uint32_t>(b); break;
-      case PlyType::f32: x = static_cast<double>(get<float>(b)); return true;
-      case PlyType::f64: x = get<double>(b); return true;
-      case PlyType::none: return false;
+      case PlyType::i8:
+        i = static_cast<std::int8_t>(b[0]);
+        break;
+      case PlyType::u8:
+        i = b[0];
+        break;
+      case PlyType::i16:
+        i = get<std::int16_t>(b);
+        break;
+      case PlyType::u16:
+        i = get<std::uint16_t>(b);
+        break;
+      case PlyType::i32:
+        i = get<std::int32_t>(b);
+        break;
+      case PlyType::u32:
+        i = get<std::uint32_t>(b);
+        break;
+      case PlyType::f32:
+        x = static_cast<double>(get<float>(b));
+        return true;
+      case PlyType::f64:
+        x = get<double>(b);
+        return true;
+      case PlyType::none:
+        return false;
     }
     x = static_cast<double>(i);
     return true;
@@ -192,14 +226,16 @@ class BinaryReader {
   bool swap_;
 };
 
-[[noreturn]] void fail_ply_truncated(const ParseInput& in, const PlyElement& el, std::uint64_t k, const std::string& where) {
+[[noreturn]] void fail_ply_truncated(const ParseInput& in, const PlyElement& el, std::uint64_t k,
+                                     const std::string& where) {
   fail(in.path, "truncated: the file ends in " + el.name + " element " + std::to_string(k) + " of " +
                     std::to_string(el.count) + where);
 }
 
 void parse_ply_binary(const ParseInput& in, const PlyHeader& h, MeshSoup& soup) {
   BinaryReader r(in.data, h.body, h.format == PlyFormat::big);
-  const auto first_vertex = std::find_if(h.elements.begin(), h.elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
+  const auto first_vertex =
+      std::find_if(h.elements.begin(), h.elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
   for (auto it = h.elements.begin(); it != h.elements.end(); ++it) {
     const PlyElement& el = *it;
     const bool vertex = it == first_vertex;
@@ -239,12 +275,14 @@ void parse_ply_ascii_element(const ParseInput& in, TextCursor& c, const PlyEleme
     std::string_view tok = c.token(false);
     if (tok.empty()) {
       if (c.on_last_unterminated_line()) fail_ply_truncated(in, el, k, " (line " + std::to_string(c.line()) + ")");
-      fail(in.path, el.name + " " + std::to_string(k) + " (line " + std::to_string(c.line()) + ") has fewer values than the " +
-                        std::to_string(el.properties.size()) + " properties the header declares");
+      fail(in.path, el.name + " " + std::to_string(k) + " (line " + std::to_string(c.line()) +
+                        ") has fewer values than the " + std::to_string(el.properties.size()) +
+                        " properties the header declares");
     }
     if (prop.count_type == PlyType::none) {
       if (prop.role >= 0 && vertex && !parse_double(tok, p[prop.role])) {
-        if (c.on_last_unterminated_line() && c.at_line_end(false)) fail_ply_truncated(in, el, k, " (line " + std::to_string(c.line()) + ")");
+        if (c.on_last_unterminated_line() && c.at_line_end(false))
+          fail_ply_truncated(in, el, k, " (line " + std::to_string(c.line()) + ")");
         fail_coordinate(in.path, tok, k, c.line());
       }
       continue;
@@ -256,10 +294,11 @@ void parse_ply_ascii_element(const ParseInput& in, TextCursor& c, const PlyEleme
     for (std::int64_t j = 0; j < n; ++j) {
       tok = c.token(false);
       std::int64_t i = 0;
-      if (tok.empty() && c.on_last_unterminated_line()) fail_ply_truncated(in, el, k, " (line " + std::to_string(c.line()) + ")");
+      if (tok.empty() && c.on_last_unterminated_line())
+        fail_ply_truncated(in, el, k, " (line " + std::to_string(c.line()) + ")");
       if (prop.role == 3 && !parse_int(tok, i))
-        fail(in.path, el.name + " " + std::to_string(k) + " (line " + std::to_string(c.line()) + ") has vertex index '" +
-                          std::string(tok.substr(0, 64)) + "', which is not an integer");
+        fail(in.path, el.name + " " + std::to_string(k) + " (line " + std::to_string(c.line()) +
+                          ") has vertex index '" + std::string(tok.substr(0, 64)) + "', which is not an integer");
       if (prop.role == 3) soup.face_vertices.push_back(i);
     }
     has_face = has_face || prop.role == 3;
@@ -304,8 +343,9 @@ void parse_ply(const ParseInput& in, MeshSoup& soup) {
 namespace {
 
 bool equals_lower(std::string_view tok, std::string_view word) {
-  return tok.size() == word.size() &&
-         std::equal(tok.begin(), tok.end(), word.begin(), [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+  return tok.size() == word.size() && std::equal(tok.begin(), tok.end(), word.begin(), [](char a, char b) {
+           return std::tolower(static_cast<unsigned char>(a)) == b;
+         });
 }
 
 void parse_stl_binary(const ParseInput& in, std::uint32_t n, MeshSoup& soup) {
@@ -363,8 +403,10 @@ void parse_stl(const ParseInput& in, MeshSoup& soup) {
   const std::size_t first = head.find_first_not_of(" \t\r\n");
   if (first != std::string_view::npos && equals_lower(head.substr(first, 5), "solid")) {
     std::string tail(in.data.substr(size - std::min<std::uint64_t>(size, 4096)));
-    std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (tail.find("endsolid") == std::string::npos) fail(in.path, "truncated ASCII STL: no 'endsolid' at the end of the file");
+    std::transform(tail.begin(), tail.end(), tail.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (tail.find("endsolid") == std::string::npos)
+      fail(in.path, "truncated ASCII STL: no 'endsolid' at the end of the file");
     return parse_stl_ascii(in, soup);
   }
   if (head.size() < 84) fail(in.path, "not an STL file: too short for a binary STL and not starting with 'solid'");

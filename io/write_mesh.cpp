@@ -1,13 +1,13 @@
 #include "msp/io/write_mesh.h"
 
-#include "msp/core/errors.h"
-#include "msp/io/atomic_file.h"
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+
+#include "msp/core/errors.h"
+#include "msp/io/atomic_file.h"
 
 namespace msp {
 
@@ -26,19 +26,19 @@ void put(std::string& s, int i) {
   s.append(buf, r.ptr);
 }
 
-void put_point(std::string& s, const Vec3& p) {
-  put(s, p.x()), s += ' ', put(s, p.y()), s += ' ', put(s, p.z());
-}
+void put_point(std::string& s, const Vec3& p) { put(s, p.x()), s += ' ', put(s, p.y()), s += ' ', put(s, p.z()); }
 
 std::string encode_obj(const TriangleMesh& m) {
   std::string s = "# msp\n";
   for (const Vec3& p : m.points) s += "v ", put_point(s, p), s += '\n';
-  for (const Triangle& t : m.triangles) s += "f ", put(s, t[0] + 1), s += ' ', put(s, t[1] + 1), s += ' ', put(s, t[2] + 1), s += '\n';
+  for (const Triangle& t : m.triangles)
+    s += "f ", put(s, t[0] + 1), s += ' ', put(s, t[1] + 1), s += ' ', put(s, t[2] + 1), s += '\n';
   return s;
 }
 
 void put_faces_0(std::string& s, const TriangleMesh& m) {
-  for (const Triangle& t : m.triangles) s += "3 ", put(s, t[0]), s += ' ', put(s, t[1]), s += ' ', put(s, t[2]), s += '\n';
+  for (const Triangle& t : m.triangles)
+    s += "3 ", put(s, t[0]), s += ' ', put(s, t[1]), s += ' ', put(s, t[2]), s += '\n';
 }
 
 std::string encode_off(const TriangleMesh& m) {
@@ -50,8 +50,8 @@ std::string encode_off(const TriangleMesh& m) {
 
 std::string encode_ply(const TriangleMesh& m) {
   std::string s = "ply\nformat ascii 1.0\ncomment msp\nelement vertex " + std::to_string(m.n_vertices()) +
-                  "\nproperty double x\nproperty double y\nproperty double z\nelement face " + std::to_string(m.n_faces()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
+                  "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+                  std::to_string(m.n_faces()) + "\nproperty list uchar int vertex_indices\nend_header\n";
   for (const Vec3& p : m.points) put_point(s, p), s += '\n';
   put_faces_0(s, m);
   return s;
@@ -76,13 +76,19 @@ std::string encode_stl(const TriangleMesh& m) {
 
 void write_mesh(const TriangleMesh& mesh, const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   std::string bytes;
-  if (ext == ".obj") bytes = encode_obj(mesh);
-  else if (ext == ".off") bytes = encode_off(mesh);
-  else if (ext == ".ply") bytes = encode_ply(mesh);
-  else if (ext == ".stl") bytes = encode_stl(mesh);
-  else throw IOError(path + ": unsupported file extension '" + ext + "' for a mesh (msp writes .obj, .off, .ply, .stl)");
+  if (ext == ".obj")
+    bytes = encode_obj(mesh);
+  else if (ext == ".off")
+    bytes = encode_off(mesh);
+  else if (ext == ".ply")
+    bytes = encode_ply(mesh);
+  else if (ext == ".stl")
+    bytes = encode_stl(mesh);
+  else
+    throw IOError(path + ": unsupported file extension '" + ext + "' for a mesh (msp writes .obj, .off, .ply, .stl)");
   write_file_atomically(path, bytes);
 }
 
