@@ -1,5 +1,6 @@
 // The msp binary as users and scripts see it: exit codes, messages, the JSON contract, and
 // no partial output on failure.
+#include "tests/graded_torus.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>

@@ -15,13 +15,6 @@ namespace msp::test {
 // ---- generators (consistently oriented, outward normals) ----
 //! Torus of revolution, n around the axis, m around the tube; genus 1.
 TriangleMesh make_torus(int n, int m, double R = 2.0, double r = 0.7);
-//! make_torus(n, m) with the fan of vertex 0 refined `levels` times toward vertex 0: each level
-//! adds the midpoints of the fan's spokes (c + (w - c) / 2), keeps the fan's triangles halved
-//! (c, p', q') and splits each ring between (p', p, q, q') along p'q. Every triangle is a scaled
-//! copy of one of a few shapes, so the innermost ones, 2^-levels of the original size, are tiny
-//! but as well shaped as the rest — like the tiny triangles marching cubes makes where the
-//! surface passes near a grid vertex. Every point lies on the original faces; genus 1.
-TriangleMesh make_graded_torus(int n, int m, int levels);
 //! UV sphere with a vertex at each pole; genus 0.
 TriangleMesh make_sphere(int n_lon, int n_lat, double radius = 1.0);
 //! Flat disk of the given radius: rings x segments around a centre vertex; one boundary loop.

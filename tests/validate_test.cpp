@@ -3,6 +3,7 @@
 #include "msp/io/read_mesh.h"
 #include "msp/core/topology.h"
 #include "msp/core/validate.h"
+#include "tests/graded_torus.h"
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>
