@@ -33,3 +33,7 @@ target_compile_definitions(msp_bench_spline_eval PRIVATE MSP_BENCH_DATA_DIR="${P
 # msp_bench_cad_export: STEP/IGES export time (shell from the patches' topology, then OCCT's
 # writers) and read-back time against the number of faces: linear, seconds per 10k faces.
 msp_add_bench(msp_bench_cad_export cad_export_bench.cpp LIBS msp_io)
+
+# msp_bench_read: read_mesh per format (OBJ, OFF, ASCII/binary PLY, binary STL) on a generated
+# ~100k-face torus, against reading the file's bytes alone.
+msp_add_bench(msp_bench_read read_bench.cpp LIBS msp_io)

@@ -253,7 +253,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 
 void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   for (const Vec3& p : mesh.points) s << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const Triangle& t : mesh.triangles) s << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
   write_text(path, s.str());
@@ -261,7 +261,7 @@ void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
 
 void write_off(const TriangleMesh& mesh, const std::filesystem::path& path) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   s << "OFF\n" << mesh.n_vertices() << ' ' << mesh.n_faces() << " 0\n";
   for (const Vec3& p : mesh.points) s << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const Triangle& t : mesh.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
@@ -273,7 +273,7 @@ void write_ply(const TriangleMesh& mesh, const std::filesystem::path& path, bool
   s << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\nelement vertex " << mesh.n_vertices()
     << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.n_faces()
     << "\nproperty list uchar int vertex_indices\nend_header\n";
-  s.precision(9);
+  s.precision(17);
   for (const Vec3& p : mesh.points) {
     if (binary) {
       const float xyz[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
@@ -296,7 +296,7 @@ void write_ply(const TriangleMesh& mesh, const std::filesystem::path& path, bool
 
 void write_stl(const TriangleMesh& mesh, const std::filesystem::path& path, bool binary) {
   std::ostringstream s;
-  s.precision(9);
+  s.precision(17);
   if (binary) {
     char header[80] = {};
     std::memcpy(header, "msp test binary stl", 19);
