@@ -25,7 +25,8 @@ struct AtlasCommandOptions {
   std::string mesh, json, output, picture, cut;
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
-  bool repair = false, quiet = false;
+  bool quiet = false;
+  RepairChoice repair;
 };
 
 nlohmann::json report_json(const AtlasCommandOptions& o, const FlatAtlasResult& r, double read_seconds) {
@@ -80,7 +81,9 @@ int run_atlas(const AtlasCommandOptions& o) {
   check_output_names(o.output, o.picture);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const LoadedSurface loaded = load_surface(o.mesh, o.repair, &progress, "atlas");
+  const TriangleMesh& mesh = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
   ao.metric = to_flat_metric_options(o.flow, &progress);
@@ -99,7 +102,7 @@ int run_atlas(const AtlasCommandOptions& o) {
                 r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
                 r.verification.max_transition_residual, r.verification.max_cocycle_residual,
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.metric);
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!o.json.empty()) write_file_atomically(o.json, with_repairs(report_json(o, r, read_seconds), loaded.repair).dump(2) + "\n");
   if (!r.metric.ok) {
     std::fprintf(stderr, "msp atlas: %s: the flat metric did not converge: %s\n", o.mesh.c_str(),
                  r.metric.message.c_str());
@@ -136,7 +139,7 @@ Command add_atlas_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: deck words up to this length")
       ->check(CLI::Range(0, 4));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer("Exit status: 0 atlas verified; 5 metric not converged or a check failed (the report is still written); 3 "

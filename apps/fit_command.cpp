@@ -25,7 +25,8 @@ struct FitCommandOptions {
   std::string scan, json, output, distance = "tangent", scheme = "powell-sabin", hole_fill = "hermite", solver = "automatic";
   int domain_vertices = 2000, control_points = 0, degree = 3, tessellation = 8, rounds = SplineFitOptions{}.rounds;
   double fairing = SplineFitOptions{}.fairing, colour_max = SplineGltfOptions{}.colour_max;
-  bool checkerboard = false, no_control_net = false, no_baseline = false, repair = false, quiet = false;
+  bool checkerboard = false, no_control_net = false, no_baseline = false, quiet = false;
+  RepairChoice repair;
   bool grid_fairing = false;
 };
 
@@ -151,7 +152,9 @@ int run_fit(const FitCommandOptions& o) {
     throw IOError("msp fit: -o " + o.output + ": STEP support was not built (msp was configured without OpenCASCADE)");
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = Clock::now();
-  const TriangleMesh scan = load_surface(o.scan, o.repair, &progress);
+  const LoadedSurface loaded = load_surface(o.scan, o.repair, &progress, "fit");
+  const TriangleMesh& scan = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = seconds_since(t0);
   ScanFitOptions so;
   so.scheme = o.scheme == "dms" ? SplineScheme::dms : o.scheme == "loop" ? SplineScheme::loop : SplineScheme::powell_sabin;
@@ -174,7 +177,7 @@ int run_fit(const FitCommandOptions& o) {
                        "(interpolated), not for the loop baseline");
   const ScanFitResult r = fit_scan(scan, so);
   if (!r.spline) {  // the metric failed: no surface to print or export, the report still written
-    if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+    if (!o.json.empty()) write_file_atomically(o.json, with_repairs(report_json(o, r, read_seconds), loaded.repair).dump(2) + "\n");
     std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
     return exit_code::solver_failed;
   }
@@ -200,7 +203,7 @@ int run_fit(const FitCommandOptions& o) {
     write_gltf(o.output, spline_gltf_scene(r, eo));
   }
   if (!o.json.empty()) {
-    nlohmann::json j = report_json(o, r, read_seconds);
+    nlohmann::json j = with_repairs(report_json(o, r, read_seconds), loaded.repair);
     if (step) j["step"] = step_report;
     write_file_atomically(o.json, j.dump(2) + "\n");
   }
@@ -249,7 +252,7 @@ Command add_fit_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_flag("--no-control-net", o->no_control_net, "Leave the control net (a LINES mesh) out of the glTF");
   sub->add_flag("--no-baseline", o->no_baseline, "Skip the piecewise-linear comparison");
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer("Exit status: 0 fitted; 5 a solver did not converge (the report is still written); 3 file errors; 4 "
               "unusable mesh or options; 2 bad command line.");

@@ -25,7 +25,7 @@ namespace {
 struct FlowCommandOptions {
   std::string mesh, json, output;
   FlowCliOptions flow;
-  bool repair = false;
+  RepairChoice repair;
   bool quiet = false;
 };
 
@@ -107,7 +107,9 @@ MetricFileContents metric_contents(const FlowCommandOptions& o, const FlatMetric
 int run_flow(const FlowCommandOptions& o) {
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const LoadedSurface loaded = load_surface(o.mesh, o.repair, &progress, "flow");
+  const TriangleMesh& mesh = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const FlatMetricOptions fo = to_flat_metric_options(o.flow, &progress);
@@ -128,7 +130,7 @@ int run_flow(const FlowCommandOptions& o) {
               (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.timings.total + read_seconds);
   if (!r.ok) std::fprintf(stderr, "msp flow: %s: did not converge: %s\n", o.mesh.c_str(), r.message.c_str());
 
-  if (!o.json.empty()) write_file_atomically(o.json, report_json(o, r, read_seconds).dump(2) + "\n");
+  if (!o.json.empty()) write_file_atomically(o.json, with_repairs(report_json(o, r, read_seconds), loaded.repair).dump(2) + "\n");
   if (!o.output.empty()) {
     if (!r.ok) {
       std::fprintf(stderr, "msp flow: %s not written: the metric did not converge\n", o.output.c_str());
@@ -147,7 +149,7 @@ Command add_flow_command(CLI::App& app) {
                                              "curvature on the boundary)");
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
   add_flow_options(sub, o->flow);
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_option("-o,--output", o->output, "Write the metric (edge lengths, u, the modified mesh) as JSON");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");

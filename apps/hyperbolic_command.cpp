@@ -26,7 +26,8 @@ struct HyperbolicCommandOptions {
   double tolerance = 1e-12;
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
-  bool repair = false, quiet = false;
+  bool quiet = false;
+  RepairChoice repair;
 };
 
 nlohmann::json element_json(const FuchsianElement& e) {
@@ -124,7 +125,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o) {
   check_output_names(o.output, o.picture);
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress, "hyperbolic").mesh;
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HyperbolicAtlasOptions ho;
   ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
@@ -204,7 +205,7 @@ Command add_hyperbolic_command(CLI::App& app) {
   sub->add_option("--picture", o->picture, "Write an SVG of the fundamental polygon and its tiling of the Poincare disk");
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: group words up to this length")
       ->check(CLI::Range(0, 4));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer("Exit status: 0 verified; 5 metric not converged or a check failed (the report is still written); 3 "

@@ -1,8 +1,9 @@
-// msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [-o OUT]] [--quiet]
+// msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [--components all|largest] [--fill-holes N] [-o OUT]] [--quiet]
 #include "apps/commands.h"
 #include "apps/exit_codes.h"
 #include "msp/io/atomic_file.h"
 #include "apps/inspect_report.h"
+#include "apps/repair_options.h"
 #include "msp/core/progress.h"
 #include "msp/io/read_mesh.h"
 #include "msp/core/repair.h"
@@ -22,8 +23,7 @@ struct InspectOptions {
   std::string mesh;
   std::string json;
   std::string output;
-  bool repair = false;
-  double weld_tolerance = 0.0;
+  RepairChoice repair;
   bool quiet = false;
 };
 
@@ -54,29 +54,25 @@ int run_inspect(const InspectOptions& o) {
 
   std::unique_ptr<RepairResult> repaired;
   const TriangleMesh* mesh = &file.mesh;
-  if (o.repair) {
-    RepairOptions ro;
-    ro.weld_tolerance = o.weld_tolerance;
+  if (o.repair.repair) {
     progress.start("repair");
-    repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, ro));
+    repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, to_repair_options(o.repair)));
     progress.finish();
     mesh = &repaired->mesh;
     input.repair = repaired.get();
   }
   progress.start("topology and validation");
   const Topology topology = compute_topology(*mesh);
-  const ValidationReport validation = validate_mesh(*mesh, topology);
+  ValidationReport validation = validate_mesh(*mesh, topology);
+  if (repaired) accept_repair_copies(validation);
   progress.finish();
 
   print_summary(input, topology);
-  if (repaired)
-    std::printf("  repairs: %zu vertices welded, %zu collapsed faces removed, %zu isolated vertices removed, %zu faces flipped\n",
-                repaired->welded_vertices, repaired->collapsed_faces_removed, repaired->removed_isolated_vertices,
-                repaired->flipped_faces);
+  if (repaired) std::printf("%s", repair_summary_text(*repaired).c_str());
   const auto messages = validation.messages(o.mesh, repaired ? std::vector<int>{} : file.source_face);
   if (messages.empty()) std::printf("  defects: none\n");
   for (const std::string& m : messages) std::cerr << m << "\n";
-  if (!validation.has_errors() && validation.has_repairable() && !o.repair)
+  if (!validation.has_errors() && validation.has_repairable() && !o.repair.repair)
     std::cerr << o.mesh << ": run with --repair to fix the repairable defects\n";
 
   if (!o.json.empty()) write_file_atomically(o.json, inspect_report_json(input, topology, validation).dump(2) + "\n");
@@ -97,13 +93,9 @@ Command add_inspect_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("inspect", "Read a mesh, validate it and report its topology");
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
-  auto* repair = sub->add_flag("--repair", o->repair,
-                               "Weld duplicate vertices, remove isolated vertices, orient faces consistently");
-  sub->add_option("--weld-tolerance", o->weld_tolerance,
-                  "With --repair: weld vertices closer than this distance (model units; default 0 = exact duplicates)")
-      ->needs(repair)
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")->needs(repair);
+  add_repair_options(sub, o->repair, "all");
+  sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")
+      ->needs(sub->get_option("--repair"));
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer(
       "Exit status: 0 clean mesh; 3 file unreadable (missing, empty, truncated, garbage, bad indices); 4 the mesh has\n"

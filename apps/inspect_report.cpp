@@ -1,5 +1,7 @@
 #include "apps/inspect_report.h"
 
+#include "apps/repair_options.h"
+
 namespace msp {
 
 namespace {
@@ -45,13 +47,7 @@ nlohmann::json inspect_report_json(const InspectInput& input, const Topology& t,
                {"binary", input.binary},
                {"faces", input.file_faces},
                {"polygons_triangulated", input.polygons_triangulated}};
-  if (input.repair) {
-    const RepairResult& r = *input.repair;
-    j["repairs"] = {{"welded_vertices", r.welded_vertices},
-                    {"collapsed_faces_removed", r.collapsed_faces_removed},
-                    {"removed_isolated_vertices", r.removed_isolated_vertices},
-                    {"flipped_faces", r.flipped_faces}};
-  }
+  if (input.repair) j["repairs"] = cli::repair_report_json(*input.repair);
   return j;
 }
 

@@ -23,7 +23,7 @@ struct SignatureCommandOptions {
   double tolerance = 1e-10;
   int max_iterations = 200;
   int singular_vertex = -1;
-  bool repair = false;
+  RepairChoice repair;
   bool quiet = false;
 };
 
@@ -140,7 +140,7 @@ std::string summary(const ConformalSignature& s) {
 int run_signature(const SignatureCommandOptions& o) {
   Progress progress = Progress::for_stderr(o.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress);
+  const TriangleMesh mesh = load_surface(o.mesh, o.repair, &progress, "signature").mesh;
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   ConformalSignatureOptions so;
@@ -172,7 +172,7 @@ Command add_signature_command(CLI::App& app) {
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per flow")->check(CLI::PositiveNumber);
   sub->add_option("--singular-vertex", o->singular_vertex, "Closed genus >= 2: vertex to carry the cone")
       ->check(CLI::NonNegativeNumber);
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer(
       "Open surfaces get the uniform flat metric (every boundary a circle), closed ones the flat metric with "

@@ -31,7 +31,8 @@ struct TeichmullerCommandOptions {
   std::vector<std::string> meshes;
   std::string json, scheme = "vertex-scaling";
   int count = 20;
-  bool repair = false, quiet = false;
+  bool quiet = false;
+  RepairChoice repair;
 };
 
 //! One mesh's descriptor: its hyperbolic structure, or for a surface with boundary its double's,
@@ -139,7 +140,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
   report["meshes"] = nlohmann::json::array();
   bool all_ok = true;
   for (const std::string& path : o.meshes) {
-    const TriangleMesh mesh = load_surface(path, o.repair, &progress);
+    const TriangleMesh mesh = load_surface(path, o.repair, &progress, "teichmuller").mesh;
     HyperbolicAtlasOptions ho;
     ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
     ho.spectrum.count = o.count;
@@ -177,7 +178,7 @@ Command add_teichmuller_command(CLI::App& app) {
       ->check(CLI::IsMember({"vertex-scaling", "circle-packing"}));
   sub->add_option("--count", o->count, "Closed geodesics in the length spectrum (with multiplicity)")
       ->check(CLI::Range(1, 1000));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file");
   sub->add_flag("-q,--quiet", o->quiet, "No progress display on stderr");
   sub->footer("Exit status: 0 every mesh has a complete, certified length spectrum (length coordinates may be missing and the Fuchsian group above its 1e-8 tolerance: see each mesh's ok and message); 5 a metric, check or spectrum failed (the "

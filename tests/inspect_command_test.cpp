@@ -3,6 +3,9 @@
 #include "tests/test_support.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -76,10 +79,88 @@ TEST(InspectCommand, DefectiveMeshIsReportedAndExitsFour) {
   EXPECT_EQ(j["manifold"], false);
   EXPECT_EQ(j["defects"]["non_manifold_edges"], 1);
   EXPECT_TRUE(j["genus"].is_null());
-  // Nothing unrepairable is ever written as a mesh.
-  const auto w = run_msp("inspect '" + (dir / "book.obj").string() + "' --repair -o '" + (dir / "out.obj").string() + "'");
+}
+
+TEST(InspectCommand, UnrepairableMeshIsNeverWritten) {
+  // A Moebius strip: no repair orients it.
+  test::ScratchDir dir;
+  const int n = 12;
+  TriangleMesh m;
+  for (int i = 0; i < n; ++i)
+    for (int s = -1; s <= 1; s += 2) {
+      const double t = 2 * M_PI * i / n, w = 0.3 * s;
+      m.points.emplace_back((1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t), w * std::sin(t / 2));
+    }
+  for (int i = 0; i < n; ++i) {
+    int a = 2 * i, b = 2 * i + 1, c = 2 * ((i + 1) % n), d = c + 1;
+    if (i == n - 1) std::swap(c, d);
+    m.triangles.push_back({a, c, d});
+    m.triangles.push_back({a, d, b});
+  }
+  test::write_obj(m, dir / "moebius.obj");
+  const auto w = run_msp("inspect '" + (dir / "moebius.obj").string() + "' --repair -o '" + (dir / "out.obj").string() + "'");
   EXPECT_EQ(w.exit_code, 4);
+  EXPECT_NE(w.output.find("non-orientable"), std::string::npos) << w.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
+}
+
+TEST(InspectCommand, RepairResolvesTheBookAndSaysHow) {
+  test::ScratchDir dir;
+  test::write_text(dir / "book.obj", "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  const auto out = dir / "out.obj", json = dir / "r.json";
+  auto r = run_msp("inspect '" + (dir / "book.obj").string() + "' --repair -o '" + out.string() + "' --json '" + json.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("repair non_manifold_edges: 1"), std::string::npos) << r.output;
+  auto j = test::load_json(json);
+  EXPECT_EQ(j["repairs"]["non_manifold_edges_resolved"], 1);
+  EXPECT_EQ(j["repairs"]["faces_detached"], 1);
+  EXPECT_EQ(j["repairs"]["removed_area_fraction"], 0.0);
+  EXPECT_EQ(j["components"], 2) << "inspect keeps every component by default";
+  EXPECT_TRUE(std::filesystem::exists(out));
+  r = run_msp("inspect '" + (dir / "book.obj").string() + "' --repair --components largest --json '" + json.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  j = test::load_json(json);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["faces"], 2);
+  EXPECT_EQ(j["repairs"]["components_removed"], 1);
+  ASSERT_TRUE(j["repairs"]["steps"].is_array());
+  for (const auto& s : j["repairs"]["steps"])
+    for (const char* k : {"name", "count", "faces_removed", "faces_added", "vertices_added", "vertices_removed", "unresolved",
+                          "removed_area_fraction", "added_area_fraction", "max_displacement"})
+      EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_EQ(run_msp("inspect '" + (dir / "book.obj").string() + "' --components largest").exit_code, 2) << "needs --repair";
+  EXPECT_EQ(run_msp("inspect '" + (dir / "book.obj").string() + "' --repair --components some").exit_code, 2);
+  EXPECT_EQ(run_msp("inspect '" + (dir / "book.obj").string() + "' --repair --fill-holes -3").exit_code, 2);
+}
+
+// The corpus's non-manifold beetle through every command that takes --repair.
+TEST(RepairCommandCorpus, BeetleGoesThroughInspectFlowAtlasAndFit) {
+  test::ScratchDir dir;
+  const std::string beetle = "'" + test::corpus_mesh("beetle.obj").string() + "'";
+  const auto json = dir / "r.json";
+  auto check_repairs = [&](const nlohmann::json& j) {
+    ASSERT_TRUE(j["repairs"].is_object()) << j.dump();
+    EXPECT_EQ(j["repairs"]["non_manifold_edges_resolved"], 47);
+    EXPECT_LE(j["repairs"]["removed_area_fraction"].get<double>(), 0.01);
+    EXPECT_EQ(j["repairs"]["max_displacement"], 0.0);
+  };
+  auto r = run_msp("inspect " + beetle + " --repair --components largest --json '" + json.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  check_repairs(test::load_json(json));
+  EXPECT_EQ(test::load_json(json)["components"], 1);
+  EXPECT_EQ(run_msp("flow " + beetle + " -q").exit_code, 4) << "refused without --repair";
+  for (const std::string cmd : {"flow", "atlas", "fit"}) {
+    SCOPED_TRACE(cmd);
+    const std::string extra = cmd == "fit" ? " --domain-vertices 300 --no-baseline" : "";
+    r = run_msp(cmd + " " + beetle + " --repair -q --json '" + json.string() + "'" + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto j = test::load_json(json);
+    check_repairs(j);
+    if (cmd == "fit") std::printf("beetle fit: rms %.3g of the diagonal, max %.3g\n", j["rms_error"].get<double>(), j["max_error"].get<double>());
+  }
+  r = run_msp("flow " + beetle + " --repair --components all -q");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.output.find("needs one surface"), std::string::npos) << r.output;
 }
 
 TEST(InspectCommand, RepairFixesAndWritesTheMesh) {
