@@ -1,6 +1,7 @@
 #include "msp/core/hole_filling.h"
 
 #include "msp/core/errors.h"
+#include "msp/core/face_shape.h"
 #include "msp/core/topology.h"
 
 #include <Eigen/Sparse>
@@ -63,7 +64,11 @@ bool triangulate(const TriangleMesh& m, const DirectedEdges& edges, const std::v
       for (std::size_t k = i + 1; k < j; ++k) {
         const Weight &a = W[at(i, k)], &b = W[at(k, j)];
         if (!std::isfinite(a.area) || !std::isfinite(b.area)) continue;
-        const Vec3 nt = normal(m, tri(i, k, j));
+        const Triangle t = tri(i, k, j);
+        const Vec3& pi = m.points[static_cast<std::size_t>(t[0])];
+        if (face_is_degenerate(pi, m.points[static_cast<std::size_t>(t[1])], m.points[static_cast<std::size_t>(t[2])]))
+          continue;  // a slit (two copies of a cut edge) has no fair patch: it stays open
+        const Vec3 nt = normal(m, t);
         double worst = std::max({a.angle, b.angle, angle(nt, side_normal(i, k)), angle(nt, side_normal(k, j))});
         if (closing) worst = std::max(worst, angle(nt, outside[n - 1]));
         const Weight w{worst, a.area + b.area + 0.5 * nt.norm()};

@@ -32,8 +32,13 @@ const char* to_string(BoundaryMode mode) {
 namespace {
 
 
+//! Coincident vertices are no obstacle to the flow (it sees only the combinatorial surface and
+//! its edge lengths), and a repaired mesh has them on purpose: the fan split of
+//! core/manifold_repair.h copies a vertex per fan. So, as spline_domain.cpp does, they are not
+//! refused here; the CLI refuses unrepaired duplicates before (apps/load_mesh.cpp).
 void require_surface(const TriangleMesh& mesh, const Topology& topo) {
-  const ValidationReport r = validate_mesh(mesh, topo);
+  ValidationReport r = validate_mesh(mesh, topo);
+  r.duplicate_vertices = DefectSample{};
   if (r.has_errors() || r.has_repairable()) {
     std::string why;
     for (const std::string& m : r.messages("mesh")) why += "\n  " + m;
