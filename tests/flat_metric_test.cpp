@@ -179,7 +179,8 @@ TEST(FlatMetric, BeyondGenusEightFailuresAreReportedNotHidden) {
 
 TEST(FlatMetricCorpus, EverySharedMeshConverges) {
   // The default flat metric of every mesh of the shared corpus (repaired where the manifest
-  // lists repairable defects); the non-manifold beetle is refused.
+  // lists repairable defects); the beetle, repaired with every component kept (the library
+  // default), is refused for having several.
   const auto dir = test::corpus_dir();
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {

@@ -245,5 +245,19 @@ TEST(RepairCorpus, OtherDefectRowsAreRepairedWithoutLoss) {
   }
 }
 
+TEST(RepairCorpus, BunnyScanHolesAreClosed) {
+  const TriangleMesh m = read_mesh(test::corpus_mesh("stanford-bunny.obj").string()).mesh;
+  RepairOptions o;
+  o.fill_holes = 80;  // its 5 holes have 22 to 80 edges
+  const RepairResult r = repair_mesh(m, o);
+  EXPECT_EQ(r.holes_filled, 5u);
+  const Topology t = compute_topology(r.mesh);
+  EXPECT_EQ(t.boundary_loops.size(), 0u);
+  EXPECT_EQ(t.genus, 0);
+  EXPECT_TRUE(validate_mesh(r.mesh, t).clean());
+  EXPECT_LT(r.added_area_fraction, 0.05);
+  EXPECT_EQ(r.removed_area_fraction, 0.0);
+}
+
 }  // namespace
 }  // namespace msp
