@@ -5,9 +5,10 @@
 //! every component consistently; remove degenerate faces by flips and collapses that keep the
 //! surface (core/degenerate_repair.h); keep the largest component by area, if asked; close
 //! small holes with a fair patch (core/hole_filling.h); drop vertices no face uses. Only the
-//! weld with a tolerance, the collapses, the component choice and the hole patches move or
-//! remove surface points, and each step reports how far and how much (area fractions of the
-//! input's total face area). Validation still refuses what no step could fix.
+//! weld with a tolerance, the degenerate-face operations (by at most the altitude or the short
+//! edge), the component choice and the hole patches move, remove or add surface points, and
+//! each step reports how far and how much (area fractions of the input's total face area).
+//! Validation still refuses what no step could fix.
 #include "msp/core/triangle_mesh.h"
 
 #include <cstddef>
