@@ -28,7 +28,7 @@ struct AtlasCommandOptions {
   FlowCliOptions flow;
   AtlasPictureOptions picture_options;
   CommonOptions common;
-  bool repair = false;
+  RepairChoice repair;
 };
 
 int run_atlas(const AtlasCommandOptions& o, const CLI::App& sub) {
@@ -36,7 +36,9 @@ int run_atlas(const AtlasCommandOptions& o, const CLI::App& sub) {
   if (o.output.empty() && o.picture.empty()) ctx.warn_ignored(sub, "--checker", "there is no -o or --picture");
   if (o.picture.empty()) ctx.warn_ignored(sub, "--tiles", "there is no --picture");
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
+  const LoadedSurface loaded = load_surface(o.mesh, o.format, o.repair, ctx, "atlas");
+  const TriangleMesh& mesh = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FlatAtlasOptions ao;
   ao.metric = to_flat_metric_options(o.flow, &ctx.progress());
@@ -57,7 +59,7 @@ int run_atlas(const AtlasCommandOptions& o, const CLI::App& sub) {
                 r.atlas.charts.size(), r.atlas.transitions.size(), r.verification.transition_group.c_str(),
                 r.verification.max_transition_residual, r.verification.max_cocycle_residual,
                 r.layout.max_relative_edge_error, r.layout.flipped_triangles, r.timings.atlas_total, r.timings.metric);
-  ctx.write_report(flat_atlas_report_json(o.mesh, r, read_seconds));
+  ctx.write_report(with_repairs(flat_atlas_report_json(o.mesh, r, read_seconds), loaded.repair));
   if (!r.metric.ok) {
     std::fprintf(stderr, "msp atlas: %s: the flat metric did not converge: %s\n", o.mesh.c_str(),
                  r.metric.message.c_str());
@@ -101,7 +103,7 @@ Command add_atlas_command(CLI::App& app) {
       ->check(positive_number());
   sub->add_option("--tiles", o->picture_options.tile_depth, "Copies in the picture: deck words up to this length")
       ->check(integer_range(0, 4));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
   add_common_options(sub, o->common);

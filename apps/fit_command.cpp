@@ -30,6 +30,7 @@ namespace {
 struct FitCommandOptions : FitCliOptions {
   std::string format;
   CommonOptions common;
+  RepairChoice repair_choice;  //!< the CLI's repair options (FitCliOptions::repair is the Python module's flag)
 };
 
 //! The option combinations fit refuses (exit 2) or ignores (a warning), all before any work.
@@ -55,13 +56,15 @@ int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
   check_fit_options(o, sub, step, ctx);
   Progress& progress = ctx.progress();
   const auto t0 = Clock::now();
-  const TriangleMesh scan = load_surface(o.scan, o.format, o.repair, ctx);
+  const LoadedSurface loaded = load_surface(o.scan, o.format, o.repair_choice, ctx, "fit");
+  const TriangleMesh& scan = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = seconds_since(t0);
   ScanFitOptions so = to_scan_fit_options(o, &progress);
   so.fit.threads = ctx.threads();
   const ScanFitResult r = fit_scan(scan, so);
   if (!r.spline) {  // the metric failed: no surface to print or export, the report still written
-    ctx.write_report(fit_report_json(o.scan, o, r, read_seconds));
+    ctx.write_report(with_repairs(fit_report_json(o.scan, o, r, read_seconds), loaded.repair));
     std::fprintf(stderr, "msp fit: %s: %s\n", o.scan.c_str(), r.message.c_str());
     return exit_code::solver_failed;
   }
@@ -89,7 +92,7 @@ int run_fit(const FitCommandOptions& o, const CLI::App& sub) {
     write_gltf(o.output, spline_gltf_scene(r, eo), go);
   }
   if (!o.json.empty()) {
-    nlohmann::json j = fit_report_json(o.scan, o, r, read_seconds);
+    nlohmann::json j = with_repairs(fit_report_json(o.scan, o, r, read_seconds), loaded.repair);
     if (step) j[iges ? "iges" : "step"] = step_report;
     ctx.write_report(j);
   }
@@ -145,7 +148,7 @@ Command add_fit_command(CLI::App& app) {
       ->check(positive_number());
   sub->add_flag("--no-control-net", o->no_control_net, "Leave the control net (a LINES mesh) out of the glTF");
   sub->add_flag("--no-baseline", o->no_baseline, "Skip the piecewise-linear comparison");
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair_choice, "largest");
   add_common_options(sub, o->common);
   sub->footer("Exit status: 0 fitted; 5 a solver did not converge (the report is still written); 3 file errors; 4 "
               "unusable mesh or options; 2 bad command line.");

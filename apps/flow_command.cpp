@@ -28,7 +28,7 @@ struct FlowCommandOptions {
   std::string mesh, format, json, output;
   FlowCliOptions flow;
   CommonOptions common;
-  bool repair = false;
+  RepairChoice repair;
 };
 
 MetricFileContents metric_contents(const FlowCommandOptions& o, const FlatMetricResult& r) {
@@ -55,7 +55,9 @@ MetricFileContents metric_contents(const FlowCommandOptions& o, const FlatMetric
 int run_flow(const FlowCommandOptions& o, const CLI::App& sub) {
   RunContext ctx("flow", o.common, o.json);
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
+  const LoadedSurface loaded = load_surface(o.mesh, o.format, o.repair, ctx, "flow");
+  const TriangleMesh& mesh = loaded.mesh;
+  if (loaded.repair) std::printf("%s", repair_summary_text(*loaded.repair).c_str());
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const FlatMetricOptions fo = to_flat_metric_options(o.flow, &ctx.progress());
@@ -77,7 +79,7 @@ int run_flow(const FlowCommandOptions& o, const CLI::App& sub) {
               (r.log_scale_max - r.log_scale_min) / std::log(10.0), r.timings.total + read_seconds);
   if (!r.ok) std::fprintf(stderr, "msp flow: %s: did not converge: %s\n", o.mesh.c_str(), r.message.c_str());
 
-  ctx.write_report(flow_report_json(o.mesh, o.flow, r, read_seconds));
+  ctx.write_report(with_repairs(flow_report_json(o.mesh, o.flow, r, read_seconds), loaded.repair));
   if (!o.output.empty()) {
     if (!r.ok) {
       std::fprintf(stderr, "msp flow: %s not written: the metric did not converge\n", o.output.c_str());
@@ -97,7 +99,7 @@ Command add_flow_command(CLI::App& app) {
   sub->add_option("mesh", o->mesh, "Input mesh (.obj, .off, .ply, .stl; - reads standard input, with --format)")->required();
   add_stdin_format(sub, o->format);
   add_flow_options(sub, o->flow);
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
   sub->add_option("-o,--output", o->output, "Write the metric (edge lengths, u, the modified mesh) as JSON")

@@ -28,7 +28,8 @@ struct HyperbolicCommandOptions {
   int max_iterations = 200;
   HyperbolicPictureOptions picture_options;
   CommonOptions common;
-  bool repair = false, no_flips = false;
+  RepairChoice repair;
+  bool no_flips = false;
 };
 
 int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
@@ -36,7 +37,7 @@ int run_hyperbolic(const HyperbolicCommandOptions& o, const CLI::App& sub) {
   Progress& progress = ctx.progress();
   if (o.picture.empty()) ctx.warn_ignored(sub, "--tiles", "there is no --picture");
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx, "hyperbolic").mesh;
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HyperbolicAtlasOptions ho = hyperbolic_atlas_options(o.scheme, o.start, o.tolerance, o.max_iterations, &progress);
   ho.delaunay_flips = !o.no_flips;
@@ -112,7 +113,7 @@ Command add_hyperbolic_command(CLI::App& app) {
       ->check(integer_range(0, 4));
   sub->add_flag("--no-flips", o->no_flips,
                 "Vertex scaling on a fixed triangulation (--start), without Delaunay flips inside the flow");
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
   add_common_options(sub, o->common);

@@ -1,5 +1,6 @@
-// msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [-o OUT]] [--quiet]
+// msp inspect MESH [--json FILE] [--repair [--weld-tolerance T] [--components all|largest] [--fill-holes N] [-o OUT]] [--quiet]
 #include "apps/cli_common.h"
+#include "apps/repair_options.h"
 #include "apps/commands.h"
 #include "apps/load_mesh.h"
 #include "apps/exit_codes.h"
@@ -25,8 +26,7 @@ struct InspectOptions {
   std::string format;
   std::string json;
   std::string output;
-  bool repair = false;
-  double weld_tolerance = 0.0;
+  RepairChoice repair;
   CommonOptions common;
 };
 
@@ -58,29 +58,25 @@ int run_inspect(const InspectOptions& o) {
 
   std::unique_ptr<RepairResult> repaired;
   const TriangleMesh* mesh = &file.mesh;
-  if (o.repair) {
-    RepairOptions ro;
-    ro.weld_tolerance = o.weld_tolerance;
+  if (o.repair.repair) {
     progress.start("repair");
-    repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, ro));
+    repaired = std::make_unique<RepairResult>(repair_mesh(file.mesh, to_repair_options(o.repair)));
     progress.finish();
     mesh = &repaired->mesh;
     input.repair = repaired.get();
   }
   progress.start("topology and validation");
   const Topology topology = compute_topology(*mesh);
-  const ValidationReport validation = validate_mesh(*mesh, topology);
+  ValidationReport validation = validate_mesh(*mesh, topology);
+  if (repaired) accept_repair_copies(validation);
   progress.finish();
 
   print_summary(input, topology);
-  if (repaired)
-    std::printf("  repairs: %zu vertices welded, %zu collapsed faces removed, %zu isolated vertices removed, %zu faces flipped\n",
-                repaired->welded_vertices, repaired->collapsed_faces_removed, repaired->removed_isolated_vertices,
-                repaired->flipped_faces);
+  if (repaired) std::printf("%s", repair_summary_text(*repaired).c_str());
   const auto messages = validation.messages(o.mesh, repaired ? std::vector<int>{} : file.source_face);
   if (messages.empty()) std::printf("  defects: none\n");
   for (const std::string& m : messages) std::cerr << m << "\n";
-  if (!validation.has_errors() && validation.has_repairable() && !o.repair)
+  if (!validation.has_errors() && validation.has_repairable() && !o.repair.repair)
     std::cerr << o.mesh << ": run with --repair to fix the repairable defects\n";
 
   ctx.write_report(inspect_report_json(input, topology, validation));
@@ -103,14 +99,9 @@ Command add_inspect_command(CLI::App& app) {
   add_stdin_format(sub, o->format);
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
-  auto* repair = sub->add_flag("--repair", o->repair,
-                               "Weld duplicate vertices, remove isolated vertices, orient faces consistently");
-  sub->add_option("--weld-tolerance", o->weld_tolerance,
-                  "With --repair: weld vertices closer than this distance (model units; default 0 = exact duplicates)")
-      ->needs(repair)
-      ->check(non_negative_number());
+  add_repair_options(sub, o->repair, "all");
   sub->add_option("-o,--output", o->output, "With --repair: write the repaired mesh (.obj, .off, .ply, .stl)")
-      ->needs(repair)
+      ->needs(sub->get_option("--repair"))
       ->check(output_file({".obj", ".off", ".ply", ".stl"}));
   add_common_options(sub, o->common);
   sub->footer(

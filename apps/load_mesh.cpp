@@ -9,8 +9,10 @@
 #include "apps/cli_common.h"
 #include "msp/core/errors.h"
 #include "msp/core/repair.h"
+#include "msp/core/progress.h"
 #include "msp/core/topology.h"
 #include "msp/core/validate.h"
+#include "msp/io/read_mesh.h"
 
 namespace msp::cli {
 
@@ -88,26 +90,45 @@ MeshFile read_input_mesh(const std::string& path, const std::string& format, Pro
   return file;
 }
 
-TriangleMesh check_surface(TriangleMesh mesh, const std::string& name, bool repair, const std::vector<int>& source_face) {
-  if (repair) mesh = repair_mesh(mesh).mesh;
-  const ValidationReport v = validate_mesh(mesh, compute_topology(mesh));
+LoadedSurface check_surface(TriangleMesh mesh, const std::string& name, const RepairChoice& repair,
+                            const std::vector<int>& source_face, Progress* progress, const std::string& command) {
+  LoadedSurface out;
+  if (repair.repair) {
+    if (progress) progress->start("repair");
+    out.repair = repair_mesh(mesh, to_repair_options(repair));
+    if (progress) progress->finish();
+    out.mesh = out.repair->mesh;
+  } else {
+    out.mesh = std::move(mesh);
+  }
+  const Topology topology = compute_topology(out.mesh);
+  ValidationReport v = validate_mesh(out.mesh, topology);
+  if (repair.repair) accept_repair_copies(v);
   if (v.has_errors() || v.has_repairable()) {
     std::string why;
-    for (const std::string& m : v.messages(name, repair ? std::vector<int>{} : source_face)) why += "\n  " + m;
+    for (const std::string& m : v.messages(name, repair.repair ? std::vector<int>{} : source_face)) why += "\n  " + m;
     if (!v.has_errors()) why += "\n  (run with --repair to fix these)";
+    else if (!repair.repair) why += "\n  (--repair may fix these: docs/method/input.md)";
     throw InvalidInput(name + ": the mesh is not a clean surface:" + why);
   }
-  return mesh;
+  if (topology.components.size() > 1)
+    throw InvalidInput(name + ": " + std::to_string(topology.components.size()) + " connected components, and msp " +
+                       command + " needs one surface" +
+                       (repair.repair ? std::string(" (--components all keeps them all; --components largest keeps the largest by area)")
+                                      : std::string(" (--repair keeps the largest by area)")));
+  return out;
 }
 
-TriangleMesh load_surface(const std::string& path, const std::string& format, bool repair, RunContext& ctx) {
+LoadedSurface load_surface(const std::string& path, const std::string& format, const RepairChoice& repair,
+                           RunContext& ctx, const std::string& command) {
   MeshFile file = read_input_mesh(path, format, &ctx.progress(), &ctx);
-  return check_surface(std::move(file.mesh), path, repair, file.source_face);
+  return check_surface(std::move(file.mesh), path, repair, file.source_face, &ctx.progress(), command);
 }
 
-TriangleMesh load_surface(const std::string& path, bool repair, Progress* progress) {
+LoadedSurface load_surface(const std::string& path, const RepairChoice& repair, Progress* progress,
+                           const std::string& command) {
   MeshFile file = read_input_mesh(path, "", progress, nullptr);
-  return check_surface(std::move(file.mesh), path, repair, file.source_face);
+  return check_surface(std::move(file.mesh), path, repair, file.source_face, progress, command);
 }
 
 }  // namespace msp::cli

@@ -24,7 +24,7 @@ struct SignatureCommandOptions {
   double tolerance = 1e-10;
   int max_iterations = 200;
   int singular_vertex = -1;
-  bool repair = false;
+  RepairChoice repair;
   CommonOptions common;
 };
 
@@ -142,7 +142,7 @@ int run_signature(const SignatureCommandOptions& o, const CLI::App& sub) {
   RunContext ctx("signature", o.common, o.json);
   Progress& progress = ctx.progress();
   const auto t0 = std::chrono::steady_clock::now();
-  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx);
+  const TriangleMesh mesh = load_surface(o.mesh, o.format, o.repair, ctx, "signature").mesh;
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   ConformalSignatureOptions so;
@@ -178,7 +178,7 @@ Command add_signature_command(CLI::App& app) {
   sub->add_option("--max-iterations", o->max_iterations, "Iteration budget per flow")->check(integer_range(1, 100000000));
   sub->add_option("--singular-vertex", o->singular_vertex, "Closed genus >= 2: vertex to carry the cone")
       ->check(integer_range(0, 2147483647));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   add_common_options(sub, o->common);
   sub->footer(
       "Open surfaces get the uniform flat metric (every boundary a circle), closed ones the flat metric with "

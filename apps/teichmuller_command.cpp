@@ -27,7 +27,7 @@ struct TeichmullerCommandOptions {
   std::string format, json, scheme = "vertex-scaling";
   int count = 20;
   CommonOptions common;
-  bool repair = false;
+  RepairChoice repair;
 };
 
 void print_summary(const std::string& path, const HyperbolicAtlasResult& r, const SurfaceTopology& topology) {
@@ -87,7 +87,7 @@ int run_teichmuller(const TeichmullerCommandOptions& o) {
   report["meshes"] = nlohmann::json::array();
   bool all_ok = true;
   for (const std::string& path : o.meshes) {
-    const TriangleMesh mesh = load_surface(path, o.format, o.repair, ctx);
+    const TriangleMesh mesh = load_surface(path, o.format, o.repair, ctx, "teichmuller").mesh;
     HyperbolicAtlasOptions ho;
     ho.scheme = o.scheme == "circle-packing" ? HyperbolicScheme::circle_packing : HyperbolicScheme::vertex_scaling;
     ho.spectrum.count = o.count;
@@ -127,7 +127,7 @@ Command add_teichmuller_command(CLI::App& app) {
       ->transform(scheme_names(false));
   sub->add_option("--count", o->count, "Closed geodesics in the length spectrum (with multiplicity)")
       ->check(integer_range(1, 1000));
-  sub->add_flag("--repair", o->repair, "Weld duplicates, drop isolated vertices and fix orientation first");
+  add_repair_options(sub, o->repair, "largest");
   sub->add_option("--json", o->json, "Write the report as JSON to this file (- for standard output)")
       ->check(output_file({".json"}, true));
   add_common_options(sub, o->common);

@@ -68,17 +68,20 @@ bool is_path(const pyb::handle& obj, std::string* path) {
 }
 
 TriangleMesh surface_argument(const pyb::object& mesh, const pyb::object& F, bool repair, std::string* name) {
+  cli::RepairChoice choice;  // repair=True: the CLI's --repair with its defaults (the largest component)
+  choice.repair = repair;
+  choice.components = "largest";
   std::string path;
   if (is_path(mesh, &path)) {
     if (!F.is_none()) throw InvalidInput("give a file name or V and F, not both");
     *name = path;
     pyb::gil_scoped_release release;
-    return cli::load_surface(path, repair, nullptr);
+    return cli::load_surface(path, choice, nullptr, "python").mesh;
   }
   if (F.is_none()) throw InvalidInput("give a file name, or V (n×3) and F (m×3)");
   *name = "(V, F)";
   TriangleMesh m = mesh_from_arrays(mesh, F);
-  return cli::check_surface(std::move(m), *name, repair, {});
+  return cli::check_surface(std::move(m), *name, choice, {}, nullptr, "python").mesh;
 }
 
 pyb::array_t<double> points_array(const std::vector<Vec3>& points) {
