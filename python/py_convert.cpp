@@ -152,6 +152,8 @@ pyb::object json_to_python(const nlohmann::json& j) {
 
 pyb::object report_to_python(nlohmann::json j) {
   cli::stamp_report(j, tbb::this_task_arena::max_concurrency());
+  // The CLI's "repairs" summary: the module's repair=True returns no summary (msp.repair() does).
+  if (j.is_object() && !j.contains("repairs")) j["repairs"] = nullptr;
   return json_to_python(j);
 }
 

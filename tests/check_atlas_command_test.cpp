@@ -253,8 +253,8 @@ TEST(CheckAtlasCommand, BadInputExitCodesAndNoReport) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_FALSE(fs::exists(json));
   r = test::run_msp("atlas '" + test::data_path("torus.obj") + "' -q -o '" + (dir / "atlas.ply").string() + "'");
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("expected .glb, .gltf or .obj"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // a usage error, refused before any work
+  EXPECT_NE(r.output.find("(expected .glb, .gltf, .obj)"), std::string::npos) << r.output;
 }
 
 }  // namespace

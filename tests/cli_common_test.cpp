@@ -94,7 +94,7 @@ TEST(CliCommon, OutputPathsAreCheckedBeforeAnyWork) {
       {"fit " + torus + " -o /missing/x.step --json " + quoted(json), "/missing/x.step: the folder /missing does not exist"},
       {"fit " + torus + " -o " + quoted(dir / "out.png") + " --json " + quoted(json), "unknown output format '.png'"},
       {"flow " + torus + " -o " + quoted(dir / "m.glb") + " --json " + quoted(json), "unknown output format '.glb' (expected .json)"},
-      {"atlas " + torus + " -o " + quoted(dir / "a.png") + " --json " + quoted(json), "(expected .glb, .gltf)"},
+      {"atlas " + torus + " -o " + quoted(dir / "a.png") + " --json " + quoted(json), "(expected .glb, .gltf, .obj)"},
       {"atlas " + torus + " --picture " + quoted(dir / "a.png") + " --json " + quoted(json), "(expected .svg)"},
       {"hyperbolic " + torus + " -o " + quoted(dir / "x.step") + " --json " + quoted(json), "(expected .glb, .gltf)"},
       {"inspect " + torus + " --repair -o " + quoted(dir / "x.xyz") + " --json " + quoted(json), "(expected .obj, .off, .ply, .stl)"},

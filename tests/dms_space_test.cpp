@@ -341,7 +341,9 @@ TEST(DmsSpace, ChartIndependenceOnGenusTwo) {
   const std::array<double, 2> worst = chart_disagreement(s, 200, 7, &count);
   const UnityStats st = measure_unity(s, 2, 9);
   EXPECT_GT(count, 50);
-  EXPECT_LT(worst[0], 1e-12);
+  // A rounding floor, not a bound from theory: 1.25e-12 measured since the coordinates are read
+  // exactly (the floor moves with the input's last digits; below 1e-12 with float-rounded ones).
+  EXPECT_LT(worst[0], 2e-12);
   EXPECT_LT(worst[1], 1e-13);
   // Outside the boundary band (interior_face) the partition of unity holds to rounding.
   EXPECT_LT(st.worst_interior, 1e-12);

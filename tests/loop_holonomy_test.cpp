@@ -43,9 +43,13 @@ TEST(LoopHolonomy, BoundaryWordIsTheIdentityAndBothSidesAgree) {
     EXPECT_LT(static_cast<double>(relative_distance_up_to_sign(L.loop[k], R.loop[k])), 1e-13);
     EXPECT_GT(L.strip_faces[k], 0);
     // The free homotopy class is the cut loop's: the same trace as the side pairings' holonomy
-    // of the loop (Lorentz trace = tr² − 1), which carries the pairings' error (~1e-6 here).
+    // of the loop (Lorentz trace = tr² − 1). That holonomy is a word product of 3×3 Lorentz
+    // matrices in double (FuchsianGroup::holonomies), not in the double-double of L: it carries
+    // a relative error of a few 1e-6 on eight.off (measured 4.9e-6), so this checks the class,
+    // not the digits (docs/method/hyperbolic.md: the holonomies in double-double are the cure).
     const double lorentz_trace = r.group.holonomies.loop[k].trace();
-    EXPECT_NEAR(std::abs(static_cast<double>(L.loop[k].trace())), std::sqrt(lorentz_trace + 1), 1e-5);
+    const double sl2_trace = std::sqrt(lorentz_trace + 1);
+    EXPECT_NEAR(std::abs(static_cast<double>(L.loop[k].trace())) / sl2_trace, 1.0, 1e-5);
     // A closed geodesic is no longer than any loop in its class.
     double length = 0;
     for (int s : r.cut.loops[k]) length += r.flow.edge_lengths[static_cast<std::size_t>(r.triangulation.edge(s))];

@@ -61,7 +61,7 @@ class AtlasFiles(unittest.TestCase):
                 self.assertIn("<svg", f.read(200))
 
     def test_a_bad_output_name_is_refused(self):
-        with self.assertRaisesRegex(msp.IOError, r"x\.png: unknown output format \(expected \.glb or \.gltf\)"):
+        with self.assertRaisesRegex(msp.IOError, r"x\.png: unknown output format \(expected \.glb, \.gltf or \.obj\)"):
             msp.atlas(data("torus.obj"), output="x.png")
         with self.assertRaisesRegex(msp.InvalidInput, "tiles"):
             msp.atlas(data("torus.obj"), tiles=9)

@@ -60,7 +60,7 @@ class PlaneFit(unittest.TestCase):
             self.assertGreater(step["faces"], 0)
             self.assertTrue(step["spline_exact"])
             self.assertTrue(os.path.exists(os.path.join(d, "plane.step")))
-            with self.assertRaisesRegex(msp.InvalidInput, "the output must end in .glb, .gltf, .step or .stp"):
+            with self.assertRaisesRegex(msp.InvalidInput, "the output must end in .glb, .gltf, .step, .stp, .igs or .iges"):
                 self.fit.export(os.path.join(d, "plane.xyz"))
 
 
