@@ -9,9 +9,9 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libopenmesh-dev libosd-dev libtinygltf-dev libceres-dev
   libgtest-dev libgmock-dev libsuitesparse-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
-  libqd-dev  # double-double: hyperbolic loop holonomies (atlas/hyperbolic/dd_sl2.h)
   libstb-dev  # PNG encoding of glTF textures (io/gltf_writer.cpp)
-  # Extended precision where double runs out (core/precision.h): QD's double-double and MPFR (with GMP).
+  # Extended precision where double runs out (core/precision.h; the hyperbolic loop holonomies,
+  # atlas/hyperbolic/dd_sl2.h): QD's double-double and MPFR (with GMP).
   libqd-dev libmpfr-dev libgmp-dev
   # CHOLMOD uses whatever libblas.so.3 points to; Ceres pulls in the generic ATLAS. OpenBLAS
   # takes over the alternative and makes the flow's factorisations ~1.6x faster (bench/).
